@@ -1,0 +1,125 @@
+"""Structured errors: where a problem is, what it is, and what to do about it.
+
+This module imports nothing from the rest of fsm_engine; every other module may import it.
+
+Exception tree::
+
+    FsmError                      root of everything fsm-engine raises on purpose
+    ├── MachineError(ValueError)  a machine file is invalid; carries every Diagnostic
+    ├── ScriptError(ValueError)   an input script, option or other user file is invalid
+    └── RunError(RuntimeError)    a failure while a machine runs
+        └── ProviderError         a provider raised, or returned a value outside its domain
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from enum import Enum
+
+__all__ = [
+    "Diagnostic",
+    "FsmError",
+    "Location",
+    "MachineError",
+    "ProviderError",
+    "RunError",
+    "ScriptError",
+    "Severity",
+]
+
+PathPart = str | int
+
+
+class Severity(str, Enum):
+    """How bad a diagnostic is."""
+
+    ERROR = "error"
+    WARNING = "warning"
+    INFO = "info"
+
+
+@dataclass(frozen=True, slots=True)
+class Location:
+    """A place in a user file: 1-based line and column, and the data path inside the document."""
+
+    file: str
+    line: int | None = None
+    col: int | None = None
+    path: tuple[PathPart, ...] = ()
+
+    def __str__(self) -> str:
+        parts = [self.file]
+        if self.line is not None:
+            parts.append(str(self.line))
+            if self.col is not None:
+                parts.append(str(self.col))
+        return ":".join(parts)
+
+    @property
+    def json_path(self) -> str:
+        """The data path as ``$.states.Start.outputs`` / ``$.transitions[2]``."""
+        text = "$"
+        for part in self.path:
+            text += f"[{part}]" if isinstance(part, int) else f".{part}"
+        return text
+
+
+@dataclass(frozen=True, slots=True)
+class Diagnostic:
+    """One problem found in a user file, with a stable code and an optional hint."""
+
+    code: str
+    message: str
+    location: Location
+    severity: Severity = Severity.ERROR
+    hint: str | None = None
+
+    def __str__(self) -> str:
+        text = f"{self.location}: {self.code} {self.message}"
+        if self.hint:
+            text += f" ({self.hint})"
+        return text
+
+
+def _summary(diagnostics: Sequence[Diagnostic]) -> str:
+    if not diagnostics:
+        return "no diagnostics"
+    lines = [str(d) for d in diagnostics]
+    return "\n".join(lines)
+
+
+class FsmError(Exception):
+    """Root of every error fsm-engine raises on purpose."""
+
+
+class _DiagnosticError(FsmError):
+    def __init__(self, diagnostics: Iterable[Diagnostic]) -> None:
+        self.diagnostics: tuple[Diagnostic, ...] = tuple(diagnostics)
+        super().__init__(_summary(self.diagnostics))
+
+
+class MachineError(_DiagnosticError, ValueError):
+    """A machine file is invalid. ``diagnostics`` lists every problem found, in file order."""
+
+
+class ScriptError(_DiagnosticError, ValueError):
+    """An input script (CSV), a command-line option or another user file is invalid."""
+
+
+class RunError(FsmError, RuntimeError):
+    """A machine could not go on running."""
+
+
+class ProviderError(RunError):
+    """A provider raised, or returned a value outside the declared domain.
+
+    Attributes:
+        provider: which provider failed (``"inputs"``, ``"random"``, ``"clock"`` …).
+        tick: the tick being computed when it failed.
+    """
+
+    def __init__(self, message: str, *, provider: str, tick: int) -> None:
+        self.provider = provider
+        self.tick = tick
+        super().__init__(f"tick {tick}: {provider} provider: {message}")

@@ -1,0 +1,127 @@
+"""Frozen nodes of a parsed guard. Plain data: no parsing, no evaluation.
+
+Every node carries the span of guard text it was parsed from, so that diagnostics, diagram
+labels and code generation can point back at what the user wrote.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+from typing import Literal
+
+__all__ = [
+    "After",
+    "BoolOp",
+    "Compare",
+    "Const",
+    "Guard",
+    "LiteralValue",
+    "Name",
+    "Not",
+    "Span",
+    "after_thresholds",
+    "children",
+    "referenced_names",
+    "walk",
+]
+
+LiteralValue = bool | int | str
+"""A value written in a guard: ``true``/``false``, an integer, or an identifier such as ``Stop``."""
+
+
+@dataclass(frozen=True, slots=True)
+class Span:
+    """Half-open range ``[start, end)`` of 0-based character offsets in the guard text."""
+
+    start: int
+    end: int
+
+
+@dataclass(frozen=True, slots=True)
+class After:
+    """``after <duration>``: holds when time in state >= ``ms`` milliseconds."""
+
+    ms: int
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Name:
+    """A bool input on its own: holds when the input's logical value is true."""
+
+    name: str
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Compare:
+    """``name == value`` or ``name != value`` for an input or a random source."""
+
+    name: str
+    op: Literal["==", "!="]
+    value: LiteralValue
+    span: Span
+    name_span: Span
+    value_span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Const:
+    """The literal ``true`` or ``false``."""
+
+    value: bool
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Not:
+    """``not <operand>``."""
+
+    operand: Guard
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class BoolOp:
+    """``a and b and …`` or ``a or b or …``; operands are evaluated left to right, short-circuit."""
+
+    op: Literal["and", "or"]
+    operands: tuple[Guard, ...]
+    span: Span
+
+
+Guard = After | Name | Compare | Const | Not | BoolOp
+"""Any guard node."""
+
+
+def children(node: Guard) -> tuple[Guard, ...]:
+    """The direct sub-guards of ``node``, left to right."""
+    if isinstance(node, Not):
+        return (node.operand,)
+    if isinstance(node, BoolOp):
+        return node.operands
+    return ()
+
+
+def walk(node: Guard) -> Iterator[Guard]:
+    """Every node of the guard, depth first, left to right, ``node`` itself first."""
+    stack = [node]
+    while stack:
+        current = stack.pop()
+        yield current
+        stack.extend(reversed(children(current)))
+
+
+def referenced_names(node: Guard) -> tuple[str, ...]:
+    """Input and random-source names the guard reads, in first-use order, without repeats."""
+    seen: dict[str, None] = {}
+    for sub in walk(node):
+        if isinstance(sub, Name | Compare):
+            seen.setdefault(sub.name, None)
+    return tuple(seen)
+
+
+def after_thresholds(node: Guard) -> tuple[int, ...]:
+    """The distinct ``after`` thresholds in the guard, in milliseconds, ascending."""
+    return tuple(sorted({sub.ms for sub in walk(node) if isinstance(sub, After)}))

@@ -1,0 +1,197 @@
+"""The machine model: frozen, plain data describing a Moore machine. No I/O, no execution.
+
+A :class:`Machine` is what the loader builds from a YAML file and what the interpreter,
+the analysis and the exporters read. Imports only :mod:`fsm_engine.errors` and
+:mod:`fsm_engine.expr.ast`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Literal
+
+from .errors import Location
+from .expr.ast import Guard
+
+__all__ = [
+    "Input",
+    "InputType",
+    "Machine",
+    "Output",
+    "RandomSource",
+    "RawValue",
+    "State",
+    "Transition",
+    "Value",
+    "frozen_mapping",
+]
+
+RawValue = int | str
+"""A value as a sensor (or a CSV cell) reports it, before decoding: ``0``, ``1``, ``"HIGH"``."""
+
+Value = bool | int | str
+"""A logical value a guard compares: ``True`` for a bool input, ``"Left"`` for an enum."""
+
+InputType = Literal["bool", "enum"]
+
+
+def frozen_mapping(items: Mapping[str, str]) -> Mapping[str, str]:
+    """A read-only copy of ``items`` that keeps its order."""
+    return MappingProxyType(dict(items))
+
+
+@dataclass(frozen=True, slots=True)
+class Input:
+    """A sensor the machine reads once per tick.
+
+    Attributes:
+        name: identifier used in guards and input scripts.
+        type: ``"bool"`` or ``"enum"``.
+        values: the logical domain: ``(False, True)`` for bool, the declared names for enum.
+        encoding: ``(raw, logical)`` pairs in declared order; each raw value appears once.
+        default: the raw value the input holds before its first reading.
+    """
+
+    name: str
+    type: InputType
+    values: tuple[Value, ...]
+    encoding: tuple[tuple[RawValue, Value], ...]
+    default: RawValue
+    description: str = ""
+    location: Location | None = field(default=None, compare=False)
+
+    @property
+    def raw_values(self) -> tuple[RawValue, ...]:
+        """The raw domain, in declared order."""
+        return tuple(raw for raw, _ in self.encoding)
+
+    def decode(self, raw: RawValue) -> Value:
+        """The logical value of ``raw``. Raises ``KeyError`` when ``raw`` is outside the domain."""
+        for candidate, value in self.encoding:
+            if candidate == raw and type(candidate) is type(raw):
+                return value
+        raise KeyError(raw)
+
+
+@dataclass(frozen=True, slots=True)
+class RandomSource:
+    """A random value a guard may read; drawn at most once per tick.
+
+    Attributes:
+        values: the domain, in declared order.
+        disabled: the value the source takes when the RNG is disabled.
+    """
+
+    name: str
+    values: tuple[RawValue, ...]
+    disabled: RawValue
+    description: str = ""
+    location: Location | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Output:
+    """An output signal (e.g. a motor command) with its enumerated values."""
+
+    name: str
+    values: tuple[str, ...]
+    description: str = ""
+    location: Location | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class State:
+    """A state and its Moore outputs: one value for every output signal, in declared order."""
+
+    name: str
+    outputs: Mapping[str, str]
+    description: str = ""
+    location: Location | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Transition:
+    """A guarded transition. ``index`` is its position in the file: lower fires first.
+
+    Attributes:
+        guard_text: the guard exactly as written in the file.
+        guard: the parsed guard.
+    """
+
+    index: int
+    source: str
+    target: str
+    guard_text: str
+    guard: Guard
+    description: str = ""
+    location: Location | None = field(default=None, compare=False)
+    guard_location: Location | None = field(default=None, compare=False)
+
+    @property
+    def label(self) -> str:
+        """``Source -> Target`` for messages."""
+        return f"{self.source} -> {self.target}"
+
+
+@dataclass(frozen=True, slots=True)
+class Machine:
+    """A complete Moore machine declaration.
+
+    Attributes:
+        tick_ms: the tick period in milliseconds.
+        initial: name of the initial state.
+        transitions: every transition in declared (priority) order.
+        safe_outputs: outputs to drive when something goes wrong, if declared.
+        source: the file the machine was loaded from (``"<string>"`` for text).
+    """
+
+    name: str
+    description: str
+    tick_ms: int
+    initial: str
+    inputs: tuple[Input, ...]
+    random_sources: tuple[RandomSource, ...]
+    outputs: tuple[Output, ...]
+    states: tuple[State, ...]
+    transitions: tuple[Transition, ...]
+    safe_outputs: Mapping[str, str] | None = None
+    source: str = "<string>"
+
+    def state(self, name: str) -> State:
+        """The state called ``name``. Raises ``KeyError`` if there is none."""
+        for state in self.states:
+            if state.name == name:
+                return state
+        raise KeyError(name)
+
+    def input(self, name: str) -> Input:
+        """The input called ``name``. Raises ``KeyError`` if there is none."""
+        for item in self.inputs:
+            if item.name == name:
+                return item
+        raise KeyError(name)
+
+    def random_source(self, name: str) -> RandomSource:
+        """The random source called ``name``. Raises ``KeyError`` if there is none."""
+        for item in self.random_sources:
+            if item.name == name:
+                return item
+        raise KeyError(name)
+
+    def output(self, name: str) -> Output:
+        """The output signal called ``name``. Raises ``KeyError`` if there is none."""
+        for item in self.outputs:
+            if item.name == name:
+                return item
+        raise KeyError(name)
+
+    def transitions_from(self, state: str) -> tuple[Transition, ...]:
+        """Transitions leaving ``state``, in priority order."""
+        return tuple(t for t in self.transitions if t.source == state)
+
+    @property
+    def state_names(self) -> tuple[str, ...]:
+        """State names in declared order."""
+        return tuple(s.name for s in self.states)

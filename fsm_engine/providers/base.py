@@ -1,0 +1,127 @@
+"""The provider Protocols, and adapters that turn plain values and callables into providers.
+
+Imports only the model and the errors; never an implementation module.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from typing import Protocol, runtime_checkable
+
+from ..model import RandomSource, RawValue
+
+__all__ = [
+    "Clock",
+    "InputProvider",
+    "InputsLike",
+    "OutputProvider",
+    "RandomLike",
+    "RandomProvider",
+    "as_clock",
+    "as_input_provider",
+    "as_random_provider",
+]
+
+
+@runtime_checkable
+class Clock(Protocol):
+    """Time for a running machine, in integer milliseconds since the run started."""
+
+    def now_ms(self) -> int:
+        """Milliseconds since the clock started."""
+        ...
+
+    def sleep_until(self, time_ms: int) -> None:
+        """Return once ``now_ms() >= time_ms`` (at once for a virtual clock)."""
+        ...
+
+
+@runtime_checkable
+class InputProvider(Protocol):
+    """Raw sensor values, read once per tick."""
+
+    def read(self, time_ms: int) -> Mapping[str, RawValue]:
+        """Raw values at ``time_ms``. Inputs left out keep their previous raw value.
+
+        A provider whose class sets ``returns_immutable_rows = True`` promises that returning
+        the very same mapping object again means nothing changed, so it is decoded once.
+        """
+        ...
+
+
+@runtime_checkable
+class RandomProvider(Protocol):
+    """Values of random sources; called at most once per source per tick."""
+
+    def draw(self, source: RandomSource) -> RawValue:
+        """A value from ``source.values``."""
+        ...
+
+
+@runtime_checkable
+class OutputProvider(Protocol):
+    """Actuators: receive the outputs after every tick."""
+
+    def write(self, outputs: Mapping[str, str]) -> None:
+        """Drive the actuators to ``outputs`` (one value per output signal)."""
+        ...
+
+
+InputsLike = InputProvider | Mapping[str, RawValue] | Callable[[int], Mapping[str, RawValue]] | None
+"""What ``Interpreter(inputs=...)`` accepts: a provider, constant raw values, ``f(time_ms)``, or
+``None`` for the declared defaults."""
+
+RandomLike = RandomProvider | Callable[[RandomSource], RawValue] | None
+"""What ``Interpreter(rng=...)`` accepts: a provider, ``f(source)``, or ``None`` for disabled."""
+
+
+class _CallableInputs:
+    def __init__(self, function: Callable[[int], Mapping[str, RawValue]]) -> None:
+        self._function = function
+
+    def read(self, time_ms: int) -> Mapping[str, RawValue]:
+        return self._function(time_ms)
+
+
+class _CallableRandom:
+    def __init__(self, function: Callable[[RandomSource], RawValue]) -> None:
+        self._function = function
+
+    def draw(self, source: RandomSource) -> RawValue:
+        return self._function(source)
+
+
+def as_input_provider(inputs: InputsLike) -> InputProvider:
+    """Turn anything :data:`InputsLike` into an :class:`InputProvider`."""
+    # Imported here: base must not depend on the implementations at import time.
+    from .inputs import ConstantInputs
+
+    if inputs is None:
+        return ConstantInputs({})
+    if isinstance(inputs, Mapping):
+        return ConstantInputs(inputs)
+    if isinstance(inputs, InputProvider):
+        return inputs
+    if callable(inputs):
+        return _CallableInputs(inputs)
+    raise TypeError(f"inputs must be a provider, a mapping or a callable, not {type(inputs).__name__}")
+
+
+def as_random_provider(rng: RandomLike) -> RandomProvider:
+    """Turn anything :data:`RandomLike` into a :class:`RandomProvider`."""
+    from .random import DisabledRandom
+
+    if rng is None:
+        return DisabledRandom()
+    if isinstance(rng, RandomProvider):
+        return rng
+    if callable(rng):
+        return _CallableRandom(rng)
+    raise TypeError(f"rng must be a provider or a callable, not {type(rng).__name__}")
+
+
+def as_clock(clock: Clock | None) -> Clock:
+    """``clock``, or a new :class:`~fsm_engine.providers.VirtualClock` for ``None``."""
+    from .clock import VirtualClock
+
+    return VirtualClock() if clock is None else clock
