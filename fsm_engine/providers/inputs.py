@@ -157,7 +157,7 @@ class _CsvScript:
 
     def parse(self, text: str) -> list[tuple[int, dict[str, RawValue]]]:
         try:
-            records = list(csv.reader(io.StringIO(text, newline="")))
+            records = list(csv.reader(io.StringIO(text, newline=""), strict=True))
         except csv.Error as exc:
             self.problem("E512", f"not a CSV file: {exc}", 1, 1)
             return []

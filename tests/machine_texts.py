@@ -1,0 +1,47 @@
+"""Small machine texts for tests: a template that keeps each test's machine to its point."""
+
+from __future__ import annotations
+
+from fsm_engine import Machine, load_machine_text
+
+TEMPLATE = """\
+format: 1
+name: {name}
+tick: {tick}
+initial: {initial}
+inputs:
+  Button: {{type: bool, default: 0}}
+  Mode: {{type: enum, values: [Slow, Fast], default: Slow}}
+random:
+  Coin: {{values: [0, 1], disabled: 0}}
+outputs:
+  Lamp: {{values: [Off, On]}}
+states:
+{states}
+transitions:
+{transitions}
+"""
+
+
+def small_machine(
+    transitions: list[tuple[str, str, str]],
+    *,
+    states: tuple[str, ...] = ("A", "B", "C"),
+    initial: str = "A",
+    tick: str = "100ms",
+    lamp: dict[str, str] | None = None,
+    name: str = "small",
+) -> Machine:
+    """A machine with inputs Button (bool, active high) and Mode (enum), random Coin (0/1),
+    output Lamp (Off/On: On in every state but the first unless ``lamp`` says otherwise) and
+    the given ``(from, to, guard)`` transitions in order."""
+    lamp = lamp or {s: ("Off" if i == 0 else "On") for i, s in enumerate(states)}
+    state_lines = "\n".join(f"  {s}: {{outputs: {{Lamp: {lamp[s]}}}}}" for s in states)
+    transition_lines = "\n".join(
+        f"  - {{from: {a}, to: {b}, guard: '{g}'}}" for a, b, g in transitions
+    ) or "  []"
+    text = TEMPLATE.format(name=name, tick=tick, initial=initial, states=state_lines,
+                           transitions=transition_lines)
+    if not transitions:
+        text = text.replace("transitions:\n  []", "transitions: []")
+    return load_machine_text(text, source=f"<{name}>")

@@ -1,0 +1,261 @@
+"""Every clause of docs/semantics.md, tested on small machines (clause number in each name)."""
+
+from __future__ import annotations
+
+import pytest
+from machine_texts import small_machine
+
+from fsm_engine import Interpreter, ProviderError
+from fsm_engine.model import RandomSource
+from fsm_engine.providers import ScriptedInputs, SequenceRandom
+
+
+def test_s1_tick_k_is_at_k_times_the_period() -> None:
+    interpreter = Interpreter(small_machine([], tick="250ms"))
+    times = [snapshot.time_ms for snapshot in interpreter.run(4)]
+    assert times == [0, 250, 500, 750, 1000]
+
+
+def test_s2_tick_0_is_the_initial_state_with_its_outputs_and_nothing_read() -> None:
+    reads: list[int] = []
+
+    def inputs(time_ms: int) -> dict[str, int]:
+        reads.append(time_ms)
+        return {"Button": 1}
+
+    machine = small_machine([("B", "C", "after 0ms")], initial="B")
+    interpreter = Interpreter(machine, inputs=inputs)
+    assert (interpreter.tick, interpreter.state, interpreter.time_in_state_ms) == (0, "B", 0)
+    assert interpreter.outputs == {"Lamp": "On"}
+    assert interpreter.raw_inputs == {"Button": 0, "Mode": "Slow"}
+    assert interpreter.fired is None
+    assert reads == []
+
+
+def test_s3_time_in_state_advances_one_period_per_tick() -> None:
+    interpreter = Interpreter(small_machine([], tick="100ms"))
+    seen = []
+    for _ in range(3):
+        interpreter.step()
+        seen.append(interpreter.time_in_state_ms)
+    assert seen == [100, 200, 300]
+    assert interpreter.time_in_state == pytest.approx(0.3)
+
+
+def test_s4_inputs_are_read_once_per_tick_at_the_tick_time() -> None:
+    reads: list[int] = []
+
+    def inputs(time_ms: int) -> dict[str, int]:
+        reads.append(time_ms)
+        return {}
+
+    interpreter = Interpreter(small_machine([("A", "B", "Button")]), inputs=inputs)
+    for _ in range(3):
+        interpreter.step()
+    assert reads == [100, 200, 300]
+
+
+def test_s4_an_input_left_out_keeps_its_previous_raw_value() -> None:
+    script = ScriptedInputs([(100, {"Button": 1}), (200, {"Mode": "Fast"})])
+    interpreter = Interpreter(small_machine([]), inputs=script)
+    interpreter.step()
+    assert interpreter.raw_inputs == {"Button": 1, "Mode": "Slow"}
+    interpreter.step()
+    assert interpreter.raw_inputs == {"Button": 1, "Mode": "Fast"}
+    assert interpreter.inputs == {"Button": True, "Mode": "Fast"}
+
+
+@pytest.mark.parametrize(
+    ("returned", "message"),
+    [({"Button": 2}, "outside its raw values"), ({"Button": True}, "outside its raw values"),
+     ({"Buton": 1}, "unknown input 'Buton'"), ({"Mode": "fast"}, "outside its raw values")],
+)
+def test_s4_a_raw_value_outside_the_domain_or_an_unknown_input_stops_the_run(
+    returned: dict[str, object], message: str
+) -> None:
+    interpreter = Interpreter(small_machine([]), inputs=lambda t: returned)  # type: ignore[arg-type,return-value]
+    with pytest.raises(ProviderError, match=message) as caught:
+        interpreter.step()
+    assert (caught.value.provider, caught.value.tick) == ("inputs", 1)
+
+
+def test_s5_transitions_are_tried_in_declared_order() -> None:
+    machine = small_machine([("A", "C", "Button"), ("A", "B", "Button or Mode == Fast")])
+    interpreter = Interpreter(machine, inputs={"Button": 1})
+    interpreter.step()
+    assert interpreter.state == "C"
+    assert interpreter.fired is machine.transitions[0]
+
+
+def test_s5_and_short_circuits_so_a_random_source_is_not_drawn() -> None:
+    draws: list[str] = []
+
+    def rng(source: RandomSource) -> int:
+        draws.append(source.name)
+        return 1
+
+    machine = small_machine([("A", "B", "Button and Coin == 1")])
+    interpreter = Interpreter(machine, inputs={"Button": 0}, rng=rng)
+    interpreter.step()
+    assert draws == []
+    assert interpreter.state == "A"
+
+
+def test_s5_or_short_circuits_left_to_right() -> None:
+    draws: list[str] = []
+
+    def rng(source: RandomSource) -> int:
+        draws.append(source.name)
+        return 0
+
+    machine = small_machine([("A", "B", "Button or Coin == 1")])
+    interpreter = Interpreter(machine, inputs={"Button": 1}, rng=rng)
+    interpreter.step()
+    assert draws == []
+    assert interpreter.state == "B"
+
+
+def test_s6_firing_resets_time_in_state_and_no_chaining() -> None:
+    machine = small_machine([("A", "B", "after 100ms"), ("B", "C", "true")])
+    interpreter = Interpreter(machine)
+    interpreter.step()
+    assert (interpreter.state, interpreter.time_in_state_ms) == ("B", 0)
+    interpreter.step()
+    assert (interpreter.state, interpreter.time_in_state_ms) == ("C", 0)
+
+
+def test_s6_no_guard_holds_so_the_state_stays_and_time_keeps_counting() -> None:
+    interpreter = Interpreter(small_machine([("A", "B", "Button")]))
+    assert [interpreter.step() for _ in range(3)] == [None, None, None]
+    assert (interpreter.state, interpreter.time_in_state_ms) == ("A", 300)
+
+
+def test_s7_outputs_are_those_of_the_current_state() -> None:
+    machine = small_machine([("A", "B", "after 200ms")], lamp={"A": "Off", "B": "On", "C": "Off"})
+    lamps = [snapshot.outputs["Lamp"] for snapshot in Interpreter(machine).run(3)]
+    assert lamps == ["Off", "Off", "On", "On"]
+
+
+@pytest.mark.parametrize(
+    ("duration", "fires_at_tick"), [("300ms", 3), ("0.3s", 3), ("250ms", 3), ("301ms", 4),
+                                    ("0ms", 1), ("100ms", 1)]
+)
+def test_s8_after_holds_at_the_first_tick_with_time_in_state_at_least_d(
+    duration: str, fires_at_tick: int
+) -> None:
+    interpreter = Interpreter(small_machine([("A", "B", f"after {duration}")]))
+    fired_at = next(s.tick for s in interpreter.run(10) if s.fired is not None)
+    assert fired_at == fires_at_tick
+
+
+def test_s8_after_counts_from_the_last_entry() -> None:
+    machine = small_machine([("A", "B", "Button"), ("B", "A", "true"), ("A", "C", "after 300ms")])
+    script = ScriptedInputs([(100, {"Button": 0}), (200, {"Button": 1}), (300, {"Button": 0})])
+    states = [s.state for s in Interpreter(machine, inputs=script).run(8)]
+    # Entered A again at tick 3: its 300 ms are up at tick 6, not at tick 3.
+    assert states == ["A", "A", "B", "A", "A", "A", "C", "C", "C"]
+
+
+def test_s9_bool_input_alone_and_negated_read_the_logical_value() -> None:
+    machine = small_machine([("A", "B", "not Button"), ("B", "C", "Button")])
+    interpreter = Interpreter(machine, inputs={"Button": 0})
+    interpreter.step()
+    assert interpreter.state == "B"
+
+
+def test_s9_enum_comparisons_use_logical_values() -> None:
+    machine = small_machine([("A", "B", "Mode == Fast"), ("B", "C", "Mode != Fast")])
+    script = ScriptedInputs([(100, {"Mode": "Fast"}), (200, {"Mode": "Slow"})])
+    states = [s.state for s in Interpreter(machine, inputs=script).run(2)]
+    assert states == ["A", "B", "C"]
+
+
+def test_s10_a_random_source_is_drawn_once_per_tick_and_shared_by_guards() -> None:
+    machine = small_machine([("A", "B", "Coin == 1"), ("A", "C", "Coin == 0")])
+    rng = SequenceRandom([0, 1])
+    interpreter = Interpreter(machine, rng=rng)
+    interpreter.step()
+    # One draw (0): the first guard read it, the second saw the same value and fired.
+    assert interpreter.state == "C"
+    assert interpreter.draws == {"Coin": 0}
+
+
+def test_s10_each_tick_draws_afresh() -> None:
+    machine = small_machine([("A", "B", "Coin == 1")])
+    interpreter = Interpreter(machine, rng=SequenceRandom([0, 0, 1]))
+    draws = [dict(s.draws) for s in interpreter.run(3)]
+    assert draws == [{}, {"Coin": 0}, {"Coin": 0}, {"Coin": 1}]
+    assert interpreter.state == "B"
+
+
+def test_s11_the_rng_disabled_gives_the_declared_value() -> None:
+    machine = small_machine([("A", "B", "Coin == 0")])
+    interpreter = Interpreter(machine)
+    interpreter.step()
+    assert interpreter.draws == {"Coin": 0}
+    assert interpreter.state == "B"
+
+
+@pytest.mark.parametrize("value", [2, True, "1"])
+def test_s11_a_random_value_outside_the_domain_stops_the_run(value: object) -> None:
+    machine = small_machine([("A", "B", "Coin == 1")])
+    interpreter = Interpreter(machine, rng=lambda source: value)  # type: ignore[arg-type,return-value]
+    with pytest.raises(ProviderError, match="not one of") as caught:
+        interpreter.step()
+    assert caught.value.provider == "random"
+
+
+def test_s12_a_provider_that_raises_leaves_the_interpreter_at_the_tick_before() -> None:
+    calls = 0
+
+    def inputs(time_ms: int) -> dict[str, int]:
+        nonlocal calls
+        calls += 1
+        if calls == 3:
+            raise OSError("sensor unplugged")
+        return {"Button": 1}
+
+    machine = small_machine([("A", "B", "Button"), ("B", "C", "Mode == Fast")])
+    interpreter = Interpreter(machine, inputs=inputs)
+    interpreter.step()
+    interpreter.step()
+    before = interpreter.snapshot
+    with pytest.raises(ProviderError, match="sensor unplugged") as caught:
+        interpreter.step()
+    assert isinstance(caught.value.__cause__, OSError)
+    assert interpreter.snapshot == before
+
+
+def test_s12_a_failed_draw_leaves_inputs_unchanged_too() -> None:
+    def rng(source: RandomSource) -> int:
+        raise RuntimeError("no entropy")
+
+    machine = small_machine([("A", "B", "Button and Coin == 1")])
+    interpreter = Interpreter(machine, inputs=ScriptedInputs([(100, {"Button": 1})]), rng=rng)
+    with pytest.raises(ProviderError, match="no entropy"):
+        interpreter.step()
+    assert interpreter.raw_inputs == {"Button": 0, "Mode": "Slow"}
+    assert interpreter.tick == 0
+
+
+def test_s13_run_n_yields_ticks_0_to_n_and_until_stops_at_the_last_tick_time() -> None:
+    ticks = [s.tick for s in Interpreter(small_machine([])).run(3)]
+    assert ticks == [0, 1, 2, 3]
+    until = [s.time_ms for s in Interpreter(small_machine([])).run(until_ms=350)]
+    assert until == [0, 100, 200, 300]
+
+
+def test_s14_run_sleeps_the_clock_until_each_tick_time() -> None:
+    class RecordingClock:
+        def __init__(self) -> None:
+            self.slept: list[int] = []
+
+        def now_ms(self) -> int:
+            return self.slept[-1] if self.slept else 0
+
+        def sleep_until(self, time_ms: int) -> None:
+            self.slept.append(time_ms)
+
+    clock = RecordingClock()
+    list(Interpreter(small_machine([]), clock=clock).run(3))
+    assert clock.slept == [100, 200, 300]
