@@ -77,7 +77,8 @@ class _CompiledMachine:
         self.outputs = {state.name: state.outputs for state in machine.states}
         self.rules: dict[str, tuple[tuple[Callable[[_TickView], bool], Transition], ...]] = {
             state.name: tuple(
-                (compile_guard(t.guard, random_names), t) for t in machine.transitions_from(state.name)
+                (compile_guard(t.guard, random_names), t)
+                for t in machine.transitions_from(state.name)
             )
             for state in machine.states
         }
@@ -97,8 +98,13 @@ class _TickView:
         self.inputs: Mapping[str, Value] = {}
         self.draws: dict[str, RawValue] = {}
 
-    def reset(self, tick: int, time_in_state_ms: int, inputs: Mapping[str, Value],
-              draw: Callable[[RandomSource], RawValue]) -> None:
+    def reset(
+        self,
+        tick: int,
+        time_in_state_ms: int,
+        inputs: Mapping[str, Value],
+        draw: Callable[[RandomSource], RawValue],
+    ) -> None:
         self._tick = tick
         self.time_in_state_ms = time_in_state_ms
         self.inputs = inputs
@@ -113,12 +119,15 @@ class _TickView:
         try:
             value = self._draw(source)
         except Exception as exc:
-            raise ProviderError(f"drawing {name} raised {exc!r}", provider="random",
-                                tick=self._tick) from exc
+            raise ProviderError(
+                f"drawing {name} raised {exc!r}", provider="random", tick=self._tick
+            ) from exc
         if not _in_domain(value, source.values):
             raise ProviderError(
                 f"drew {value!r} for {name}, which is not one of {list(source.values)!r}",
-                provider="random", tick=self._tick)
+                provider="random",
+                tick=self._tick,
+            )
         draws[name] = value
         return value
 
@@ -146,24 +155,37 @@ def _compiled(machine: Machine) -> _CompiledMachine:
     return entry
 
 
-def _decode(compiled: _CompiledMachine, previous_raw: Mapping[str, RawValue],
-            got: Mapping[str, RawValue], tick: int) -> tuple[dict[str, RawValue], dict[str, Value]]:
+def _decode(
+    compiled: _CompiledMachine,
+    previous_raw: Mapping[str, RawValue],
+    got: Mapping[str, RawValue],
+    tick: int,
+) -> tuple[dict[str, RawValue], dict[str, Value]]:
     try:
         items = list(got.items())
     except Exception as exc:
-        raise ProviderError(f"returned {got!r}, not a mapping of input names to raw values",
-                            provider="inputs", tick=tick) from exc
+        raise ProviderError(
+            f"returned {got!r}, not a mapping of input names to raw values",
+            provider="inputs",
+            tick=tick,
+        ) from exc
     raw = dict(previous_raw)
     for name, value in items:
         decoder = compiled.decoders.get(name)
         if decoder is None:
-            raise ProviderError(f"returned unknown input {name!r}; inputs: "
-                                f"{', '.join(compiled.decoders) or 'none'}",
-                                provider="inputs", tick=tick)
+            raise ProviderError(
+                f"returned unknown input {name!r}; inputs: "
+                f"{', '.join(compiled.decoders) or 'none'}",
+                provider="inputs",
+                tick=tick,
+            )
         if (type(value), value) not in decoder:
             domain = ", ".join(repr(r[1]) for r in decoder)
-            raise ProviderError(f"returned {value!r} for {name}, outside its raw values ({domain})",
-                                provider="inputs", tick=tick)
+            raise ProviderError(
+                f"returned {value!r} for {name}, outside its raw values ({domain})",
+                provider="inputs",
+                tick=tick,
+            )
         raw[name] = value
     values = {name: compiled.decoders[name][(type(v), v)] for name, v in raw.items()}
     return raw, values
@@ -172,8 +194,16 @@ def _decode(compiled: _CompiledMachine, previous_raw: Mapping[str, RawValue],
 def initial_snapshot(machine: Machine) -> Snapshot:
     """Tick 0: the initial state, time in state 0, its outputs, inputs at their defaults."""
     compiled = _compiled(machine)
-    return Snapshot(0, 0, machine.initial, 0, compiled.outputs[machine.initial],
-                    compiled.default_raw, _EMPTY, None)
+    return Snapshot(
+        0,
+        0,
+        machine.initial,
+        0,
+        compiled.outputs[machine.initial],
+        compiled.default_raw,
+        _EMPTY,
+        None,
+    )
 
 
 def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snapshot:
@@ -194,8 +224,16 @@ def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snaps
         if guard(view):
             state, fired, time_in_state = transition.target, transition, 0
             break
-    return Snapshot(tick, tick * machine.tick_ms, state, time_in_state, compiled.outputs[state],
-                    MappingProxyType(raw), MappingProxyType(view.draws), fired)
+    return Snapshot(
+        tick,
+        tick * machine.tick_ms,
+        state,
+        time_in_state,
+        compiled.outputs[state],
+        MappingProxyType(raw),
+        MappingProxyType(view.draws),
+        fired,
+    )
 
 
 class Interpreter:
@@ -211,8 +249,14 @@ class Interpreter:
         clock: paces :meth:`run`; a :class:`~fsm_engine.providers.VirtualClock` by default.
     """
 
-    def __init__(self, machine: Machine, *, inputs: InputsLike = None, rng: RandomLike = None,
-                 clock: Clock | None = None) -> None:
+    def __init__(
+        self,
+        machine: Machine,
+        *,
+        inputs: InputsLike = None,
+        rng: RandomLike = None,
+        clock: Clock | None = None,
+    ) -> None:
         self.machine = machine
         self._inputs = as_input_provider(inputs)
         self._rng = as_random_provider(rng)
@@ -286,8 +330,16 @@ class Interpreter:
     @property
     def snapshot(self) -> Snapshot:
         """The current tick as a :class:`Snapshot`."""
-        return Snapshot(self._tick, self.time_ms, self._state, self._time_in_state, self.outputs,
-                        MappingProxyType(dict(self._raw)), self.draws, self._fired)
+        return Snapshot(
+            self._tick,
+            self.time_ms,
+            self._state,
+            self._time_in_state,
+            self.outputs,
+            MappingProxyType(dict(self._raw)),
+            self.draws,
+            self._fired,
+        )
 
     def step(self) -> Transition | None:
         """Compute the next tick; return the transition that fired, or ``None``.
@@ -301,8 +353,9 @@ class Interpreter:
         try:
             got = self._inputs.read(tick * self._period)
         except Exception as exc:
-            raise ProviderError(f"reading inputs raised {exc!r}", provider="inputs",
-                                tick=tick) from exc
+            raise ProviderError(
+                f"reading inputs raised {exc!r}", provider="inputs", tick=tick
+            ) from exc
         raw, values = self._raw, self._values
         if got is not self._last_got:
             raw, values = _decode(self._compiled, raw, got, tick)

@@ -1,18 +1,41 @@
-"""Trace records: a :class:`~fsm_engine.interpreter.Snapshot` as a JSON-ready dict and back.
+"""Traces: a run's ticks as JSON Lines — record dicts, a durable file writer, a tolerant reader.
 
-One record per tick, as written by ``fsm-engine run --format jsonl``. Imports the model and
-the interpreter's Snapshot; never the CLI.
+A trace file is a header line (machine, SHA-256 of the machine file, providers, start time,
+versions), one ``"tick"`` line per tick, and an ``"end"`` line when the run ended cleanly. Every
+line is flushed as it is written, so a killed process loses at most the line being written; the
+reader accepts such a truncated last line with a warning. Imports the model and the
+interpreter's Snapshot; never the CLI.
 """
 
 from __future__ import annotations
 
+import contextlib
+import datetime
+import hashlib
 import json
-from typing import Any
+import os
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from typing import Any, TextIO
 
+from .errors import Diagnostic, Location, ScriptError, Severity
 from .interpreter import Snapshot
-from .model import Transition
+from .model import Machine, Transition
 
-__all__ = ["record_line", "snapshot_record", "transition_record"]
+__all__ = [
+    "TRACE_FORMAT",
+    "Trace",
+    "TraceTick",
+    "TraceWriter",
+    "file_sha256",
+    "read_trace",
+    "record_line",
+    "snapshot_record",
+    "transition_record",
+]
+
+TRACE_FORMAT = 1
+"""The version of the trace file layout, in every header."""
 
 
 def transition_record(transition: Transition | None) -> dict[str, Any] | None:
@@ -44,3 +67,212 @@ def snapshot_record(snapshot: Snapshot) -> dict[str, Any]:
 def record_line(record: dict[str, Any]) -> str:
     """One JSON Lines line (no newline): compact, keys in insertion order, non-ASCII kept."""
     return json.dumps(record, ensure_ascii=False, separators=(",", ":"))
+
+
+def file_sha256(path: str | os.PathLike[str]) -> str | None:
+    """Hex SHA-256 of a file's bytes, or ``None`` if it cannot be read (e.g. ``<string>``)."""
+    try:
+        with open(path, "rb") as handle:
+            return hashlib.sha256(handle.read()).hexdigest()
+    except OSError:
+        return None
+
+
+class TraceWriter:
+    """Writes a trace file line by line, flushing each line.
+
+    Args:
+        out: the open text stream to write to (closed by :meth:`close`).
+        machine: the machine being run; its ``source`` file is hashed into the header.
+        providers: how inputs, random values and the clock were provided, for the header.
+    """
+
+    def __init__(self, out: TextIO, machine: Machine, providers: Mapping[str, Any]) -> None:
+        from . import __version__  # at call time: the package is fully imported by then
+
+        self._out = out
+        self._write({
+            "type": "header",
+            "format": TRACE_FORMAT,
+            "machine": machine.name,
+            "machine_file": machine.source,
+            "sha256": file_sha256(machine.source),
+            "tick_ms": machine.tick_ms,
+            "providers": dict(providers),
+            "started": datetime.datetime.now(datetime.timezone.utc).isoformat(),
+            "fsm_engine": __version__,
+        })
+
+    @classmethod
+    def open(cls, path: str | os.PathLike[str], machine: Machine,
+             providers: Mapping[str, Any]) -> TraceWriter:
+        """A writer on a new file at ``path``.
+
+        Raises:
+            ScriptError: the file cannot be created.
+        """
+        try:
+            out = open(path, "w", encoding="utf-8")  # noqa: SIM115 - closed by close()
+        except OSError as exc:
+            raise ScriptError([Diagnostic("E701", f"cannot write the trace: {exc.strerror}",
+                                          Location(os.fspath(path)))]) from exc
+        return cls(out, machine, providers)
+
+    def _write(self, record: dict[str, Any]) -> None:
+        self._out.write(record_line(record) + "\n")
+        self._out.flush()
+
+    def tick(self, snapshot: Snapshot, faults: Iterable[Mapping[str, Any]] = (),
+             **extra: Any) -> None:
+        """Write one tick: the snapshot's record, its faults and any ``extra`` fields."""
+        self._write({"type": "tick", **snapshot_record(snapshot),
+                     "faults": [dict(f) for f in faults], **extra})
+
+    def close(self, **end: Any) -> None:
+        """Write the ``"end"`` line with ``end``'s fields, sync to disk and close."""
+        self._write({"type": "end", **end})
+        # Not a real file (a StringIO in tests): nothing to sync.
+        with contextlib.suppress(OSError, ValueError):
+            os.fsync(self._out.fileno())
+        self._out.close()
+
+
+@dataclass(frozen=True, slots=True)
+class TraceTick:
+    """One tick line of a trace file.
+
+    Attributes:
+        line: its line number in the file.
+        stepped: the machine stepped at this tick (``False``: a faulty real-time tick).
+        record: the whole JSON object, for fields not listed here.
+    """
+
+    line: int
+    tick: int
+    state: str
+    outputs: Mapping[str, str]
+    inputs: Mapping[str, int | str]
+    draws: Mapping[str, int | str]
+    fired: Mapping[str, Any] | None
+    faults: tuple[Mapping[str, Any], ...]
+    stepped: bool
+    record: Mapping[str, Any] = field(repr=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Trace:
+    """A trace file as read: header, ticks, the end line if any, and warnings."""
+
+    source: str
+    header: Mapping[str, Any]
+    ticks: tuple[TraceTick, ...]
+    end: Mapping[str, Any] | None
+    warnings: tuple[Diagnostic, ...]
+
+
+def read_trace(path: str | os.PathLike[str]) -> Trace:
+    """Read a trace file written by :class:`TraceWriter`.
+
+    A last line cut short (no newline, not JSON) is dropped with a warning (W701).
+
+    Raises:
+        ScriptError: the file cannot be read, or a line is not a trace record; each problem
+            names the file and line.
+    """
+    source = os.fspath(path)
+    try:
+        with open(path, encoding="utf-8") as handle:
+            lines = handle.read().split("\n")
+    except (OSError, UnicodeDecodeError) as exc:
+        reason = exc.strerror if isinstance(exc, OSError) else "it is not UTF-8 text"
+        raise ScriptError([Diagnostic("E702", f"cannot read the trace: {reason}",
+                                      Location(source))]) from exc
+    return _TraceParser(source).parse(lines)
+
+
+_TICK_FIELDS: dict[str, tuple[type, ...]] = {
+    "tick": (int,), "state": (str,), "outputs": (dict,), "inputs": (dict,), "draws": (dict,),
+    "fired": (dict, type(None)), "faults": (list,),
+}
+
+
+class _TraceParser:
+    def __init__(self, source: str) -> None:
+        self.source = source
+        self.problems: list[Diagnostic] = []
+        self.warnings: list[Diagnostic] = []
+
+    def problem(self, line: int, message: str, col: int | None = None,
+                hint: str | None = None) -> None:
+        self.problems.append(Diagnostic("E703", message, Location(self.source, line, col),
+                                        hint=hint))
+
+    def parse(self, lines: list[str]) -> Trace:
+        truncated = lines[-1] != ""  # a complete file ends with a newline
+        if not truncated:
+            lines = lines[:-1]
+        header: dict[str, Any] = {}
+        ticks: list[TraceTick] = []
+        end: dict[str, Any] | None = None
+        for number, text in enumerate(lines, start=1):
+            record = self.decode(number, text, last=truncated and number == len(lines))
+            if record is None:
+                continue
+            kind = record.get("type")
+            if number == 1:
+                header = self.header(record)
+            elif kind == "tick":
+                tick = self.tick(number, record)
+                if tick is not None:
+                    ticks.append(tick)
+            elif kind == "end":
+                end = record
+            else:
+                self.problem(number, f"unknown record type {kind!r}", hint="expected tick or end")
+            if len(self.problems) >= 20:
+                break
+        if not lines:
+            self.problem(1, "the trace is empty; expected a header line")
+        if self.problems:
+            raise ScriptError(self.problems)
+        return Trace(self.source, header, tuple(ticks), end, tuple(self.warnings))
+
+    def decode(self, number: int, text: str, *, last: bool) -> dict[str, Any] | None:
+        try:
+            record = json.loads(text)
+        except json.JSONDecodeError as exc:
+            if last:
+                self.warnings.append(Diagnostic(
+                    "W701", "the last line is cut short (the run was killed while writing it); "
+                    "ignored", Location(self.source, number), Severity.WARNING))
+            else:
+                self.problem(number, f"not JSON: {exc.msg}", exc.colno)
+            return None
+        if not isinstance(record, dict):
+            self.problem(number, "not a trace record (a JSON object)")
+            return None
+        return record
+
+    def header(self, record: dict[str, Any]) -> dict[str, Any]:
+        if record.get("type") != "header":
+            self.problem(1, "the first line is not a trace header",
+                         hint="is this a trace written by fsm-engine run --trace?")
+        elif record.get("format") != TRACE_FORMAT:
+            self.problem(1, f"trace format {record.get('format')!r} is not supported",
+                         hint=f"this fsm-engine reads format {TRACE_FORMAT}")
+        return record
+
+    def tick(self, number: int, record: dict[str, Any]) -> TraceTick | None:
+        for name, types in _TICK_FIELDS.items():
+            value = record.get(name)
+            if not isinstance(value, types) or isinstance(value, bool):
+                self.problem(number, f"tick record has no valid {name!r} (got {value!r})")
+                return None
+        fired = record["fired"]
+        if fired is not None and not (isinstance(fired.get("from"), str)
+                                      and isinstance(fired.get("to"), str)):
+            self.problem(number, "'fired' needs 'from' and 'to' state names")
+            return None
+        return TraceTick(number, record["tick"], record["state"], record["outputs"],
+                         record["inputs"], record["draws"], fired, tuple(record["faults"]),
+                         record.get("stepped", True) is not False, record)

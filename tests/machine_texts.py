@@ -37,11 +37,12 @@ def small_machine(
     the given ``(from, to, guard)`` transitions in order."""
     lamp = lamp or {s: ("Off" if i == 0 else "On") for i, s in enumerate(states)}
     state_lines = "\n".join(f"  {s}: {{outputs: {{Lamp: {lamp[s]}}}}}" for s in states)
-    transition_lines = "\n".join(
-        f"  - {{from: {a}, to: {b}, guard: '{g}'}}" for a, b, g in transitions
-    ) or "  []"
-    text = TEMPLATE.format(name=name, tick=tick, initial=initial, states=state_lines,
-                           transitions=transition_lines)
+    transition_lines = (
+        "\n".join(f"  - {{from: {a}, to: {b}, guard: '{g}'}}" for a, b, g in transitions) or "  []"
+    )
+    text = TEMPLATE.format(
+        name=name, tick=tick, initial=initial, states=state_lines, transitions=transition_lines
+    )
     if not transitions:
         text = text.replace("transitions:\n  []", "transitions: []")
     return load_machine_text(text, source=f"<{name}>")

@@ -36,8 +36,13 @@ def test_validate_accepts_the_shipped_machine() -> None:
 
 def test_validate_reports_every_file_and_exits_2(tmp_path: Path) -> None:
     text = Path(ROBOT).read_text(encoding="utf-8")
-    broken = write(tmp_path, "broken.yaml", text.replace("Turn_left:    {", "Turn_Left:    {")
-                   .replace("Right_motor: Forward}}", "Right_motor: Froward}}"))
+    broken = write(
+        tmp_path,
+        "broken.yaml",
+        text.replace("Turn_left:    {", "Turn_Left:    {").replace(
+            "Right_motor: Forward}}", "Right_motor: Froward}}"
+        ),
+    )
     status, out, err = cli("validate", broken, ROBOT)
     assert status == 2
     assert "obstacle_avoider.yaml: ok" in out
@@ -61,8 +66,13 @@ def test_run_without_arguments_runs_the_demo() -> None:
     assert (status, err) == (0, "")
     records = [json.loads(line) for line in out.splitlines()]
     assert records[-1]["tick"] == 100
-    assert {r["state"] for r in records} == {"Start", "Move_forward", "Obstacle", "Move_back",
-                                             "Turn_right"}
+    assert {r["state"] for r in records} == {
+        "Start",
+        "Move_forward",
+        "Obstacle",
+        "Move_back",
+        "Turn_right",
+    }
 
 
 def test_run_ticks_counts_ticks_after_tick_0() -> None:
@@ -110,13 +120,18 @@ def test_run_with_an_rng_sequence_turns_left() -> None:
 
 @pytest.mark.parametrize(
     ("args", "message"),
-    [(["--rng", "dice"], "E501"), (["--until", "soon"], "E502"), (["--until", "-1"], "E502"),
-     (["--ticks", "-3"], "must be 0 or more"), (["--ticks", "2", "--until", "1"], "not allowed"),
-     (["--format", "xml"], "invalid choice")],
+    [
+        (["--rng", "dice"], "E501"),
+        (["--until", "soon"], "E502"),
+        (["--until", "-1"], "E502"),
+        (["--ticks", "-3"], "must be 0 or more"),
+        (["--ticks", "2", "--until", "1"], "not allowed"),
+        (["--format", "xml"], "invalid choice"),
+    ],
 )
 def test_run_option_errors_exit_2_without_traceback(args: list[str], message: str) -> None:
     status, out, err = cli("run", *args)
-    assert status == 2
+    assert (status, out) == (2, "")
     assert message in err
     assert "Traceback" not in err
 
@@ -125,14 +140,21 @@ def test_run_reports_a_bad_input_script_with_line_and_column(tmp_path: Path) -> 
     script = write(tmp_path, "in.csv", "t,Obstacle_detector\n0,1\n1.5,yes\n")
     status, out, err = cli("run", ROBOT, "--inputs", script)
     assert (status, out) == (2, "")
-    assert err == (f"{script}:3:5: E518 'yes' is not a raw value of Obstacle_detector "
-                   "(raw values: 0, 1)\n")
+    assert err == (
+        f"{script}:3:5: E518 'yes' is not a raw value of Obstacle_detector (raw values: 0, 1)\n"
+    )
 
 
 def test_a_provider_failure_exits_3_with_the_tick(tmp_path: Path) -> None:
     machine = write(tmp_path, "m.yaml", Path(ROBOT).read_text(encoding="utf-8"))
-    status, _, err = cli("run", machine, "--rng", "fixed:7", "--inputs",
-                         write(tmp_path, "in.csv", "t,Obstacle_detector\n0,1\n4,0\n"))
+    status, _, err = cli(
+        "run",
+        machine,
+        "--rng",
+        "fixed:7",
+        "--inputs",
+        write(tmp_path, "in.csv", "t,Obstacle_detector\n0,1\n4,0\n"),
+    )
     assert status == 3
     assert err.startswith("fsm-engine: error: tick 50: random provider: drew 7")
 
@@ -153,7 +175,12 @@ def test_help_and_version_exit_0() -> None:
 
 
 def test_python_m_fsm_engine_is_the_cli() -> None:
-    result = subprocess.run([sys.executable, "-m", "fsm_engine", "validate", ROBOT],
-                            capture_output=True, text=True, check=False, cwd=ROOT)
+    result = subprocess.run(
+        [sys.executable, "-m", "fsm_engine", "validate", ROBOT],
+        capture_output=True,
+        text=True,
+        check=False,
+        cwd=ROOT,
+    )
     assert result.returncode == 0
     assert "ok" in result.stdout

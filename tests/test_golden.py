@@ -42,4 +42,6 @@ def test_the_demo_golden_trace_follows_the_spec() -> None:
         95: ("Turn_right", "Move_forward"),
     }
     assert {r["tick"]: r["draws"] for r in records if r["draws"]} == {
-        50: {"Rnd_num_generator": 0}, 90: {"Rnd_num_generator": 0}}
+        50: {"Rnd_num_generator": 0},
+        90: {"Rnd_num_generator": 0},
+    }

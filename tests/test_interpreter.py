@@ -8,7 +8,15 @@ from pathlib import Path
 from hypothesis import given
 from hypothesis import strategies as st
 
-from fsm_engine import Interpreter, Machine, Snapshot, TickInputs, initial_snapshot, load_machine, step
+from fsm_engine import (
+    Interpreter,
+    Machine,
+    Snapshot,
+    TickInputs,
+    initial_snapshot,
+    load_machine,
+    step,
+)
 from fsm_engine.model import RandomSource
 from fsm_engine.providers import DisabledRandom, ScriptedInputs, SeededRandom, SequenceRandom
 
@@ -91,16 +99,18 @@ draw_lists = st.lists(st.sampled_from([0, 1]), min_size=1, max_size=5)
 @given(raw_scripts, draw_lists)
 def test_the_pure_step_and_the_interpreter_agree(raws: list[int], draws: list[int]) -> None:
     expected = pure_run(ROBOT, raws, SequenceRandom(draws))
-    interpreter = Interpreter(ROBOT, inputs=lambda t: {"Obstacle_detector": raws[t // 100 - 1]},
-                              rng=SequenceRandom(draws))
+    interpreter = Interpreter(
+        ROBOT, inputs=lambda t: {"Obstacle_detector": raws[t // 100 - 1]}, rng=SequenceRandom(draws)
+    )
     assert list(interpreter.run(len(raws))) == expected
 
 
 @given(raw_scripts)
 def test_with_a_fixed_rng_a_run_is_a_pure_function_of_the_input_script(raws: list[int]) -> None:
     def run() -> list[Snapshot]:
-        interpreter = Interpreter(ROBOT, rng=DisabledRandom(),
-                                  inputs=lambda t: {"Obstacle_detector": raws[t // 100 - 1]})
+        interpreter = Interpreter(
+            ROBOT, rng=DisabledRandom(), inputs=lambda t: {"Obstacle_detector": raws[t // 100 - 1]}
+        )
         return list(interpreter.run(len(raws)))
 
     assert run() == run()
@@ -108,17 +118,24 @@ def test_with_a_fixed_rng_a_run_is_a_pure_function_of_the_input_script(raws: lis
 
 @given(raw_scripts, st.integers(0, 2**32))
 def test_outputs_always_equal_the_current_states_row(raws: list[int], seed: int) -> None:
-    interpreter = Interpreter(ROBOT, rng=SeededRandom(seed),
-                              inputs=lambda t: {"Obstacle_detector": raws[t // 100 - 1]})
+    interpreter = Interpreter(
+        ROBOT, rng=SeededRandom(seed), inputs=lambda t: {"Obstacle_detector": raws[t // 100 - 1]}
+    )
     for snapshot in interpreter.run(len(raws)):
         assert snapshot.outputs == ROBOT.state(snapshot.state).outputs
 
 
 @given(st.integers(0, 2**32))
 def test_seeded_runs_reproduce(seed: int) -> None:
-    script = ScriptedInputs([(0, {"Obstacle_detector": 1}), (3500, {"Obstacle_detector": 0}),
-                             (3700, {"Obstacle_detector": 1}), (6000, {"Obstacle_detector": 0}),
-                             (6300, {"Obstacle_detector": 1})])
+    script = ScriptedInputs(
+        [
+            (0, {"Obstacle_detector": 1}),
+            (3500, {"Obstacle_detector": 0}),
+            (3700, {"Obstacle_detector": 1}),
+            (6000, {"Obstacle_detector": 0}),
+            (6300, {"Obstacle_detector": 1}),
+        ]
+    )
 
     def run() -> list[Snapshot]:
         return list(Interpreter(ROBOT, inputs=script, rng=SeededRandom(seed)).run(100))

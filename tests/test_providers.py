@@ -94,8 +94,14 @@ def test_s15_a_time_that_is_not_whole_milliseconds_of_seconds_is_an_error(cell: 
 
 @pytest.mark.parametrize(
     ("text", "code"),
-    [("", "E512"), ("\n\n", "E512"), ("time,Button\n0,1\n", "E513"), ("t,Button\n0,1,1\n", "E515"),
-     ("t,Button,Button\n0,1,1\n", "E514"), ('t,"Button\n0,1\n', "E512")],
+    [
+        ("", "E512"),
+        ("\n\n", "E512"),
+        ("time,Button\n0,1\n", "E513"),
+        ("t,Button\n0,1,1\n", "E515"),
+        ("t,Button,Button\n0,1,1\n", "E514"),
+        ('t,"Button\n0,1\n', "E512"),
+    ],
 )
 def test_s15_garbage_scripts_get_a_coded_error(text: str, code: str) -> None:
     assert any(f" {code} " in p for p in problems(text))
@@ -138,16 +144,21 @@ def test_an_empty_sequence_is_refused() -> None:
 
 @pytest.mark.parametrize(
     ("spec", "expected"),
-    [("disabled", "DisabledRandom()"), ("fixed:1", "FixedRandom(1)"),
-     ("fixed:Left", "FixedRandom('Left')"), ("sequence:1,0, 1", "SequenceRandom([1, 0, 1])"),
-     ("seed:42", "SeededRandom(42)")],
+    [
+        ("disabled", "DisabledRandom()"),
+        ("fixed:1", "FixedRandom(1)"),
+        ("fixed:Left", "FixedRandom('Left')"),
+        ("sequence:1,0, 1", "SequenceRandom([1, 0, 1])"),
+        ("seed:42", "SeededRandom(42)"),
+    ],
 )
 def test_random_specs_parse(spec: str, expected: str) -> None:
     assert repr(random_from_spec(spec)) == expected
 
 
-@pytest.mark.parametrize("spec", ["", "fixed:", "sequence:", "sequence:1,,0", "seed:x", "dice",
-                                  "disabled:1"])
+@pytest.mark.parametrize(
+    "spec", ["", "fixed:", "sequence:", "sequence:1,,0", "seed:x", "dice", "disabled:1"]
+)
 def test_bad_random_specs_are_script_errors(spec: str) -> None:
     with pytest.raises(ScriptError, match="E501"):
         random_from_spec(spec)

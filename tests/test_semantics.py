@@ -67,8 +67,12 @@ def test_s4_an_input_left_out_keeps_its_previous_raw_value() -> None:
 
 @pytest.mark.parametrize(
     ("returned", "message"),
-    [({"Button": 2}, "outside its raw values"), ({"Button": True}, "outside its raw values"),
-     ({"Buton": 1}, "unknown input 'Buton'"), ({"Mode": "fast"}, "outside its raw values")],
+    [
+        ({"Button": 2}, "outside its raw values"),
+        ({"Button": True}, "outside its raw values"),
+        ({"Buton": 1}, "unknown input 'Buton'"),
+        ({"Mode": "fast"}, "outside its raw values"),
+    ],
 )
 def test_s4_a_raw_value_outside_the_domain_or_an_unknown_input_stops_the_run(
     returned: dict[str, object], message: str
@@ -137,8 +141,8 @@ def test_s7_outputs_are_those_of_the_current_state() -> None:
 
 
 @pytest.mark.parametrize(
-    ("duration", "fires_at_tick"), [("300ms", 3), ("0.3s", 3), ("250ms", 3), ("301ms", 4),
-                                    ("0ms", 1), ("100ms", 1)]
+    ("duration", "fires_at_tick"),
+    [("300ms", 3), ("0.3s", 3), ("250ms", 3), ("301ms", 4), ("0ms", 1), ("100ms", 1)],
 )
 def test_s8_after_holds_at_the_first_tick_with_time_in_state_at_least_d(
     duration: str, fires_at_tick: int

@@ -14,7 +14,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Sequence
-from typing import TextIO
+from typing import Any, TextIO
 
 from .. import __version__
 from ..errors import FsmError, MachineError, RunError, ScriptError
@@ -31,7 +31,7 @@ class _Parser(argparse.ArgumentParser):
 
     console: Console
 
-    def _print_message(self, message: str, file: TextIO | None = None) -> None:
+    def _print_message(self, message: str, file: Any = None) -> None:
         if message:
             stream = self.console.out if file is sys.stdout else self.console.err
             stream.write(message)
@@ -39,10 +39,10 @@ class _Parser(argparse.ArgumentParser):
     def exit(self, status: int = 0, message: str | None = None) -> None:  # type: ignore[override]
         if message:
             self.console.err.write(message)
-        raise _ParserExit(status)
+        raise _ParserExitError(status)
 
 
-class _ParserExit(Exception):
+class _ParserExitError(Exception):
     def __init__(self, status: int) -> None:
         self.status = status
 
@@ -55,8 +55,9 @@ def build_parser(console: Console) -> argparse.ArgumentParser:
         description="Run, check and draw robot state machines written as YAML tables.",
     )
     parser.add_argument("--version", action="version", version=f"fsm-engine {__version__}")
-    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True,
-                                       parser_class=_Parser)
+    subparsers = parser.add_subparsers(
+        dest="command", metavar="COMMAND", required=True, parser_class=_Parser
+    )
     for command in COMMANDS:
         command.register(subparsers)
     return parser
@@ -66,13 +67,14 @@ def main(
     argv: Sequence[str] | None = None, stdout: TextIO | None = None, stderr: TextIO | None = None
 ) -> int:
     """Run the ``fsm-engine`` command line; return the exit status."""
-    console = Console(stdout if stdout is not None else sys.stdout,
-                      stderr if stderr is not None else sys.stderr)
+    console = Console(
+        stdout if stdout is not None else sys.stdout, stderr if stderr is not None else sys.stderr
+    )
     parser = build_parser(console)
     try:
         args = parser.parse_args(argv)
         status: int = args.handler(args, console)
-    except _ParserExit as exc:
+    except _ParserExitError as exc:
         return exc.status
     except (MachineError, ScriptError) as exc:
         console.diagnostics(exc.diagnostics)

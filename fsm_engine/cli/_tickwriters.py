@@ -80,8 +80,12 @@ class TableWriter:
         self.previous: Snapshot | None = None
         self.pending: Snapshot | None = None
         self.columns = self._columns()
-        self._emit(["tick", "t (s)", "state"] + [o.name for o in machine.outputs]
-                   + [i.name for i in machine.inputs] + ["event"])
+        self._emit(
+            ["tick", "t (s)", "state"]
+            + [o.name for o in machine.outputs]
+            + [i.name for i in machine.inputs]
+            + ["event"]
+        )
 
     def _columns(self) -> list[int]:
         machine = self.machine
@@ -91,9 +95,11 @@ class TableWriter:
         return widths
 
     def _emit(self, cells: list[str]) -> None:
-        padded = [cell.rjust(width) if index < 2 else cell.ljust(width)
-                  for index, (cell, width) in enumerate(zip(cells, self.columns, strict=False))]
-        self.out.write("  ".join(padded + cells[len(self.columns):]).rstrip() + "\n")
+        padded = [
+            cell.rjust(width) if index < 2 else cell.ljust(width)
+            for index, (cell, width) in enumerate(zip(cells, self.columns, strict=False))
+        ]
+        self.out.write("  ".join(padded + cells[len(self.columns) :]).rstrip() + "\n")
 
     def _event(self, snapshot: Snapshot) -> str:
         parts = [f"drew {name}={value}" for name, value in snapshot.draws.items()]
@@ -103,17 +109,23 @@ class TableWriter:
         return "; ".join(parts)
 
     def _row(self, snapshot: Snapshot) -> None:
-        self._emit([str(snapshot.tick), f"{snapshot.time_ms / 1000:.3f}", snapshot.state]
-                   + [snapshot.outputs[o.name] for o in self.machine.outputs]
-                   + [str(snapshot.raw_inputs[i.name]) for i in self.machine.inputs]
-                   + [self._event(snapshot)])
+        self._emit(
+            [str(snapshot.tick), f"{snapshot.time_ms / 1000:.3f}", snapshot.state]
+            + [snapshot.outputs[o.name] for o in self.machine.outputs]
+            + [str(snapshot.raw_inputs[i.name]) for i in self.machine.inputs]
+            + [self._event(snapshot)]
+        )
         self.out.flush()
 
     def write(self, snapshot: Snapshot) -> None:
         """Print the tick if something changed; otherwise hold it in case it is the last."""
         previous = self.previous
-        interesting = (previous is None or snapshot.fired is not None or bool(snapshot.draws)
-                       or snapshot.raw_inputs != previous.raw_inputs)
+        interesting = (
+            previous is None
+            or snapshot.fired is not None
+            or bool(snapshot.draws)
+            or snapshot.raw_inputs != previous.raw_inputs
+        )
         if interesting:
             self._row(snapshot)
             self.pending = None

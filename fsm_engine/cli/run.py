@@ -24,24 +24,42 @@ DEFAULT_UNTIL_MS = 10_000
 def register(subparsers: Any) -> None:
     """Add the ``run`` subcommand."""
     parser = subparsers.add_parser(
-        "run", help="run a machine and print its ticks",
+        "run",
+        help="run a machine and print its ticks",
         description="Run a machine tick by tick on scripted inputs. Without FILE, runs the "
-        "shipped obstacle-avoider on its demo scenario.")
-    parser.add_argument("file", nargs="?", metavar="FILE",
-                        help="machine YAML file (default: the shipped obstacle_avoider)")
-    parser.add_argument("--inputs", metavar="CSV",
-                        help="input script: header t,<input>...; each row holds from time t (s) "
-                        "on (default: the demo scenario without FILE, else the declared defaults)")
-    parser.add_argument("--rng", default="disabled", metavar="SPEC",
-                        help="random values: disabled (declared values, the default), fixed:V, "
-                        "sequence:a,b,... (cycled) or seed:N")
+        "shipped obstacle-avoider on its demo scenario.",
+    )
+    parser.add_argument(
+        "file",
+        nargs="?",
+        metavar="FILE",
+        help="machine YAML file (default: the shipped obstacle_avoider)",
+    )
+    parser.add_argument(
+        "--inputs",
+        metavar="CSV",
+        help="input script: header t,<input>...; each row holds from time t (s) "
+        "on (default: the demo scenario without FILE, else the declared defaults)",
+    )
+    parser.add_argument(
+        "--rng",
+        default="disabled",
+        metavar="SPEC",
+        help="random values: disabled (declared values, the default), fixed:V, "
+        "sequence:a,b,... (cycled) or seed:N",
+    )
     length = parser.add_mutually_exclusive_group()
-    length.add_argument("--ticks", type=_non_negative_int, metavar="N",
-                        help="run N ticks after tick 0 (ticks 0..N)")
-    length.add_argument("--until", metavar="SECONDS",
-                        help="run the ticks at times <= SECONDS (default: 10)")
-    parser.add_argument("--format", choices=("table", "jsonl", "csv"),
-                        help="output: table (default on a terminal), jsonl (default otherwise), csv")
+    length.add_argument(
+        "--ticks", type=_non_negative_int, metavar="N", help="run N ticks after tick 0 (ticks 0..N)"
+    )
+    length.add_argument(
+        "--until", metavar="SECONDS", help="run the ticks at times <= SECONDS (default: 10)"
+    )
+    parser.add_argument(
+        "--format",
+        choices=("table", "jsonl", "csv"),
+        help="output: table (default on a terminal), jsonl (default otherwise), csv",
+    )
     parser.set_defaults(handler=handle)
 
 
@@ -63,8 +81,16 @@ def parse_seconds(text: str, option: str) -> int:
         seconds = Decimal("NaN")
     if seconds.is_finite() and seconds >= 0 and (seconds * 1000) % 1 == 0:
         return int(seconds * 1000)
-    raise ScriptError([Diagnostic("E502", f"{option} {text!r} is not a number of seconds >= 0 "
-                                  "in whole milliseconds", Location(option), hint="e.g. 12.5")])
+    raise ScriptError(
+        [
+            Diagnostic(
+                "E502",
+                f"{option} {text!r} is not a number of seconds >= 0 in whole milliseconds",
+                Location(option),
+                hint="e.g. 12.5",
+            )
+        ]
+    )
 
 
 def _machine_and_inputs(args: argparse.Namespace) -> tuple[Machine, InputProvider | None]:

@@ -13,9 +13,11 @@ from ._console import EXIT_INVALID, EXIT_OK, Console
 def register(subparsers: Any) -> None:
     """Add the ``validate`` subcommand."""
     parser = subparsers.add_parser(
-        "validate", help="check machine files against the format",
+        "validate",
+        help="check machine files against the format",
         description="Load each machine file; exit 0 if all are valid, else print every "
-        "problem as file:line:col: CODE message and exit 2.")
+        "problem as file:line:col: CODE message and exit 2.",
+    )
     parser.add_argument("files", nargs="+", metavar="FILE", help="machine YAML files")
     parser.set_defaults(handler=handle)
 
@@ -30,6 +32,8 @@ def handle(args: argparse.Namespace, console: Console) -> int:
             console.diagnostics(exc.diagnostics)
             status = EXIT_INVALID
             continue
-        console.out.write(f"{path}: ok ({machine.name}: {len(machine.states)} states, "
-                          f"{len(machine.transitions)} transitions)\n")
+        console.out.write(
+            f"{path}: ok ({machine.name}: {len(machine.states)} states, "
+            f"{len(machine.transitions)} transitions)\n"
+        )
     return status

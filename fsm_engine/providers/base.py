@@ -104,7 +104,9 @@ def as_input_provider(inputs: InputsLike) -> InputProvider:
         return inputs
     if callable(inputs):
         return _CallableInputs(inputs)
-    raise TypeError(f"inputs must be a provider, a mapping or a callable, not {type(inputs).__name__}")
+    raise TypeError(
+        f"inputs must be a provider, a mapping or a callable, not {type(inputs).__name__}"
+    )
 
 
 def as_random_provider(rng: RandomLike) -> RandomProvider:

@@ -59,7 +59,9 @@ class ScriptedInputs:
         merged: dict[str, RawValue] = {}
         for time_ms, values in rows:
             if self._times and time_ms <= self._times[-1]:
-                raise ValueError(f"row times must increase: {time_ms} ms after {self._times[-1]} ms")
+                raise ValueError(
+                    f"row times must increase: {time_ms} ms after {self._times[-1]} ms"
+                )
             merged.update(values)
             self._times.append(time_ms)
             self._values.append(MappingProxyType(dict(merged)))
@@ -92,8 +94,13 @@ class ScriptedInputs:
             ) from exc
         if len(data) > MAX_SCRIPT_BYTES:
             raise ScriptError(
-                [Diagnostic("E510", f"input script is larger than {MAX_SCRIPT_BYTES} bytes",
-                            Location(name))]
+                [
+                    Diagnostic(
+                        "E510",
+                        f"input script is larger than {MAX_SCRIPT_BYTES} bytes",
+                        Location(name),
+                    )
+                ]
             )
         try:
             text = data.decode("utf-8-sig")
@@ -101,8 +108,14 @@ class ScriptedInputs:
             line = data.count(b"\n", 0, exc.start) + 1
             col = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
             raise ScriptError(
-                [Diagnostic("E511", "input script is not UTF-8 text", Location(name, line, col),
-                            hint="save the file as UTF-8")]
+                [
+                    Diagnostic(
+                        "E511",
+                        "input script is not UTF-8 text",
+                        Location(name, line, col),
+                        hint="save the file as UTF-8",
+                    )
+                ]
             ) from exc
         return cls.from_csv_text(text, machine, source=name)
 
@@ -152,7 +165,9 @@ class _CsvScript:
         self.source = source
         self.problems: list[Diagnostic] = []
 
-    def problem(self, code: str, message: str, line: int, col: int, hint: str | None = None) -> None:
+    def problem(
+        self, code: str, message: str, line: int, col: int, hint: str | None = None
+    ) -> None:
         self.problems.append(Diagnostic(code, message, Location(self.source, line, col), hint=hint))
 
     def parse(self, text: str) -> list[tuple[int, dict[str, RawValue]]]:
@@ -161,9 +176,13 @@ class _CsvScript:
         except csv.Error as exc:
             self.problem("E512", f"not a CSV file: {exc}", 1, 1)
             return []
-        numbered = [(n, rec) for n, rec in enumerate(records, start=1) if any(c.strip() for c in rec)]
+        numbered = [
+            (n, rec) for n, rec in enumerate(records, start=1) if any(c.strip() for c in rec)
+        ]
         if not numbered:
-            self.problem("E512", "input script is empty", 1, 1, hint="start with a header: t,<input>,...")
+            self.problem(
+                "E512", "input script is empty", 1, 1, hint="start with a header: t,<input>,..."
+            )
             return []
         header_line, header = numbered[0]
         columns = self.parse_header(header_line, header)
@@ -180,16 +199,27 @@ class _CsvScript:
         names = [cell.strip() for cell in header]
         cols = _cell_columns(header)
         if not names or names[0] != "t":
-            self.problem("E513", f"the first column must be 't' (time in seconds), not {names[0]!r}",
-                         line, 1, hint="header: t," + ",".join(self.inputs))
+            self.problem(
+                "E513",
+                f"the first column must be 't' (time in seconds), not {names[0]!r}",
+                line,
+                1,
+                hint="header: t," + ",".join(self.inputs),
+            )
             return None
         ok = True
         for name, col in zip(names[1:], cols[1:], strict=True):
             if name not in self.inputs:
                 close = difflib.get_close_matches(name, list(self.inputs), n=1)
-                self.problem("E514", f"unknown input column {name!r}", line, col,
-                             hint=f"did you mean {close[0]!r}?" if close
-                             else "columns: " + ", ".join(self.inputs))
+                self.problem(
+                    "E514",
+                    f"unknown input column {name!r}",
+                    line,
+                    col,
+                    hint=f"did you mean {close[0]!r}?"
+                    if close
+                    else "columns: " + ", ".join(self.inputs),
+                )
                 ok = False
         duplicates = {n for n in names if names.count(n) > 1}
         for name in sorted(duplicates):
@@ -202,18 +232,29 @@ class _CsvScript:
     ) -> tuple[int, dict[str, RawValue]] | None:
         cols = _cell_columns(record)
         if len(record) != len(columns):
-            self.problem("E515", f"row has {len(record)} cells, the header has {len(columns)}",
-                         line, 1)
+            self.problem(
+                "E515", f"row has {len(record)} cells, the header has {len(columns)}", line, 1
+            )
             return None
         time_ms = _seconds_to_ms(record[0])
         if time_ms is None:
-            self.problem("E516", f"time {record[0].strip()!r} is not a number of seconds >= 0 "
-                         "in whole milliseconds", line, 1, hint="e.g. 0.5")
+            self.problem(
+                "E516",
+                f"time {record[0].strip()!r} is not a number of seconds >= 0 in whole milliseconds",
+                line,
+                1,
+                hint="e.g. 0.5",
+            )
             return None
         if previous_ms is not None and time_ms <= previous_ms:
-            self.problem("E517", f"time {record[0].strip()} s is not after the previous row's "
-                         f"{Decimal(previous_ms) / 1000} s", line, 1,
-                         hint="rows must be in increasing time order")
+            self.problem(
+                "E517",
+                f"time {record[0].strip()} s is not after the previous row's "
+                f"{Decimal(previous_ms) / 1000} s",
+                line,
+                1,
+                hint="rows must be in increasing time order",
+            )
             return None
         values: dict[str, RawValue] = {}
         for name, cell, col in zip(columns[1:], record[1:], cols[1:], strict=True):
@@ -222,8 +263,13 @@ class _CsvScript:
             raw = _match_raw(self.inputs[name], cell)
             if raw is None:
                 domain = ", ".join(str(r) for r in self.inputs[name].raw_values)
-                self.problem("E518", f"{cell.strip()!r} is not a raw value of {name}", line, col,
-                             hint=f"raw values: {domain}")
+                self.problem(
+                    "E518",
+                    f"{cell.strip()!r} is not a raw value of {name}",
+                    line,
+                    col,
+                    hint=f"raw values: {domain}",
+                )
                 continue
             values[name] = raw
         return time_ms, values

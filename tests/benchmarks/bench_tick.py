@@ -90,8 +90,9 @@ def measure(step: Callable[[], object], ticks: int) -> float:
 
 
 def run_fsm_engine(machine: Machine, ticks: int) -> tuple[float, str, int]:
-    interpreter = Interpreter(machine, inputs=scenario(ticks, machine.tick_ms),
-                              rng=SeededRandom(SEED))
+    interpreter = Interpreter(
+        machine, inputs=scenario(ticks, machine.tick_ms), rng=SeededRandom(SEED)
+    )
     fired = 0
 
     def step() -> None:
@@ -131,9 +132,11 @@ def main() -> int:
             print(f"{name} disagrees: ends {outcome}, hand-written ends {reference}")
             return 1
     base = statistics.median(results["hand-written if/elif"])
-    print(f"obstacle_avoider, {args.ticks} ticks, median of {args.repeat}, "
-          f"Python {sys.version.split()[0]}; all end in {reference[0]} after {reference[1]} "
-          "transitions")
+    print(
+        f"obstacle_avoider, {args.ticks} ticks, median of {args.repeat}, "
+        f"Python {sys.version.split()[0]}; all end in {reference[0]} after {reference[1]} "
+        "transitions"
+    )
     print(f"{'implementation':<26} {'ns/tick':>10} {'x hand-written':>15}")
     for name, samples in results.items():
         median = statistics.median(samples)

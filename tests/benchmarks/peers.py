@@ -101,9 +101,14 @@ def _transitions_runner(scenario: Scenario, seed: int) -> Runner:
             {"source": "Turn_left", "dest": "Move_forward", "conditions": ["t05", "clear"]},
             {"source": "Turn_right", "dest": "Move_forward", "conditions": ["t05", "clear"]},
         ]
-        TMachine(model=model, states=STATES, initial="Start", auto_transitions=False,
-                 transitions=[{"trigger": "tick", **rule} for rule in rules],
-                 after_state_change="entered")
+        TMachine(
+            model=model,
+            states=STATES,
+            initial="Start",
+            auto_transitions=False,
+            transitions=[{"trigger": "tick", **rule} for rule in rules],
+            after_state_change="entered",
+        )
 
         def step() -> None:
             world.advance()
@@ -206,8 +211,10 @@ def _sismic_runner(scenario: Scenario, seed: int) -> Runner:
         world = _World(machine, scenario(ticks), seed)
         clock = SimulatedClock()
         interpreter = SismicInterpreter(
-            chart, clock=clock,
-            initial_context={"obstacle": lambda: world.obstacle, "rnd": world.rnd})
+            chart,
+            clock=clock,
+            initial_context={"obstacle": lambda: world.obstacle, "rnd": world.rnd},
+        )
         interpreter.execute_once()
         transitions = 0
 
@@ -228,7 +235,9 @@ def _sismic_runner(scenario: Scenario, seed: int) -> Runner:
 
 def available(scenario: Scenario, seed: int) -> dict[str, Runner]:
     """Runners for the installed peers."""
-    makers = {"transitions": _transitions_runner, "python-statemachine": _statemachine_runner,
-              "sismic": _sismic_runner}
-    return {name: maker(scenario, seed) for name, maker in makers.items()
-            if name not in missing()}
+    makers = {
+        "transitions": _transitions_runner,
+        "python-statemachine": _statemachine_runner,
+        "sismic": _sismic_runner,
+    }
+    return {name: maker(scenario, seed) for name, maker in makers.items() if name not in missing()}

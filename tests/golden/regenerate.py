@@ -18,8 +18,15 @@ from fsm_engine.cli import main  # noqa: E402
 # golden file name -> the `fsm-engine` arguments that produce it
 GOLDEN = {
     "obstacle_avoider_demo.jsonl": ["run", "--format", "jsonl"],
-    "obstacle_avoider_left_right.jsonl": ["run", "--format", "jsonl", "--rng", "sequence:1,0",
-                                          "--until", "12"],
+    "obstacle_avoider_left_right.jsonl": [
+        "run",
+        "--format",
+        "jsonl",
+        "--rng",
+        "sequence:1,0",
+        "--until",
+        "12",
+    ],
     "obstacle_avoider_demo.csv": ["run", "--format", "csv", "--ticks", "60"],
 }
 
