@@ -1,0 +1,59 @@
+"""Graph → Graphviz DOT text, with HTML-like labels (XML-escaped) so any text is safe.
+
+Each state is a box: its name in bold, then one ``output=value`` row per output; the initial
+state gets a bold border and an arrow from a point. Imports only :mod:`.graph`; rendering
+to SVG/PNG is :mod:`.render`'s job.
+"""
+
+from __future__ import annotations
+
+from xml.sax.saxutils import escape
+
+from .graph import Edge, Graph, Node
+
+__all__ = ["escape_html_label", "render_dot"]
+
+_FONT = 'fontname="Helvetica"'
+
+
+def escape_html_label(text: str) -> str:
+    """``text`` for a Graphviz HTML-like label: XML-escaped, quotes too."""
+    return escape(text, {'"': "&quot;", "'": "&#39;"})
+
+
+def _quote_id(text: str) -> str:
+    # A double-quoted DOT id: only the backslash and the quote need escaping.
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def _node_label(node: Node) -> str:
+    rows = [f"<TR><TD><B>{escape_html_label(node.name)}</B></TD></TR>"]
+    rows += [f"<TR><TD>{escape_html_label(line)}</TD></TR>" for line in node.output_lines]
+    return '<<TABLE BORDER="0" CELLBORDER="0" CELLSPACING="0">' + "".join(rows) + "</TABLE>>"
+
+
+def _node_line(node: Node) -> str:
+    style = ' penwidth="2"' if node.initial else ""
+    return f"  {node.key} [label={_node_label(node)}{style}];"
+
+
+def _edge_line(edge: Edge) -> str:
+    return (f"  {edge.source.key} -> {edge.target.key} "
+            f"[label=<{escape_html_label(edge.label)}>];")
+
+
+def render_dot(graph: Graph) -> str:
+    """The DOT text of ``graph``: deterministic, left-to-right, one line per node and edge."""
+    lines = [
+        f"digraph {_quote_id(graph.name)} {{",
+        "  rankdir=LR;",
+        f"  graph [{_FONT}];",
+        f'  node [shape=box style=rounded {_FONT} fontsize="11"];',
+        f'  edge [{_FONT} fontsize="10"];',
+        '  __initial [shape=point width="0.15" label=""];',
+    ]
+    lines += [_node_line(node) for node in graph.nodes]
+    lines.append(f"  __initial -> {graph.initial.key};")
+    lines += [_edge_line(edge) for edge in graph.edges]
+    lines.append("}")
+    return "\n".join(lines) + "\n"
