@@ -1,0 +1,549 @@
+"""Guard text → guard AST: a hand-written tokenizer and a bounded precedence parser.
+
+The grammar (see ``docs/guards.md``)::
+
+    guard    := or_expr
+    or_expr  := and_expr ('or' and_expr)*
+    and_expr := not_expr ('and' not_expr)*
+    not_expr := 'not' not_expr | atom
+    atom     := '(' guard ')' | 'after' DURATION | 'true' | 'false'
+              | NAME [ ('==' | '!=') VALUE ]
+    VALUE    := 'true' | 'false' | INTEGER | NAME
+
+User text is never handed to ``eval``, ``exec``, ``compile`` or ``ast``: only the characters
+above are understood, and everything else is a :class:`GuardSyntaxError`. Length and nesting
+are bounded before they can cost time or stack, so any ``str`` is safe to parse.
+
+Imports only :mod:`fsm_engine.errors` and :mod:`fsm_engine.expr.ast`; never the model, the
+loader or the interpreter.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Literal
+
+from fsm_engine.errors import FsmError
+from fsm_engine.expr.ast import (
+    After,
+    BoolOp,
+    Compare,
+    Const,
+    Guard,
+    LiteralValue,
+    Name,
+    Not,
+    Span,
+)
+
+__all__ = [
+    "KEYWORDS",
+    "MAX_GUARD_DEPTH",
+    "MAX_GUARD_LENGTH",
+    "GuardProblem",
+    "GuardSyntaxError",
+    "parse_duration_ms",
+    "parse_guard",
+]
+
+MAX_GUARD_LENGTH = 1000
+"""Longest guard text accepted, in characters."""
+
+MAX_GUARD_DEPTH = 32
+"""Deepest nesting accepted: each '(' … ')', each 'not' and each and/or chain is one level."""
+
+KEYWORDS = frozenset({"and", "or", "not", "after", "true", "false"})
+"""Reserved words of the guard language; case-sensitive."""
+
+# Aliases people write for the two units; the value is the unit to suggest and its factor in
+# the suggested unit (so '2min' suggests '120s').
+_UNIT_ALIASES: dict[str, tuple[str, int]] = {
+    **dict.fromkeys(("s", "sec", "secs", "second", "seconds"), ("s", 1)),
+    **dict.fromkeys(("ms", "msec", "msecs", "millis", "millisecond", "milliseconds"), ("ms", 1)),
+    **dict.fromkeys(("m", "min", "mins", "minute", "minutes"), ("s", 60)),
+    **dict.fromkeys(("h", "hr", "hrs", "hour", "hours"), ("s", 3600)),
+}
+_UNIT_MS = {"s": 1000, "ms": 1}
+_DURATION_EXAMPLE = "write e.g. 100ms or 0.5s"
+_NUMBER = re.compile(r"(-?)([0-9]*)(?:(\.)([0-9]*))?(.*)", re.ASCII | re.DOTALL)
+_INTEGER = re.compile(r"-?[0-9]+", re.ASCII)
+
+# Characters that are never part of a guard, with the hint that usually fixes them.
+_CHAR_HINTS = {
+    "'": "values are written without quotes, e.g. Mode == Idle",
+    '"': "values are written without quotes, e.g. Mode == Idle",
+    "<": "guards compare only with '==' and '!='",
+    ">": "guards compare only with '==' and '!='",
+    ".": "a name cannot contain '.'; guards have no attributes",
+    "[": "guards have no subscripts",
+}
+
+
+@dataclass(frozen=True)
+class GuardProblem:
+    """One problem in a guard's text.
+
+    Attributes:
+        code: stable diagnostic code, e.g. ``"E301"``.
+        message: what is wrong, e.g. ``"unexpected '='"``.
+        offset: 0-based character offset in the guard text where the problem is.
+        hint: how to fix it, e.g. ``"did you mean '=='?"``, if there is a likely fix.
+    """
+
+    code: str
+    message: str
+    offset: int
+    hint: str | None = None
+
+    def __str__(self) -> str:
+        text = f"col {self.offset + 1}: {self.message}"
+        return f"{text}; {self.hint}" if self.hint else text
+
+
+class GuardSyntaxError(FsmError, ValueError):
+    """A guard's text is not a guard. ``problem`` says where and why.
+
+    ``str()`` reads ``col N: message; hint`` with a 1-based column.
+    """
+
+    def __init__(self, problem: GuardProblem) -> None:
+        self.problem = problem
+        super().__init__(str(problem))
+
+    def __reduce__(self) -> tuple[type[GuardSyntaxError], tuple[GuardProblem]]:
+        return (type(self), (self.problem,))
+
+
+def parse_guard(text: str) -> Guard:
+    """Parse guard text into its AST.
+
+    Args:
+        text: the guard as written, e.g. ``"after 0.5s and Rnd_num_generator == 1"``.
+
+    Returns:
+        The guard's root node; spans are 0-based offsets into ``text``.
+
+    Raises:
+        GuardSyntaxError: for any text that is not a guard (and for no other reason).
+        TypeError: if ``text`` is not a ``str``.
+    """
+    if not isinstance(text, str):
+        raise TypeError(f"guard text must be str, not {type(text).__name__}")
+    if len(text) > MAX_GUARD_LENGTH:
+        raise GuardSyntaxError(
+            GuardProblem(
+                "E305",
+                f"guard is too long ({len(text)} characters; at most {MAX_GUARD_LENGTH})",
+                MAX_GUARD_LENGTH,
+                "split the condition, e.g. into more transitions",
+            )
+        )
+    return _Parser(text).parse()
+
+
+def parse_duration_ms(text: str) -> int:
+    """Read a duration such as ``100ms``, ``0.5s`` or ``3s`` as whole milliseconds.
+
+    Zero (``0s``) is allowed; callers decide whether it makes sense.
+
+    Raises:
+        ValueError: if ``text`` is not a number immediately followed by ``ms`` or ``s``, or is
+            not a whole number of milliseconds; the message says how to write it.
+    """
+    if not isinstance(text, str):
+        raise ValueError(f"a duration must be text like 100ms, not {type(text).__name__}")
+    result = _read_duration(text)
+    if isinstance(result, int):
+        return result
+    message, hint = result
+    raise ValueError(f"{message}; {hint}")
+
+
+def _format_number(value: Fraction) -> str:
+    if value.denominator == 1:
+        return str(value.numerator)
+    # Only values built from a finite decimal reach here, so this terminates.
+    whole, rest = divmod(value, 1)
+    digits = ""
+    while rest:
+        rest *= 10
+        digit, rest = divmod(rest, 1)
+        digits += str(digit)
+    return f"{whole}.{digits}"
+
+
+def _read_duration(text: str) -> int | tuple[str, str]:
+    """Milliseconds for a duration, or ``(message, hint)`` saying what is wrong with it."""
+    shown = _show_text(text)
+    parts = text.split()
+    if not parts:
+        return "duration is empty", _DURATION_EXAMPLE
+    compact = "".join(parts)
+    if compact != text:
+        # Report the deeper problem first: "-3 s" is wrong for its sign, not its space.
+        inner = _read_duration(compact)
+        if isinstance(inner, tuple):
+            return inner
+        return f"bad duration {shown}: no space is allowed inside a duration", f"write {compact}"
+    match = _NUMBER.fullmatch(text)
+    assert match is not None  # the pattern matches any string
+    sign, whole, dot, frac, unit = match.groups()
+    if not whole and not frac:
+        return f"{shown} is not a duration", _DURATION_EXAMPLE
+    number = Fraction(f"{whole or '0'}.{frac or '0'}")
+    alias = _UNIT_ALIASES.get(unit.lower())
+    suggest_unit, factor = alias if alias is not None else ("s", 1)
+    suggestion = f"write {_format_number(number * factor)}{suggest_unit}"
+    if sign:
+        return f"bad duration {shown}: a duration cannot be negative", suggestion
+    if not whole or (dot and not frac):
+        return f"bad duration {shown}: write the number in full", suggestion
+    if not unit:
+        number_text = _format_number(number)
+        return (
+            f"bad duration {shown}: the duration needs a unit",
+            f"write {number_text}s or {number_text}ms",
+        )
+    if unit not in _UNIT_MS:
+        if alias is None:
+            return f"bad duration {shown}: unknown unit {_show_text(unit)}", "use s or ms, e.g. 3s"
+        return f"bad duration {shown}: unknown unit {_show_text(unit)}", suggestion
+    ms = number * _UNIT_MS[unit]
+    if ms.denominator != 1:
+        nearest = max(1, round(ms))
+        return (
+            f"bad duration {shown}: not a whole number of milliseconds",
+            f"durations count whole milliseconds; write e.g. {nearest}ms",
+        )
+    return ms.numerator
+
+
+def _show_char(char: str) -> str:
+    if char == "'":
+        return '"\'"'
+    return f"'{char}'" if char.isprintable() else f"U+{ord(char):04X}"
+
+
+def _show_text(text: str) -> str:
+    if len(text) > 30:
+        text = text[:27] + "..."
+    if text.isprintable():
+        return f"'{text}'"
+    return "'" + "".join(c if c.isprintable() else f"\\u{ord(c):04x}" for c in text) + "'"
+
+
+TokenKind = Literal["(", ")", "==", "!=", "word", "int", "number", "bad", "end"]
+
+
+@dataclass(frozen=True, slots=True)
+class _Token:
+    kind: TokenKind
+    text: str
+    start: int
+    end: int
+    problem: GuardProblem | None = None
+
+
+def _is_word_start(char: str) -> bool:
+    return char.isidentifier()
+
+
+def _is_word_char(char: str) -> bool:
+    return ("a" + char).isidentifier()
+
+
+def _tokenize(text: str) -> list[_Token]:
+    """Every token of ``text``; characters that start no token become ``bad`` tokens.
+
+    Bad characters are kept as tokens rather than raised at once so that the parser reports
+    whichever problem comes first in the text.
+    """
+    tokens: list[_Token] = []
+    i, n = 0, len(text)
+    while i < n:
+        char = text[i]
+        nxt = text[i + 1] if i + 1 < n else ""
+        if char.isspace():
+            i += 1
+        elif char in "()":
+            tokens.append(_Token("(" if char == "(" else ")", char, i, i + 1))
+            i += 1
+        elif char in "=!" and nxt == "=":
+            tokens.append(_Token("==" if char == "=" else "!=", char + "=", i, i + 2))
+            i += 2
+        elif (char.isascii() and char.isdigit()) or (
+            char in "-." and nxt.isascii() and nxt.isdigit()
+        ):
+            j = i + 1
+            while j < n and (text[j].isalnum() or text[j] in "._"):
+                j += 1
+            lexeme = text[i:j]
+            kind: TokenKind = "int" if _INTEGER.fullmatch(lexeme) else "number"
+            tokens.append(_Token(kind, lexeme, i, j))
+            i = j
+        elif _is_word_start(char):
+            j = i + 1
+            while j < n and _is_word_char(text[j]):
+                j += 1
+            tokens.append(_Token("word", text[i:j], i, j))
+            i = j
+        else:
+            tokens.append(_bad_token(text, i))
+            i = tokens[-1].end
+    tokens.append(_Token("end", "", n, n))
+    return tokens
+
+
+def _bad_token(text: str, i: int) -> _Token:
+    char = text[i]
+    pair = text[i : i + 2]
+    if pair in ("&&", "||", "<>", "<=", ">="):
+        meant = {"&&": "and", "||": "or", "<>": "!="}.get(pair)
+        pair_hint = f"did you mean '{meant}'?" if meant else _CHAR_HINTS["<"]
+        problem = GuardProblem("E301", f"unexpected '{pair}'", i, pair_hint)
+        return _Token("bad", pair, i, i + 2, problem)
+    hint: str | None
+    hints = {"=": "'=='", "!": "'not'", "&": "'and'", "|": "'or'"}
+    if char in hints:
+        hint = f"did you mean {hints[char]}?"
+        message = f"unexpected '{char}'"
+    else:
+        hint = _CHAR_HINTS.get(char)
+        if char == "-":
+            hint = "write a negative number without a space, e.g. -1"
+        message = f"unexpected character {_show_char(char)}"
+    return _Token("bad", char, i, i + 1, GuardProblem("E301", message, i, hint))
+
+
+@dataclass(frozen=True, slots=True)
+class _Parsed:
+    """A parsed sub-guard with its extent (including any parentheses) and nesting depth."""
+
+    node: Guard
+    start: int
+    end: int
+    depth: int
+
+
+def _keyword_variant(token: _Token) -> str | None:
+    """The keyword ``token`` is a wrong-case spelling of ('AND' → 'and'), if any."""
+    if token.kind != "word":
+        return None
+    lower = token.text.lower()
+    return lower if lower in KEYWORDS and token.text != lower else None
+
+
+class _Parser:
+    def __init__(self, text: str) -> None:
+        self.text = text
+        self.tokens = _tokenize(text)
+        self.pos = 0
+
+    # -- token access -------------------------------------------------------------------
+
+    def peek(self) -> _Token:
+        return self.tokens[self.pos]
+
+    def advance(self) -> _Token:
+        token = self.tokens[self.pos]
+        if token.kind != "end":
+            self.pos += 1
+        return token
+
+    def at_keyword(self, keyword: str) -> bool:
+        token = self.peek()
+        return token.kind == "word" and token.text == keyword
+
+    # -- errors ---------------------------------------------------------------------------
+
+    def fail(
+        self, code: str, message: str, offset: int, hint: str | None = None
+    ) -> GuardSyntaxError:
+        return GuardSyntaxError(GuardProblem(code, message, offset, hint))
+
+    def unexpected(self, token: _Token, expected: str) -> GuardSyntaxError:
+        """The error for ``token`` turning up where ``expected`` was wanted."""
+        if token.problem is not None:
+            return GuardSyntaxError(token.problem)
+        previous = self.tokens[self.pos - 1] if self.pos > 0 else None
+        if previous is not None and previous is not token:
+            variant = _keyword_variant(previous)
+            if variant in ("not", "after"):
+                # 'NOT a' only fails at 'a', but the slip is the capitalised keyword before it.
+                return self.fail(
+                    "E301",
+                    f"'{previous.text}' is not a keyword",
+                    previous.start,
+                    f"keywords are lower-case: did you mean '{variant}'?",
+                )
+        if token.kind == "end":
+            return self.fail("E301", "unexpected end of guard", token.start, expected)
+        message = f"unexpected {_show_text(token.text)}"
+        variant = _keyword_variant(token)
+        if variant is not None:
+            return self.fail(
+                "E301", message, token.start, f"keywords are lower-case: did you mean '{variant}'?"
+            )
+        if token.kind == "(" and previous is not None and previous.kind == "word":
+            return self.fail("E301", message, token.start, "guards cannot call anything")
+        if token.kind == "word" and token.text == "is":
+            return self.fail("E301", message, token.start, "did you mean '==' or '!='?")
+        if token.kind == "number" and isinstance(_read_duration(token.text), int):
+            return self.fail("E301", message, token.start, f"did you mean 'after {token.text}'?")
+        return self.fail("E301", message, token.start, expected)
+
+    # -- grammar --------------------------------------------------------------------------
+
+    def parse(self) -> Guard:
+        if self.peek().kind == "end":
+            raise self.fail("E301", "guard is empty", 0, "write a condition, e.g. 'true'")
+        parsed = self.or_expr(0)
+        token = self.peek()
+        if token.kind == ")":
+            raise self.fail("E301", "unmatched ')'", token.start, "remove it, or add a '(' before")
+        if token.kind != "end":
+            raise self.unexpected(token, "expected 'and', 'or' or the end of the guard")
+        return parsed.node
+
+    def check_depth(self, depth: int, offset: int) -> None:
+        if depth > MAX_GUARD_DEPTH:
+            raise self.fail(
+                "E306",
+                f"guard is nested too deeply (more than {MAX_GUARD_DEPTH} levels)",
+                offset,
+                "simplify it, or split it over several transitions",
+            )
+
+    def or_expr(self, enclosing: int) -> _Parsed:
+        return self.chain("or", enclosing)
+
+    def chain(self, op: Literal["and", "or"], enclosing: int) -> _Parsed:
+        operand = self.and_expr if op == "or" else self.not_expr
+        parts = [operand(enclosing)]
+        while self.at_keyword(op):
+            self.advance()
+            parts.append(operand(enclosing))
+        if len(parts) == 1:
+            return parts[0]
+        start, end = parts[0].start, parts[-1].end
+        depth = 1 + max(p.depth for p in parts)
+        self.check_depth(depth, start)
+        node = BoolOp(op, tuple(p.node for p in parts), Span(start, end))
+        return _Parsed(node, start, end, depth)
+
+    def and_expr(self, enclosing: int) -> _Parsed:
+        return self.chain("and", enclosing)
+
+    def not_expr(self, enclosing: int) -> _Parsed:
+        # Iterative over a run of 'not's, so only parentheses recurse.
+        nots: list[_Token] = []
+        while self.at_keyword("not"):
+            token = self.advance()
+            nots.append(token)
+            self.check_depth(enclosing + len(nots), token.start)
+        parsed = self.atom(enclosing + len(nots))
+        for token in reversed(nots):
+            depth = parsed.depth + 1
+            self.check_depth(depth, token.start)
+            parsed = _Parsed(
+                Not(parsed.node, Span(token.start, parsed.end)), token.start, parsed.end, depth
+            )
+        return parsed
+
+    def atom(self, enclosing: int) -> _Parsed:
+        token = self.peek()
+        if token.kind == "(":
+            self.advance()
+            self.check_depth(enclosing + 1, token.start)
+            inner = self.or_expr(enclosing + 1)
+            close = self.peek()
+            if close.kind == "end" and close.problem is None:
+                raise self.fail(
+                    "E301",
+                    "missing ')'",
+                    close.start,
+                    f"the '(' at col {token.start + 1} is never closed",
+                )
+            if close.kind != ")":
+                raise self.unexpected(close, "expected 'and', 'or' or ')'")
+            self.advance()
+            depth = inner.depth + 1
+            self.check_depth(depth, token.start)
+            return _Parsed(inner.node, token.start, close.end, depth)
+        if token.kind == "word" and token.text in ("true", "false"):
+            self.advance()
+            node: Guard = Const(token.text == "true", Span(token.start, token.end))
+            return _Parsed(node, token.start, token.end, 0)
+        if token.kind == "word" and token.text == "after":
+            self.advance()
+            return self.duration(token)
+        if token.kind == "word" and token.text not in KEYWORDS:
+            self.advance()
+            if self.peek().kind in ("==", "!="):
+                return self.compare(token)
+            return _Parsed(
+                Name(token.text, Span(token.start, token.end)), token.start, token.end, 0
+            )
+        if token.kind in ("==", "!="):
+            raise self.fail(
+                "E301",
+                f"unexpected '{token.text}'",
+                token.start,
+                f"write an input or random source name before '{token.text}'",
+            )
+        raise self.unexpected(token, "expected a condition: a name, 'after …', 'true' or 'false'")
+
+    def duration(self, after: _Token) -> _Parsed:
+        token = self.peek()
+        if token.kind not in ("int", "number"):
+            raise self.unexpected(token, "expected a duration after 'after', e.g. 'after 500ms'")
+        self.advance()
+        lexeme, end = token.text, token.end
+        following = self.peek()
+        if (
+            token.kind == "int"
+            and following.kind == "word"
+            and following.text.lower() in _UNIT_ALIASES
+        ):
+            # 'after 3 s': read the unit too, so the hint can say 'write 3s'.
+            self.advance()
+            lexeme, end = self.text[token.start : following.end], following.end
+        result = _read_duration(lexeme)
+        if isinstance(result, tuple):
+            message, hint = result
+            raise self.fail("E307", message, token.start, hint)
+        node = After(result, Span(after.start, end))
+        return _Parsed(node, after.start, end, 0)
+
+    def compare(self, name: _Token) -> _Parsed:
+        op_token = self.advance()
+        op: Literal["==", "!="] = "==" if op_token.kind == "==" else "!="
+        token = self.peek()
+        value: LiteralValue
+        if token.kind == "int":
+            value = int(token.text)
+        elif token.kind == "word" and token.text in ("true", "false"):
+            value = token.text == "true"
+        elif token.kind == "word" and token.text not in KEYWORDS:
+            value = token.text
+        elif token.kind == "number":
+            raise self.fail(
+                "E301",
+                f"unexpected {_show_text(token.text)}",
+                token.start,
+                "a value is true, false, a whole number or a name",
+            )
+        else:
+            raise self.unexpected(token, f"expected a value after '{op}'")
+        self.advance()
+        node = Compare(
+            name.text,
+            op,
+            value,
+            Span(name.start, token.end),
+            Span(name.start, name.end),
+            Span(token.start, token.end),
+        )
+        return _Parsed(node, name.start, token.end, 0)

@@ -1,0 +1,66 @@
+"""Guard AST → canonical guard text, for diagram labels, messages and round-trip tests.
+
+The canonical form has single spaces, lower-case keywords, and only the parentheses that the
+structure needs; ``parse_guard(to_text(g))`` gives ``g`` back (spans aside), and for canonical
+text every node's span covers exactly ``to_text(node)``.
+
+Imports only :mod:`fsm_engine.expr.ast`; never the model, the loader or the interpreter.
+"""
+
+from __future__ import annotations
+
+from fsm_engine.expr.ast import After, BoolOp, Compare, Const, Guard, LiteralValue, Name, Not
+
+__all__ = ["duration_text", "to_text", "value_text"]
+
+
+def duration_text(ms: int) -> str:
+    """Canonical text of a duration: ``3s`` for whole seconds, ``500ms`` below, else ``1.25s``."""
+    if ms % 1000 == 0:
+        return f"{ms // 1000}s"
+    if ms < 1000:
+        return f"{ms}ms"
+    seconds, rest = divmod(ms, 1000)
+    return f"{seconds}.{rest:03d}".rstrip("0") + "s"
+
+
+def value_text(value: LiteralValue) -> str:
+    """A value as written in a guard: ``true``, ``-1``, ``Stop``."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return str(value)
+
+
+def to_text(guard: Guard) -> str:
+    """The canonical text of ``guard``.
+
+    Recursive; fine for any guard from :func:`~fsm_engine.expr.parser.parse_guard`, whose
+    nesting is bounded.
+    """
+    if isinstance(guard, After):
+        return f"after {duration_text(guard.ms)}"
+    if isinstance(guard, Const):
+        return value_text(guard.value)
+    if isinstance(guard, Name):
+        return guard.name
+    if isinstance(guard, Compare):
+        return f"{guard.name} {guard.op} {value_text(guard.value)}"
+    if isinstance(guard, Not):
+        return f"not {_operand(guard.operand, None)}"
+    if isinstance(guard, BoolOp):
+        if not guard.operands:
+            # Never parsed, but hand-built ASTs may have one: render the identity it means.
+            return "true" if guard.op == "and" else "false"
+        return f" {guard.op} ".join(_operand(op, guard.op) for op in guard.operands)
+    raise TypeError(f"not a guard node: {guard!r}")
+
+
+def _operand(node: Guard, parent_op: str | None) -> str:
+    # Under 'not' any and/or needs parentheses; under 'and' an 'or' needs them for precedence
+    # and an 'and' because the parser flattens unparenthesised chains; under 'or' only 'or'.
+    text = to_text(node)
+    if not isinstance(node, BoolOp) or len(node.operands) < 2:
+        return text
+    if parent_op is None or parent_op == "and" or node.op == "or":
+        return f"({text})"
+    return text

@@ -1,0 +1,94 @@
+"""Hypothesis strategies and helpers shared by the guard-language tests."""
+
+from __future__ import annotations
+
+from hypothesis import strategies as st
+
+from fsm_engine.expr.ast import (
+    After,
+    BoolOp,
+    Compare,
+    Const,
+    Guard,
+    LiteralValue,
+    Name,
+    Not,
+    Span,
+    children,
+)
+from fsm_engine.expr.parser import KEYWORDS
+
+NO_SPAN = Span(0, 0)
+
+identifiers = st.one_of(
+    st.from_regex(r"[A-Za-z_][A-Za-z0-9_]{0,8}", fullmatch=True),
+    st.sampled_from(["état", "Δt", "датчик", "センサー", "Turn_left", "TRUE", "And", "_"]),
+).filter(lambda s: s not in KEYWORDS)
+
+values: st.SearchStrategy[LiteralValue] = st.one_of(
+    st.booleans(), st.integers(-(10**12), 10**12), identifiers
+)
+
+
+def _leaves(
+    names: st.SearchStrategy[str], vals: st.SearchStrategy[LiteralValue]
+) -> st.SearchStrategy[Guard]:
+    return st.one_of(
+        st.builds(After, st.integers(0, 10**9), st.just(NO_SPAN)),
+        st.builds(Const, st.booleans(), st.just(NO_SPAN)),
+        st.builds(Name, names, st.just(NO_SPAN)),
+        st.builds(
+            Compare,
+            names,
+            st.sampled_from(["==", "!="]),
+            vals,
+            st.just(NO_SPAN),
+            st.just(NO_SPAN),
+            st.just(NO_SPAN),
+        ),
+    )
+
+
+def depth(node: Guard) -> int:
+    """AST nesting: 0 for a leaf, +1 for each Not / BoolOp."""
+    kids = children(node)
+    return 1 + max(depth(k) for k in kids) if kids else 0
+
+
+def guards(
+    names: st.SearchStrategy[str] = identifiers,
+    vals: st.SearchStrategy[LiteralValue] = values,
+    max_leaves: int = 10,
+) -> st.SearchStrategy[Guard]:
+    """Random guard ASTs (spans zeroed) that the parser can represent: BoolOps of 2+ operands."""
+
+    def extend(inner: st.SearchStrategy[Guard]) -> st.SearchStrategy[Guard]:
+        return st.one_of(
+            st.builds(Not, inner, st.just(NO_SPAN)),
+            st.builds(
+                BoolOp,
+                st.sampled_from(["and", "or"]),
+                st.lists(inner, min_size=2, max_size=4).map(tuple),
+                st.just(NO_SPAN),
+            ),
+        )
+
+    return st.recursive(_leaves(names, vals), extend, max_leaves=max_leaves).filter(
+        lambda g: depth(g) <= 12
+    )
+
+
+def shape(node: Guard) -> object:
+    """The guard as nested tuples without spans, for structural comparison."""
+    if isinstance(node, After):
+        return ("after", node.ms)
+    if isinstance(node, Const):
+        return ("const", node.value)
+    if isinstance(node, Name):
+        return ("name", node.name)
+    if isinstance(node, Compare):
+        # type() keeps 1 and True apart, which plain tuple equality would not.
+        return ("compare", node.name, node.op, type(node.value).__name__, node.value)
+    if isinstance(node, Not):
+        return ("not", shape(node.operand))
+    return (node.op, tuple(shape(op) for op in node.operands))
