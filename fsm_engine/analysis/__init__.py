@@ -1,0 +1,116 @@
+"""Exact analysis of a machine: reachability, dead transitions, traps, nondeterminism, stalls.
+
+:func:`analyse` explores the machine's configuration graph with the RNG enabled and disabled
+(see :mod:`.explore`), runs the checks of :mod:`.findings` for the mode asked, and returns a
+:class:`Report`. Imports the model and the guard evaluator; never the loader, the interpreter
+or the CLI (the CLI and the tests replay witnesses through the interpreter).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from ..errors import Severity
+from ..model import Machine, Transition
+from .explore import Configuration, Exploration, Mode, configuration_of, explore
+from .findings import Finding, dead_transitions, find_all, nondeterminism
+from .witness import Witness, build_witness
+
+__all__ = [
+    "Configuration",
+    "Finding",
+    "Mode",
+    "Report",
+    "Witness",
+    "analyse",
+    "configuration_of",
+]
+
+
+@dataclass(frozen=True)
+class Report:
+    """What :func:`analyse` found.
+
+    Attributes:
+        mode: the RNG mode checked.
+        reachable: reachable states, in declared order (in ``mode``).
+        unreachable: the other states, in declared order.
+        configurations: every reachable configuration (in ``mode``).
+        dead: transitions that never fire (in ``mode``), in file order.
+        deterministic: per mode (``"disabled"``, ``"enabled"``), whether no two transitions of
+            a state ever hold at once.
+        witnesses: per reachable state, a shortest run that reaches it.
+        findings: every finding, in file order.
+    """
+
+    machine: Machine
+    mode: Mode
+    reachable: tuple[str, ...]
+    unreachable: tuple[str, ...]
+    configurations: frozenset[Configuration]
+    dead: tuple[Transition, ...]
+    deterministic: dict[str, bool]
+    witnesses: dict[str, Witness]
+    findings: tuple[Finding, ...]
+
+    @property
+    def has_errors(self) -> bool:
+        """Whether any finding is an error."""
+        return any(f.severity is Severity.ERROR for f in self.findings)
+
+    def to_json(self) -> dict[str, Any]:
+        """The JSON shape of ``fsm-engine check --format json``."""
+        return {
+            "machine": self.machine.name,
+            "file": self.machine.source,
+            "rng": self.mode,
+            "states": {"reachable": list(self.reachable), "unreachable": list(self.unreachable)},
+            "transitions": {"dead": [_transition_json(t) for t in self.dead]},
+            "deterministic": {"rng_disabled": self.deterministic["disabled"],
+                              "rng_enabled": self.deterministic["enabled"]},
+            "findings": [f.to_json() for f in self.findings],
+            "witnesses": {state: w.to_json() for state, w in self.witnesses.items()},
+        }
+
+
+def _transition_json(transition: Transition) -> dict[str, Any]:
+    return {"index": transition.index, "from": transition.source, "to": transition.target,
+            "guard": transition.guard_text}
+
+
+def analyse(machine: Machine, rng: Mode = "enabled") -> Report:
+    """Explore every configuration of ``machine`` and check it.
+
+    Args:
+        machine: a loaded machine.
+        rng: ``"enabled"`` (every random value possible) or ``"disabled"`` (each random
+            source fixed to its disabled value).
+
+    Returns:
+        The report for that mode; ``deterministic`` covers both modes.
+    """
+    if rng not in ("enabled", "disabled"):
+        raise ValueError(f"rng must be 'enabled' or 'disabled', not {rng!r}")
+    enabled = explore(machine, "enabled")
+    disabled = explore(machine, "disabled")
+    checked = enabled if rng == "enabled" else disabled
+    reachable = checked.reachable_states
+    return Report(
+        machine=machine,
+        mode=rng,
+        reachable=tuple(s for s in machine.state_names if s in reachable),
+        unreachable=tuple(s for s in machine.state_names if s not in reachable),
+        configurations=frozenset(checked.parents),
+        dead=tuple(dead_transitions(checked)),
+        deterministic={"enabled": not nondeterminism(enabled),
+                       "disabled": not nondeterminism(disabled)},
+        witnesses=_state_witnesses(checked),
+        findings=tuple(find_all(checked, enabled, disabled)),
+    )
+
+
+def _state_witnesses(exploration: Exploration) -> dict[str, Witness]:
+    machine = exploration.machine
+    return {state: build_witness(exploration, exploration.entries[state])
+            for state in machine.state_names if state in exploration.entries}

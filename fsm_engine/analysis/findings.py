@@ -1,0 +1,311 @@
+"""The checks: what the configuration graphs say about a machine, as findings with codes.
+
+Codes are stable and documented in docs/analysis.md: E4xx errors, W4xx warnings, I4xx info.
+Reachability-type problems (E401–E403) are judged with the RNG enabled, where every random
+value is possible; with ``--rng disabled`` what is lost only because the RNG is disabled is
+info (I401–I403). Imports the model, :mod:`.explore` and :mod:`.witness`; never the CLI.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+from typing import Any
+
+from ..errors import Location, Severity
+from ..expr.ast import After, Const, referenced_names, walk
+from ..model import Machine, Transition
+from .explore import Assignment, Configuration, Exploration
+from .graph import bottom_components
+from .witness import Witness, build_witness
+
+__all__ = ["Finding", "dead_transitions", "find_all", "nondeterminism"]
+
+ERROR, WARNING, INFO = Severity.ERROR, Severity.WARNING, Severity.INFO
+
+
+@dataclass(frozen=True, slots=True)
+class Finding:
+    """One result of the analysis.
+
+    Attributes:
+        code: stable code, e.g. ``E401``.
+        location: where in the YAML file the finding points.
+        witness: a run that shows it, when there is one.
+    """
+
+    severity: Severity
+    code: str
+    message: str
+    location: Location
+    witness: Witness | None = None
+
+    def to_json(self) -> dict[str, Any]:
+        """A JSON-ready dictionary."""
+        where = self.location
+        return {
+            "severity": self.severity.value,
+            "code": self.code,
+            "message": self.message,
+            "location": {"file": where.file, "line": where.line, "col": where.col,
+                         "path": where.json_path},
+            "witness": None if self.witness is None else self.witness.to_json(),
+        }
+
+
+def find_all(checked: Exploration, enabled: Exploration, disabled: Exploration) -> list[Finding]:
+    """Every finding for the mode of ``checked``, in file order."""
+    found = [
+        *_reachability(checked, enabled, disabled),
+        *_dead(checked, enabled, disabled),
+        *_traps(checked, enabled, disabled),
+        *_nondeterminism(checked, enabled),
+        *_sink_sets(checked),
+        *_may_stall(checked),
+        *_always_true(checked),
+        *_declarations(checked.machine),
+    ]
+    return sorted(found, key=lambda f: (f.location.line or 0, f.location.col or 0, f.code))
+
+
+def _where(machine: Machine, location: Location | None) -> Location:
+    return location if location is not None else Location(machine.source)
+
+
+def _mode_note(checked: Exploration) -> str:
+    return f"(rng {checked.mode})"
+
+
+def _entry(exploration: Exploration, state: str) -> Configuration:
+    return exploration.entries[state]
+
+
+def _reachability(checked: Exploration, enabled: Exploration,
+                  disabled: Exploration) -> Iterator[Finding]:
+    machine = checked.machine
+    for state in machine.states:
+        where = _where(machine, state.location)
+        if state.name not in enabled.reachable_states:
+            yield Finding(ERROR, "E401", f"state '{state.name}' is unreachable: no input "
+                          "sequence and no random values lead to it", where)
+        elif checked.mode == "disabled" and state.name not in disabled.reachable_states:
+            yield Finding(INFO, "I401", f"state '{state.name}' is reachable only with the RNG "
+                          "enabled; a test with the RNG disabled never gets there", where,
+                          build_witness(enabled, _entry(enabled, state.name)))
+
+
+def fired_indexes(exploration: Exploration) -> set[int]:
+    """Indexes of every transition that fires at some reachable configuration."""
+    fired: set[int] = set()
+    for state, classes in exploration.tried.items():
+        table = exploration.tables[state]
+        for time_class in classes:
+            fired.update(table.transitions[p].index
+                         for p in table.successors(time_class) if p is not None)
+    return fired
+
+
+def dead_transitions(exploration: Exploration) -> list[Transition]:
+    """Transitions that fire at no reachable configuration, in file order."""
+    fired = fired_indexes(exploration)
+    return [t for t in exploration.machine.transitions if t.index not in fired]
+
+
+def _tried_false(exploration: Exploration,
+                 transition: Transition) -> tuple[Configuration, Assignment] | None:
+    """The shallowest configuration and assignment where ``transition`` is evaluated."""
+    table = exploration.tables[transition.source]
+    position = table.transitions.index(transition)
+    best: tuple[Configuration, Assignment] | None = None
+    for time_class, config in exploration.tried.get(transition.source, {}).items():
+        for assignment in table.assignments(time_class):
+            if assignment.fired is None or assignment.fired > position:
+                if best is None or exploration.depth[config] < exploration.depth[best[0]]:
+                    best = (config, assignment)
+                break
+    return best
+
+
+def _dead(checked: Exploration, enabled: Exploration,
+          disabled: Exploration) -> Iterator[Finding]:
+    machine = checked.machine
+    dead_enabled = {t.index for t in dead_transitions(enabled)}
+    dead_checked = {t.index for t in dead_transitions(checked)}
+    for transition in machine.transitions:
+        if transition.index not in dead_checked:
+            continue
+        error = transition.index in dead_enabled
+        code, severity = ("E402", ERROR) if error else ("I402", INFO)
+        tried = _tried_false(checked, transition)
+        if transition.source not in checked.reachable_states:
+            why = f"its state '{transition.source}' is unreachable"
+        elif tried is None:
+            why = f"an earlier transition of '{transition.source}' always fires first"
+        else:
+            why = "its guard is false wherever it is evaluated"
+        if not error:
+            why += " with the RNG disabled; it can fire with the RNG enabled"
+        witness = None if tried is None else build_witness(checked, *tried)
+        yield Finding(severity, code, f"transition {transition.label} [{transition.guard_text}] "
+                      f"never fires: {why}", _where(machine, transition.location), witness)
+
+
+def _leaves(exploration: Exploration, state: str) -> bool:
+    return state in exploration.leaving
+
+
+def _traps(checked: Exploration, enabled: Exploration,
+           disabled: Exploration) -> Iterator[Finding]:
+    machine = checked.machine
+    for state in machine.states:
+        name, where = state.name, _where(machine, state.location)
+        if name in enabled.reachable_states and not _leaves(enabled, name):
+            yield Finding(ERROR, "E403", f"state '{name}' is a trap: once entered, no "
+                          "transition ever leaves it", where,
+                          build_witness(enabled, _entry(enabled, name)))
+        elif (checked.mode == "disabled" and name in disabled.reachable_states
+              and not _leaves(disabled, name)):
+            yield Finding(INFO, "I403", f"state '{name}' is a trap with the RNG disabled: no "
+                          "transition leaves it unless random values vary", where,
+                          build_witness(disabled, _entry(disabled, name)))
+
+
+def nondeterminism(exploration: Exploration) -> list[tuple[Transition, Transition, Witness]]:
+    """Each pair of transitions that can hold at once, with a shortest witness, in file order."""
+    found: dict[tuple[int, int], tuple[int, Transition, Transition, Configuration, Assignment]] = {}
+    for state, classes in exploration.tried.items():
+        table = exploration.tables[state]
+        for time_class, config in classes.items():
+            depth = exploration.depth[config]
+            for assignment in table.assignments(time_class):
+                enabled = assignment.enabled
+                for i, first in enumerate(enabled):
+                    for second in enabled[i + 1:]:
+                        a, b = table.transitions[first], table.transitions[second]
+                        key = (a.index, b.index)
+                        if key not in found or depth < found[key][0]:
+                            found[key] = (depth, a, b, config, assignment)
+    return [(a, b, build_witness(exploration, config, assignment))
+            for _, a, b, config, assignment in (found[key] for key in sorted(found))]
+
+
+def _values_text(assignment: tuple[tuple[str, object], ...]) -> str:
+    shown = [f"{name}={str(value).lower() if isinstance(value, bool) else value}"
+             for name, value in assignment]
+    return ", ".join(shown) if shown else "any inputs"
+
+
+def _nondeterminism(checked: Exploration, enabled: Exploration) -> Iterator[Finding]:
+    machine = checked.machine
+    pairs = nondeterminism(checked)
+    seen = {(a.index, b.index) for a, b, _ in pairs}
+    extra = [] if checked.mode == "enabled" else [
+        p for p in nondeterminism(enabled) if (p[0].index, p[1].index) not in seen]
+    for code, severity, items, note in (("E404", ERROR, pairs, _mode_note(checked)),
+                                        ("I404", INFO, extra, "(only with the RNG enabled)")):
+        for a, b, witness in items:
+            values = _values_text(witness.final or ())
+            yield Finding(severity, code, f"nondeterministic {note}: {a.label} [{a.guard_text}] "
+                          f"and {b.label} [{b.guard_text}] both hold when {values}; only the "
+                          "declared order decides", _where(machine, b.location), witness)
+
+
+def _sink_sets(checked: Exploration) -> Iterator[Finding]:
+    machine = checked.machine
+    graph = _state_graph(checked)
+    components = bottom_components(graph)
+    cyclic = {s for comp in components.all for s in comp if len(comp) > 1 or s in graph[s]}
+    for component in components.bottom:
+        if len(component) < 2:
+            continue  # a single state that is never left is a trap (E403)
+        lost = sorted(cyclic - set(component))
+        if not lost:
+            continue
+        first = min(component, key=machine.state_names.index)
+        names = ", ".join(sorted(component, key=machine.state_names.index))
+        yield Finding(WARNING, "W405", f"states {{{names}}} form a sink set {_mode_note(checked)}: "
+                      f"once entered, {', '.join(repr(s) for s in lost)} can never be reached "
+                      "again", _where(machine, machine.state(first).location),
+                      build_witness(checked, _entry(checked, first)))
+
+
+def _state_graph(exploration: Exploration) -> dict[str, set[str]]:
+    graph: dict[str, set[str]] = {s: set() for s in exploration.reachable_states}
+    for config, out in exploration.edges.items():
+        for successor, assignment in out.items():
+            if successor.state != config.state or (assignment.fired is not None):
+                graph[config.state].add(successor.state)
+    return graph
+
+
+def _may_stall(checked: Exploration) -> Iterator[Finding]:
+    machine = checked.machine
+    stays: dict[str, dict[Configuration, dict[Configuration, Assignment]]] = {}
+    for config, out in checked.edges.items():
+        stays.setdefault(config.state, {})[config] = {
+            c: a for c, a in out.items() if c.state == config.state}
+    for state, nodes in stays.items():
+        if not _leaves(checked, state):
+            continue  # a trap, reported as E403
+        forever = _forever(nodes)
+        if not forever:
+            continue
+        config = max(forever, key=lambda c: c.ticks)
+        assignment = next(a for c, a in nodes[config].items() if c in forever)
+        values = _values_text((*assignment.inputs, *assignment.randoms))
+        yield Finding(WARNING, "W406", f"the machine may stay in '{state}' forever "
+                      f"{_mode_note(checked)}: while {values}, no transition leaves it",
+                      _where(machine, machine.state(state).location),
+                      build_witness(checked, config, assignment))
+
+
+def _forever(nodes: dict[Configuration, dict[Configuration, Assignment]]) -> set[Configuration]:
+    """Configurations from which the machine can stay in the state for ever."""
+    alive = set(nodes)
+    changed = True
+    while changed:
+        changed = False
+        for config in list(alive):
+            if not any(c in alive for c in nodes[config]):
+                alive.discard(config)
+                changed = True
+    return alive
+
+
+def _always_true(checked: Exploration) -> Iterator[Finding]:
+    machine = checked.machine
+    for state, classes in checked.tried.items():
+        table = checked.tables[state]
+        for position, transition in enumerate(table.transitions):
+            results = [a.results[position] for c in classes for a in table.assignments(c)
+                       if a.fired is None or a.fired >= position]
+            if results and all(results) and transition.guard != Const(True, transition.guard.span):
+                yield Finding(WARNING, "W407", f"the guard of {transition.label} "
+                              f"[{transition.guard_text}] holds wherever it is evaluated "
+                              f"{_mode_note(checked)}: it could be written 'true'",
+                              _where(machine, transition.guard_location or transition.location))
+
+
+def _declarations(machine: Machine) -> Iterator[Finding]:
+    used_names = {name for t in machine.transitions for name in referenced_names(t.guard)}
+    for transition in machine.transitions:
+        for node in walk(transition.guard):
+            if isinstance(node, After) and node.ms % machine.tick_ms:
+                yield Finding(WARNING, "W408", f"'after {node.ms}ms' in {transition.label} is not "
+                              f"a multiple of the tick ({machine.tick_ms}ms): it holds from "
+                              f"{-(-node.ms // machine.tick_ms) * machine.tick_ms}ms",
+                              _where(machine, transition.guard_location or transition.location))
+    for item in machine.inputs:
+        if item.name not in used_names:
+            yield Finding(WARNING, "W409", f"input '{item.name}' is never read by a guard",
+                          _where(machine, item.location))
+    for source in machine.random_sources:
+        if source.name not in used_names:
+            yield Finding(WARNING, "W410", f"random source '{source.name}' is never read by a "
+                          "guard", _where(machine, source.location))
+    used_values = {(o, v) for s in machine.states for o, v in s.outputs.items()}
+    for output in machine.outputs:
+        for value in output.values:
+            if (output.name, value) not in used_values:
+                yield Finding(WARNING, "W411", f"output value {output.name}={value} is never "
+                              "driven by any state", _where(machine, output.location))
