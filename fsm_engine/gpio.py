@@ -1,0 +1,127 @@
+"""gpiozero adapter: input and output providers for the pins a wiring file names.
+
+gpiozero (the optional extra ``fsm-engine[gpio]``) is imported only when devices are opened,
+so the rest of fsm-engine works without it. Inputs read the raw pin level (0 low, 1 high) of a
+``DigitalInputDevice``; the machine's ``encoding`` says what a level means (an FC-51 IR module
+reads 0 when it sees something). Outputs call ``forward()`` / ``backward()`` / ``stop()`` on a
+``Motor``, or ``on()`` / ``off()`` on a ``DigitalOutputDevice``, as the wiring's actions say.
+Never imports the interpreter or the CLI.
+"""
+
+from __future__ import annotations
+
+import functools
+import importlib
+from collections.abc import Callable, Mapping
+from types import ModuleType
+from typing import Any
+
+from .errors import Diagnostic, Location, ScriptError
+from .model import RawValue
+from .wiring import DigitalOutputWiring, MotorWiring, Wiring
+
+__all__ = ["GpioInputs", "GpioOutputs", "import_gpiozero"]
+
+
+def import_gpiozero() -> ModuleType:
+    """The ``gpiozero`` module.
+
+    Raises:
+        ScriptError: it is not installed, with the command that installs it.
+    """
+    try:
+        return importlib.import_module("gpiozero")
+    except ImportError as exc:
+        raise ScriptError([Diagnostic("E610", "--wiring needs gpiozero, which is not installed",
+                                      Location("--wiring"),
+                                      hint="pip install 'fsm-engine[gpio]'")]) from exc
+
+
+def _opened(wiring: Wiring, name: str, make: Callable[[], Any]) -> Any:
+    try:
+        return make()
+    except Exception as exc:  # gpiozero raises its own tree, plus ValueError/OSError
+        raise ScriptError([Diagnostic("E611", f"cannot open the pins of {name}: {exc}",
+                                      Location(wiring.source),
+                                      hint="check the pin numbers and that no other program "
+                                      "uses them")]) from exc
+
+
+class GpioInputs:
+    """Input provider: the level of each wired input pin.
+
+    Args:
+        wiring: the checked wiring.
+        pin_factory: a gpiozero pin factory (``MockFactory()`` in tests); gpiozero's default
+            otherwise.
+    """
+
+    def __init__(self, wiring: Wiring, pin_factory: Any = None) -> None:
+        gpiozero = import_gpiozero()
+        self._devices: dict[str, Any] = {}
+        try:
+            for item in wiring.inputs:
+                self._devices[item.name] = _opened(
+                    wiring, item.name, functools.partial(
+                        gpiozero.DigitalInputDevice, item.pin, pull_up=item.pull_up,
+                        pin_factory=pin_factory))
+        except ScriptError:
+            self.close()
+            raise
+
+    def read(self, time_ms: int) -> Mapping[str, RawValue]:
+        """``{input: 0 or 1}``: the raw level of each pin now."""
+        return {name: int(device.pin.state) for name, device in self._devices.items()}
+
+    def close(self) -> None:
+        """Release the pins."""
+        for device in self._devices.values():
+            device.close()
+        self._devices.clear()
+
+
+class GpioOutputs:
+    """Output provider: drives each wired output's device as its actions say.
+
+    Args:
+        wiring: the checked wiring.
+        pin_factory: a gpiozero pin factory, as for :class:`GpioInputs`.
+    """
+
+    def __init__(self, wiring: Wiring, pin_factory: Any = None) -> None:
+        gpiozero = import_gpiozero()
+        self._devices: dict[str, tuple[Any, Mapping[str, str], float | None]] = {}
+        try:
+            for item in wiring.outputs:
+                self._devices[item.name] = self._open(gpiozero, wiring, item, pin_factory)
+        except ScriptError:
+            self.close()
+            raise
+
+    @staticmethod
+    def _open(gpiozero: ModuleType, wiring: Wiring, item: MotorWiring | DigitalOutputWiring,
+              pin_factory: Any) -> tuple[Any, Mapping[str, str], float | None]:
+        if isinstance(item, MotorWiring):
+            device = _opened(wiring, item.name, functools.partial(
+                gpiozero.Motor, item.forward_pin, item.backward_pin, pwm=item.pwm,
+                pin_factory=pin_factory))
+            return device, item.actions, item.speed
+        device = _opened(wiring, item.name, functools.partial(
+            gpiozero.DigitalOutputDevice, item.pin, pin_factory=pin_factory))
+        return device, item.actions, None
+
+    def write(self, outputs: Mapping[str, str]) -> None:
+        """Call each device's method for its output's value (``Motor.forward(speed)`` …)."""
+        for name, (device, actions, speed) in self._devices.items():
+            # The schema limits actions to forward/backward/stop/on/off: gpiozero's method names.
+            method = getattr(device, actions[outputs[name]])
+            if speed is not None and actions[outputs[name]] != "stop":
+                method(speed)
+            else:
+                method()
+
+    def close(self) -> None:
+        """Release the pins (a Motor's pins go low)."""
+        for device, _, _ in self._devices.values():
+            device.close()
+        self._devices.clear()

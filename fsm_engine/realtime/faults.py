@@ -1,0 +1,133 @@
+"""Faults of a real-time run, the fail-safe policy, and input reads bounded by a deadline.
+
+A read that hangs cannot be killed in Python: :class:`DeadlineReader` runs reads on one daemon
+worker thread, gives up on a read after the deadline (a fault) and abandons it; while it is still
+hanging every later tick is a fault too, and its late answer is thrown away. Imports only the
+model and the provider Protocols.
+"""
+
+from __future__ import annotations
+
+import queue
+import threading
+from collections.abc import Mapping
+from dataclasses import dataclass
+from enum import Enum
+
+from ..model import RawValue
+from ..providers.base import InputProvider
+
+__all__ = ["DeadlineReader", "Fault", "FaultKind", "Policy", "ReadTimeoutError"]
+
+
+class FaultKind(str, Enum):
+    """What went wrong at a tick."""
+
+    INPUT_ERROR = "input-error"
+    """The input provider raised."""
+    INPUT_DOMAIN = "input-domain"
+    """The input provider returned something outside the declared raw domain (or no mapping)."""
+    INPUT_TIMEOUT = "input-timeout"
+    """The input provider did not answer within the deadline."""
+    RANDOM_ERROR = "random-error"
+    """The random provider raised or returned a value outside the source's values."""
+    OVERRUN = "overrun"
+    """The tick's outputs were ready later after its deadline than the overrun bound allows."""
+    OUTPUT_ERROR = "output-error"
+    """An actuator raised while being written; the run always stops."""
+
+
+class Policy(str, Enum):
+    """What the runner does after a fault (it always drives the safe outputs first)."""
+
+    STOP = "stop"
+    """End the run."""
+    HOLD_SAFE = "hold-safe"
+    """Keep ticking with the safe outputs until N ticks in a row are sane, then resume."""
+
+
+@dataclass(frozen=True, slots=True)
+class Fault:
+    """One fault: the runner tick it happened at, its kind and what happened."""
+
+    tick: int
+    kind: FaultKind
+    message: str
+
+    def __str__(self) -> str:
+        return f"tick {self.tick}: {self.kind.value}: {self.message}"
+
+    def record(self) -> dict[str, object]:
+        """The fault as a JSON-ready dict for traces."""
+        return {"tick": self.tick, "kind": self.kind.value, "message": self.message}
+
+
+class ReadTimeoutError(Exception):
+    """The input provider did not answer within the deadline."""
+
+
+_Result = tuple[int, Mapping[str, RawValue] | None, BaseException | None]
+
+
+class DeadlineReader:
+    """Reads an input provider on a worker thread, waiting at most ``deadline_s`` for each read.
+
+    Args:
+        provider: the input provider to read.
+        deadline_s: seconds to wait for an answer.
+    """
+
+    def __init__(self, provider: InputProvider, deadline_s: float) -> None:
+        self._provider = provider
+        self._deadline_s = deadline_s
+        self._requests: queue.SimpleQueue[tuple[int, int] | None] = queue.SimpleQueue()
+        self._results: queue.SimpleQueue[_Result] = queue.SimpleQueue()
+        self._sequence = 0
+        self._hanging: int | None = None
+        # A daemon: a read that never returns must not keep the process alive at exit.
+        self._thread = threading.Thread(target=self._work, name="fsm-engine-inputs", daemon=True)
+        self._thread.start()
+
+    def _work(self) -> None:
+        while (request := self._requests.get()) is not None:
+            sequence, time_ms = request
+            try:
+                self._results.put((sequence, self._provider.read(time_ms), None))
+            except BaseException as exc:  # handed to the runner, which reports it
+                self._results.put((sequence, None, exc))
+
+    def _still_hanging(self) -> bool:
+        while self._hanging is not None:
+            try:
+                sequence, _, _ = self._results.get_nowait()
+            except queue.Empty:
+                return True
+            if sequence == self._hanging:
+                self._hanging = None  # it answered at last; the answer is stale, dropped
+        return False
+
+    def read(self, time_ms: int) -> Mapping[str, RawValue]:
+        """What the provider returns for ``time_ms``.
+
+        Raises:
+            ReadTimeoutError: no answer within the deadline, or an earlier read is still hanging.
+            Exception: whatever the provider raised.
+        """
+        if self._still_hanging():
+            raise ReadTimeoutError(f"an earlier read (request {self._hanging}) is still hanging")
+        self._sequence += 1
+        self._requests.put((self._sequence, time_ms))
+        try:
+            _, got, error = self._results.get(timeout=self._deadline_s)
+        except queue.Empty:
+            self._hanging = self._sequence
+            raise ReadTimeoutError(f"no answer within {self._deadline_s * 1000:g} ms; "
+                              "the read is abandoned") from None
+        # One request is in flight at a time, so ``sequence`` is ours.
+        if error is not None:
+            raise error
+        return got if got is not None else {}
+
+    def close(self) -> None:
+        """Let the worker end once its current read (if any) returns."""
+        self._requests.put(None)

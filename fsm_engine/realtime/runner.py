@@ -1,0 +1,336 @@
+"""The real-time runner: ticks a machine against the monotonic clock and drives actuators.
+
+Deadlines are absolute (tick k is due at start + k x period), so lateness never accumulates; a
+tick that is late runs at once and the ones after it are still due on the original grid. The
+runner reads the inputs itself (bounded by a deadline), hands what it read to the interpreter,
+and writes the interpreter's outputs — or the machine's safe outputs after a fault — to every
+output provider. The interpreter's semantics are untouched (``docs/semantics.md``).
+
+Imports the interpreter, the model and the providers; never the loader, the CLI or gpiozero.
+"""
+
+from __future__ import annotations
+
+import signal
+import threading
+import time
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass
+from types import FrameType, MappingProxyType
+from typing import Protocol
+
+from ..errors import ProviderError
+from ..interpreter import Interpreter, Snapshot
+from ..model import Machine, RawValue
+from ..providers.base import (
+    InputProvider,
+    InputsLike,
+    OutputProvider,
+    RandomLike,
+    as_input_provider,
+)
+from .faults import DeadlineReader, Fault, FaultKind, Policy, ReadTimeoutError
+from .report import RunReport, TimingLog
+
+__all__ = [
+    "MonotonicTime",
+    "OutputsLike",
+    "RealtimeRunner",
+    "TickRecord",
+    "TimeSource",
+    "handle_signals",
+]
+
+OutputsLike = OutputProvider | Callable[[Mapping[str, str]], None]
+"""An actuator: an :class:`~fsm_engine.providers.OutputProvider` or ``f(outputs)``."""
+
+
+class TimeSource(Protocol):
+    """The runner's clock: monotonic nanoseconds and a sleep. Inject a fake one in tests."""
+
+    def now_ns(self) -> int:
+        """Monotonic time in nanoseconds."""
+        ...
+
+    def sleep_ns(self, duration_ns: int) -> None:
+        """Sleep about ``duration_ns`` (never much less)."""
+        ...
+
+
+class MonotonicTime:
+    """The real clock: :func:`time.monotonic_ns` and :func:`time.sleep`."""
+
+    def now_ns(self) -> int:
+        """:func:`time.monotonic_ns`."""
+        return time.monotonic_ns()
+
+    def sleep_ns(self, duration_ns: int) -> None:
+        """:func:`time.sleep` for ``duration_ns``."""
+        time.sleep(duration_ns / 1e9)
+
+
+@dataclass(frozen=True, slots=True)
+class TickRecord:
+    """One runner tick, as handed to ``on_tick``.
+
+    Attributes:
+        tick: the runner's tick number k (due at start + k x period).
+        snapshot: the machine after this tick; the previous one again if it did not step.
+        stepped: the machine stepped at this tick (tick 0 counts as stepped).
+        applied: what the actuators were given: the machine's outputs, or the safe outputs.
+        faults: faults found at this tick.
+        late_ms: how late the tick woke after its deadline.
+        holding: the runner is holding the safe outputs (a fault now or recently).
+    """
+
+    tick: int
+    snapshot: Snapshot
+    stepped: bool
+    applied: Mapping[str, str]
+    faults: tuple[Fault, ...]
+    late_ms: float
+    holding: bool
+
+
+class _CallableOutputs:
+    def __init__(self, function: Callable[[Mapping[str, str]], None]) -> None:
+        self._function = function
+
+    def write(self, outputs: Mapping[str, str]) -> None:
+        self._function(outputs)
+
+
+def _as_output_provider(output: OutputsLike) -> OutputProvider:
+    if isinstance(output, OutputProvider):
+        return output
+    return _CallableOutputs(output)
+
+
+class _Latched:
+    """The interpreter's input provider: returns the row the runner read for this tick."""
+
+    def __init__(self) -> None:
+        self.row: Mapping[str, RawValue] = MappingProxyType({})
+
+    def read(self, time_ms: int) -> Mapping[str, RawValue]:
+        return self.row
+
+
+class _ActuatorFailedError(Exception):
+    """An actuator failed: no tick can be trusted any more."""
+
+
+class RealtimeRunner:
+    """Runs ``machine`` in real time.
+
+    Args:
+        machine: the machine to run.
+        inputs: the input provider (anything ``Interpreter(inputs=...)`` accepts).
+        rng: the random provider (anything ``Interpreter(rng=...)`` accepts).
+        outputs: actuators, written after every tick in order.
+        safe_outputs: outputs driven on a fault and at the end; ``machine.safe_outputs`` by
+            default. Required: a machine without them cannot be run safely.
+        policy: after a fault, ``stop`` or ``hold-safe``.
+        resume_after: with ``hold-safe``, sane ticks in a row before the machine's outputs are
+            applied again.
+        input_deadline_ms: how long a read may take; default: half the tick period.
+        threaded_inputs: read on a worker thread, so a read that hangs past the deadline is a
+            fault; ``False`` reads in the runner's thread with no deadline (for fake clocks).
+        overrun_limit_ms: a tick whose outputs are ready more than this after its deadline is a
+            fault. Default: one tick period.
+        time_source: the clock; :class:`MonotonicTime` by default.
+        on_tick: called with every :class:`TickRecord`, tick 0 included.
+
+    Raises:
+        ValueError: no safe outputs, or safe outputs that are not the machine's output values.
+    """
+
+    def __init__(self, machine: Machine, *, inputs: InputsLike = None, rng: RandomLike = None,
+                 outputs: Sequence[OutputsLike] = (), safe_outputs: Mapping[str, str] | None = None,
+                 policy: Policy | str = Policy.STOP, resume_after: int = 10,
+                 input_deadline_ms: float | None = None, threaded_inputs: bool = True,
+                 overrun_limit_ms: float | None = None, time_source: TimeSource | None = None,
+                 on_tick: Callable[[TickRecord], None] | None = None) -> None:
+        self.machine = machine
+        self.safe_outputs = _checked_safe_outputs(machine, safe_outputs)
+        self.policy = Policy(policy)
+        if resume_after < 1:
+            raise ValueError(f"resume_after must be at least 1, not {resume_after}")
+        self.resume_after = resume_after
+        self._provider: InputProvider = as_input_provider(inputs)
+        self._rng = rng
+        self._outputs = [_as_output_provider(o) for o in outputs]
+        period_ms = machine.tick_ms
+        self.input_deadline_ms = period_ms / 2 if input_deadline_ms is None else input_deadline_ms
+        self.threaded_inputs = threaded_inputs
+        self.overrun_limit_ms = period_ms if overrun_limit_ms is None else overrun_limit_ms
+        self._time = time_source if time_source is not None else MonotonicTime()
+        self._on_tick = on_tick
+        self._stop_reason: str | None = None
+        self._period_ns = period_ms * 1_000_000
+
+    def stop(self, reason: str = "stopped") -> None:
+        """Ask the run to end before its next tick; safe to call from a signal handler."""
+        if self._stop_reason is None:
+            self._stop_reason = reason
+
+    def run(self, ticks: int | None = None, *, until_ms: int | None = None) -> RunReport:
+        """Tick until ``ticks`` ticks after tick 0, the tick time passes ``until_ms``, a fault
+        (with ``stop``) or :meth:`stop`; then drive the safe outputs and report.
+        """
+        latch = _Latched()
+        reader = (DeadlineReader(self._provider, self.input_deadline_ms / 1000)
+                  if self.threaded_inputs else None)
+        state = _RunState(Interpreter(self.machine, inputs=latch, rng=self._rng), latch, reader)
+        start = self._time.now_ns()
+        try:
+            self._apply(state, 0, (), 0, stepped=True)
+            k = 0
+            while self._stop_reason is None and (ticks is None or k < ticks):
+                k += 1
+                if until_ms is not None and k * self.machine.tick_ms > until_ms:
+                    break
+                deadline = start + k * self._period_ns
+                self._sleep_until(deadline)
+                if self._stop_reason is not None:
+                    break  # stop asked while sleeping: no new tick
+                self._tick(state, k, deadline)
+                state.ticks = k
+                if state.faults and state.faults[-1].tick == k and self.policy is Policy.STOP:
+                    self.stop("fault")
+        except _ActuatorFailedError:
+            self.stop("fault")
+        finally:
+            if reader is not None:
+                reader.close()
+            self._drive_safe(state)
+        return RunReport(state.ticks, state.steps, state.timing.stats(), state.overruns,
+                         tuple(state.faults), self._stop_reason or "done",
+                         MappingProxyType(dict(self.safe_outputs)))
+
+    def _sleep_until(self, deadline_ns: int) -> None:
+        # Sleep in slices so a stop() from a signal handler ends the wait within ~50 ms.
+        while self._stop_reason is None:
+            remaining = deadline_ns - self._time.now_ns()
+            if remaining <= 0:
+                return
+            self._time.sleep_ns(min(remaining, 50_000_000))
+
+    def _read(self, state: _RunState, k: int, time_ms: int) -> Mapping[str, RawValue] | Fault:
+        try:
+            if state.reader is not None:
+                return state.reader.read(time_ms)
+            return self._provider.read(time_ms)
+        except ReadTimeoutError as exc:
+            return Fault(k, FaultKind.INPUT_TIMEOUT, str(exc))
+        except Exception as exc:  # any provider failure is a fault, never a crash
+            return Fault(k, FaultKind.INPUT_ERROR, f"reading inputs raised {exc!r}")
+
+    def _tick(self, state: _RunState, k: int, deadline_ns: int) -> None:
+        late_ns = self._time.now_ns() - deadline_ns
+        state.timing.add(late_ns)
+        faults: list[Fault] = []
+        stepped = False
+        got = self._read(state, k, state.interpreter.time_ms + self.machine.tick_ms)
+        if isinstance(got, Fault):
+            faults.append(got)
+        else:
+            state.latch.row = got
+            try:
+                state.interpreter.step()
+                stepped = True
+                state.steps += 1
+            except ProviderError as exc:
+                kind = (FaultKind.INPUT_DOMAIN if exc.provider == "inputs"
+                        else FaultKind.RANDOM_ERROR)
+                faults.append(Fault(k, kind, str(exc)))
+        done_ns = self._time.now_ns() - deadline_ns
+        if done_ns > self._period_ns:
+            state.overruns += 1
+        if done_ns > self.overrun_limit_ms * 1_000_000:
+            faults.append(Fault(k, FaultKind.OVERRUN, f"outputs ready {done_ns / 1e6:.1f} ms after "
+                                f"the deadline (limit {self.overrun_limit_ms:g} ms)"))
+        self._apply(state, k, tuple(faults), late_ns, stepped=stepped)
+
+    def _apply(self, state: _RunState, k: int, faults: tuple[Fault, ...], late_ns: int,
+               *, stepped: bool) -> None:
+        state.faults.extend(faults)
+        if faults:
+            state.sane = 0
+            state.holding = True
+        elif state.holding:
+            state.sane += 1
+            state.holding = state.sane < self.resume_after
+        interpreter = state.interpreter
+        applied = self.safe_outputs if state.holding else interpreter.outputs
+        self._write(state, k, applied)
+        if self._on_tick is not None:
+            self._on_tick(TickRecord(k, interpreter.snapshot, stepped, applied, faults,
+                                     late_ns / 1e6, state.holding))
+
+    def _write(self, state: _RunState, k: int, outputs: Mapping[str, str]) -> None:
+        for output in self._outputs:
+            try:
+                output.write(outputs)
+            except Exception as exc:  # an actuator that fails ends the run, safely
+                state.faults.append(Fault(k, FaultKind.OUTPUT_ERROR, f"writing outputs raised "
+                                          f"{exc!r}"))
+                raise _ActuatorFailedError from exc
+
+    def _drive_safe(self, state: _RunState) -> None:
+        # Every actuator gets the safe outputs, even if another one fails meanwhile.
+        for output in self._outputs:
+            try:
+                output.write(self.safe_outputs)
+            except Exception as exc:
+                state.faults.append(Fault(state.ticks, FaultKind.OUTPUT_ERROR,
+                                          f"writing the safe outputs raised {exc!r}"))
+
+
+class _RunState:
+    """What changes during one :meth:`RealtimeRunner.run`."""
+
+    def __init__(self, interpreter: Interpreter, latch: _Latched,
+                 reader: DeadlineReader | None) -> None:
+        self.interpreter = interpreter
+        self.latch = latch
+        self.reader = reader
+        self.timing = TimingLog()
+        self.faults: list[Fault] = []
+        self.ticks = 0
+        self.steps = 0
+        self.overruns = 0
+        self.sane = 0
+        self.holding = False
+
+
+def _checked_safe_outputs(machine: Machine,
+                          safe_outputs: Mapping[str, str] | None) -> Mapping[str, str]:
+    safe = safe_outputs if safe_outputs is not None else machine.safe_outputs
+    if safe is None:
+        raise ValueError(f"machine {machine.name!r} declares no safe_outputs; a real-time run "
+                         "needs them to stop the actuators on a fault")
+    for item in machine.outputs:
+        if safe.get(item.name) not in item.values:
+            raise ValueError(f"safe output {item.name}={safe.get(item.name)!r} is not one of "
+                             f"{list(item.values)!r}")
+    return MappingProxyType({item.name: safe[item.name] for item in machine.outputs})
+
+
+@contextmanager
+def handle_signals(runner: RealtimeRunner) -> Iterator[None]:
+    """While inside, SIGINT and SIGTERM stop ``runner`` cleanly (main thread only)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def on_signal(signum: int, frame: FrameType | None) -> None:
+        runner.stop(signal.Signals(signum).name)
+
+    previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)

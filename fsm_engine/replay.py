@@ -1,0 +1,128 @@
+"""Replay: re-run a machine on the inputs and random draws recorded in a trace and compare.
+
+Each tick gets exactly the raw inputs recorded for it, and each random source the value recorded
+for that tick and source; a draw the recording does not have is itself a divergence. Compared
+per tick: state, outputs and the fired transition (by source and target, so reordering or
+rewording a guard without changing behaviour is not a divergence). Imports the interpreter, the
+model and the trace reader; never the CLI.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from .errors import ProviderError
+from .interpreter import Interpreter, Snapshot
+from .model import Machine, RandomSource, RawValue
+from .trace import Trace, TraceTick, file_sha256
+
+__all__ = ["Divergence", "ReplayResult", "replay"]
+
+
+@dataclass(frozen=True, slots=True)
+class Divergence:
+    """The first tick where the re-run differs from the recording.
+
+    Attributes:
+        line: the tick's line in the trace file.
+        what: ``"state"``, ``"outputs"``, ``"fired"``, ``"draws"`` or ``"inputs"``.
+    """
+
+    tick: int
+    line: int
+    what: str
+    expected: Any
+    got: Any
+
+    def __str__(self) -> str:
+        return (f"tick {self.tick} (trace line {self.line}): {self.what}: "
+                f"expected {self.expected!r}, got {self.got!r}")
+
+
+@dataclass(frozen=True, slots=True)
+class ReplayResult:
+    """What :func:`replay` found.
+
+    Attributes:
+        ticks: ticks compared.
+        divergence: the first divergence, or ``None`` if the runs are identical.
+        same_file: the machine file's SHA-256 equals the recorded one (``None``: unknown).
+    """
+
+    ticks: int
+    divergence: Divergence | None
+    same_file: bool | None
+
+
+class _NotRecordedError(Exception):
+    pass
+
+
+class _Recorded:
+    """Input and random provider answering with one trace tick's recorded values."""
+
+    def __init__(self) -> None:
+        self.tick: TraceTick | None = None
+
+    def read(self, time_ms: int) -> Mapping[str, RawValue]:
+        return self.tick.inputs if self.tick is not None else {}
+
+    def draw(self, source: RandomSource) -> RawValue:
+        draws = self.tick.draws if self.tick is not None else {}
+        if source.name not in draws:
+            raise _NotRecordedError(source.name)
+        return draws[source.name]
+
+
+def _fired(value: Mapping[str, Any] | None) -> str | None:
+    return None if value is None else f"{value['from']} -> {value['to']}"
+
+
+def _compare(recorded: TraceTick, got: Snapshot) -> Divergence | None:
+    fired = None if got.fired is None else got.fired.label
+    pairs = (("state", recorded.state, got.state),
+             ("outputs", dict(recorded.outputs), dict(got.outputs)),
+             ("fired", _fired(recorded.fired), fired))
+    for what, expected, actual in pairs:
+        if expected != actual:
+            return Divergence(recorded.tick, recorded.line, what, expected, actual)
+    return None
+
+
+def _step_failure(recorded: TraceTick, exc: ProviderError) -> Divergence:
+    cause = exc.__cause__
+    if isinstance(cause, _NotRecordedError):
+        return Divergence(recorded.tick, recorded.line, "draws", dict(recorded.draws),
+                          f"a draw of {cause.args[0]}, which the trace does not record")
+    return Divergence(recorded.tick, recorded.line, "inputs", dict(recorded.inputs), str(exc))
+
+
+def replay(trace: Trace, machine: Machine) -> ReplayResult:
+    """Re-run ``machine`` on ``trace``'s recorded inputs and draws; stop at the first divergence.
+
+    Ticks where a real-time run did not step the machine (faults) are skipped.
+    """
+    recorded_hash = trace.header.get("sha256")
+    current_hash = file_sha256(machine.source)
+    same = None if recorded_hash is None or current_hash is None else recorded_hash == current_hash
+    provider = _Recorded()
+    interpreter = Interpreter(machine, inputs=provider, rng=provider)
+    compared = 0
+    for recorded in (t for t in trace.ticks if t.stepped):
+        if recorded.tick != interpreter.tick:
+            provider.tick = recorded
+            if recorded.tick != interpreter.tick + 1:
+                gap = Divergence(recorded.tick, recorded.line, "tick", interpreter.tick + 1,
+                                 recorded.tick)
+                return ReplayResult(compared, gap, same)
+            try:
+                interpreter.step()
+            except ProviderError as exc:
+                return ReplayResult(compared, _step_failure(recorded, exc), same)
+        divergence = _compare(recorded, interpreter.snapshot)
+        if divergence is not None:
+            return ReplayResult(compared, divergence, same)
+        compared += 1
+    return ReplayResult(compared, None, same)

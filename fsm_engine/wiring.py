@@ -1,0 +1,208 @@
+"""Wiring files: which GPIO pins a machine's inputs and outputs use, read strictly and checked.
+
+A wiring file is YAML (read by :mod:`fsm_engine.yamlread`, so positions are exact and YAML 1.1
+booleans stay text), validated by ``schemas/wiring.schema.json``, then checked against the
+machine: every input and output wired, every output value given an action, no pin used twice.
+All problems come at once in one :class:`~fsm_engine.errors.ScriptError`. Plain data: never
+imports gpiozero, the interpreter or the CLI.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import os
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+from jsonschema import Draft202012Validator
+
+from .checks import did_you_mean
+from .errors import Diagnostic, Location, MachineError, ScriptError
+from .model import Machine, frozen_mapping
+from .schema import shipped_file
+from .yamlread import YamlDocument, read_yaml_file
+
+__all__ = ["WIRING_SCHEMA_FILE", "DigitalOutputWiring", "InputWiring", "MotorWiring", "Wiring",
+           "load_wiring"]
+
+WIRING_SCHEMA_FILE = "schemas/wiring.schema.json"
+
+Pin = int | str
+"""A pin as gpiozero names it: a BCM number or a name like ``"GPIO17"``."""
+
+
+@dataclass(frozen=True, slots=True)
+class InputWiring:
+    """A machine input read from a digital input pin; the pin level (0/1) is the raw value."""
+
+    name: str
+    pin: Pin
+    pull_up: bool = False
+
+
+@dataclass(frozen=True, slots=True)
+class MotorWiring:
+    """A machine output driving a ``gpiozero.Motor``.
+
+    Attributes:
+        actions: output value → ``"forward"``, ``"backward"`` or ``"stop"``.
+    """
+
+    name: str
+    forward_pin: Pin
+    backward_pin: Pin
+    actions: Mapping[str, str]
+    pwm: bool = True
+    speed: float = 1.0
+
+
+@dataclass(frozen=True, slots=True)
+class DigitalOutputWiring:
+    """A machine output driving a ``gpiozero.DigitalOutputDevice``; actions are on/off."""
+
+    name: str
+    pin: Pin
+    actions: Mapping[str, str]
+
+
+OutputWiring = MotorWiring | DigitalOutputWiring
+
+
+@dataclass(frozen=True, slots=True)
+class Wiring:
+    """A checked wiring file."""
+
+    source: str
+    inputs: tuple[InputWiring, ...]
+    outputs: tuple[OutputWiring, ...]
+
+
+@functools.cache
+def _validator() -> Draft202012Validator:
+    text = shipped_file(WIRING_SCHEMA_FILE).read_text(encoding="utf-8")
+    return Draft202012Validator(json.loads(text))
+
+
+def load_wiring(path: str | os.PathLike[str], machine: Machine) -> Wiring:
+    """Read the wiring file at ``path`` and check it against ``machine``.
+
+    Raises:
+        ScriptError: with every problem, each at its file, line and column.
+    """
+    try:
+        doc = read_yaml_file(path)
+    except MachineError as exc:  # the same strict reader as machines; a wiring file is a script
+        raise ScriptError(exc.diagnostics) from exc
+    problems = list(_schema_problems(doc))
+    if not problems:
+        problems = list(_machine_problems(doc, machine))
+    if problems:
+        raise ScriptError(sorted(problems, key=lambda d: (d.location.line or 0,
+                                                         d.location.col or 0)))
+    return _build(doc)
+
+
+def _schema_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
+    for error in _validator().iter_errors(doc.data):
+        path = tuple(error.absolute_path)
+        where = doc.value_location(path)
+        if error.validator == "additionalProperties" and isinstance(error.instance, dict):
+            allowed = list(error.schema.get("properties", {})) if isinstance(error.schema,
+                                                                              dict) else []
+            for key in error.instance:
+                if key not in allowed:
+                    yield Diagnostic("E601", f"unknown key {key!r} in {where.json_path}",
+                                     doc.key_location((*path, key)),
+                                     hint=did_you_mean(key, allowed)
+                                     or f"allowed: {', '.join(allowed)}")
+            continue
+        yield Diagnostic("E601", f"{where.json_path}: {error.message}", where)
+
+
+def _problem(doc: YamlDocument, path: tuple[str | int, ...], message: str,
+             hint: str | None = None, *, key: bool = True) -> Diagnostic:
+    where = doc.key_location(path) if key else doc.value_location(path)
+    return Diagnostic("E602", message, where, hint=hint)
+
+
+def _machine_problems(doc: YamlDocument, machine: Machine) -> Iterator[Diagnostic]:
+    data = doc.data
+    if data.get("machine", machine.name) != machine.name:
+        yield _problem(doc, ("machine",), f"this wiring is for machine {data['machine']!r}, "
+                       f"not {machine.name!r}", key=False)
+    yield from _wired_names(doc, "inputs", [i.name for i in machine.inputs])
+    yield from _wired_names(doc, "outputs", [o.name for o in machine.outputs])
+    for name in data["inputs"]:
+        if name in (i.name for i in machine.inputs):
+            raw = set(machine.input(name).raw_values)
+            if raw != {0, 1} or not all(isinstance(r, int) for r in raw):
+                yield _problem(doc, ("inputs", name), f"input {name} has raw values "
+                               f"{sorted(raw, key=str)!r}; a digital pin reads 0 or 1")
+    for name, entry in data["outputs"].items():
+        if name in (o.name for o in machine.outputs):
+            yield from _action_problems(doc, name, entry, machine.output(name).values)
+    yield from _pin_reuse(doc)
+
+
+def _wired_names(doc: YamlDocument, section: str, declared: list[str]) -> Iterator[Diagnostic]:
+    wired = doc.data[section]
+    for name in wired:
+        if name not in declared:
+            yield _problem(doc, (section, name), f"the machine has no {section[:-1]} {name!r}",
+                           did_you_mean(name, declared))
+    for name in declared:
+        if name not in wired:
+            yield _problem(doc, (section,), f"{section[:-1]} {name!r} is not wired",
+                           f"add {name}: under {section}:", key=True)
+
+
+def _action_problems(doc: YamlDocument, name: str, entry: Mapping[str, Any],
+                     values: tuple[str, ...]) -> Iterator[Diagnostic]:
+    actions = entry["actions"]
+    for value in actions:
+        if value not in values:
+            yield _problem(doc, ("outputs", name, "actions", value),
+                           f"{name} has no value {value!r}", did_you_mean(value, values)
+                           or f"values: {', '.join(values)}")
+    for value in values:
+        if value not in actions:
+            yield _problem(doc, ("outputs", name, "actions"), f"no action for {name}={value}",
+                           "every output value needs one")
+
+
+def _pins(doc: YamlDocument) -> Iterator[tuple[tuple[str | int, ...], object]]:
+    for name, entry in doc.data["inputs"].items():
+        yield ("inputs", name, "pin"), entry["pin"]
+    for name, entry in doc.data["outputs"].items():
+        if "digital" in entry:
+            yield ("outputs", name, "digital", "pin"), entry["digital"]["pin"]
+        else:
+            for end in ("forward", "backward"):
+                yield ("outputs", name, "motor", end), entry["motor"][end]
+
+
+def _pin_reuse(doc: YamlDocument) -> Iterator[Diagnostic]:
+    seen: dict[object, tuple[str | int, ...]] = {}
+    for path, pin in _pins(doc):
+        if pin in seen:
+            first = Location("", path=seen[pin]).json_path
+            yield _problem(doc, path, f"pin {pin!r} is already used by {first}", key=False)
+        else:
+            seen[pin] = path
+
+
+def _output(name: str, entry: Mapping[str, Any]) -> OutputWiring:
+    actions = frozen_mapping(entry["actions"])
+    if "digital" in entry:
+        return DigitalOutputWiring(name, entry["digital"]["pin"], actions)
+    return MotorWiring(name, entry["motor"]["forward"], entry["motor"]["backward"], actions,
+                       entry.get("pwm", True), float(entry.get("speed", 1.0)))
+
+
+def _build(doc: YamlDocument) -> Wiring:
+    inputs = tuple(InputWiring(name, entry["pin"], entry.get("pull_up", False))
+                   for name, entry in doc.data["inputs"].items())
+    outputs = tuple(_output(name, entry) for name, entry in doc.data["outputs"].items())
+    return Wiring(doc.source, inputs, outputs)
