@@ -1,0 +1,64 @@
+"""Reading the simulator's YAML files (arenas, robots): strict YAML, then their JSON Schema.
+
+The same strict reader and schema-error wording as machine files, but every problem is a
+:class:`~fsm_engine.errors.ScriptError`: these are not machine files. Imports the YAML reader,
+the schema helpers and the loader's schema translation; never the interpreter or the cli.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+from pathlib import Path
+from typing import Any
+
+from jsonschema import Draft202012Validator
+
+from ..errors import Diagnostic, Location, MachineError, ScriptError
+from ..loader import schema_diagnostics
+from ..schema import shipped_file
+from ..yamlread import DataPath, YamlDocument, read_yaml_bytes
+
+__all__ = ["number", "problem", "read_checked"]
+
+
+@functools.cache
+def _validator(schema: str) -> Draft202012Validator:
+    text = shipped_file(f"schemas/{schema}.schema.json").read_text(encoding="utf-8")
+    return Draft202012Validator(json.loads(text))
+
+
+def read_checked(data: bytes, source: str, schema: str) -> YamlDocument:
+    """Read ``data`` strictly and check it against ``schemas/<schema>.schema.json``.
+
+    Raises:
+        ScriptError: with every YAML and schema problem, each at its line and column.
+    """
+    try:
+        doc = read_yaml_bytes(data, source)
+    except MachineError as exc:
+        raise ScriptError(exc.diagnostics) from exc
+    found = schema_diagnostics(doc, _validator(schema))
+    if found:
+        raise ScriptError(found)
+    return doc
+
+
+def read_bytes(path: str | Path, what: str) -> bytes:
+    """The bytes of a user file; a :class:`ScriptError` (E601) naming it if it cannot be read."""
+    try:
+        return Path(path).read_bytes()
+    except OSError as exc:
+        raise ScriptError([Diagnostic("E601", f"cannot read the {what} file: {exc.strerror}",
+                                      Location(str(path)))]) from exc
+
+
+def problem(doc: YamlDocument, code: str, message: str, path: DataPath,
+            hint: str | None = None) -> Diagnostic:
+    """A diagnostic at the value ``path`` of ``doc``."""
+    return Diagnostic(code, message, doc.value_location(path), hint=hint)
+
+
+def number(value: Any) -> float:
+    """A schema-checked YAML number as a float."""
+    return float(value)

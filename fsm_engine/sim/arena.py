@@ -1,0 +1,86 @@
+"""Arena files: YAML (strict, with positions) → ``schemas/arena.schema.json`` → :class:`Arena`.
+
+The shipped arenas live in ``fsm_engine/sim/arenas/`` and are found with importlib.resources,
+so they work from a checkout and from an installed wheel. Touches files; never imports the
+interpreter or the cli.
+"""
+
+from __future__ import annotations
+
+import importlib.resources
+import math
+import os
+from pathlib import Path
+
+from ..errors import Diagnostic, Location, ScriptError
+from ..yamlread import YamlDocument
+from ._files import number, problem, read_bytes, read_checked
+from .world import Arena, Box, Circle, Obstacle, Pose, clearance
+
+__all__ = ["DEFAULT_ARENA", "load_arena", "load_arena_text", "shipped_arenas"]
+
+DEFAULT_ARENA = "clutter"
+"""The arena ``fsm-engine simulate`` uses without ``--arena``: one where the robot must turn."""
+
+
+def shipped_arenas() -> tuple[str, ...]:
+    """Names of the arenas shipped with fsm-engine, sorted."""
+    folder = importlib.resources.files("fsm_engine.sim").joinpath("arenas")
+    return tuple(sorted(p.name.removesuffix(".yaml") for p in folder.iterdir()
+                        if p.name.endswith(".yaml")))
+
+
+def load_arena(name_or_path: str | os.PathLike[str]) -> Arena:
+    """Load a shipped arena by name (``"corridor"``) or an arena file by path.
+
+    Raises:
+        ScriptError: the file cannot be read or is not a valid arena; every problem is listed.
+    """
+    text = os.fspath(name_or_path)
+    if text in shipped_arenas():
+        resource = importlib.resources.files("fsm_engine.sim").joinpath("arenas", f"{text}.yaml")
+        return _build(read_checked(resource.read_bytes(), f"arena {text}", "arena"))
+    if not Path(text).exists() and os.sep not in text and not text.endswith((".yaml", ".yml")):
+        raise ScriptError([Diagnostic("E602", f"no shipped arena called {text!r}",
+                                      Location("--arena"),
+                                      hint=f"shipped: {', '.join(shipped_arenas())}; "
+                                      "or give the path of an arena file")])
+    return _build(read_checked(read_bytes(text, "arena"), text, "arena"))
+
+
+def load_arena_text(text: str, source: str = "<string>") -> Arena:
+    """Load an arena from YAML text; ``source`` names it in diagnostics.
+
+    Raises:
+        ScriptError: the text is not a valid arena.
+    """
+    return _build(read_checked(text.encode("utf-8"), source, "arena"))
+
+
+def _obstacle(entry: dict[str, dict[str, float]]) -> Obstacle:
+    if "box" in entry:
+        box = entry["box"]
+        return Box(number(box["x"]), number(box["y"]), number(box["width"]),
+                   number(box["height"]))
+    circle = entry["circle"]
+    return Circle(number(circle["x"]), number(circle["y"]), number(circle["radius"]))
+
+
+def _build(doc: YamlDocument) -> Arena:
+    data = doc.data
+    start = data["start"]
+    arena = Arena(
+        name=data["name"],
+        width=number(data["size"]["width"]),
+        height=number(data["size"]["height"]),
+        obstacles=tuple(_obstacle(entry) for entry in data.get("obstacles", [])),
+        start=Pose(number(start["x"]), number(start["y"]),
+                   math.radians(number(start.get("heading", 0)))),
+        description=data.get("description", ""),
+        source=doc.source,
+    )
+    if clearance(arena, 0.0, arena.start.x, arena.start.y) < 0:
+        raise ScriptError([problem(doc, "E603", "the start point is inside an obstacle or "
+                                   "outside the walls", ("start",),
+                                   hint="move start to free floor")])
+    return arena

@@ -1,0 +1,165 @@
+"""Robot files: the simulated robot's size and how a machine's signals connect to it.
+
+A robot file (``schemas/robot.schema.json``) declares which output drives which wheel and the
+wheel speed of each output value, and which input is the obstacle detector with the raw values
+it reports. :func:`check_binding` holds the file against a machine, so a machine of the same
+shape with other signal names is simulated with its own robot file, and the machine file itself
+never changes. Touches files; never imports the interpreter or the cli.
+"""
+
+from __future__ import annotations
+
+import importlib.resources
+import math
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+
+from ..errors import Diagnostic, Location, ScriptError
+from ..model import Machine, RawValue
+from ..yamlread import YamlDocument
+from ._files import number, read_bytes, read_checked
+from .sensor import Cone
+from .world import Body
+
+__all__ = ["Robot", "SensorBinding", "WheelBinding", "check_binding", "load_robot",
+           "load_robot_text", "robot_for"]
+
+
+@dataclass(frozen=True, slots=True)
+class WheelBinding:
+    """One wheel: the output that drives it and its speed (m/s) for each output value."""
+
+    output: str
+    speeds: Mapping[str, float]
+    location: Location | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class SensorBinding:
+    """An input driven by a ray-cone detector, and the raw values it reports."""
+
+    input: str
+    cone: Cone
+    obstacle: RawValue
+    clear: RawValue
+    location: Location | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class Robot:
+    """A simulated differential-drive robot and its binding to a machine's signals."""
+
+    body: Body
+    left: WheelBinding
+    right: WheelBinding
+    sensors: tuple[SensorBinding, ...]
+    description: str = ""
+    source: str = "<robot>"
+
+
+def load_robot(path: str | os.PathLike[str]) -> Robot:
+    """Load a robot file.
+
+    Raises:
+        ScriptError: it cannot be read or is not a valid robot file.
+    """
+    source = os.fspath(path)
+    return _build(read_checked(read_bytes(source, "robot"), source, "robot"))
+
+
+def load_robot_text(text: str, source: str = "<string>") -> Robot:
+    """Load a robot from YAML text; ``source`` names it in diagnostics."""
+    return _build(read_checked(text.encode("utf-8"), source, "robot"))
+
+
+def robot_for(machine: Machine) -> Robot:
+    """The shipped robot file named after ``machine`` (``robots/<name>.yaml``).
+
+    Raises:
+        ScriptError: fsm-engine ships no robot for this machine.
+    """
+    resource = importlib.resources.files("fsm_engine.sim").joinpath("robots",
+                                                                    f"{machine.name}.yaml")
+    if not resource.is_file():
+        raise ScriptError([Diagnostic(
+            "E604", f"no simulated robot is shipped for machine {machine.name!r}",
+            Location(machine.source),
+            hint="write a robot file that binds its outputs to wheels and its obstacle input "
+            "to a sensor, and pass it with --robot (see docs/simulation.md)")])
+    return _build(read_checked(resource.read_bytes(), f"robot {machine.name}", "robot"))
+
+
+def _wheel(doc: YamlDocument, side: str) -> WheelBinding:
+    entry = doc.data["wheels"][side]
+    speeds = {name: number(v) for name, v in entry["speeds"].items()}
+    return WheelBinding(entry["output"], MappingProxyType(speeds),
+                        doc.value_location(("wheels", side)))
+
+
+def _build(doc: YamlDocument) -> Robot:
+    data = doc.data
+    body = data["body"]
+    sensors = tuple(
+        SensorBinding(
+            name,
+            Cone(number(entry["range"]), math.radians(number(entry["cone"])), entry["rays"]),
+            entry["obstacle"], entry["clear"], doc.key_location(("sensors", name)))
+        for name, entry in data["sensors"].items())
+    return Robot(Body(number(body["radius"]), number(body["wheel_base"])),
+                 _wheel(doc, "left"), _wheel(doc, "right"), sensors,
+                 data.get("description", ""), doc.source)
+
+
+def _where(location: Location | None, source: str) -> Location:
+    return location if location is not None else Location(source)
+
+
+def _wheel_problems(robot: Robot, wheel: WheelBinding, machine: Machine) -> list[Diagnostic]:
+    where = _where(wheel.location, robot.source)
+    names = [o.name for o in machine.outputs]
+    if wheel.output not in names:
+        return [Diagnostic("E605", f"machine {machine.name!r} has no output {wheel.output!r}",
+                           where, hint=f"outputs: {', '.join(names) or 'none'}")]
+    missing = [v for v in machine.output(wheel.output).values if v not in wheel.speeds]
+    extra = [v for v in wheel.speeds if v not in machine.output(wheel.output).values]
+    found = []
+    if missing:
+        found.append(Diagnostic("E606", f"no speed for {wheel.output} = {', '.join(missing)}",
+                                where, hint="give every output value a speed in m/s"))
+    if extra:
+        found.append(Diagnostic("E606", f"{wheel.output} has no value {', '.join(extra)}", where,
+                                hint=f"values: {', '.join(machine.output(wheel.output).values)}"))
+    return found
+
+
+def _sensor_problems(robot: Robot, sensor: SensorBinding, machine: Machine) -> list[Diagnostic]:
+    where = _where(sensor.location, robot.source)
+    names = [i.name for i in machine.inputs]
+    if sensor.input not in names:
+        return [Diagnostic("E607", f"machine {machine.name!r} has no input {sensor.input!r}",
+                           where, hint=f"inputs: {', '.join(names) or 'none'}")]
+    domain = machine.input(sensor.input).raw_values
+    found = []
+    for key in ("obstacle", "clear"):
+        raw = getattr(sensor, key)
+        if not any(raw == r and type(raw) is type(r) for r in domain):
+            found.append(Diagnostic(
+                "E608", f"{key}: {raw!r} is not a raw value of {sensor.input}", where,
+                hint=f"raw values: {', '.join(repr(r) for r in domain)}"))
+    return found
+
+
+def check_binding(robot: Robot, machine: Machine) -> None:
+    """Check that ``robot`` fits ``machine``: every bound signal exists with every value.
+
+    Raises:
+        ScriptError: listing every mismatch, at its place in the robot file.
+    """
+    found = _wheel_problems(robot, robot.left, machine)
+    found += _wheel_problems(robot, robot.right, machine)
+    for sensor in robot.sensors:
+        found += _sensor_problems(robot, sensor, machine)
+    if found:
+        raise ScriptError(found)

@@ -1,0 +1,231 @@
+"""The simulated world: arena geometry, differential-drive kinematics and collision resolution.
+
+Pure and deterministic: plain floats, no randomness, no I/O, no clock. Units are metres,
+seconds and radians; x points right, y up, heading 0 along +x and counter-clockwise positive.
+The robot is a disc. Imports nothing from fsm_engine.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+__all__ = [
+    "CONTACT_EPSILON",
+    "Advance",
+    "Arena",
+    "Body",
+    "Box",
+    "Circle",
+    "Obstacle",
+    "Pose",
+    "World",
+    "clearance",
+]
+
+CONTACT_EPSILON = 1e-6
+"""A robot this close to a surface (metres) touches it: resting against a wall is contact."""
+
+_RESOLVE_PASSES = 4
+
+
+@dataclass(frozen=True, slots=True)
+class Box:
+    """An axis-aligned rectangular obstacle, by its centre and size."""
+
+    x: float
+    y: float
+    width: float
+    height: float
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        """``(xmin, ymin, xmax, ymax)``."""
+        hw, hh = self.width / 2, self.height / 2
+        return (self.x - hw, self.y - hh, self.x + hw, self.y + hh)
+
+
+@dataclass(frozen=True, slots=True)
+class Circle:
+    """A round obstacle (a post, a bin), by its centre and radius."""
+
+    x: float
+    y: float
+    radius: float
+
+
+Obstacle = Box | Circle
+
+
+@dataclass(frozen=True, slots=True)
+class Pose:
+    """Where the robot is: centre ``(x, y)`` and ``heading`` in radians."""
+
+    x: float
+    y: float
+    heading: float
+
+
+@dataclass(frozen=True, slots=True)
+class Arena:
+    """A rectangle ``width`` x ``height`` walled on all sides, with obstacles and a start pose."""
+
+    name: str
+    width: float
+    height: float
+    obstacles: tuple[Obstacle, ...]
+    start: Pose
+    description: str = ""
+    source: str = "<arena>"
+
+
+@dataclass(frozen=True, slots=True)
+class Body:
+    """The robot's size: disc ``radius`` and ``wheel_base`` (distance between the wheels)."""
+
+    radius: float
+    wheel_base: float
+
+
+@dataclass(frozen=True, slots=True)
+class Advance:
+    """What happened while the world advanced one period.
+
+    Attributes:
+        distance: path length actually travelled (pushing into a wall travels nothing).
+        contact: where the robot touched a wall or obstacle, or ``None`` if it did not.
+    """
+
+    distance: float
+    contact: tuple[float, float] | None
+
+
+def _push_out_of_box(x: float, y: float, r: float, box: Box) -> tuple[float, float, bool]:
+    xmin, ymin, xmax, ymax = box.bounds
+    qx, qy = min(max(x, xmin), xmax), min(max(y, ymin), ymax)
+    dx, dy = x - qx, y - qy
+    dist = math.hypot(dx, dy)
+    if dist >= r + CONTACT_EPSILON:
+        return x, y, False
+    if dist >= r:
+        return x, y, True
+    if dist > 1e-12:
+        return qx + dx / dist * r, qy + dy / dist * r, True
+    # The centre is inside the box (only from a start pose there): leave by the nearest side.
+    exits = [(x - xmin, xmin - r, y), (xmax - x, xmax + r, y), (y - ymin, x, ymin - r),
+             (ymax - y, x, ymax + r)]
+    _, ex, ey = min(exits)
+    return ex, ey, True
+
+
+def _push_out_of_circle(x: float, y: float, r: float, post: Circle) -> tuple[float, float, bool]:
+    dx, dy = x - post.x, y - post.y
+    dist = math.hypot(dx, dy)
+    reach = r + post.radius
+    if dist >= reach + CONTACT_EPSILON:
+        return x, y, False
+    if dist >= reach:
+        return x, y, True
+    if dist <= 1e-12:
+        dx, dy, dist = 1.0, 0.0, 1.0
+    return post.x + dx / dist * reach, post.y + dy / dist * reach, True
+
+
+def _push_inside_walls(x: float, y: float, r: float, arena: Arena) -> tuple[float, float, bool]:
+    cx = min(max(x, r), arena.width - r)
+    cy = min(max(y, r), arena.height - r)
+    touching = (cx - r <= CONTACT_EPSILON or arena.width - r - cx <= CONTACT_EPSILON
+                or cy - r <= CONTACT_EPSILON or arena.height - r - cy <= CONTACT_EPSILON)
+    return cx, cy, touching
+
+
+def clearance(arena: Arena, radius: float, x: float, y: float) -> float:
+    """Smallest gap between a disc at ``(x, y)`` and any wall or obstacle; negative inside one."""
+    gaps = [x - radius, arena.width - radius - x, y - radius, arena.height - radius - y]
+    for item in arena.obstacles:
+        if isinstance(item, Box):
+            xmin, ymin, xmax, ymax = item.bounds
+            qx, qy = min(max(x, xmin), xmax), min(max(y, ymin), ymax)
+            inside = qx == x and qy == y
+            gaps.append(-radius if inside else math.hypot(x - qx, y - qy) - radius)
+        else:
+            gaps.append(math.hypot(x - item.x, y - item.y) - item.radius - radius)
+    return min(gaps)
+
+
+def resolve(arena: Arena, radius: float, x: float, y: float) -> tuple[float, float, bool]:
+    """Move a disc at ``(x, y)`` out of every wall and obstacle; also say if it touches one."""
+    touched = False
+    for _ in range(_RESOLVE_PASSES):
+        moved = False
+        for item in arena.obstacles:
+            if isinstance(item, Box):
+                nx, ny, hit = _push_out_of_box(x, y, radius, item)
+            else:
+                nx, ny, hit = _push_out_of_circle(x, y, radius, item)
+            touched |= hit
+            moved |= (nx, ny) != (x, y)
+            x, y = nx, ny
+        x, y, hit = _push_inside_walls(x, y, radius, arena)
+        touched |= hit
+        if not moved:
+            break
+    return x, y, touched
+
+
+class World:
+    """The one mutable thing of a simulation: the robot's pose and its wheel speeds.
+
+    Args:
+        arena: walls and obstacles.
+        body: the robot's size.
+        pose: where it starts; moved out of any obstacle it overlaps.
+    """
+
+    def __init__(self, arena: Arena, body: Body, pose: Pose | None = None) -> None:
+        self.arena = arena
+        self.body = body
+        start = pose or arena.start
+        x, y, _ = resolve(arena, body.radius, start.x, start.y)
+        self.pose = Pose(x, y, start.heading)
+        self.left = 0.0
+        self.right = 0.0
+
+    def set_wheels(self, left: float, right: float) -> None:
+        """Set the wheels' ground speeds in metres per second (negative drives backwards)."""
+        self.left, self.right = left, right
+
+    def advance(self, seconds: float) -> Advance:
+        """Drive for ``seconds`` at the current wheel speeds, resolving every contact.
+
+        Sub-steps keep each straight move under a quarter of the robot's radius, so the robot
+        cannot tunnel through a thin obstacle.
+        """
+        linear = (self.left + self.right) / 2
+        angular = (self.right - self.left) / self.body.wheel_base
+        steps = max(1, math.ceil(abs(linear) * seconds / (self.body.radius / 4)))
+        dt = seconds / steps
+        distance, contact = 0.0, None
+        for _ in range(steps):
+            moved, touched = self._substep(linear, angular, dt)
+            distance += moved
+            if touched and contact is None:
+                contact = (self.pose.x, self.pose.y)
+        return Advance(distance, contact)
+
+    def _substep(self, linear: float, angular: float, dt: float) -> tuple[float, bool]:
+        x, y, heading = self.pose.x, self.pose.y, self.pose.heading
+        turned = heading + angular * dt
+        if abs(angular) < 1e-12:
+            nx, ny = x + linear * dt * math.cos(heading), y + linear * dt * math.sin(heading)
+        else:
+            # Exact arc for constant wheel speeds.
+            arc = linear / angular
+            nx = x + arc * (math.sin(turned) - math.sin(heading))
+            ny = y - arc * (math.cos(turned) - math.cos(heading))
+        nx, ny, touched = resolve(self.arena, self.body.radius, nx, ny)
+        if clearance(self.arena, self.body.radius, nx, ny) < -1e-9:
+            # A gap narrower than the robot: the pushes cannot agree, so it does not move.
+            nx, ny, touched = x, y, True
+        self.pose = Pose(nx, ny, math.remainder(turned, math.tau))
+        return math.hypot(nx - x, ny - y), touched
