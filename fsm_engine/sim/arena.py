@@ -38,7 +38,8 @@ def load_arena(name_or_path: str | os.PathLike[str]) -> Arena:
     """
     text = os.fspath(name_or_path)
     if text in shipped_arenas():
-        resource = importlib.resources.files("fsm_engine.sim").joinpath("arenas", f"{text}.yaml")
+        folder = importlib.resources.files("fsm_engine.sim").joinpath("arenas")
+        resource = folder.joinpath(f"{text}.yaml")
         return _build(read_checked(resource.read_bytes(), f"arena {text}", "arena"))
     if not Path(text).exists() and os.sep not in text and not text.endswith((".yaml", ".yml")):
         raise ScriptError([Diagnostic("E602", f"no shipped arena called {text!r}",

@@ -80,8 +80,8 @@ def robot_for(machine: Machine) -> Robot:
     Raises:
         ScriptError: fsm-engine ships no robot for this machine.
     """
-    resource = importlib.resources.files("fsm_engine.sim").joinpath("robots",
-                                                                    f"{machine.name}.yaml")
+    resource = importlib.resources.files("fsm_engine.sim").joinpath("robots").joinpath(
+        f"{machine.name}.yaml")
     if not resource.is_file():
         raise ScriptError([Diagnostic(
             "E604", f"no simulated robot is shipped for machine {machine.name!r}",

@@ -7,6 +7,7 @@ which points make a stroke, where the markers go). Pure; never imports a rendere
 from __future__ import annotations
 
 from dataclasses import dataclass
+from itertools import pairwise
 
 from .simulation import Run, Sample
 from .summary import Summary
@@ -77,8 +78,8 @@ def _strokes(samples: tuple[Sample, ...], colours: dict[str, str]) -> tuple[
     # Period (k-1, k] was driven by the state of tick k-1.
     strokes: list[Stroke] = []
     spots: list[Stroke] = []
-    state, points = "", []
-    for before, sample in zip(samples, samples[1:]):
+    state, points = "", list[tuple[float, float]]()
+    for before, sample in pairwise(samples):
         if sample.distance <= _STILL_M:
             spot = Stroke(before.state, colours[before.state], ((before.x, before.y),))
             if not spots or spots[-1] != spot:
@@ -99,7 +100,7 @@ def build_scene(run: Run, summary: Summary) -> Scene:
     colours = _colours(run)
     strokes, spots = _strokes(run.samples, colours)
     first, last = run.samples[0], run.samples[-1]
-    collisions = tuple(s.contact for s, before in zip(run.samples[1:], run.samples)
+    collisions = tuple(s.contact for before, s in pairwise(run.samples)
                        if s.contact is not None and before.contact is None)
     seed = f", {run.seed_label}" if run.seed_label else ""
     return Scene(

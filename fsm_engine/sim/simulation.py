@@ -85,7 +85,7 @@ def simulate(machine: Machine, arena: Arena, robot: Robot, *, seconds: float,
     sensors, motors = SimSensors(world, robot), SimMotors(world, robot)
     interpreter = Interpreter(machine, inputs=sensors, rng=rng)
     period_ms = machine.tick_ms
-    last = int(round(seconds * 1000)) // period_ms
+    last = round(seconds * 1000) // period_ms
     motors.write(interpreter.outputs)
     pose = world.pose
     samples = [Sample(0, 0, pose.x, pose.y, pose.heading, interpreter.state, 0.0, None, False)]

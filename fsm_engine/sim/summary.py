@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from itertools import pairwise
 from types import MappingProxyType
 
 from .simulation import Run, Sample
@@ -59,10 +60,10 @@ def _stuck_periods(samples: Sequence[Sample], period_ms: int, radius: float) -> 
 def summarize(run: Run) -> Summary:
     """Add up a run; period (k-1, k] counts for the state of tick k-1, which drove it."""
     period_ms = run.machine.tick_ms
-    ticks = {name: 0 for name in run.machine.state_names}
+    ticks = dict.fromkeys(run.machine.state_names, 0)
     samples = run.samples
     collisions = contact = encounters = 0
-    for before, sample in zip(samples, samples[1:]):
+    for before, sample in pairwise(samples):
         ticks[before.state] += 1
         if sample.contact is not None:
             contact += 1

@@ -139,7 +139,7 @@ def render_svg(scene: Scene) -> str:
         f"<svg xmlns='http://www.w3.org/2000/svg' width='{width:.0f}' height='{height:.0f}' "
         f"viewBox='0 0 {width:.0f} {height:.0f}'>",
         f"<title>{escape(scene.title)}</title>",
-        f"<rect width='100%' height='100%' fill='white'/>",
+        "<rect width='100%' height='100%' fill='white'/>",
         f"<text x='{_MARGIN}' y='30' font-size='20' font-weight='bold' {_FONT}>"
         f"{escape(scene.title)}</text>",
         f"<text x='{_MARGIN}' y='54' font-size='14' fill='#444' {_FONT}>"

@@ -146,8 +146,10 @@ def clearance(arena: Arena, radius: float, x: float, y: float) -> float:
         if isinstance(item, Box):
             xmin, ymin, xmax, ymax = item.bounds
             qx, qy = min(max(x, xmin), xmax), min(max(y, ymin), ymax)
-            inside = qx == x and qy == y
-            gaps.append(-radius if inside else math.hypot(x - qx, y - qy) - radius)
+            if qx == x and qy == y:  # inside: as deep as the nearest side is far
+                gaps.append(-min(x - xmin, xmax - x, y - ymin, ymax - y) - radius)
+            else:
+                gaps.append(math.hypot(x - qx, y - qy) - radius)
         else:
             gaps.append(math.hypot(x - item.x, y - item.y) - item.radius - radius)
     return min(gaps)

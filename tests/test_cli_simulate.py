@@ -1,0 +1,86 @@
+"""``fsm-engine simulate``: picture, summary, trace and clear errors."""
+
+from __future__ import annotations
+
+import json
+import sys
+from io import StringIO
+from pathlib import Path
+
+import pytest
+
+from fsm_engine.cli import main
+
+
+def _run(*argv: str) -> tuple[int, str, str]:
+    out, err = StringIO(), StringIO()
+    status = main(["simulate", *argv], stdout=out, stderr=err)
+    return status, out.getvalue(), err.getvalue()
+
+
+def test_no_arguments_writes_simulation_svg_and_prints_a_summary(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    status, out, err = _run()
+    assert (status, err) == (0, "")
+    assert (tmp_path / "simulation.svg").read_text(encoding="utf-8").startswith("<svg")
+    for words in ("obstacle_avoider in arena clutter, 120 s, seed 1", "distance travelled",
+                  "Move_forward", "collisions", "time stuck", "obstacle encounters"):
+        assert words in out
+
+
+def test_options_choose_arena_length_seed_output_and_trace(tmp_path: Path) -> None:
+    picture, trace = tmp_path / "c.svg", tmp_path / "t.jsonl"
+    status, out, _ = _run("--arena", "corridor", "--seconds", "10", "--rng", "sequence:1,0",
+                          "-o", str(picture), "--trace", str(trace))
+    assert status == 0
+    assert "arena corridor, 10 s, rng sequence:1,0" in out
+    assert picture.exists()
+    lines = [json.loads(line) for line in trace.read_text(encoding="utf-8").splitlines()]
+    assert lines[0]["type"] == "header"
+    assert [r["tick"] for r in lines if r["type"] == "tick"] == list(range(101))
+
+
+def test_an_unknown_arena_exits_2_with_the_shipped_names(tmp_path: Path) -> None:
+    status, _, err = _run("--arena", "kitchen", "-o", str(tmp_path / "x.svg"))
+    assert status == 2
+    assert "no shipped arena called 'kitchen'" in err
+    assert "clutter" in err
+
+
+def test_a_broken_arena_file_exits_2_naming_file_line_and_column(tmp_path: Path) -> None:
+    arena = tmp_path / "bad.yaml"
+    arena.write_text("format: 1\nname: x\nsize: {width: 2}\nstart: {x: 1, y: 1}\n",
+                     encoding="utf-8")
+    status, _, err = _run("--arena", str(arena), "-o", str(tmp_path / "x.svg"))
+    assert status == 2
+    assert f"{arena}:3:7:" in err
+    assert "height" in err
+    assert "Traceback" not in err
+
+
+def test_a_machine_without_a_robot_file_exits_2_saying_to_pass_one(tmp_path: Path) -> None:
+    machine = tmp_path / "m.yaml"
+    machine.write_text(
+        "format: 1\nname: blinker\ntick: 100ms\ninitial: A\n"
+        "outputs: {Led: {values: [Off, On]}}\n"
+        "states: {A: {outputs: {Led: Off}}}\ntransitions: []\n", encoding="utf-8")
+    status, _, err = _run(str(machine), "-o", str(tmp_path / "x.svg"))
+    assert status == 2
+    assert "no simulated robot is shipped for machine 'blinker'" in err
+    assert "--robot" in err
+
+
+def test_an_output_that_is_neither_svg_nor_png_exits_2(tmp_path: Path) -> None:
+    status, _, err = _run("-o", str(tmp_path / "x.jpg"))
+    assert status == 2
+    assert "end the name in .svg or .png" in err
+
+
+def test_png_without_matplotlib_says_what_to_install(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setitem(sys.modules, "matplotlib", None)  # import fails as if not installed
+    status, _, err = _run("--seconds", "1", "-o", str(tmp_path / "x.png"))
+    assert status == 2
+    assert "pip install 'fsm-engine[png]'" in err
+    assert not (tmp_path / "x.png").exists()

@@ -1,0 +1,56 @@
+"""The ray-cone obstacle detector's geometry."""
+
+from __future__ import annotations
+
+import math
+
+from fsm_engine.sim.sensor import Cone, nearest_hit, ray_directions
+from fsm_engine.sim.world import Arena, Box, Circle, Pose
+
+CONE = Cone(range=0.3, width=math.radians(50), rays=5)
+RADIUS = 0.1
+ROBOT = Pose(2.0, 1.5, 0.0)
+
+
+def _arena(*obstacles: Box | Circle) -> Arena:
+    return Arena("test", 4.0, 3.0, obstacles, ROBOT)
+
+
+def _at(angle_deg: float, distance: float, radius: float = 0.03) -> Circle:
+    a = math.radians(angle_deg)
+    return Circle(ROBOT.x + distance * math.cos(a), ROBOT.y + distance * math.sin(a), radius)
+
+
+def test_the_outermost_rays_lie_on_the_cone_edges() -> None:
+    rays = ray_directions(CONE, 0.0)
+    assert rays[0] == -CONE.width / 2
+    assert rays[-1] == CONE.width / 2
+    assert len(rays) == 5
+
+
+def test_an_obstacle_straight_ahead_in_range_is_seen_at_its_distance() -> None:
+    hit = nearest_hit(_arena(Box(2.35, 1.5, 0.1, 0.4)), ROBOT, RADIUS, CONE)
+    assert hit is not None
+    assert abs(hit - 0.2) < 1e-9  # box face at x = 2.3, robot edge at x = 2.1
+
+
+def test_an_obstacle_at_the_edge_of_the_cone_is_seen() -> None:
+    assert nearest_hit(_arena(_at(25.0, 0.3)), ROBOT, RADIUS, CONE) is not None
+    assert nearest_hit(_arena(_at(-25.0, 0.3)), ROBOT, RADIUS, CONE) is not None
+
+
+def test_an_obstacle_behind_or_beside_the_robot_is_not_seen() -> None:
+    assert nearest_hit(_arena(_at(180.0, 0.2)), ROBOT, RADIUS, CONE) is None
+    assert nearest_hit(_arena(_at(90.0, 0.2)), ROBOT, RADIUS, CONE) is None
+
+
+def test_an_obstacle_beyond_the_range_is_not_seen() -> None:
+    assert nearest_hit(_arena(_at(0.0, 0.5)), ROBOT, RADIUS, CONE) is None
+
+
+def test_walls_are_seen_like_obstacles() -> None:
+    near_wall = Pose(3.7, 1.5, 0.0)
+    hit = nearest_hit(_arena(), near_wall, RADIUS, CONE)
+    assert hit is not None
+    assert abs(hit - 0.2) < 1e-9
+    assert nearest_hit(_arena(), Pose(3.7, 1.5, math.pi), RADIUS, CONE) is None
