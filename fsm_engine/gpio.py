@@ -70,14 +70,18 @@ class GpioInputs:
             raise
 
     def read(self, time_ms: int) -> Mapping[str, RawValue]:
-        """``{input: 0 or 1}``: the raw level of each pin now."""
-        return {name: int(device.pin.state) for name, device in self._devices.items()}
+        """``{input: 0 or 1}``: the raw level of each pin now.
+
+        Raises:
+            gpiozero.GPIODeviceClosed: the pins were released (or lost).
+        """
+        return {name: int(device.pin.state) if device.pin is not None else device.value
+                for name, device in self._devices.items()}
 
     def close(self) -> None:
-        """Release the pins."""
+        """Release the pins; reading them afterwards raises."""
         for device in self._devices.values():
             device.close()
-        self._devices.clear()
 
 
 class GpioOutputs:

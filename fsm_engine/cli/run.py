@@ -14,6 +14,7 @@ from ..providers import ScriptedInputs, random_from_spec
 from ..providers.base import InputProvider
 from ..schema import shipped_file
 from ._console import EXIT_OK, Console
+from ._realtime import add_options, check_options, run_realtime, trace_plain_run
 from ._tickwriters import make_writer
 
 DEFAULT_MACHINE = "machines/obstacle_avoider.yaml"
@@ -60,6 +61,7 @@ def register(subparsers: Any) -> None:
         choices=("table", "jsonl", "csv"),
         help="output: table (default on a terminal), jsonl (default otherwise), csv",
     )
+    add_options(parser)
     parser.set_defaults(handler=handle)
 
 
@@ -93,7 +95,9 @@ def parse_seconds(text: str, option: str) -> int:
     )
 
 
-def _machine_and_inputs(args: argparse.Namespace) -> tuple[Machine, InputProvider | None]:
+def _machine_and_inputs(
+    args: argparse.Namespace,
+) -> tuple[Machine, InputProvider | None, str]:
     if args.file is None:
         machine = load_machine(str(shipped_file(DEFAULT_MACHINE)))
         scenario = args.inputs if args.inputs is not None else str(shipped_file(DEFAULT_SCENARIO))
@@ -101,24 +105,23 @@ def _machine_and_inputs(args: argparse.Namespace) -> tuple[Machine, InputProvide
         machine = load_machine(args.file)
         scenario = args.inputs
     inputs = ScriptedInputs.from_csv(scenario, machine) if scenario is not None else None
-    return machine, inputs
+    return machine, inputs, "defaults" if scenario is None else f"script:{scenario}"
 
 
 def handle(args: argparse.Namespace, console: Console) -> int:
-    """Run the machine and stream its ticks to stdout."""
-    machine, inputs = _machine_and_inputs(args)
+    """Run the machine and stream its ticks to stdout (and to ``--trace``)."""
+    check_options(args)
+    machine, inputs, inputs_label = _machine_and_inputs(args)
     rng = random_from_spec(args.rng)
-    interpreter = Interpreter(machine, inputs=inputs, rng=rng)
-    if args.ticks is not None:
-        snapshots = interpreter.run(args.ticks)
-    else:
-        until = parse_seconds(args.until, "--until") if args.until is not None else DEFAULT_UNTIL_MS
-        snapshots = interpreter.run(until_ms=until)
+    until = parse_seconds(args.until, "--until") if args.until is not None else None
+    if until is None and args.ticks is None and not (args.realtime and args.wiring):
+        until = DEFAULT_UNTIL_MS  # on the robot (--wiring) the run goes on until stopped
     kind = args.format or ("table" if console.out.isatty() else "jsonl")
     writer = make_writer(kind, console.out, machine)
-    try:
-        for snapshot in snapshots:
-            writer.write(snapshot)
-    finally:
-        writer.close()
+    if args.realtime:
+        return run_realtime(args, console, machine, inputs, rng, writer, (args.ticks, until),
+                            inputs_label)
+    interpreter = Interpreter(machine, inputs=inputs, rng=rng)
+    snapshots = interpreter.run(args.ticks, until_ms=until)
+    trace_plain_run(args, machine, snapshots, writer, inputs_label)
     return EXIT_OK

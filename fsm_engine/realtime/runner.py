@@ -232,7 +232,8 @@ class RealtimeRunner:
         state.timing.add(late_ns)
         faults: list[Fault] = []
         stepped = False
-        got = self._read(state, k, state.interpreter.time_ms + self.machine.tick_ms)
+        # The world's time, not the machine's: after faulty ticks the machine is behind.
+        got = self._read(state, k, k * self.machine.tick_ms)
         if isinstance(got, Fault):
             faults.append(got)
         else:

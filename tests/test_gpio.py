@@ -1,0 +1,156 @@
+"""gpiozero wiring with MockFactory: the robot drives mock motors through the spec's sequence."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from fsm_engine import Machine, ScriptError, load_machine
+from fsm_engine.realtime import FaultKind, RealtimeRunner, TickRecord
+from fsm_engine.wiring import MotorWiring, load_wiring
+
+gpiozero = pytest.importorskip("gpiozero", reason="the [gpio] extra (in [dev]) is not installed")
+from gpiozero.pins.mock import MockFactory  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+ROBOT = ROOT / "machines" / "obstacle_avoider.yaml"
+WIRING = ROOT / "machines" / "wiring" / "obstacle_avoider.wiring.yaml"
+MS = 1_000_000
+
+
+class StepTime:
+    """A fake clock; ``at_tick`` callbacks let the test act on the pins between ticks."""
+
+    def __init__(self) -> None:
+        self.now = 0
+
+    def now_ns(self) -> int:
+        return self.now
+
+    def sleep_ns(self, duration_ns: int) -> None:
+        self.now += duration_ns
+
+
+@pytest.fixture
+def robot() -> Machine:
+    return load_machine(ROBOT)
+
+
+@pytest.fixture
+def factory() -> MockFactory:
+    pins = MockFactory()
+    yield pins
+    pins.reset()
+
+
+def motor_pins(factory: MockFactory) -> tuple[tuple[int, int], tuple[int, int]]:
+    """(forward, backward) levels of the left and the right motor."""
+    return ((int(factory.pin(5).state), int(factory.pin(6).state)),
+            (int(factory.pin(13).state), int(factory.pin(19).state)))
+
+
+FWD, BACK, STOP = (1, 0), (0, 1), (0, 0)
+
+
+def test_the_shipped_wiring_loads_against_the_robot(robot: Machine) -> None:
+    wiring = load_wiring(WIRING, robot)
+    assert [i.name for i in wiring.inputs] == ["Obstacle_detector"]
+    left = wiring.outputs[0]
+    assert isinstance(left, MotorWiring) and (left.forward_pin, left.backward_pin) == (5, 6)
+
+
+def test_sensor_low_drives_the_motors_through_the_spec_sequence(robot: Machine,
+                                                                factory: MockFactory) -> None:
+    from fsm_engine.gpio import GpioInputs, GpioOutputs
+
+    wiring = load_wiring(WIRING, robot)
+    inputs, outputs = GpioInputs(wiring, factory), GpioOutputs(wiring, factory)
+    sensor = factory.pin(17)
+    seen: list[tuple[int, str, object]] = []
+
+    def on_tick(record: TickRecord) -> None:
+        seen.append((record.tick, record.snapshot.state, motor_pins(factory)))
+        if record.tick == 35:
+            sensor.drive_low()  # an obstacle: the FC-51 pulls its line low
+        if record.tick == 40:
+            sensor.drive_high()
+
+    runner = RealtimeRunner(robot, inputs=inputs, outputs=[outputs], time_source=StepTime(),
+                            threaded_inputs=False, on_tick=on_tick)
+    runner.run(55)
+    states = {tick: (state, pins) for tick, state, pins in seen}
+    assert states[29] == ("Start", (STOP, STOP))
+    assert states[30] == ("Move_forward", (FWD, FWD))
+    assert states[36] == ("Obstacle", (STOP, STOP))  # the tick after the pin went low
+    assert states[41] == ("Move_back", (BACK, BACK))
+    assert states[46] == ("Turn_right", (FWD, BACK))  # RNG disabled: turn right
+    assert states[51] == ("Move_forward", (FWD, FWD))
+    assert motor_pins(factory) == (STOP, STOP)  # the end of the run leaves the safe outputs
+    inputs.close()
+    outputs.close()
+
+
+def test_a_failing_sensor_stops_the_motors_within_one_tick(robot: Machine,
+                                                           factory: MockFactory) -> None:
+    from fsm_engine.gpio import GpioInputs, GpioOutputs
+
+    wiring = load_wiring(WIRING, robot)
+    inputs, outputs = GpioInputs(wiring, factory), GpioOutputs(wiring, factory)
+    pins_at: dict[int, object] = {}
+
+    def on_tick(record: TickRecord) -> None:
+        pins_at[record.tick] = motor_pins(factory)
+        if record.tick == 33:
+            inputs.close()  # the sensor goes away: reading its pin now raises
+
+    runner = RealtimeRunner(robot, inputs=inputs, outputs=[outputs], time_source=StepTime(),
+                            threaded_inputs=False, on_tick=on_tick)
+    report = runner.run(100)
+    assert pins_at[33] == (FWD, FWD)
+    assert pins_at[34] == (STOP, STOP)
+    assert report.faults[0].tick == 34 and report.faults[0].kind is FaultKind.INPUT_ERROR
+    outputs.close()
+
+
+@pytest.mark.parametrize(("text", "where", "message"), [
+    ("format: 1\ninputs: {Obstacle_detector: {pin: 17}}\noutputs: {}\n", ":3:10",
+     "output 'Left_motor' is not wired"),
+    ("format: 1\ninputs: {Obstacle_detectr: {pin: 17}}\noutputs: {}\n", ":2:10",
+     "did you mean 'Obstacle_detector'?"),
+    ("format: 1\ninputs: {Obstacle_detector: {pin: 17, pullup: true}}\noutputs: {}\n", ":2:39:",
+     "unknown key 'pullup'"),
+    ("format: 1\ninputs: {Obstacle_detector: {pin: 5}}\noutputs:\n"
+     "  Left_motor: {motor: {forward: 5, backward: 6}, actions: {Forward: forward, "
+     "Reverse: backward, Stop: stop}}\n"
+     "  Right_motor: {motor: {forward: 7, backward: 8}, actions: {Forward: forward, "
+     "Reverse: backward, Stop: halt}}\n", ":5:", "'halt' is not one of"),
+    ("format: 1\ninputs: {Obstacle_detector: {pin: 5}}\noutputs:\n"
+     "  Left_motor: {motor: {forward: 5, backward: 6}, actions: {Forward: forward, "
+     "Reverse: backward, Stop: stop}}\n"
+     "  Right_motor: {motor: {forward: 7, backward: 8}, actions: {Forward: forward, "
+     "Reverse: backward}}\n", ":5:", "no action for Right_motor=Stop"),
+    ("format: 1\ninputs: {Obstacle_detector: {pin: 5}}\noutputs:\n"
+     "  Left_motor: {motor: {forward: 5, backward: 6}, actions: {Forward: forward, "
+     "Reverse: backward, Stop: stop}}\n"
+     "  Right_motor: {motor: {forward: 7, backward: 8}, actions: {Forward: forward, "
+     "Reverse: backward, Stop: stop}}\n", ":4:", "pin 5 is already used by $.inputs"),
+])
+def test_wiring_problems_name_file_line_and_column(robot: Machine, tmp_path: Path, text: str,
+                                                   where: str, message: str) -> None:
+    path = tmp_path / "w.yaml"
+    path.write_text(text)
+    with pytest.raises(ScriptError) as caught:
+        load_wiring(path, robot)
+    shown = "\n".join(str(d) for d in caught.value.diagnostics)
+    assert f"{path}{where}" in shown
+    assert message in shown
+
+
+def test_broken_wiring_yaml_is_a_script_error_with_position(robot: Machine,
+                                                           tmp_path: Path) -> None:
+    path = tmp_path / "w.yaml"
+    path.write_text("format: 1\ninputs: {a: 1\n")
+    with pytest.raises(ScriptError) as caught:
+        load_wiring(path, robot)
+    assert str(caught.value.diagnostics[0].location).startswith(f"{path}:")
