@@ -57,7 +57,8 @@ def test_the_shipped_wiring_loads_against_the_robot(robot: Machine) -> None:
     wiring = load_wiring(WIRING, robot)
     assert [i.name for i in wiring.inputs] == ["Obstacle_detector"]
     left = wiring.outputs[0]
-    assert isinstance(left, MotorWiring) and (left.forward_pin, left.backward_pin) == (5, 6)
+    assert isinstance(left, MotorWiring)
+    assert (left.forward_pin, left.backward_pin) == (5, 6)
 
 
 def test_sensor_low_drives_the_motors_through_the_spec_sequence(robot: Machine,
@@ -109,12 +110,13 @@ def test_a_failing_sensor_stops_the_motors_within_one_tick(robot: Machine,
     report = runner.run(100)
     assert pins_at[33] == (FWD, FWD)
     assert pins_at[34] == (STOP, STOP)
-    assert report.faults[0].tick == 34 and report.faults[0].kind is FaultKind.INPUT_ERROR
+    assert report.faults[0].tick == 34
+    assert report.faults[0].kind is FaultKind.INPUT_ERROR
     outputs.close()
 
 
 @pytest.mark.parametrize(("text", "where", "message"), [
-    ("format: 1\ninputs: {Obstacle_detector: {pin: 17}}\noutputs: {}\n", ":3:10",
+    ("format: 1\ninputs: {Obstacle_detector: {pin: 17}}\noutputs: {}\n", ":3:1:",
      "output 'Left_motor' is not wired"),
     ("format: 1\ninputs: {Obstacle_detectr: {pin: 17}}\noutputs: {}\n", ":2:10",
      "did you mean 'Obstacle_detector'?"),

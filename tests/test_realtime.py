@@ -15,8 +15,8 @@ from fsm_engine.providers.base import InputsLike, as_input_provider
 from fsm_engine.realtime import (
     DeadlineReader,
     FaultKind,
-    RealtimeRunner,
     ReadTimeoutError,
+    RealtimeRunner,
     TickRecord,
     TimingLog,
 )
@@ -100,7 +100,8 @@ def test_a_late_tick_runs_at_once_and_later_ticks_stay_on_the_grid(robot: Machin
     report = runner.run(8)
     assert lateness[4] == pytest.approx(150.0)
     assert lateness[5] == pytest.approx(50.0)
-    assert lateness[6] == 0.0 and lateness[8] == 0.0
+    assert lateness[6] == 0.0
+    assert lateness[8] == 0.0
     assert report.overruns == 2  # ticks 3 and 4 both finished after the next tick was due
     assert clock.now - start >= 800 * MS
 
@@ -118,7 +119,8 @@ def test_an_overrun_beyond_the_limit_applies_the_safe_outputs_in_that_tick(robot
     overrun = next(r for r in records if r.faults)
     assert overrun.tick == 32
     assert overrun.faults[0].kind is FaultKind.OVERRUN
-    assert overrun.stepped and overrun.snapshot.state == "Move_forward"
+    assert overrun.stepped
+    assert overrun.snapshot.state == "Move_forward"
     assert overrun.applied == SAFE
     assert actuator.written[32] == SAFE
 
@@ -134,7 +136,8 @@ def test_a_provider_that_raises_gives_safe_outputs_at_once_and_stops(robot: Mach
     assert report.reason == "fault"
     assert report.ticks == 35
     assert records[34].applied == FORWARD
-    assert records[35].applied == SAFE and not records[35].stepped
+    assert records[35].applied == SAFE
+    assert not records[35].stepped
     assert records[35].faults[0].kind is FaultKind.INPUT_ERROR
     assert "sensor unplugged" in records[35].faults[0].message
     assert actuator.written[-1] == SAFE
@@ -147,7 +150,8 @@ def test_a_raw_value_outside_the_domain_is_a_fault_not_a_guess(robot: Machine) -
     report = runner.run(100)
     assert report.faults[0].kind is FaultKind.INPUT_DOMAIN
     assert report.faults[0].tick == 32
-    assert records[-1].applied == SAFE and records[-1].snapshot.tick == 31
+    assert records[-1].applied == SAFE
+    assert records[-1].snapshot.tick == 31
     assert actuator.written[-1] == SAFE
 
 
@@ -187,8 +191,10 @@ def test_stop_ends_the_run_before_the_next_tick_and_leaves_safe_outputs(robot: M
 
     runner._on_tick = on_tick
     report = runner.run()
-    assert report.reason == "SIGTERM" and report.ticks == 33
-    assert actuator.written[-2] == FORWARD and actuator.written[-1] == SAFE
+    assert report.reason == "SIGTERM"
+    assert report.ticks == 33
+    assert actuator.written[-2] == FORWARD
+    assert actuator.written[-1] == SAFE
 
 
 def test_an_actuator_that_raises_stops_the_run(robot: Machine) -> None:
@@ -239,7 +245,8 @@ def test_a_read_that_hangs_past_the_deadline_is_a_fault_within_that_tick(robot: 
     timeouts = [r.tick for r in records if r.faults]
     assert timeouts == [33, 34, 35]
     assert all(f.kind is FaultKind.INPUT_TIMEOUT for f in report.faults)
-    assert records[33].applied == SAFE and actuator.written[33] == SAFE
+    assert records[33].applied == SAFE
+    assert actuator.written[33] == SAFE
     assert records[-1].applied == FORWARD
 
 
@@ -278,6 +285,7 @@ def test_timing_stats_are_mean_nearest_rank_p99_max_and_drift() -> None:
     stats = log.stats()
     assert stats.count == 100
     assert stats.mean_ms == pytest.approx(1.49)
-    assert stats.p99_ms == 1.0 and stats.max_ms == 50.0
+    assert stats.p99_ms == 1.0
+    assert stats.max_ms == 50.0
     assert stats.drift_ms == 49.0
     assert TimingLog().stats().count == 0
