@@ -1,0 +1,45 @@
+"""Helpers shared by the analysis tests: replaying witnesses and random runs."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from fsm_engine import Interpreter, Machine, RandomSource
+from fsm_engine.analysis import Witness
+from fsm_engine.model import RawValue
+from fsm_engine.providers import ScriptedInputs, random_from_spec
+
+
+def replay(machine: Machine, witness: Witness, ticks: int | None = None) -> Interpreter:
+    """An interpreter driven by the witness's CSV and ``--rng`` option, stepped ``ticks``."""
+    inputs = ScriptedInputs.from_csv_text(witness.csv_text(), machine)
+    interpreter = Interpreter(machine, inputs=inputs, rng=random_from_spec(witness.rng_spec))
+    for _ in range(witness.ticks if ticks is None else ticks):
+        interpreter.step()
+    return interpreter
+
+
+def scripted(machine: Machine, rolls: Sequence[int]) -> ScriptedInputs:
+    """One row per tick; each input's raw value picked from its domain by ``rolls``."""
+    rows = []
+    for tick, roll in enumerate(rolls, start=1):
+        values: dict[str, RawValue] = {}
+        for offset, item in enumerate(machine.inputs):
+            raws = item.raw_values
+            values[item.name] = raws[(roll >> (2 * offset)) % len(raws)]
+        rows.append((tick * machine.tick_ms, values))
+    return ScriptedInputs(rows)
+
+
+class RolledRandom:
+    """Random values picked from each source's domain by a cycling list of rolls."""
+
+    def __init__(self, rolls: Sequence[int]) -> None:
+        self.rolls = list(rolls) or [0]
+        self.next = 0
+
+    def draw(self, source: RandomSource) -> RawValue:
+        """The source value the next roll picks."""
+        roll = self.rolls[self.next % len(self.rolls)]
+        self.next += 1
+        return source.values[roll % len(source.values)]

@@ -1,0 +1,209 @@
+"""The analysis on the shipped robot and on small hand-written machines, one per finding."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from fsm_engine import load_machine, load_machine_text
+from fsm_engine.analysis import Report, analyse, configuration_of
+from fsm_engine.analysis.explore import explore
+from fsm_engine.analysis.findings import nondeterminism
+from fsm_engine.analysis.witness import seconds_text
+from fsm_engine.errors import Severity
+from tests.analysis_helpers import replay
+
+HEAD = """format: 1
+name: m
+tick: 100ms
+initial: A
+inputs:
+  go: {type: bool, default: 0}
+  stop: {type: bool, default: 0}
+outputs:
+  Motor: {values: [Stop, Go]}
+"""
+
+
+def machine(body: str, head: str = HEAD) -> Report:
+    """Analyse HEAD + body with the RNG enabled."""
+    return analyse(load_machine_text(head + body, "m.yaml"))
+
+
+def codes(report: Report) -> list[str]:
+    return [f.code for f in report.findings]
+
+
+def test_obstacle_avoider_checks_clean(obstacle_avoider_path: Path) -> None:
+    """All 6 states reachable, nothing dead, deterministic in both modes, no error."""
+    report = analyse(load_machine(obstacle_avoider_path))
+    assert len(report.reachable) == 6 and not report.unreachable
+    assert report.dead == ()
+    assert report.deterministic == {"enabled": True, "disabled": True}
+    assert not report.has_errors
+    stalls = sorted(f.message.split("'")[1] for f in report.findings if f.code == "W406")
+    assert stalls == ["Move_forward", "Turn_left", "Turn_right"]
+    assert set(codes(report)) == {"W406"}
+
+
+def test_obstacle_avoider_rng_disabled_turn_left_is_info(obstacle_avoider_path: Path) -> None:
+    """With the RNG disabled Turn_left is unreachable, and that is info, not an error."""
+    report = analyse(load_machine(obstacle_avoider_path), "disabled")
+    assert report.unreachable == ("Turn_left",)
+    assert not report.has_errors
+    info = [f for f in report.findings if f.severity is Severity.INFO]
+    assert [f.code for f in info] == ["I401", "I402", "I402"]
+    assert info[0].witness is not None and info[0].witness.rng == (1,)
+
+
+def test_obstacle_avoider_witness_reaches_turn_left(obstacle_avoider_path: Path) -> None:
+    """The Turn_left witness, replayed with its RNG sequence, ends in Turn_left."""
+    m = load_machine(obstacle_avoider_path)
+    witness = analyse(m).witnesses["Turn_left"]
+    assert replay(m, witness).state == "Turn_left"
+    assert witness.ticks == 41  # 30 ticks in Start, 5 in Obstacle, 5 in Move_back, then turn
+
+
+def test_unreachable_state_is_error_e401() -> None:
+    report = machine("""states:
+  A: {outputs: {Motor: Stop}}
+  B: {outputs: {Motor: Go}}
+  C: {outputs: {Motor: Go}}
+transitions:
+  - {from: A, to: B, guard: go}
+  - {from: B, to: A, guard: stop}
+  - {from: C, to: A, guard: go}
+""")
+    assert report.unreachable == ("C",)
+    e401 = [f for f in report.findings if f.code == "E401"]
+    assert len(e401) == 1 and e401[0].severity is Severity.ERROR
+    assert e401[0].location.line == 13
+    assert report.has_errors
+
+
+def test_overlapping_guards_are_nondeterministic_e404_with_replayable_witness() -> None:
+    """Both guards hold at the witness's last tick; the interpreter takes the first."""
+    text = HEAD + """states:
+  A: {outputs: {Motor: Stop}}
+  B: {outputs: {Motor: Go}}
+  C: {outputs: {Motor: Go}}
+transitions:
+  - {from: A, to: B, guard: go}
+  - {from: A, to: C, guard: after 200ms and stop}
+  - {from: B, to: A, guard: "true"}
+  - {from: C, to: A, guard: "true"}
+"""
+    m = load_machine_text(text, "m.yaml")
+    report = analyse(m)
+    assert report.deterministic["enabled"] is False
+    finding = next(f for f in report.findings if f.code == "E404")
+    assert finding.witness is not None
+    assert dict(finding.witness.final or ()) == {"go": True, "stop": True}
+    before = replay(m, finding.witness, finding.witness.ticks - 1)
+    assert configuration_of(m, before.state, before.time_in_state_ms) == finding.witness.target
+    fired = before.step()
+    assert fired is not None and fired.target == "B"
+    assert before.inputs == {"go": True, "stop": True}
+    assert before.tick == 2  # 'after 200ms' first holds at the second tick
+
+
+def test_trap_dead_and_always_true() -> None:
+    """A trap is E403; a shadowed transition is E402; a guard that always holds is W407."""
+    report = machine("""states:
+  A: {outputs: {Motor: Stop}}
+  B: {outputs: {Motor: Go}}
+transitions:
+  - {from: A, to: B, guard: go or not go}
+  - {from: A, to: A, guard: stop}
+""")
+    assert set(codes(report)) >= {"E403", "E402", "W407", "E404"}
+    assert [t.guard_text for t in report.dead] == ["stop"]
+    dead = next(f for f in report.findings if f.code == "E402")
+    assert "always fires first" in dead.message
+
+
+def test_sink_set_w405() -> None:
+    """Leaving the A/B loop for the C/D loop loses A and B for ever."""
+    report = machine("""states:
+  A: {outputs: {Motor: Stop}}
+  B: {outputs: {Motor: Go}}
+  C: {outputs: {Motor: Go}}
+  D: {outputs: {Motor: Go}}
+transitions:
+  - {from: A, to: B, guard: go}
+  - {from: B, to: A, guard: go}
+  - {from: B, to: C, guard: stop and not go}
+  - {from: C, to: D, guard: go}
+  - {from: D, to: C, guard: go}
+""")
+    sink = [f for f in report.findings if f.code == "W405"]
+    assert len(sink) == 1 and "{C, D}" in sink[0].message and "'A', 'B'" in sink[0].message
+
+
+def test_declarations_w408_w409_w410_w411() -> None:
+    head = HEAD.replace("outputs:\n  Motor: {values: [Stop, Go]}",
+                        "random:\n  r: {values: [0, 1], disabled: 0}\n"
+                        "outputs:\n  Motor: {values: [Stop, Go, Slow]}")
+    report = machine("""states:
+  A: {outputs: {Motor: Stop}}
+  B: {outputs: {Motor: Go}}
+transitions:
+  - {from: A, to: B, guard: after 250ms}
+  - {from: B, to: A, guard: go}
+""", head)
+    found = codes(report)
+    assert {"W408", "W409", "W410", "W411"} <= set(found)
+    assert "holds from 300ms" in next(f.message for f in report.findings if f.code == "W408")
+    assert not report.has_errors
+
+
+def test_lazy_draws_are_listed_in_draw_order() -> None:
+    """The witness's RNG sequence lists only draws the interpreter makes, in order."""
+    text = """format: 1
+name: m
+tick: 100ms
+initial: A
+random:
+  r: {values: [0, 1, 2], disabled: 0}
+outputs:
+  Motor: {values: [Stop, Go]}
+states:
+  A: {outputs: {Motor: Stop}}
+  B: {outputs: {Motor: Go}}
+  C: {outputs: {Motor: Go}}
+transitions:
+  - {from: A, to: B, guard: r == 2}
+  - {from: B, to: C, guard: after 300ms and r == 1}
+  - {from: C, to: A, guard: "false"}
+"""
+    m = load_machine_text(text, "m.yaml")
+    witness = analyse(m).witnesses["C"]
+    assert witness.rng == (2, 1) and witness.rng_spec == "sequence:2,1"
+    assert witness.ticks == 4
+    assert replay(m, witness).state == "C"
+
+
+def test_nondeterminism_with_random_only_when_enabled() -> None:
+    """Two random comparisons that can both hold only for some values: per mode."""
+    text = HEAD + """random:
+  r: {values: [0, 1], disabled: 0}
+states:
+  A: {outputs: {Motor: Stop}}
+  B: {outputs: {Motor: Go}}
+transitions:
+  - {from: A, to: B, guard: r == 1}
+  - {from: A, to: B, guard: go and r != 0}
+  - {from: B, to: A, guard: go}
+"""
+    m = load_machine_text(text, "m.yaml")
+    assert not nondeterminism(explore(m, "enabled"))[0][2].disabled
+    assert nondeterminism(explore(m, "disabled")) == []
+    disabled = analyse(m, "disabled")
+    assert "I404" in codes(disabled) and "E404" not in codes(disabled)
+    assert "E404" in codes(analyse(m))
+
+
+@pytest.mark.parametrize(("ms", "text"), [(0, "0"), (100, "0.1"), (3000, "3"), (1250, "1.25")])
+def test_seconds_text(ms: int, text: str) -> None:
+    assert seconds_text(ms) == text
