@@ -1,0 +1,392 @@
+"""Semantic checks of a machine document: references, domains, encodings and guards (E2xx, E3xx).
+
+Runs on the plain data from :mod:`fsm_engine.yamlread` *whether or not* the schema passed: every
+check looks only at the parts that have the right shape and skips the rest (the schema reports
+those), so one run reports every problem it can. Imports :mod:`fsm_engine.errors`,
+:mod:`fsm_engine.yamlread` and :mod:`fsm_engine.expr`; never the interpreter, cli or exporters.
+"""
+
+from __future__ import annotations
+
+import difflib
+import re
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from typing import Any
+
+from .errors import Diagnostic, Location
+from .expr.ast import Guard, referenced_names
+from .expr.check import Symbol, check_guard
+from .expr.parser import KEYWORDS, GuardProblem, GuardSyntaxError, parse_duration_ms, parse_guard
+from .yamlread import DataPath, YamlDocument
+
+# The schema's duration pattern; a tick that does not match it is the schema's to report.
+_DURATION = re.compile(r"[0-9]+(\.[0-9]+)?(ms|s)")
+
+__all__ = ["CheckResult", "check_document", "did_you_mean", "duration_hint", "is_name"]
+
+
+def did_you_mean(word: object, options: Iterable[object]) -> str | None:
+    """``"did you mean 'X'?"`` for the option closest to ``word``, or ``None``."""
+    if not isinstance(word, str):
+        return None
+    texts = [o for o in options if isinstance(o, str) and o != word]
+    # Compare case-folded: 'of' is far from 'Off' for difflib but a likely slip for a human.
+    folded = {o.casefold(): o for o in reversed(texts)}
+    close = difflib.get_close_matches(word.casefold(), list(folded), n=1, cutoff=0.6)
+    return f"did you mean '{folded[close[0]]}'?" if close else None
+
+
+def duration_hint(value: object) -> str | None:
+    """How to write ``value`` as a duration (``'3 sec'`` → ``"write 3s"``), if it can be said."""
+    if isinstance(value, bool) or not isinstance(value, int | float | str):
+        return None
+    text = value if isinstance(value, str) else f"{value}"
+    try:
+        parse_duration_ms(text)
+    except ValueError as exc:
+        return str(exc).rpartition("; ")[2] or None
+    return None
+
+
+def is_name(value: object) -> bool:
+    """Whether a guard could refer to ``value``: an identifier that is not a guard keyword."""
+    return isinstance(value, str) and value.isidentifier() and value not in KEYWORDS
+
+
+def _mapping(value: object) -> dict[str, Any]:
+    return value if isinstance(value, dict) else {}
+
+
+def _items(value: object) -> list[Any]:
+    return value if isinstance(value, list) else []
+
+
+def _is_raw(value: object) -> bool:
+    return isinstance(value, int | str) and not isinstance(value, bool)
+
+
+def _same(a: object, b: object) -> bool:
+    """Equality that keeps ``1``, ``"1"`` and ``True`` apart, as sensor readings must."""
+    return type(a) is type(b) and a == b
+
+
+def _contains(options: Iterable[object], value: object) -> bool:
+    return any(_same(option, value) for option in options)
+
+
+def _show(value: object) -> str:
+    return repr(value) if isinstance(value, str) else str(value).lower()
+
+
+def _type_hint(value: object, options: Iterable[object]) -> str | None:
+    """A hint for ``"1"`` written where ``1`` is meant, and the other way round."""
+    for option in options:
+        if isinstance(value, str) and isinstance(option, int) and value == str(option):
+            return f"write {option} without quotes"
+        if isinstance(value, int) and isinstance(option, str) and option == str(value):
+            return f"quote it: '{value}'"
+    return did_you_mean(value, options)
+
+
+@dataclass
+class CheckResult:
+    """What the checks found: diagnostics, and each well-formed guard by transition index."""
+
+    diagnostics: list[Diagnostic] = field(default_factory=list)
+    guards: dict[int, Guard] = field(default_factory=dict)
+
+
+class _Checker:
+    def __init__(self, doc: YamlDocument) -> None:
+        self.doc = doc
+        self.data = doc.data
+        self.result = CheckResult()
+
+    def at_key(self, code: str, path: DataPath, message: str, hint: str | None = None) -> None:
+        location = self.doc.key_location(path)
+        self.result.diagnostics.append(Diagnostic(code, message, location, hint=hint))
+
+    def at_value(self, code: str, path: DataPath, message: str, hint: str | None = None) -> None:
+        location = self.doc.value_location(path)
+        self.result.diagnostics.append(Diagnostic(code, message, location, hint=hint))
+
+    def run(self) -> CheckResult:
+        self.names()
+        self.tick()
+        self.state_references()
+        self.outputs("states")
+        self.outputs("safe_outputs")
+        self.duplicate_transitions()
+        for name, entry in _mapping(self.data.get("inputs")).items():
+            self.encoding(name, _mapping(entry))
+        for name, entry in _mapping(self.data.get("random")).items():
+            self.random_source(name, _mapping(entry))
+        self.guards()
+        return self.result
+
+    def names(self) -> None:
+        kinds = {
+            "states": "state",
+            "inputs": "input",
+            "outputs": "output",
+            "random": "random source",
+        }
+        for section, kind in kinds.items():
+            for name in _mapping(self.data.get(section)):
+                self.name((section, name), name, kind, key=True)
+        for section, kind in (("outputs", "output value"), ("inputs", "input value")):
+            for owner, entry in _mapping(self.data.get(section)).items():
+                for i, value in enumerate(_items(_mapping(entry).get("values"))):
+                    if isinstance(value, str):
+                        self.name((section, owner, "values", i), value, kind, key=False)
+        for owner, entry in _mapping(self.data.get("random")).items():
+            for i, value in enumerate(_items(_mapping(entry).get("values"))):
+                if isinstance(value, str):
+                    self.name(("random", owner, "values", i), value, "random value", key=False)
+        inputs = _mapping(self.data.get("inputs"))
+        for name in _mapping(self.data.get("random")):
+            if name in inputs:
+                self.at_key(
+                    "E208",
+                    ("random", name),
+                    f"'{name}' is both an input and a random source",
+                    "rename one of them: a guard could not tell them apart",
+                )
+
+    def name(self, path: DataPath, name: str, kind: str, *, key: bool) -> None:
+        if is_name(name):
+            return
+        if name in KEYWORDS:
+            hint = f"'{name}' is a word of the guard language; choose another name"
+        else:
+            hint = "use letters, digits and _, not starting with a digit"
+        report = self.at_key if key else self.at_value
+        report("E209", path, f"'{name}' is not a valid {kind} name", hint)
+
+    def tick(self) -> None:
+        tick = self.data.get("tick")
+        if not isinstance(tick, str) or not _DURATION.fullmatch(tick):
+            return  # the schema reports its type or shape (E103, E105)
+        try:
+            ms = parse_duration_ms(tick)
+        except ValueError as exc:
+            message, _, hint = str(exc).partition("; ")
+            self.at_value("E210", ("tick",), f"tick: {message}", hint or None)
+            return
+        if ms <= 0:
+            self.at_value("E210", ("tick",), "tick must be longer than 0ms", "write e.g. 100ms")
+
+    def state_references(self) -> None:
+        states = _mapping(self.data.get("states"))
+        refs: list[tuple[DataPath, object]] = [(("initial",), self.data.get("initial"))]
+        for i, item in enumerate(_items(self.data.get("transitions"))):
+            for key in ("from", "to"):
+                refs.append((("transitions", i, key), _mapping(item).get(key)))
+        for path, name in refs:
+            if isinstance(name, str) and name not in states:
+                self.at_value("E201", path, f"unknown state '{name}'", did_you_mean(name, states))
+
+    def outputs(self, section: str) -> None:
+        declared = _mapping(self.data.get("outputs"))
+        owners: list[tuple[DataPath, str, object]]
+        if section == "states":
+            owners = [
+                (("states", name, "outputs"), f"state '{name}'", state.get("outputs", {}))
+                for name, state in _mapping(self.data.get("states")).items()
+                if isinstance(state, dict)
+            ]
+        elif "safe_outputs" in self.data:
+            owners = [(("safe_outputs",), "safe_outputs", self.data["safe_outputs"])]
+        else:
+            return
+        for path, owner, given in owners:
+            if not isinstance(given, dict):
+                continue
+            for signal, value in given.items():
+                if signal not in declared:
+                    hint = did_you_mean(signal, declared)
+                    self.at_key("E202", (*path, signal), f"unknown output '{signal}'", hint)
+                    continue
+                values = _items(_mapping(declared[signal]).get("values"))
+                if isinstance(value, str) and values and value not in values:
+                    self.at_value(
+                        "E203",
+                        (*path, signal),
+                        f"output '{signal}' has no value '{value}'",
+                        did_you_mean(value, values),
+                    )
+            missing = [signal for signal in declared if signal not in given]
+            where = path if path in self.doc.values else path[:-1]
+            for signal in missing:
+                values = _items(_mapping(declared[signal]).get("values"))
+                choices = ", ".join(str(v) for v in values)
+                hint = f"add {signal}: one of {choices}" if choices else None
+                self.at_key("E204", where, f"{owner} sets no value for output '{signal}'", hint)
+
+    def duplicate_transitions(self) -> None:
+        exact: dict[tuple[str, str, str], int] = {}
+        by_guard: dict[tuple[str, str], int] = {}
+        for i, item in enumerate(_items(self.data.get("transitions"))):
+            entry = _mapping(item)
+            source, target, guard = entry.get("from"), entry.get("to"), entry.get("guard")
+            if not (isinstance(source, str) and isinstance(target, str) and isinstance(guard, str)):
+                continue
+            text = " ".join(guard.split())
+            if (source, target, text) in exact:
+                first = exact[(source, target, text)]
+                self.at_value(
+                    "E205",
+                    ("transitions", i),
+                    f"transition {source} -> {target} is written twice",
+                    f"same as transitions[{first}] at line {self.line(('transitions', first))}",
+                )
+            elif (source, text) in by_guard:
+                first = by_guard[(source, text)]
+                self.at_value(
+                    "E205",
+                    ("transitions", i),
+                    f"transition {source} -> {target} can never fire: transitions[{first}] "
+                    f"leaves {source} on the same guard first",
+                    f"see line {self.line(('transitions', first))}; change or remove one guard",
+                )
+            exact.setdefault((source, target, text), i)
+            by_guard.setdefault((source, text), i)
+
+    def line(self, path: DataPath) -> int:
+        return self.doc.value_location(path).line or 0
+
+    def encoding(self, name: str, entry: dict[str, Any]) -> None:
+        kind = entry.get("type")
+        if kind not in ("bool", "enum"):
+            return
+        base: DataPath = ("inputs", name)
+        values = [v for v in _items(entry.get("values")) if isinstance(v, str)]
+        table = [e for e in _items(entry.get("encoding")) if isinstance(e, dict)]
+        well_formed = "encoding" not in entry or (
+            isinstance(entry["encoding"], list)
+            and len(table) == len(entry["encoding"])
+            and all(_is_raw(e.get("raw")) for e in table)
+        )
+        raws: list[object] = []
+        for i, row in enumerate(table):
+            raw = row.get("raw")
+            if _is_raw(raw) and _contains(raws, raw):
+                self.at_value(
+                    "E206",
+                    (*base, "encoding", i, "raw"),
+                    f"raw value {_show(raw)} appears twice in the encoding of '{name}'",
+                    "each raw value may mean only one thing",
+                )
+            raws.append(raw)
+            value = row.get("value")
+            if kind == "enum" and isinstance(value, str) and values and value not in values:
+                self.at_value(
+                    "E206",
+                    (*base, "encoding", i, "value"),
+                    f"'{value}' is not one of the values of input '{name}'",
+                    did_you_mean(value, values),
+                )
+        if not well_formed:
+            return
+        if "encoding" in entry and kind == "bool":
+            logical = {row.get("value") for row in table if isinstance(row.get("value"), bool)}
+            for missing in (True, False):
+                if missing not in logical:
+                    self.at_value(
+                        "E206",
+                        (*base, "encoding"),
+                        f"the encoding of '{name}' never gives {_show(missing)}",
+                        f"add an entry {{raw: ..., value: {_show(missing)}}}",
+                    )
+        if "encoding" in entry:
+            domain: list[object] = raws
+        else:
+            domain = [0, 1] if kind == "bool" else list(values)
+        default = entry.get("default")
+        if _is_raw(default) and domain and not _contains(domain, default):
+            shown = ", ".join(_show(v) for v in domain)
+            self.at_value(
+                "E206",
+                (*base, "default"),
+                f"default {_show(default)} of input '{name}' is not one of its raw values {shown}",
+                _type_hint(default, domain),
+            )
+
+    def random_source(self, name: str, entry: dict[str, Any]) -> None:
+        base: DataPath = ("random", name)
+        values: list[object] = []
+        for i, value in enumerate(_items(entry.get("values"))):
+            if _is_raw(value) and _contains(values, value):
+                self.at_value(
+                    "E207",
+                    (*base, "values", i),
+                    f"random source '{name}' lists {_show(value)} twice",
+                    "each value once; list weights are not supported",
+                )
+            values.append(value)
+        disabled = entry.get("disabled")
+        if values and _is_raw(disabled) and not _contains(values, disabled):
+            self.at_value(
+                "E207",
+                (*base, "disabled"),
+                f"disabled value {_show(disabled)} is not one of the values of '{name}'",
+                _type_hint(disabled, values),
+            )
+
+    def symbols(self) -> dict[str, Symbol]:
+        table: dict[str, Symbol] = {}
+        for name, entry in _mapping(self.data.get("random")).items():
+            values = _items(_mapping(entry).get("values"))
+            if values and all(_is_raw(v) for v in values):
+                table[name] = Symbol("random", "enum", tuple(values))
+        for name, entry in _mapping(self.data.get("inputs")).items():
+            kind = _mapping(entry).get("type")
+            values = _items(_mapping(entry).get("values"))
+            if kind == "bool":
+                table[name] = Symbol("input", "bool", (False, True))
+            elif kind == "enum" and values and all(isinstance(v, str) for v in values):
+                table[name] = Symbol("input", "enum", tuple(values))
+        return table
+
+    def guards(self) -> None:
+        symbols = self.symbols()
+        declared = set(_mapping(self.data.get("inputs"))) | set(_mapping(self.data.get("random")))
+        unusable = declared - set(symbols)
+        for i, item in enumerate(_items(self.data.get("transitions"))):
+            text = _mapping(item).get("guard")
+            if not isinstance(text, str):
+                continue
+            path: DataPath = ("transitions", i, "guard")
+            try:
+                guard = parse_guard(text)
+            except GuardSyntaxError as exc:
+                self.guard_problem(path, exc.problem)
+                continue
+            if unusable.intersection(referenced_names(guard)):
+                continue  # its declaration is malformed and already reported; don't guess a type
+            problems = check_guard(guard, symbols)
+            for problem in problems:
+                self.guard_problem(path, problem)
+            if not problems:
+                self.result.guards[i] = guard
+
+    def guard_problem(self, path: DataPath, problem: GuardProblem) -> None:
+        location = self.doc.value_location(path)
+        info = self.doc.scalars.get(path)
+        offset = info.value_offset if info is not None else None
+        message = problem.message
+        if offset is not None and location.col is not None:
+            location = Location(
+                location.file, location.line, location.col + offset + problem.offset, path
+            )
+        else:
+            message += f" (guard col {problem.offset + 1})"
+        self.result.diagnostics.append(
+            Diagnostic(problem.code, message, location, hint=problem.hint)
+        )
+
+
+def check_document(doc: YamlDocument) -> CheckResult:
+    """Run every semantic check on ``doc``; see the module docstring for what is skipped."""
+    return _Checker(doc).run()
