@@ -2,19 +2,19 @@
 
 ``--check`` needs no Graphviz: a page must equal what would be generated, byte for byte, and
 its SVG must carry the stamp of the current DOT source (layout coordinates differ between
-Graphviz versions and installed fonts, so they are not compared). The analysis findings are
-included when :mod:`fsm_engine.analysis` exists.
+Graphviz versions and installed fonts, so they are not compared). Each page lists the findings
+of :func:`fsm_engine.analysis.analyse`, as ``fsm-engine check`` reports them.
 """
 
 from __future__ import annotations
 
 import argparse
 import difflib
-import importlib
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from ..analysis import analyse
 from ..errors import Diagnostic, Location, ScriptError
 from ..export.page import GENERATED_MARK, MachinePage, build_page, render_index
 from ..export.render import render_with_dot, source_stamp, svg_stamp
@@ -81,19 +81,10 @@ def _display_path(path: Path) -> str:
         return path.name
 
 
-def findings_for(machine: Machine) -> list[Diagnostic] | None:
-    """The analysis's findings for ``machine``; ``None`` when ``fsm_engine.analysis`` is absent.
-
-    Imported lazily so the pages work before (and without) the analysis module.
-    """
-    try:
-        analysis = importlib.import_module("fsm_engine.analysis")
-    except ModuleNotFoundError:
-        return None
-    analyse = getattr(analysis, "analyse", None)
-    if analyse is None:
-        return None
-    return list(analyse(machine))
+def findings_for(machine: Machine) -> list[Diagnostic]:
+    """The findings of ``fsm-engine check`` (RNG enabled) for ``machine``, as diagnostics."""
+    return [Diagnostic(f.code, f.message, f.location, f.severity)
+            for f in analyse(machine).findings]
 
 
 def _write_if_changed(path: Path, data: bytes, console: Console) -> None:

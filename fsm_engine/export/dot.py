@@ -7,6 +7,7 @@ to SVG/PNG is :mod:`.render`'s job.
 
 from __future__ import annotations
 
+import re
 from xml.sax.saxutils import escape
 
 from .graph import Edge, Graph, Node
@@ -18,12 +19,15 @@ _FONT = 'fontname="Helvetica"'
 
 def escape_html_label(text: str) -> str:
     """``text`` for a Graphviz HTML-like label: XML-escaped, quotes too."""
-    return escape(text, {'"': "&quot;", "'": "&#39;"})
+    # ']' as well: Graphviz 2.43 rejects a label ending in ']' (it reads ']>' as a token).
+    # Graphviz still reads '\\' as an escaped backslash inside HTML labels, so double each one.
+    return escape(text.replace("\\", "\\\\"), {'"': "&quot;", "'": "&#39;", "]": "&#93;"})
 
 
-def _quote_id(text: str) -> str:
-    # A double-quoted DOT id: only the backslash and the quote need escaping.
-    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
+def _graph_id(name: str) -> str:
+    # Graphviz copies the graph id into SVG comments and <title> unescaped ('&x;' stays, '--'
+    # breaks the comment), so keep only word characters; the drawing does not show it.
+    return '"' + (re.sub(r"\W", "_", name) or "machine") + '"'
 
 
 def _node_label(node: Node) -> str:
@@ -45,7 +49,7 @@ def _edge_line(edge: Edge) -> str:
 def render_dot(graph: Graph) -> str:
     """The DOT text of ``graph``: deterministic, left-to-right, one line per node and edge."""
     lines = [
-        f"digraph {_quote_id(graph.name)} {{",
+        f"digraph {_graph_id(graph.name)} {{",
         "  rankdir=LR;",
         f"  graph [{_FONT}];",
         f'  node [shape=box style=rounded {_FONT} fontsize="11"];',

@@ -17,6 +17,7 @@ from .graph import one_line
 
 __all__ = [
     "Table",
+    "drop_empty_last_column",
     "escape_markdown",
     "render_csv",
     "render_markdown",
@@ -38,20 +39,22 @@ def state_table(machine: Machine) -> Table:
     header = ("State", *(o.name for o in machine.outputs))
     rows = [(s.name, *(s.outputs.get(o.name, "") for o in machine.outputs),
              one_line(s.description)) for s in machine.states]
-    return _drop_empty_last(header + ("Description",), rows)
+    return drop_empty_last_column(Table((*header, "Description"), tuple(rows)))
 
 
 def transition_table(machine: Machine) -> Table:
     """From state → to state → rule (the guard as written) (→ description, when any)."""
     rows = [(t.source, t.target, one_line(t.guard_text), one_line(t.description))
             for t in machine.transitions]
-    return _drop_empty_last(("From state", "To state", "Rule", "Description"), rows)
+    return drop_empty_last_column(Table(("From state", "To state", "Rule", "Description"),
+                                        tuple(rows)))
 
 
-def _drop_empty_last(header: tuple[str, ...], rows: list[tuple[str, ...]]) -> Table:
-    if any(row[-1] for row in rows):
-        return Table(header, tuple(rows))
-    return Table(header[:-1], tuple(row[:-1] for row in rows))
+def drop_empty_last_column(table: Table) -> Table:
+    """``table`` without its last column when every row leaves it empty (e.g. no descriptions)."""
+    if any(row[-1] for row in table.rows):
+        return table
+    return Table(table.header[:-1], tuple(row[:-1] for row in table.rows))
 
 
 # Entities work the same in GitHub Markdown and Python-Markdown (outside code spans), and a

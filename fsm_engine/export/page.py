@@ -17,7 +17,14 @@ from ..expr.render import duration_text
 from ..model import Machine
 from .dot import render_dot
 from .graph import from_machine, one_line
-from .markdown import Table, escape_markdown, render_markdown, state_table, transition_table
+from .markdown import (
+    Table,
+    drop_empty_last_column,
+    escape_markdown,
+    render_markdown,
+    state_table,
+    transition_table,
+)
 from .mermaid import render_mermaid
 
 __all__ = ["GENERATED_MARK", "MachinePage", "build_page", "render_index"]
@@ -28,7 +35,7 @@ REGENERATE = "fsm-engine docs machines/*.yaml -o docs/machines/"
 
 @dataclass(frozen=True, slots=True)
 class MachinePage:
-    """One machine's page: ``slug.md`` holding ``markdown``, beside ``slug.svg`` drawn from ``dot``."""
+    """One machine's page: ``slug.md`` holds ``markdown``; ``slug.svg`` is drawn from ``dot``."""
 
     slug: str
     name: str
@@ -116,7 +123,8 @@ def _findings(findings: Sequence[Diagnostic]) -> str:
     rows = tuple((d.code, d.severity.value, _place(d), one_line(d.message),
                   one_line(d.hint or "")) for d in findings)
     return ("## Findings of `fsm-engine check`\n\n"
-            + render_markdown(Table(("Code", "Severity", "Where", "Finding", "Hint"), rows)))
+            + render_markdown(drop_empty_last_column(
+                Table(("Code", "Severity", "Where", "Finding", "Hint"), rows))))
 
 
 def _place(diagnostic: Diagnostic) -> str:

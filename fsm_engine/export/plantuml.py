@@ -13,12 +13,30 @@ from .graph import Graph
 
 __all__ = ["escape_plantuml", "render_plantuml"]
 
-_UNSAFE = re.compile(r"[^\w .,=()+\-!]", re.ASCII)
+# Runs of '_' or '-' are Creole underline / strike-through; a lone one is literal. A backslash
+# is doubled, because this PlantUML (1.2020) fails on '&#92;' but reads '\\' as one backslash.
+_UNSAFE = re.compile(r"_{2,}|-{2,}|\\|[^\w .,=()+!$\-]", re.ASCII)
+# Never '$' or '\\' as '&#NN;': PlantUML 1.2020 puts the decoded character into a Java regex
+# replacement and fails ("Illegal group reference"); both read fine as they are.
+_LEADING = frozenset(".,=()+!-")
 
 
 def escape_plantuml(text: str) -> str:
     """``text`` safe for a PlantUML state name or label."""
-    return _UNSAFE.sub(lambda m: f"&#{ord(m.group())};", text)
+    escaped = _UNSAFE.sub(_escape_match, text)
+    # A leading '=' reads as a heading and a leading '-' can vanish: escape any leading sign.
+    if escaped[:1] in _LEADING:
+        escaped = f"&#{ord(escaped[0])};{escaped[1:]}"
+    return escaped
+
+
+def _escape_match(match: re.Match[str]) -> str:
+    found = match.group()
+    if found == "\\":
+        return "\\\\"
+    if not found.isascii() and found.isalnum():
+        return found  # non-ASCII letters read fine in UTF-8 PlantUML source
+    return "".join(f"&#{ord(char)};" for char in found)
 
 
 def render_plantuml(graph: Graph) -> str:
