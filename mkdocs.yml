@@ -1,0 +1,47 @@
+# The fsm-engine docs site: `pip install -e '.[docs]'`, then `mkdocs build --strict` (or serve).
+# Works offline: no remote fonts, and diagrams are SVG files, never mermaid.js from a CDN
+# (Mermaid blocks on the machine pages stay code blocks here; GitHub draws them).
+site_name: fsm-engine
+site_description: Run robot behaviour written as YAML state-machine tables.
+docs_dir: docs
+strict: true
+
+theme:
+  name: material
+  font: false
+  features:
+    - navigation.sections
+    - content.code.copy
+
+markdown_extensions:
+  - tables
+  - toc:
+      permalink: true
+  - admonition
+  - pymdownx.highlight
+  - pymdownx.superfences
+
+plugins: []
+
+validation:
+  nav:
+    # A page someone adds before listing it here still builds; list it below to show it.
+    omitted_files: info
+  links:
+    not_found: warn
+    absolute_links: warn
+    unrecognized_links: warn
+
+nav:
+  - Home: index.md
+  - Machine format: format.md
+  - Guard language: guards.md
+  - Semantics: semantics.md
+  - Command line: cli.md
+  - Python API: api.md
+  - Simulation: simulation.md
+  - On the robot: robot.md
+  - Machines:
+      - machines/index.md
+      - Obstacle avoider: machines/obstacle_avoider.md
+  - Performance: performance.md
