@@ -1,6 +1,6 @@
 """Hypothesis strategies for random valid machines, as YAML text and as loaded Machines.
 
-A generated machine has 1–4 states, one output, up to two bool inputs (active high or low),
+A generated machine has 1-4 states, one output, up to two bool inputs (active high or low),
 an optional enum input, an optional random source, and up to six transitions whose guards mix
 ``after`` (on and off the tick), inputs, random comparisons, ``and`` / ``or`` / ``not`` and
 ``true`` / ``false``. Sizes are small on purpose: the analysis tests compare against brute
@@ -42,8 +42,8 @@ class MachineSpec:
                         if active_low else "")
             lines.append(f"  {name}: {{type: bool, default: 0{encoding}}}")
         if self.enum_values:
-            values = ", ".join(self.enum_values)
-            lines.append(f"  e0: {{type: enum, values: [{values}], default: {self.enum_values[0]}}}")
+            values, first = ", ".join(self.enum_values), self.enum_values[0]
+            lines.append(f"  e0: {{type: enum, values: [{values}], default: {first}}}")
         if self.random_values:
             values = ", ".join(str(v) for v in self.random_values)
             lines += ["random:", f"  r0: {{values: [{values}], disabled: {self.random_disabled}}}"]

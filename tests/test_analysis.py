@@ -38,7 +38,8 @@ def codes(report: Report) -> list[str]:
 def test_obstacle_avoider_checks_clean(obstacle_avoider_path: Path) -> None:
     """All 6 states reachable, nothing dead, deterministic in both modes, no error."""
     report = analyse(load_machine(obstacle_avoider_path))
-    assert len(report.reachable) == 6 and not report.unreachable
+    assert len(report.reachable) == 6
+    assert not report.unreachable
     assert report.dead == ()
     assert report.deterministic == {"enabled": True, "disabled": True}
     assert not report.has_errors
@@ -54,13 +55,14 @@ def test_obstacle_avoider_rng_disabled_turn_left_is_info(obstacle_avoider_path: 
     assert not report.has_errors
     info = [f for f in report.findings if f.severity is Severity.INFO]
     assert [f.code for f in info] == ["I401", "I402", "I402"]
-    assert info[0].witness is not None and info[0].witness.rng == (1,)
+    assert info[0].witness is not None
+    assert info[0].witness.rng == (1,)
 
 
 def test_obstacle_avoider_witness_reaches_turn_left(obstacle_avoider_path: Path) -> None:
     """The Turn_left witness, replayed with its RNG sequence, ends in Turn_left."""
     m = load_machine(obstacle_avoider_path)
-    witness = analyse(m).witnesses["Turn_left"]
+    witness = analyse(m).witness("Turn_left")
     assert replay(m, witness).state == "Turn_left"
     assert witness.ticks == 41  # 30 ticks in Start, 5 in Obstacle, 5 in Move_back, then turn
 
@@ -77,7 +79,8 @@ transitions:
 """)
     assert report.unreachable == ("C",)
     e401 = [f for f in report.findings if f.code == "E401"]
-    assert len(e401) == 1 and e401[0].severity is Severity.ERROR
+    assert len(e401) == 1
+    assert e401[0].severity is Severity.ERROR
     assert e401[0].location.line == 13
     assert report.has_errors
 
@@ -103,7 +106,8 @@ transitions:
     before = replay(m, finding.witness, finding.witness.ticks - 1)
     assert configuration_of(m, before.state, before.time_in_state_ms) == finding.witness.target
     fired = before.step()
-    assert fired is not None and fired.target == "B"
+    assert fired is not None
+    assert fired.target == "B"
     assert before.inputs == {"go": True, "stop": True}
     assert before.tick == 2  # 'after 200ms' first holds at the second tick
 
@@ -138,7 +142,9 @@ transitions:
   - {from: D, to: C, guard: go}
 """)
     sink = [f for f in report.findings if f.code == "W405"]
-    assert len(sink) == 1 and "{C, D}" in sink[0].message and "'A', 'B'" in sink[0].message
+    assert len(sink) == 1
+    assert "{C, D}" in sink[0].message
+    assert "'A', 'B'" in sink[0].message
 
 
 def test_declarations_w408_w409_w410_w411() -> None:
@@ -178,8 +184,9 @@ transitions:
   - {from: C, to: A, guard: "false"}
 """
     m = load_machine_text(text, "m.yaml")
-    witness = analyse(m).witnesses["C"]
-    assert witness.rng == (2, 1) and witness.rng_spec == "sequence:2,1"
+    witness = analyse(m).witness("C")
+    assert witness.rng == (2, 1)
+    assert witness.rng_spec == "sequence:2,1"
     assert witness.ticks == 4
     assert replay(m, witness).state == "C"
 
@@ -200,7 +207,8 @@ transitions:
     assert not nondeterminism(explore(m, "enabled"))[0][2].disabled
     assert nondeterminism(explore(m, "disabled")) == []
     disabled = analyse(m, "disabled")
-    assert "I404" in codes(disabled) and "E404" not in codes(disabled)
+    assert "I404" in codes(disabled)
+    assert "E404" not in codes(disabled)
     assert "E404" in codes(analyse(m))
 
 

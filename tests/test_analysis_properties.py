@@ -41,8 +41,8 @@ def test_soundness_random_runs_stay_in_the_reachable_set(
 def test_completeness_each_state_witness_reaches_its_state(machine: Machine, mode: Mode) -> None:
     """Replaying a reachable state's witness through the interpreter ends in that state."""
     report = analyse(machine, mode)
-    assert set(report.witnesses) == set(report.reachable)
-    for state, witness in report.witnesses.items():
+    for state in report.reachable:
+        witness = report.witness(state)
         interpreter = replay(machine, witness)
         assert interpreter.state == state
         assert configuration_of(machine, state, interpreter.time_in_state_ms) == witness.target
@@ -72,7 +72,8 @@ def test_nondeterminism_witness_enables_both_transitions(machine: Machine, mode:
         view = _View(tis, dict(interpreter.inputs), final)
         assert evaluate(first.guard, view, randoms)  # type: ignore[arg-type]
         assert evaluate(second.guard, view, randoms)  # type: ignore[arg-type]
-        assert fired is not None and fired.index <= first.index
+        assert fired is not None
+        assert fired.index <= first.index
 
 
 @given(machines(), ROLLS, st.integers(0, 2**32))

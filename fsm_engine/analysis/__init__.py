@@ -8,7 +8,7 @@ or the CLI (the CLI and the tests replay witnesses through the interpreter).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 from ..errors import Severity
@@ -40,8 +40,8 @@ class Report:
         dead: transitions that never fire (in ``mode``), in file order.
         deterministic: per mode (``"disabled"``, ``"enabled"``), whether no two transitions of
             a state ever hold at once.
-        witnesses: per reachable state, a shortest run that reaches it.
         findings: every finding, in file order.
+        exploration: the configuration graph of ``mode``.
     """
 
     machine: Machine
@@ -51,8 +51,12 @@ class Report:
     configurations: frozenset[Configuration]
     dead: tuple[Transition, ...]
     deterministic: dict[str, bool]
-    witnesses: dict[str, Witness]
     findings: tuple[Finding, ...]
+    exploration: Exploration
+
+    def witness(self, state: str) -> Witness:
+        """A shortest run that reaches ``state``. Raises ``KeyError`` if it is unreachable."""
+        return build_witness(self.exploration, self.exploration.entries[state])
 
     @property
     def has_errors(self) -> bool:
@@ -70,7 +74,6 @@ class Report:
             "deterministic": {"rng_disabled": self.deterministic["disabled"],
                               "rng_enabled": self.deterministic["enabled"]},
             "findings": [f.to_json() for f in self.findings],
-            "witnesses": {state: w.to_json() for state, w in self.witnesses.items()},
         }
 
 
@@ -93,7 +96,9 @@ def analyse(machine: Machine, rng: Mode = "enabled") -> Report:
     if rng not in ("enabled", "disabled"):
         raise ValueError(f"rng must be 'enabled' or 'disabled', not {rng!r}")
     enabled = explore(machine, "enabled")
-    disabled = explore(machine, "disabled")
+    # Without random sources both modes explore the same graph: explore it once.
+    disabled = explore(machine, "disabled") if machine.random_sources else replace(
+        enabled, mode="disabled")
     checked = enabled if rng == "enabled" else disabled
     reachable = checked.reachable_states
     return Report(
@@ -105,12 +110,6 @@ def analyse(machine: Machine, rng: Mode = "enabled") -> Report:
         dead=tuple(dead_transitions(checked)),
         deterministic={"enabled": not nondeterminism(enabled),
                        "disabled": not nondeterminism(disabled)},
-        witnesses=_state_witnesses(checked),
         findings=tuple(find_all(checked, enabled, disabled)),
+        exploration=checked,
     )
-
-
-def _state_witnesses(exploration: Exploration) -> dict[str, Witness]:
-    machine = exploration.machine
-    return {state: build_witness(exploration, exploration.entries[state])
-            for state in machine.state_names if state in exploration.entries}

@@ -92,9 +92,11 @@ class StateTable:
     A *time class* ``c`` means exactly ``c`` of the state's ``after`` thresholds hold.
     """
 
-    def __init__(self, machine: Machine, state: str, mode: Mode) -> None:
+    def __init__(self, machine: Machine, state: str, mode: Mode,
+                 transitions: tuple[Transition, ...] | None = None) -> None:
         self.state = state
-        self.transitions: tuple[Transition, ...] = machine.transitions_from(state)
+        self.transitions: tuple[Transition, ...] = (
+            machine.transitions_from(state) if transitions is None else transitions)
         random_names = frozenset(r.name for r in machine.random_sources)
         self._guards: tuple[Callable[[_View], bool], ...] = tuple(
             compile_guard(t.guard, random_names) for t in self.transitions)
@@ -186,9 +188,9 @@ class Exploration:
     leaving: set[str]
 
     @property
-    def reachable_states(self) -> frozenset[str]:
-        """States of every reachable configuration."""
-        return frozenset(self.entries)
+    def reachable_states(self) -> Mapping[str, Configuration]:
+        """States of every reachable configuration (a mapping, so ``in`` is fast)."""
+        return self.entries
 
     def next_class(self, config: Configuration) -> int:
         """The time class of the tick after ``config``."""
@@ -209,7 +211,12 @@ class Exploration:
 
 def explore(machine: Machine, mode: Mode) -> Exploration:
     """Breadth-first search of every configuration reachable over all input sequences."""
-    tables = {state.name: StateTable(machine, state.name, mode) for state in machine.states}
+    # Grouped once: Machine.transitions_from scans every transition, per state.
+    leaving_from: dict[str, list[Transition]] = {state.name: [] for state in machine.states}
+    for transition in machine.transitions:
+        leaving_from[transition.source].append(transition)
+    tables = {name: StateTable(machine, name, mode, tuple(group))
+              for name, group in leaving_from.items()}
     start = Configuration(machine.initial, 0)
     parents: dict[Configuration, tuple[Configuration, Assignment] | None] = {start: None}
     tried: dict[str, dict[int, Configuration]] = {}

@@ -1,9 +1,9 @@
 """The checks: what the configuration graphs say about a machine, as findings with codes.
 
 Codes are stable and documented in docs/analysis.md: E4xx errors, W4xx warnings, I4xx info.
-Reachability-type problems (E401–E403) are judged with the RNG enabled, where every random
+Reachability-type problems (E401-E403) are judged with the RNG enabled, where every random
 value is possible; with ``--rng disabled`` what is lost only because the RNG is disabled is
-info (I401–I403). Imports the model, :mod:`.explore` and :mod:`.witness`; never the CLI.
+info (I401-I403). Imports the model, :mod:`.explore` and :mod:`.witness`; never the CLI.
 """
 
 from __future__ import annotations
@@ -215,14 +215,15 @@ def _sink_sets(checked: Exploration) -> Iterator[Finding]:
     graph = _state_graph(checked)
     components = bottom_components(graph)
     cyclic = {s for comp in components.all for s in comp if len(comp) > 1 or s in graph[s]}
+    order = {name: i for i, name in enumerate(machine.state_names)}
     for component in components.bottom:
         if len(component) < 2:
             continue  # a single state that is never left is a trap (E403)
-        lost = sorted(cyclic - set(component))
+        lost = sorted(cyclic - set(component), key=order.__getitem__)
         if not lost:
             continue
-        first = min(component, key=machine.state_names.index)
-        names = ", ".join(sorted(component, key=machine.state_names.index))
+        first = min(component, key=order.__getitem__)
+        names = ", ".join(sorted(component, key=order.__getitem__))
         yield Finding(WARNING, "W405", f"states {{{names}}} form a sink set {_mode_note(checked)}: "
                       f"once entered, {', '.join(repr(s) for s in lost)} can never be reached "
                       "again", _where(machine, machine.state(first).location),
@@ -240,6 +241,7 @@ def _state_graph(exploration: Exploration) -> dict[str, set[str]]:
 
 def _may_stall(checked: Exploration) -> Iterator[Finding]:
     machine = checked.machine
+    states = {state.name: state for state in machine.states}
     stays: dict[str, dict[Configuration, dict[Configuration, Assignment]]] = {}
     for config, out in checked.edges.items():
         stays.setdefault(config.state, {})[config] = {
@@ -253,10 +255,10 @@ def _may_stall(checked: Exploration) -> Iterator[Finding]:
         config = max(forever, key=lambda c: c.ticks)
         assignment = next(a for c, a in nodes[config].items() if c in forever)
         values = _values_text((*assignment.inputs, *assignment.randoms))
+        location = states[state].location
         yield Finding(WARNING, "W406", f"the machine may stay in '{state}' forever "
                       f"{_mode_note(checked)}: while {values}, no transition leaves it",
-                      _where(machine, machine.state(state).location),
-                      build_witness(checked, config, assignment))
+                      _where(machine, location), build_witness(checked, config, assignment))
 
 
 def _forever(nodes: dict[Configuration, dict[Configuration, Assignment]]) -> set[Configuration]:

@@ -107,13 +107,14 @@ def build_witness(exploration: Exploration, config: Configuration,
 def _rows(machine: Machine, steps: Sequence[Assignment]) -> tuple[tuple[RawValue, ...], ...]:
     # Inputs a state's guards do not read keep their value, so the script changes only when
     # it must; that makes the CSV short and easy to read.
+    inputs = {i.name: i for i in machine.inputs}
     current = {i.name: i.default for i in machine.inputs}
     rows = []
     for step in steps:
         for name, value in step.inputs:
-            if not same_value(machine.input(name).decode(current[name]), value):
+            if not same_value(inputs[name].decode(current[name]), value):
                 current[name] = raw_for(machine, name, value)
-        rows.append(tuple(current[i.name] for i in machine.inputs))
+        rows.append(tuple(current.values()))
     return tuple(rows)
 
 

@@ -1,0 +1,103 @@
+"""``fsm-engine check``: exit codes, JSON shape, text lines and witness files."""
+
+from __future__ import annotations
+
+import json
+from io import StringIO
+from pathlib import Path
+
+from fsm_engine.cli import main
+
+OVERLAP = """format: 1
+name: overlap
+tick: 100ms
+initial: A
+inputs:
+  go: {type: bool, default: 0}
+  stop: {type: bool, default: 0}
+outputs:
+  Motor: {values: [Stop, Go]}
+states:
+  A: {outputs: {Motor: Stop}}
+  B: {outputs: {Motor: Go}}
+  C: {outputs: {Motor: Go}}
+  Lost: {outputs: {Motor: Go}}
+transitions:
+  - {from: A, to: B, guard: go}
+  - {from: A, to: C, guard: stop}
+  - {from: B, to: A, guard: not go}
+  - {from: C, to: A, guard: not stop}
+  - {from: Lost, to: A, guard: go}
+"""
+
+
+def run(*argv: str) -> tuple[int, str, str]:
+    out, err = StringIO(), StringIO()
+    status = main(list(argv), stdout=out, stderr=err)
+    return status, out.getvalue(), err.getvalue()
+
+
+def test_obstacle_avoider_json_is_clean(obstacle_avoider_path: Path) -> None:
+    """The issue's 'done when': 6 reachable states, no dead transition, deterministic, exit 0."""
+    status, out, _ = run("check", str(obstacle_avoider_path), "--format", "json")
+    assert status == 0
+    report = json.loads(out)
+    assert len(report["states"]["reachable"]) == 6
+    assert report["states"]["unreachable"] == []
+    assert report["transitions"]["dead"] == []
+    assert report["deterministic"] == {"rng_disabled": True, "rng_enabled": True}
+    assert {f["severity"] for f in report["findings"]} == {"warning"}
+    assert set(report["findings"][0]) >= {"severity", "code", "message", "location", "witness"}
+
+
+def test_unreachable_and_overlap_exit_1_with_text_lines(tmp_path: Path) -> None:
+    path = tmp_path / "overlap.yaml"
+    path.write_text(OVERLAP)
+    status, out, _ = run("check", str(path))
+    assert status == 1
+    assert f"{path}:14:3: error E401 state 'Lost' is unreachable" in out
+    assert "error E404 nondeterministic (rng enabled): A -> B [go] and A -> C [stop]" in out
+    assert "--rng disabled --ticks 1" in out
+
+
+def test_witness_dir_files_replay_through_run(tmp_path: Path) -> None:
+    """The nondeterminism witness, fed to `fsm-engine run`, reaches the configuration."""
+    path = tmp_path / "overlap.yaml"
+    path.write_text(OVERLAP)
+    witnesses = tmp_path / "w"
+    status, out, _ = run("check", str(path), "--format", "json", "--witness-dir", str(witnesses))
+    assert status == 1
+    finding = next(f for f in json.loads(out)["findings"] if f["code"] == "E404")
+    csv_path = finding["witness"]["file"]
+    assert Path(csv_path).read_text() == "t,go,stop\n0,1,1\n"
+    status, trace, _ = run("run", str(path), "--inputs", csv_path, "--rng",
+                           finding["witness"]["rng"], "--ticks", str(finding["witness"]["ticks"]),
+                           "--format", "jsonl")
+    assert status == 0
+    last = json.loads(trace.splitlines()[-1])
+    assert last["state"] == "B"
+
+
+def test_rng_disabled_mode_reports_info_and_exits_0(obstacle_avoider_path: Path) -> None:
+    status, out, _ = run("check", str(obstacle_avoider_path), "--rng", "disabled")
+    assert status == 0
+    assert "info I401 state 'Turn_left' is reachable only with the RNG enabled" in out
+    assert "--rng sequence:1 --ticks 41" in out
+
+
+def test_invalid_file_exits_2_and_other_files_are_still_checked(
+        tmp_path: Path, obstacle_avoider_path: Path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("format: 1\nname: [\n")
+    status, out, err = run("check", str(bad), str(obstacle_avoider_path))
+    assert status == 2
+    assert str(bad) in err
+    assert "Traceback" not in err
+    assert "obstacle_avoider (rng enabled): 6 of 6 states reachable" in out
+
+
+def test_several_files_give_a_json_list(obstacle_avoider_path: Path) -> None:
+    status, out, _ = run("check", str(obstacle_avoider_path), str(obstacle_avoider_path),
+                         "--format", "json")
+    assert status == 0
+    assert [r["machine"] for r in json.loads(out)] == ["obstacle_avoider"] * 2
