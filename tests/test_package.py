@@ -1,4 +1,4 @@
-"""Packaging: the wheel carries the schema and the shipped machines, and works outside the checkout."""
+"""Packaging: the wheel carries the schema and the machines, and works outside the checkout."""
 
 from __future__ import annotations
 
