@@ -25,8 +25,8 @@ plugins: []
 
 validation:
   nav:
-    # A page someone adds before listing it here still builds; list it below to show it.
-    omitted_files: info
+    # A page missing from the nav below fails the strict build: nothing written goes unseen.
+    omitted_files: warn
   links:
     not_found: warn
     absolute_links: warn
@@ -38,6 +38,7 @@ nav:
   - Guard language: guards.md
   - Semantics: semantics.md
   - Command line: cli.md
+  - Checking a machine: analysis.md
   - Python API: api.md
   - Simulation: simulation.md
   - On the robot: robot.md

@@ -9,6 +9,18 @@ from fsm_engine.analysis import Witness
 from fsm_engine.model import RawValue
 from fsm_engine.providers import ScriptedInputs, random_from_spec
 
+HEAD = """format: 1
+name: m
+tick: 100ms
+initial: A
+inputs:
+  go: {type: bool, default: 0}
+  stop: {type: bool, default: 0}
+outputs:
+  Motor: {values: [Stop, Go]}
+"""
+"""The declarations most analysis test machines share: two bool inputs and a motor."""
+
 
 def replay(machine: Machine, witness: Witness, ticks: int | None = None) -> Interpreter:
     """An interpreter driven by the witness's CSV and ``--rng`` option, stepped ``ticks``."""

@@ -12,18 +12,7 @@ from fsm_engine.analysis.explore import explore
 from fsm_engine.analysis.findings import nondeterminism
 from fsm_engine.analysis.witness import seconds_text
 from fsm_engine.errors import Severity
-from tests.analysis_helpers import replay
-
-HEAD = """format: 1
-name: m
-tick: 100ms
-initial: A
-inputs:
-  go: {type: bool, default: 0}
-  stop: {type: bool, default: 0}
-outputs:
-  Motor: {values: [Stop, Go]}
-"""
+from tests.analysis_helpers import HEAD, replay
 
 
 def machine(body: str, head: str = HEAD) -> Report:

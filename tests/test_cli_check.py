@@ -7,17 +7,9 @@ from io import StringIO
 from pathlib import Path
 
 from fsm_engine.cli import main
+from tests.analysis_helpers import HEAD
 
-OVERLAP = """format: 1
-name: overlap
-tick: 100ms
-initial: A
-inputs:
-  go: {type: bool, default: 0}
-  stop: {type: bool, default: 0}
-outputs:
-  Motor: {values: [Stop, Go]}
-states:
+OVERLAP = HEAD.replace("name: m\n", "name: overlap\n") + """states:
   A: {outputs: {Motor: Stop}}
   B: {outputs: {Motor: Go}}
   C: {outputs: {Motor: Go}}

@@ -56,6 +56,30 @@ class _World:
         self.transitions += 1
 
 
+class _Conditions:
+    """The guards of the spec's rules, as the peers' condition callbacks."""
+
+    world: _World
+
+    def t3s(self) -> bool:
+        return self.world.time_in_state >= 3000
+
+    def t05(self) -> bool:
+        return self.world.time_in_state >= 500
+
+    def obstacle(self) -> bool:
+        return self.world.obstacle
+
+    def clear(self) -> bool:
+        return not self.world.obstacle
+
+    def rnd1(self) -> bool:
+        return self.world.rnd() == 1
+
+    def rnd0(self) -> bool:
+        return self.world.rnd() == 0
+
+
 def _measure(step: Callable[[], object], ticks: int) -> float:
     start = time.perf_counter_ns()
     for _ in range(ticks):
@@ -69,29 +93,12 @@ def _transitions_runner(scenario: Scenario, seed: int) -> Runner:
     def run(machine: Machine, ticks: int) -> tuple[float, str, int]:
         world = _World(machine, scenario(ticks), seed)
 
-        class Model:
-            def t3s(self) -> bool:
-                return world.time_in_state >= 3000
-
-            def t05(self) -> bool:
-                return world.time_in_state >= 500
-
-            def obstacle(self) -> bool:
-                return world.obstacle
-
-            def clear(self) -> bool:
-                return not world.obstacle
-
-            def rnd1(self) -> bool:
-                return world.rnd() == 1
-
-            def rnd0(self) -> bool:
-                return world.rnd() == 0
-
+        class Model(_Conditions):
             def entered(self) -> None:
                 world.entered()
 
         model = Model()
+        model.world = world
         rules: list[dict[str, Any]] = [
             {"source": "Start", "dest": "Move_forward", "conditions": "t3s"},
             {"source": "Move_forward", "dest": "Obstacle", "conditions": "obstacle"},
@@ -125,7 +132,7 @@ def _statemachine_runner(scenario: Scenario, seed: int) -> Runner:
     def run(machine: Machine, ticks: int) -> tuple[float, str, int]:
         world = _World(machine, scenario(ticks), seed)
 
-        class Robot(StateMachine):  # type: ignore[misc]
+        class Robot(_Conditions, StateMachine):  # type: ignore[misc]
             allow_event_without_transition = True
             Start = State(initial=True)
             Move_forward = State()
@@ -143,28 +150,11 @@ def _statemachine_runner(scenario: Scenario, seed: int) -> Runner:
                 | Turn_right.to(Move_forward, cond=["t05", "clear"])
             )
 
-            def t3s(self) -> bool:
-                return world.time_in_state >= 3000
-
-            def t05(self) -> bool:
-                return world.time_in_state >= 500
-
-            def obstacle(self) -> bool:
-                return world.obstacle
-
-            def clear(self) -> bool:
-                return not world.obstacle
-
-            def rnd1(self) -> bool:
-                return world.rnd() == 1
-
-            def rnd0(self) -> bool:
-                return world.rnd() == 0
-
             def after_transition(self) -> None:
                 world.entered()
 
         robot = Robot()
+        robot.world = world
 
         def step() -> None:
             world.advance()
