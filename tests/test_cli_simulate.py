@@ -27,6 +27,9 @@ def test_no_arguments_writes_simulation_svg_and_prints_a_summary(
     for words in ("obstacle_avoider in arena clutter, 120 s, seed 1", "distance travelled",
                   "Move_forward", "collisions", "time stuck", "obstacle encounters"):
         assert words in out
+    # The picture in the README and docs is exactly what this command draws today.
+    committed = Path(__file__).resolve().parents[1] / "docs" / "img" / "simulation.svg"
+    assert (tmp_path / "simulation.svg").read_bytes() == committed.read_bytes()
 
 
 def test_options_choose_arena_length_seed_output_and_trace(tmp_path: Path) -> None:

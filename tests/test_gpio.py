@@ -4,14 +4,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
+# gpiozero is in the [test] extra: a missing install fails here rather than skipping silently.
 import pytest
+from gpiozero.pins.mock import MockFactory
 
 from fsm_engine import Machine, ScriptError, load_machine
 from fsm_engine.realtime import FaultKind, RealtimeRunner, TickRecord
 from fsm_engine.wiring import MotorWiring, load_wiring
-
-gpiozero = pytest.importorskip("gpiozero", reason="the [gpio] extra (in [dev]) is not installed")
-from gpiozero.pins.mock import MockFactory  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 ROBOT = ROOT / "machines" / "obstacle_avoider.yaml"

@@ -10,8 +10,6 @@ import sys
 import time
 from pathlib import Path
 
-import pytest
-
 from fsm_engine import load_machine
 from fsm_engine.realtime import RealtimeRunner
 from fsm_engine.trace import read_trace
@@ -68,7 +66,6 @@ def test_sigterm_stops_with_safe_outputs_printed_last_and_a_readable_trace(tmp_p
 
 
 def test_run_with_wiring_drives_mock_pins_from_the_command_line(tmp_path: Path) -> None:
-    pytest.importorskip("gpiozero")
     done = subprocess.run(
         [sys.executable, "-m", "fsm_engine", "run", "--realtime", "--ticks", "3", "--format",
          "jsonl", "--wiring", str(ROOT / "machines" / "wiring" / "obstacle_avoider.wiring.yaml"),
