@@ -158,13 +158,28 @@ class Machine:
     transitions: tuple[Transition, ...]
     safe_outputs: Mapping[str, str] | None = None
     source: str = "<string>"
+    # Lookups built once, so that asking per state stays cheap on machines of 10,000 states.
+    _states_by_name: Mapping[str, State] = field(init=False, repr=False, compare=False)
+    _transitions_by_source: Mapping[str, tuple[Transition, ...]] = field(
+        init=False, repr=False, compare=False
+    )
+
+    def __post_init__(self) -> None:
+        grouped: dict[str, list[Transition]] = {}
+        for transition in self.transitions:
+            grouped.setdefault(transition.source, []).append(transition)
+        object.__setattr__(
+            self, "_states_by_name", MappingProxyType({s.name: s for s in self.states})
+        )
+        object.__setattr__(
+            self,
+            "_transitions_by_source",
+            MappingProxyType({name: tuple(group) for name, group in grouped.items()}),
+        )
 
     def state(self, name: str) -> State:
         """The state called ``name``. Raises ``KeyError`` if there is none."""
-        for state in self.states:
-            if state.name == name:
-                return state
-        raise KeyError(name)
+        return self._states_by_name[name]
 
     def input(self, name: str) -> Input:
         """The input called ``name``. Raises ``KeyError`` if there is none."""
@@ -189,7 +204,7 @@ class Machine:
 
     def transitions_from(self, state: str) -> tuple[Transition, ...]:
         """Transitions leaving ``state``, in priority order."""
-        return tuple(t for t in self.transitions if t.source == state)
+        return self._transitions_by_source.get(state, ())
 
     @property
     def state_names(self) -> tuple[str, ...]:

@@ -92,11 +92,9 @@ class StateTable:
     A *time class* ``c`` means exactly ``c`` of the state's ``after`` thresholds hold.
     """
 
-    def __init__(self, machine: Machine, state: str, mode: Mode,
-                 transitions: tuple[Transition, ...] | None = None) -> None:
+    def __init__(self, machine: Machine, state: str, mode: Mode) -> None:
         self.state = state
-        self.transitions: tuple[Transition, ...] = (
-            machine.transitions_from(state) if transitions is None else transitions)
+        self.transitions: tuple[Transition, ...] = machine.transitions_from(state)
         random_names = frozenset(r.name for r in machine.random_sources)
         self._guards: tuple[Callable[[_View], bool], ...] = tuple(
             compile_guard(t.guard, random_names) for t in self.transitions)
@@ -211,12 +209,7 @@ class Exploration:
 
 def explore(machine: Machine, mode: Mode) -> Exploration:
     """Breadth-first search of every configuration reachable over all input sequences."""
-    # Grouped once: Machine.transitions_from scans every transition, per state.
-    leaving_from: dict[str, list[Transition]] = {state.name: [] for state in machine.states}
-    for transition in machine.transitions:
-        leaving_from[transition.source].append(transition)
-    tables = {name: StateTable(machine, name, mode, tuple(group))
-              for name, group in leaving_from.items()}
+    tables = {state.name: StateTable(machine, state.name, mode) for state in machine.states}
     start = Configuration(machine.initial, 0)
     parents: dict[Configuration, tuple[Configuration, Assignment] | None] = {start: None}
     tried: dict[str, dict[int, Configuration]] = {}
