@@ -56,6 +56,14 @@ def test_obstacle_avoider_witness_reaches_turn_left(obstacle_avoider_path: Path)
     assert witness.ticks == 41  # 30 ticks in Start, 5 in Obstacle, 5 in Move_back, then turn
 
 
+def test_witness_scripts_change_an_input_only_when_it_matters(obstacle_avoider_path: Path) -> None:
+    """Turn_left stalls while the obstacle stays: the script sets it once and keeps it."""
+    report = analyse(load_machine(obstacle_avoider_path))
+    (stall,) = (f for f in report.findings if f.code == "W406" and "Turn_left" in f.message)
+    assert stall.witness is not None
+    assert stall.witness.csv_text() == "t,Obstacle_detector\n0,1\n3.1,0\n"
+
+
 def test_unreachable_state_is_error_e401() -> None:
     report = machine("""states:
   A: {outputs: {Motor: Stop}}

@@ -195,16 +195,23 @@ class Exploration:
         table = self.tables[config.state]
         return table.time_class(min(config.ticks + 1, table.cap))
 
-    def path(self, config: Configuration) -> list[Assignment]:
-        """The assignments of a shortest run from tick 0 to ``config``, tick 1 first."""
-        steps: list[Assignment] = []
+    def path(self, config: Configuration) -> list[tuple[Configuration, Assignment]]:
+        """A shortest run from tick 0 to ``config``: each tick's configuration before it and
+        its assignment, tick 1 first."""
+        steps: list[tuple[Configuration, Assignment]] = []
         link = self.parents[config]
         while link is not None:
-            config, assignment = link
-            steps.append(assignment)
-            link = self.parents[config]
+            steps.append(link)
+            link = self.parents[link[0]]
         steps.reverse()
         return steps
+
+    def equivalents(self, before: Configuration, assignment: Assignment) -> list[Assignment]:
+        """Assignments of the tick after ``before`` that fire the same transition with the
+        same draws as ``assignment``: interchangeable in a witness."""
+        table = self.tables[before.state]
+        return [a for a in table.assignments(self.next_class(before))
+                if a.fired == assignment.fired and a.draws == assignment.draws]
 
 
 def explore(machine: Machine, mode: Mode) -> Exploration:

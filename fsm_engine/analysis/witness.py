@@ -93,7 +93,7 @@ def build_witness(exploration: Exploration, config: Configuration,
                   last: Assignment | None = None) -> Witness:
     """The witness of a shortest run to ``config``, plus the tick ``last`` if given."""
     machine = exploration.machine
-    steps = exploration.path(config)
+    steps = _steady_steps(exploration, exploration.path(config))
     if last is not None:
         steps.append(last)
     rows = _rows(machine, steps)
@@ -102,6 +102,22 @@ def build_witness(exploration: Exploration, config: Configuration,
     return Witness(config, len(steps), machine.tick_ms, tuple(i.name for i in machine.inputs),
                    rows, tuple(i.default for i in machine.inputs), rng,
                    exploration.mode == "disabled", final)
+
+
+def _steady_steps(exploration: Exploration,
+                  path: Sequence[tuple[Configuration, Assignment]]) -> list[Assignment]:
+    # Where the input values do not matter to what happens (a short-circuited guard, no guard
+    # holding either way), keep them as they were, so the script changes only when it must.
+    machine = exploration.machine
+    current: dict[str, Value] = {i.name: i.decode(i.default) for i in machine.inputs}
+    steps = []
+    for before, assignment in path:
+        candidates = exploration.equivalents(before, assignment) or [assignment]
+        chosen = min(candidates, key=lambda a: sum(
+            not same_value(current[name], value) for name, value in a.inputs))
+        current.update(chosen.inputs)
+        steps.append(chosen)
+    return steps
 
 
 def _rows(machine: Machine, steps: Sequence[Assignment]) -> tuple[tuple[RawValue, ...], ...]:
