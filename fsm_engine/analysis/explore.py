@@ -15,7 +15,7 @@ import bisect
 import itertools
 from collections import deque
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Literal, NamedTuple
 
 from ..expr.ast import after_thresholds, referenced_names
@@ -184,6 +184,8 @@ class Exploration:
     depth: dict[Configuration, int]
     entries: dict[str, Configuration]
     leaving: set[str]
+    _equivalents: dict[tuple[str, int, int | None, tuple[tuple[str, RawValue], ...]],
+                       list[Assignment]] = field(default_factory=dict, repr=False)
 
     @property
     def reachable_states(self) -> Mapping[str, Configuration]:
@@ -209,9 +211,14 @@ class Exploration:
     def equivalents(self, before: Configuration, assignment: Assignment) -> list[Assignment]:
         """Assignments of the tick after ``before`` that fire the same transition with the
         same draws as ``assignment``: interchangeable in a witness."""
-        table = self.tables[before.state]
-        return [a for a in table.assignments(self.next_class(before))
+        time_class = self.next_class(before)
+        key = (before.state, time_class, assignment.fired, assignment.draws)
+        found = self._equivalents.get(key)
+        if found is None:
+            found = self._equivalents[key] = [
+                a for a in self.tables[before.state].assignments(time_class)
                 if a.fired == assignment.fired and a.draws == assignment.draws]
+        return found
 
 
 def explore(machine: Machine, mode: Mode) -> Exploration:

@@ -13,8 +13,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from ..expr.evaluate import same_value
-from ..model import Machine, RawValue, Value
+from ..model import RawValue, Value
 from .explore import Assignment, Configuration, Exploration, raw_for
 
 __all__ = ["Witness", "build_witness", "seconds_text"]
@@ -93,10 +92,10 @@ def build_witness(exploration: Exploration, config: Configuration,
                   last: Assignment | None = None) -> Witness:
     """The witness of a shortest run to ``config``, plus the tick ``last`` if given."""
     machine = exploration.machine
-    steps = _steady_steps(exploration, exploration.path(config))
+    path: list[tuple[Configuration | None, Assignment]] = list(exploration.path(config))
     if last is not None:
-        steps.append(last)
-    rows = _rows(machine, steps)
+        path.append((None, last))
+    steps, rows = _script(exploration, path)
     rng = tuple(value for step in steps for _, value in step.draws)
     final = None if last is None else (*last.inputs, *last.randoms)
     return Witness(config, len(steps), machine.tick_ms, tuple(i.name for i in machine.inputs),
@@ -104,34 +103,33 @@ def build_witness(exploration: Exploration, config: Configuration,
                    exploration.mode == "disabled", final)
 
 
-def _steady_steps(exploration: Exploration,
-                  path: Sequence[tuple[Configuration, Assignment]]) -> list[Assignment]:
-    # Where the input values do not matter to what happens (a short-circuited guard, no guard
-    # holding either way), keep them as they were, so the script changes only when it must.
+def _script(
+    exploration: Exploration, path: Sequence[tuple[Configuration | None, Assignment]]
+) -> tuple[list[Assignment], tuple[tuple[RawValue, ...], ...]]:
+    """The run's assignments and the raw input row read at each of its ticks.
+
+    Inputs keep their value unless a tick needs another one: a state's guards may not read
+    them, or may not care (a short-circuited guard); then an equivalent assignment that keeps
+    the current values is taken. That makes the CSV short and easy to read.
+    """
     machine = exploration.machine
-    current: dict[str, Value] = {i.name: i.decode(i.default) for i in machine.inputs}
-    steps = []
-    for before, assignment in path:
-        candidates = exploration.equivalents(before, assignment) or [assignment]
-        chosen = min(candidates, key=lambda a: sum(
-            not same_value(current[name], value) for name, value in a.inputs))
-        current.update(chosen.inputs)
-        steps.append(chosen)
-    return steps
+    raw = {i.name: i.default for i in machine.inputs}
+    logical: dict[str, Value] = {i.name: i.decode(i.default) for i in machine.inputs}
 
+    # Plain == is exact here: all logical values of one input have the same type.
+    def changes(step: Assignment) -> int:
+        return sum(logical[name] != value for name, value in step.inputs)
 
-def _rows(machine: Machine, steps: Sequence[Assignment]) -> tuple[tuple[RawValue, ...], ...]:
-    # Inputs a state's guards do not read keep their value, so the script changes only when
-    # it must; that makes the CSV short and easy to read.
-    inputs = {i.name: i for i in machine.inputs}
-    current = {i.name: i.default for i in machine.inputs}
-    rows = []
-    for step in steps:
+    steps, rows = [], []
+    for before, step in path:
+        if before is not None and changes(step):
+            step = min(exploration.equivalents(before, step), key=changes)
         for name, value in step.inputs:
-            if not same_value(inputs[name].decode(current[name]), value):
-                current[name] = raw_for(machine, name, value)
-        rows.append(tuple(current.values()))
-    return tuple(rows)
+            if logical[name] != value:
+                logical[name], raw[name] = value, raw_for(machine, name, value)
+        steps.append(step)
+        rows.append(tuple(raw.values()))
+    return steps, tuple(rows)
 
 
 def seconds_text(ms: int) -> str:
