@@ -9,6 +9,8 @@ from __future__ import annotations
 import importlib
 import importlib.resources
 import inspect
+import re
+from pathlib import Path
 
 import pytest
 
@@ -69,3 +71,17 @@ _inputs: list[InputProvider] = [ConstantInputs({}), ScriptedInputs([])]
 _random: list[RandomProvider] = [DisabledRandom(), FixedRandom(0), SequenceRandom([0]),
                                  SeededRandom(0)]
 _clocks: list[Clock] = [VirtualClock(), MonotonicClock()]
+
+
+DOCUMENTED_MODULES = ["fsm_engine", "fsm_engine.providers", "fsm_engine.analysis",
+                      "fsm_engine.export", "fsm_engine.realtime", "fsm_engine.trace",
+                      "fsm_engine.replay", "fsm_engine.sim", "fsm_engine.wiring",
+                      "fsm_engine.gpio"]
+
+
+@pytest.mark.parametrize("module_name", DOCUMENTED_MODULES)
+def test_docs_api_md_names_every_public_name(module_name: str) -> None:
+    page = (Path(__file__).resolve().parents[1] / "docs" / "api.md").read_text(encoding="utf-8")
+    module = importlib.import_module(module_name)
+    missing = [name for name in module.__all__ if not re.search(rf"\b{name}\b", page)]
+    assert missing == [], f"docs/api.md does not mention {module_name}: {missing}"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import struct
 import sys
 from io import StringIO
 from pathlib import Path
@@ -78,6 +79,18 @@ def test_an_output_that_is_neither_svg_nor_png_exits_2(tmp_path: Path) -> None:
     status, _, err = _run("-o", str(tmp_path / "x.jpg"))
     assert status == 2
     assert "end the name in .svg or .png" in err
+
+
+def test_png_output_is_a_real_picture(tmp_path: Path) -> None:
+    """With the [png] extra (in [test]), -o x.png writes a PNG image of a sensible size."""
+    picture = tmp_path / "x.png"
+    status, _, err = _run("--seconds", "5", "-o", str(picture))
+    assert (status, err) == (0, "")
+    data = picture.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    width, height = struct.unpack(">II", data[16:24])
+    assert width >= 600
+    assert height >= 400
 
 
 def test_png_without_matplotlib_says_what_to_install(

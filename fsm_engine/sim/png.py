@@ -1,7 +1,7 @@
 """The picture of a run as PNG, drawn with matplotlib (the optional ``png`` extra).
 
 Draws the same :class:`~fsm_engine.sim.scene.Scene` as ``svg``. matplotlib is imported only when
-a PNG is asked for; without it :func:`write_png` raises a :class:`RunError` saying what to
+a PNG is asked for; without it :func:`write_png` raises :class:`PngUnavailableError` saying what to
 install. Writes one file; never imports the cli.
 """
 
