@@ -12,6 +12,7 @@ from __future__ import annotations
 import functools
 import json
 import os
+import re
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -183,14 +184,40 @@ def _pins(doc: YamlDocument) -> Iterator[tuple[tuple[str | int, ...], object]]:
                 yield ("outputs", name, "motor", end), entry["motor"][end]
 
 
+# The Raspberry Pi's 40-pin header (BOARD / J8 numbering) to BCM GPIO numbers; the other
+# header pins are power and ground, which nobody wires a sensor or a motor to.
+_HEADER_TO_BCM = {3: 2, 5: 3, 7: 4, 8: 14, 10: 15, 11: 17, 12: 18, 13: 27, 15: 22, 16: 23,
+                  18: 24, 19: 10, 21: 9, 22: 25, 23: 11, 24: 8, 26: 7, 27: 0, 28: 1, 29: 5,
+                  31: 6, 32: 12, 33: 13, 35: 19, 36: 16, 37: 26, 38: 20, 40: 21}
+_PIN_NAME = re.compile(r"(?i)(GPIO|BCM|BOARD|J8:)?(\d+)")
+
+
+def pin_key(pin: object) -> object:
+    """One key per physical pin, so ``17``, ``"GPIO17"``, ``"BCM17"``, ``"BOARD11"`` and
+    ``"J8:11"`` are recognised as the same; a name not understood is kept as written."""
+    if isinstance(pin, int) and not isinstance(pin, bool):
+        return ("BCM", pin)
+    match = _PIN_NAME.fullmatch(pin.strip()) if isinstance(pin, str) else None
+    if match is None:
+        return pin
+    prefix, number = (match[1] or "").upper(), int(match[2])
+    if prefix in ("BOARD", "J8:"):
+        return ("BCM", _HEADER_TO_BCM[number]) if number in _HEADER_TO_BCM else ("BOARD", number)
+    return ("BCM", number)
+
+
 def _pin_reuse(doc: YamlDocument) -> Iterator[Diagnostic]:
-    seen: dict[object, tuple[str | int, ...]] = {}
+    seen: dict[object, tuple[tuple[str | int, ...], object]] = {}
     for path, pin in _pins(doc):
-        if pin in seen:
-            first = Location("", path=seen[pin]).json_path
-            yield _problem(doc, path, f"pin {pin!r} is already used by {first}", key=False)
+        key = pin_key(pin)
+        if key in seen:
+            first_path, first_pin = seen[key]
+            first = Location("", path=first_path).json_path
+            same = "" if first_pin == pin else f" (as {first_pin!r}: the same pin)"
+            yield _problem(doc, path, f"pin {pin!r} is already used by {first}{same}",
+                           key=False)
         else:
-            seen[pin] = path
+            seen[key] = (path, pin)
 
 
 def _output(name: str, entry: Mapping[str, Any]) -> OutputWiring:

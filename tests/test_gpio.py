@@ -136,6 +136,12 @@ def test_a_failing_sensor_stops_the_motors_within_one_tick(robot: Machine,
      "Reverse: backward, Stop: stop}}\n"
      "  Right_motor: {motor: {forward: 7, backward: 8}, actions: {Forward: forward, "
      "Reverse: backward, Stop: stop}}\n", ":4:", "pin 5 is already used by $.inputs"),
+    ("format: 1\ninputs: {Obstacle_detector: {pin: BOARD11}}\noutputs:\n"
+     "  Left_motor: {motor: {forward: GPIO17, backward: 6}, actions: {Forward: forward, "
+     "Reverse: backward, Stop: stop}}\n"
+     "  Right_motor: {motor: {forward: 7, backward: 8}, actions: {Forward: forward, "
+     "Reverse: backward, Stop: stop}}\n", ":4:",
+     "pin 'GPIO17' is already used by $.inputs.Obstacle_detector.pin (as 'BOARD11': the same pin)"),
 ])
 def test_wiring_problems_name_file_line_and_column(robot: Machine, tmp_path: Path, text: str,
                                                    where: str, message: str) -> None:
