@@ -8,13 +8,12 @@ those), so one run reports every problem it can. Imports :mod:`fsm_engine.errors
 
 from __future__ import annotations
 
-import difflib
 import re
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
-from .errors import Diagnostic, Location
+from .errors import Diagnostic, Location, did_you_mean
 from .expr.ast import Guard, referenced_names
 from .expr.check import Symbol, check_guard
 from .expr.parser import KEYWORDS, GuardProblem, GuardSyntaxError, parse_duration_ms, parse_guard
@@ -23,18 +22,7 @@ from .yamlread import DataPath, YamlDocument
 # The schema's duration pattern; a tick that does not match it is the schema's to report.
 _DURATION = re.compile(r"[0-9]+(\.[0-9]+)?(ms|s)")
 
-__all__ = ["CheckResult", "check_document", "did_you_mean", "duration_hint", "is_name"]
-
-
-def did_you_mean(word: object, options: Iterable[object]) -> str | None:
-    """``"did you mean 'X'?"`` for the option closest to ``word``, or ``None``."""
-    if not isinstance(word, str):
-        return None
-    texts = [o for o in options if isinstance(o, str) and o != word]
-    # Compare case-folded: 'of' is far from 'Off' for difflib but a likely slip for a human.
-    folded = {o.casefold(): o for o in reversed(texts)}
-    close = difflib.get_close_matches(word.casefold(), list(folded), n=1, cutoff=0.6)
-    return f"did you mean '{folded[close[0]]}'?" if close else None
+__all__ = ["CheckResult", "check_document", "duration_hint", "is_name"]
 
 
 def duration_hint(value: object) -> str | None:

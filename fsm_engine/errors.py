@@ -13,6 +13,7 @@ Exception tree::
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from enum import Enum
@@ -26,6 +27,7 @@ __all__ = [
     "RunError",
     "ScriptError",
     "Severity",
+    "did_you_mean",
 ]
 
 PathPart = str | int
@@ -80,6 +82,25 @@ class Diagnostic:
         if self.hint:
             text += f" ({self.hint})"
         return text
+
+
+def did_you_mean(word: object, options: Iterable[object]) -> str | None:
+    """``"did you mean 'X'?"`` for the option closest to ``word``, or ``None``.
+
+    Case-only differences count as closest ('Turn_Left' → 'Turn_left'): difflib alone finds
+    'of' far from 'Off', which is a likely slip for a human. ``None`` when ``word`` is itself
+    an option, or is not text.
+    """
+    if not isinstance(word, str):
+        return None
+    texts = [o for o in options if isinstance(o, str)]
+    if word in texts:
+        return None
+    folded: dict[str, str] = {}
+    for text in texts:
+        folded.setdefault(text.casefold(), text)
+    close = difflib.get_close_matches(word.casefold(), list(folded), n=1, cutoff=0.6)
+    return f"did you mean '{folded[close[0]]}'?" if close else None
 
 
 def _summary(diagnostics: Sequence[Diagnostic]) -> str:

@@ -13,8 +13,8 @@ from typing import Any
 
 from jsonschema import Draft202012Validator, ValidationError
 
-from .checks import check_document, did_you_mean, duration_hint
-from .errors import Diagnostic, Location, MachineError
+from .checks import check_document, duration_hint
+from .errors import Diagnostic, Location, MachineError, did_you_mean
 from .expr.ast import Guard
 from .expr.parser import parse_duration_ms
 from .model import Input, Machine, Output, RandomSource, State, Transition, Value, frozen_mapping

@@ -19,8 +19,7 @@ from typing import Any
 
 from jsonschema import Draft202012Validator
 
-from .checks import did_you_mean
-from .errors import Diagnostic, Location, MachineError, ScriptError
+from .errors import Diagnostic, Location, MachineError, ScriptError, did_you_mean
 from .model import Machine, frozen_mapping
 from .schema import shipped_file
 from .yamlread import YamlDocument, read_yaml_file

@@ -19,6 +19,7 @@ from fsm_engine.providers import (
     SequenceRandom,
     VirtualClock,
     as_input_provider,
+    as_output_provider,
     as_random_provider,
     random_from_spec,
 )
@@ -193,3 +194,18 @@ def test_adapters_accept_mappings_callables_and_providers() -> None:
         as_input_provider(42)  # type: ignore[arg-type]
     with pytest.raises(TypeError, match="rng must be"):
         as_random_provider("seed:1")  # type: ignore[arg-type]
+
+
+def test_output_adapter_accepts_callables_and_providers() -> None:
+    written: list[dict[str, str]] = []
+    as_output_provider(lambda outputs: written.append(dict(outputs))).write({"Lamp": "On"})
+    assert written == [{"Lamp": "On"}]
+
+    class Lamp:
+        def write(self, outputs: object) -> None:
+            pass
+
+    lamp = Lamp()
+    assert as_output_provider(lamp) is lamp
+    with pytest.raises(TypeError, match="an output must be"):
+        as_output_provider("Lamp")  # type: ignore[arg-type]

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-from decimal import Decimal, InvalidOperation
 from typing import Any
 
 from ..errors import Diagnostic, Location, ScriptError
@@ -12,6 +11,7 @@ from ..loader import load_machine
 from ..model import Machine
 from ..providers import ScriptedInputs, random_from_spec
 from ..providers.base import InputProvider
+from ..providers.inputs import seconds_to_ms
 from ..schema import shipped_file
 from ._console import EXIT_OK, Console
 from ._realtime import add_options, check_options, run_realtime, trace_plain_run
@@ -77,12 +77,9 @@ def _non_negative_int(text: str) -> int:
 
 def parse_seconds(text: str, option: str) -> int:
     """Seconds (``2.5``) as whole milliseconds; a :class:`ScriptError` for anything else."""
-    try:
-        seconds = Decimal(text)
-    except InvalidOperation:
-        seconds = Decimal("NaN")
-    if seconds.is_finite() and seconds >= 0 and (seconds * 1000) % 1 == 0:
-        return int(seconds * 1000)
+    millis = seconds_to_ms(text)
+    if millis is not None:
+        return millis
     raise ScriptError(
         [
             Diagnostic(

@@ -9,11 +9,11 @@ interpreter.
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Literal
 
+from fsm_engine.errors import did_you_mean
 from fsm_engine.expr.ast import Compare, Guard, LiteralValue, Name, walk
 from fsm_engine.expr.parser import KEYWORDS, GuardProblem
 from fsm_engine.expr.render import value_text
@@ -105,7 +105,7 @@ def _check_compare(node: Compare, symbols: Mapping[str, Symbol]) -> Iterable[Gua
         "E303",
         f"'{written}' is not a value of {what} '{node.name}' (values: {', '.join(domain)})",
         offset,
-        _did_you_mean(written, domain),
+        did_you_mean(written, domain),
     )
 
 
@@ -115,22 +115,8 @@ def _same(a: LiteralValue, b: LiteralValue) -> bool:
 
 
 def _unknown(name: str, offset: int, symbols: Mapping[str, Symbol]) -> GuardProblem:
-    hint = _did_you_mean(name, list(symbols))
+    hint = did_you_mean(name, list(symbols))
     lower = name.lower()
     if hint is None and lower in KEYWORDS:
         hint = f"keywords are lower-case: did you mean '{lower}'?"
     return GuardProblem("E302", f"unknown name '{name}'", offset, hint)
-
-
-def _did_you_mean(word: str, choices: list[str]) -> str | None:
-    """``did you mean 'X'?`` for the closest choice, counting case-only differences as equal."""
-    if word in choices:
-        return None
-    by_lower: dict[str, str] = {}
-    for choice in choices:
-        by_lower.setdefault(choice.lower(), choice)
-    lower = word.lower()
-    if lower in by_lower:
-        return f"did you mean '{by_lower[lower]}'?"
-    close = difflib.get_close_matches(lower, list(by_lower), n=1, cutoff=0.6)
-    return f"did you mean '{by_lower[close[0]]}'?" if close else None

@@ -10,9 +10,11 @@ from .base import (
     InputProvider,
     InputsLike,
     OutputProvider,
+    OutputsLike,
     RandomLike,
     RandomProvider,
     as_input_provider,
+    as_output_provider,
     as_random_provider,
 )
 from .clock import MonotonicClock, VirtualClock
@@ -28,6 +30,7 @@ __all__ = [
     "InputsLike",
     "MonotonicClock",
     "OutputProvider",
+    "OutputsLike",
     "RandomLike",
     "RandomProvider",
     "ScriptedInputs",
@@ -35,6 +38,7 @@ __all__ = [
     "SequenceRandom",
     "VirtualClock",
     "as_input_provider",
+    "as_output_provider",
     "as_random_provider",
     "random_from_spec",
 ]

@@ -15,10 +15,12 @@ __all__ = [
     "InputProvider",
     "InputsLike",
     "OutputProvider",
+    "OutputsLike",
     "RandomLike",
     "RandomProvider",
     "as_clock",
     "as_input_provider",
+    "as_output_provider",
     "as_random_provider",
 ]
 
@@ -75,6 +77,10 @@ RandomLike = RandomProvider | Callable[[RandomSource], RawValue] | None
 """What ``Interpreter(rng=...)`` accepts: a provider, ``f(source)``, or ``None`` for disabled."""
 
 
+OutputsLike = OutputProvider | Callable[[Mapping[str, str]], None]
+"""An actuator: an :class:`OutputProvider` or a callable ``f(outputs)``."""
+
+
 class _CallableInputs:
     def __init__(self, function: Callable[[int], Mapping[str, RawValue]]) -> None:
         self._function = function
@@ -89,6 +95,23 @@ class _CallableRandom:
 
     def draw(self, source: RandomSource) -> RawValue:
         return self._function(source)
+
+
+class _CallableOutputs:
+    def __init__(self, function: Callable[[Mapping[str, str]], None]) -> None:
+        self._function = function
+
+    def write(self, outputs: Mapping[str, str]) -> None:
+        self._function(outputs)
+
+
+def as_output_provider(output: OutputsLike) -> OutputProvider:
+    """Turn anything :data:`OutputsLike` into an :class:`OutputProvider`."""
+    if isinstance(output, OutputProvider):
+        return output
+    if callable(output):
+        return _CallableOutputs(output)
+    raise TypeError(f"an output must be a provider or a callable, not {type(output).__name__}")
 
 
 def as_input_provider(inputs: InputsLike) -> InputProvider:

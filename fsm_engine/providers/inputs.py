@@ -8,17 +8,16 @@ from __future__ import annotations
 
 import bisect
 import csv
-import difflib
 import io
 import os
 from collections.abc import Iterable, Mapping, Sequence
 from decimal import Decimal, InvalidOperation
 from types import MappingProxyType
 
-from ..errors import Diagnostic, Location, ScriptError
+from ..errors import Diagnostic, Location, ScriptError, did_you_mean
 from ..model import Input, Machine, RawValue
 
-__all__ = ["MAX_SCRIPT_BYTES", "ConstantInputs", "ScriptedInputs"]
+__all__ = ["MAX_SCRIPT_BYTES", "ConstantInputs", "ScriptedInputs", "seconds_to_ms"]
 
 MAX_SCRIPT_BYTES = 16 * 1024 * 1024
 """Input scripts larger than this are refused: a bigger file is not a hand-written scenario."""
@@ -138,7 +137,9 @@ def _cell_columns(cells: Sequence[str]) -> list[int]:
     return columns
 
 
-def _seconds_to_ms(text: str) -> int | None:
+def seconds_to_ms(text: str) -> int | None:
+    """Seconds written as text (``"2.5"``) as whole milliseconds, or ``None`` if it is not a
+    number >= 0 in whole milliseconds. Exact: decimal arithmetic, never a float."""
     try:
         seconds = Decimal(text.strip())
     except InvalidOperation:
@@ -210,15 +211,13 @@ class _CsvScript:
         ok = True
         for name, col in zip(names[1:], cols[1:], strict=True):
             if name not in self.inputs:
-                close = difflib.get_close_matches(name, list(self.inputs), n=1)
+                hint = did_you_mean(name, self.inputs)
                 self.problem(
                     "E514",
                     f"unknown input column {name!r}",
                     line,
                     col,
-                    hint=f"did you mean {close[0]!r}?"
-                    if close
-                    else "columns: " + ", ".join(self.inputs),
+                    hint=hint or "columns: " + ", ".join(self.inputs),
                 )
                 ok = False
         duplicates = {n for n in names if names.count(n) > 1}
@@ -236,7 +235,7 @@ class _CsvScript:
                 "E515", f"row has {len(record)} cells, the header has {len(columns)}", line, 1
             )
             return None
-        time_ms = _seconds_to_ms(record[0])
+        time_ms = seconds_to_ms(record[0])
         if time_ms is None:
             self.problem(
                 "E516",

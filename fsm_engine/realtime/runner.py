@@ -26,9 +26,10 @@ from ..model import Machine, RawValue
 from ..providers.base import (
     InputProvider,
     InputsLike,
-    OutputProvider,
+    OutputsLike,
     RandomLike,
     as_input_provider,
+    as_output_provider,
 )
 from .faults import DeadlineReader, Fault, FaultKind, Policy, ReadTimeoutError
 from .report import RunReport, TimingLog
@@ -41,10 +42,6 @@ __all__ = [
     "TimeSource",
     "handle_signals",
 ]
-
-OutputsLike = OutputProvider | Callable[[Mapping[str, str]], None]
-"""An actuator: an :class:`~fsm_engine.providers.OutputProvider` or ``f(outputs)``."""
-
 
 class TimeSource(Protocol):
     """The runner's clock: monotonic nanoseconds and a sleep. Inject a fake one in tests."""
@@ -91,20 +88,6 @@ class TickRecord:
     faults: tuple[Fault, ...]
     late_ms: float
     holding: bool
-
-
-class _CallableOutputs:
-    def __init__(self, function: Callable[[Mapping[str, str]], None]) -> None:
-        self._function = function
-
-    def write(self, outputs: Mapping[str, str]) -> None:
-        self._function(outputs)
-
-
-def _as_output_provider(output: OutputsLike) -> OutputProvider:
-    if isinstance(output, OutputProvider):
-        return output
-    return _CallableOutputs(output)
 
 
 class _Latched:
@@ -160,7 +143,7 @@ class RealtimeRunner:
         self.resume_after = resume_after
         self._provider: InputProvider = as_input_provider(inputs)
         self._rng = rng
-        self._outputs = [_as_output_provider(o) for o in outputs]
+        self._outputs = [as_output_provider(o) for o in outputs]
         period_ms = machine.tick_ms
         self.input_deadline_ms = period_ms / 2 if input_deadline_ms is None else input_deadline_ms
         self.threaded_inputs = threaded_inputs
