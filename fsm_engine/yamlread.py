@@ -304,20 +304,16 @@ class _Builder:
                 )
                 self.fatal = True
                 return
-        if event.anchor is not None and not isinstance(event, yaml.AliasEvent):
+        is_alias = isinstance(event, yaml.AliasEvent)
+        if event.anchor is not None:  # an alias's anchor is the name it refers to
+            what = f"aliases (*{event.anchor})" if is_alias else f"anchors (&{event.anchor})"
             self.add(
                 "E006",
-                f"anchors (&{event.anchor}) are not supported",
+                f"{what} are not supported",
                 self.at(mark),
                 hint="write the value out where it is used",
             )
-        if isinstance(event, yaml.AliasEvent):
-            self.add(
-                "E006",
-                f"aliases (*{event.anchor}) are not supported",
-                self.at(mark),
-                hint="write the value out where it is used",
-            )
+        if is_alias:
             self.place_scalar(None, event, None)
             return
         tag = getattr(event, "tag", None)
@@ -389,7 +385,7 @@ class _Builder:
         frame.key = value
         if frame.path is not None:
             path = (*frame.path, value)
-            self.keys[path] = Location(self.source, location.line, location.col, path)
+            self.keys[path] = self.at(event.start_mark, path)
 
     def place_scalar(self, value: Any, event: yaml.NodeEvent, info: ScalarInfo | None) -> None:
         frame = self.stack[-1]  # the root is always a mapping, so a scalar always has a parent

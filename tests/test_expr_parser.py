@@ -17,6 +17,7 @@ from fsm_engine.expr.parser import (
     KEYWORDS,
     MAX_GUARD_DEPTH,
     MAX_GUARD_LENGTH,
+    DurationError,
     GuardProblem,
     GuardSyntaxError,
     parse_duration_ms,
@@ -427,6 +428,18 @@ def test_parse_duration_ms(text: str, ms: int) -> None:
 def test_parse_duration_ms_errors_say_what_to_write(text: str, fragment: str) -> None:
     with pytest.raises(ValueError, match=fragment):
         parse_duration_ms(text)
+
+
+def test_duration_error_keeps_message_and_hint_apart_and_pickles() -> None:
+    with pytest.raises(DurationError) as info:
+        parse_duration_ms("0.0005s")
+    err = info.value
+    assert err.message == "bad duration '0.0005s': not a whole number of milliseconds"
+    assert err.hint == "durations count whole milliseconds; write e.g. 1ms"
+    assert str(err) == f"{err.message}; {err.hint}"
+    assert isinstance(err, FsmError)
+    copy = pickle.loads(pickle.dumps(err))  # noqa: S301 - our own object
+    assert (copy.message, copy.hint) == (err.message, err.hint)
 
 
 def test_parse_duration_ms_refuses_non_text() -> None:

@@ -41,6 +41,14 @@ def test_anchor_and_alias_are_refused() -> None:
     assert [where(d) for d in found] == [("E006", 1, 4), ("E006", 2, 4)]
 
 
+def test_anchor_and_alias_messages_name_them() -> None:
+    found = refusal("a: &x 1\nb: *x\n")
+    assert [d.message for d in found] == [
+        "anchors (&x) are not supported",
+        "aliases (*x) are not supported",
+    ]
+
+
 @pytest.mark.parametrize("key", ["0", "true", "null", "1.5", "[1, 2]", "{a: 1}", "? [x]"])
 def test_keys_that_are_not_text_are_refused(key: str) -> None:
     text = f"{key}: x\nok: 1\n" if not key.startswith("?") else f"{key}\n: x\nok: 1\n"

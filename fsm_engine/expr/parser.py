@@ -42,6 +42,7 @@ __all__ = [
     "KEYWORDS",
     "MAX_GUARD_DEPTH",
     "MAX_GUARD_LENGTH",
+    "DurationError",
     "GuardProblem",
     "GuardSyntaxError",
     "parse_duration_ms",
@@ -116,6 +117,21 @@ class GuardSyntaxError(FsmError, ValueError):
         return (type(self), (self.problem,))
 
 
+class DurationError(FsmError, ValueError):
+    """A duration's text is not a duration: ``message`` says why, ``hint`` how to write it.
+
+    ``str()`` reads ``message; hint``.
+    """
+
+    def __init__(self, message: str, hint: str) -> None:
+        self.message = message
+        self.hint = hint
+        super().__init__(f"{message}; {hint}")
+
+    def __reduce__(self) -> tuple[type[DurationError], tuple[str, str]]:
+        return (type(self), (self.message, self.hint))
+
+
 def parse_guard(text: str) -> Guard:
     """Parse guard text into its AST.
 
@@ -149,16 +165,16 @@ def parse_duration_ms(text: str) -> int:
     Zero (``0s``) is allowed; callers decide whether it makes sense.
 
     Raises:
-        ValueError: if ``text`` is not a number immediately followed by ``ms`` or ``s``, or is
-            not a whole number of milliseconds; the message says how to write it.
+        DurationError: if ``text`` is not a number immediately followed by ``ms`` or ``s``, or
+            is not a whole number of milliseconds; its ``hint`` says how to write it.
+        ValueError: if ``text`` is not a ``str``.
     """
     if not isinstance(text, str):
         raise ValueError(f"a duration must be text like 100ms, not {type(text).__name__}")
     result = _read_duration(text)
     if isinstance(result, int):
         return result
-    message, hint = result
-    raise ValueError(f"{message}; {hint}")
+    raise DurationError(*result)
 
 
 def _format_number(value: Fraction) -> str:
