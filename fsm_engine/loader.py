@@ -95,16 +95,18 @@ def schema_diagnostics(
     """One diagnostic per JSON Schema error in ``doc`` (E101-E106), at the instance's location.
 
     ``validator`` defaults to the machine schema's; the simulator passes its arena schema's.
+    Each diagnostic appears once: jsonschema reports one ``required`` error per missing
+    property, and each is translated into all of them.
     """
-    found: list[Diagnostic] = []
+    found: dict[Diagnostic, None] = {}
     for error in (validator or schema_validator()).iter_errors(doc.data):
-        found.extend(_translate(error, doc))
-    return found
+        found.update(dict.fromkeys(_translate(error, doc)))
+    return list(found)
 
 
 def _describe(path: DataPath) -> str:
     if not path:
-        return "the machine"
+        return "the file"  # the same words for machine, arena and robot files
     return Location("", path=path).json_path.removeprefix("$.")
 
 

@@ -57,13 +57,15 @@ def shipped_file(relative: str) -> Traversable | Path:
 
 
 @functools.cache
-def load_schema() -> dict[str, Any]:
-    """The machine JSON Schema (draft 2020-12), parsed once. Do not mutate the result."""
-    loaded: dict[str, Any] = json.loads(shipped_file(SCHEMA_FILE).read_text(encoding="utf-8"))
+def load_schema(name: str = "machine") -> dict[str, Any]:
+    """The shipped JSON Schema ``schemas/<name>.schema.json`` (draft 2020-12), parsed once:
+    ``machine``, ``wiring``, ``arena`` or ``robot``. Do not mutate the result."""
+    text = shipped_file(f"schemas/{name}.schema.json").read_text(encoding="utf-8")
+    loaded: dict[str, Any] = json.loads(text)
     return loaded
 
 
 @functools.cache
-def schema_validator() -> Draft202012Validator:
-    """A validator for the machine schema, built once."""
-    return Draft202012Validator(load_schema())
+def schema_validator(name: str = "machine") -> Draft202012Validator:
+    """A validator for the shipped schema ``name`` (see :func:`load_schema`), built once."""
+    return Draft202012Validator(load_schema(name))

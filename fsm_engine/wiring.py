@@ -9,19 +9,15 @@ imports gpiozero, the interpreter or the CLI.
 
 from __future__ import annotations
 
-import functools
-import json
 import os
 import re
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from jsonschema import Draft202012Validator
-
 from .errors import Diagnostic, Location, MachineError, ScriptError, did_you_mean
 from .model import Machine, frozen_mapping
-from .schema import shipped_file
+from .schema import schema_validator
 from .yamlread import YamlDocument, read_yaml_file
 
 __all__ = ["WIRING_SCHEMA_FILE", "DigitalOutputWiring", "InputWiring", "MotorWiring", "Wiring",
@@ -79,12 +75,6 @@ class Wiring:
     outputs: tuple[OutputWiring, ...]
 
 
-@functools.cache
-def _validator() -> Draft202012Validator:
-    text = shipped_file(WIRING_SCHEMA_FILE).read_text(encoding="utf-8")
-    return Draft202012Validator(json.loads(text))
-
-
 def load_wiring(path: str | os.PathLike[str], machine: Machine) -> Wiring:
     """Read the wiring file at ``path`` and check it against ``machine``.
 
@@ -105,7 +95,7 @@ def load_wiring(path: str | os.PathLike[str], machine: Machine) -> Wiring:
 
 
 def _schema_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
-    for error in _validator().iter_errors(doc.data):
+    for error in schema_validator("wiring").iter_errors(doc.data):
         path = tuple(error.absolute_path)
         where = doc.value_location(path)
         if error.validator == "additionalProperties" and isinstance(error.instance, dict):

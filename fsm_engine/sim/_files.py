@@ -7,25 +7,15 @@ the schema helpers and the loader's schema translation; never the interpreter or
 
 from __future__ import annotations
 
-import functools
-import json
 from pathlib import Path
 from typing import Any
 
-from jsonschema import Draft202012Validator
-
 from ..errors import Diagnostic, Location, MachineError, ScriptError
 from ..loader import schema_diagnostics
-from ..schema import shipped_file
+from ..schema import schema_validator
 from ..yamlread import DataPath, YamlDocument, read_yaml_bytes
 
 __all__ = ["number", "problem", "read_checked"]
-
-
-@functools.cache
-def _validator(schema: str) -> Draft202012Validator:
-    text = shipped_file(f"schemas/{schema}.schema.json").read_text(encoding="utf-8")
-    return Draft202012Validator(json.loads(text))
 
 
 def read_checked(data: bytes, source: str, schema: str) -> YamlDocument:
@@ -38,7 +28,7 @@ def read_checked(data: bytes, source: str, schema: str) -> YamlDocument:
         doc = read_yaml_bytes(data, source)
     except MachineError as exc:
         raise ScriptError(exc.diagnostics) from exc
-    found = schema_diagnostics(doc, _validator(schema))
+    found = schema_diagnostics(doc, schema_validator(schema))
     if found:
         raise ScriptError(found)
     return doc
