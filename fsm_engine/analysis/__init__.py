@@ -14,7 +14,7 @@ from typing import Any
 from ..errors import Severity
 from ..model import Machine, Transition
 from .explore import Configuration, Exploration, Mode, configuration_of, explore
-from .findings import Finding, dead_transitions, find_all, nondeterminism
+from .findings import Finding, dead_transitions, find_all, overlaps
 from .witness import Witness, build_witness
 
 __all__ = [
@@ -108,8 +108,7 @@ def analyse(machine: Machine, rng: Mode = "enabled") -> Report:
         unreachable=tuple(s for s in machine.state_names if s not in reachable),
         configurations=frozenset(checked.parents),
         dead=tuple(dead_transitions(checked)),
-        deterministic={"enabled": not nondeterminism(enabled),
-                       "disabled": not nondeterminism(disabled)},
+        deterministic={"enabled": not overlaps(enabled), "disabled": not overlaps(disabled)},
         findings=tuple(find_all(checked, enabled, disabled)),
         exploration=checked,
     )

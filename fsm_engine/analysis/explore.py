@@ -31,6 +31,7 @@ __all__ = [
     "configuration_of",
     "explore",
     "raw_for",
+    "ticks_until",
 ]
 
 Mode = Literal["enabled", "disabled"]
@@ -98,11 +99,9 @@ class StateTable:
         random_names = frozenset(r.name for r in machine.random_sources)
         self._guards: tuple[Callable[[_View], bool], ...] = tuple(
             compile_guard(t.guard, random_names) for t in self.transitions)
-        thresholds = {ms for t in self.transitions for ms in after_thresholds(t.guard)}
-        self.thresholds: tuple[int, ...] = tuple(sorted(thresholds))
-        tick = machine.tick_ms
-        self.cap = -(-self.thresholds[-1] // tick) if self.thresholds else 0
-        self._tick_ms = tick
+        self.thresholds = _thresholds(self.transitions)
+        self.cap = _cap(self.thresholds, machine.tick_ms)
+        self._tick_ms = machine.tick_ms
         names = dict.fromkeys(n for t in self.transitions for n in referenced_names(t.guard))
         self._inputs = [(i.name, i.values) for i in machine.inputs if i.name in names]
         self._randoms = [(r.name, r.values if mode == "enabled" else (r.disabled,))
@@ -258,9 +257,23 @@ def explore(machine: Machine, mode: Mode) -> Exploration:
 
 def configuration_of(machine: Machine, state: str, time_in_state_ms: int) -> Configuration:
     """The configuration of a running machine (e.g. of an interpreter snapshot)."""
-    thresholds = {ms for t in machine.transitions_from(state) for ms in after_thresholds(t.guard)}
-    cap = -(-max(thresholds) // machine.tick_ms) if thresholds else 0
+    cap = _cap(_thresholds(machine.transitions_from(state)), machine.tick_ms)
     return Configuration(state, min(time_in_state_ms // machine.tick_ms, cap))
+
+
+def ticks_until(ms: int, tick_ms: int) -> int:
+    """The ticks in state after which ``after ms`` holds: ``ms`` rounded up to whole ticks."""
+    return -(-ms // tick_ms)
+
+
+def _thresholds(transitions: tuple[Transition, ...]) -> tuple[int, ...]:
+    """The distinct ``after`` thresholds of ``transitions``' guards, ascending."""
+    return tuple(sorted({ms for t in transitions for ms in after_thresholds(t.guard)}))
+
+
+def _cap(thresholds: tuple[int, ...], tick_ms: int) -> int:
+    """The tick in state from which every threshold holds (0 without thresholds)."""
+    return ticks_until(thresholds[-1], tick_ms) if thresholds else 0
 
 
 def raw_for(machine: Machine, name: str, value: Value) -> RawValue:

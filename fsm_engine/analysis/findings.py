@@ -14,12 +14,13 @@ from typing import Any
 
 from ..errors import Location, Severity
 from ..expr.ast import After, Const, referenced_names, walk
-from ..model import Machine, Transition
-from .explore import Assignment, Configuration, Exploration
+from ..expr.render import value_text
+from ..model import Machine, RawValue, Transition, Value
+from .explore import Assignment, Configuration, Exploration, ticks_until
 from .graph import bottom_components
 from .witness import Witness, build_witness
 
-__all__ = ["Finding", "dead_transitions", "find_all", "nondeterminism"]
+__all__ = ["Finding", "dead_transitions", "find_all", "nondeterminism", "overlaps"]
 
 ERROR, WARNING, INFO = Severity.ERROR, Severity.WARNING, Severity.INFO
 
@@ -76,10 +77,6 @@ def _mode_note(checked: Exploration) -> str:
     return f"(rng {checked.mode})"
 
 
-def _entry(exploration: Exploration, state: str) -> Configuration:
-    return exploration.entries[state]
-
-
 def _reachability(checked: Exploration, enabled: Exploration,
                   disabled: Exploration) -> Iterator[Finding]:
     machine = checked.machine
@@ -91,7 +88,7 @@ def _reachability(checked: Exploration, enabled: Exploration,
         elif checked.mode == "disabled" and state.name not in disabled.reachable_states:
             yield Finding(INFO, "I401", f"state '{state.name}' is reachable only with the RNG "
                           "enabled; a test with the RNG disabled never gets there", where,
-                          build_witness(enabled, _entry(enabled, state.name)))
+                          build_witness(enabled, enabled.entries[state.name]))
 
 
 def fired_indexes(exploration: Exploration) -> set[int]:
@@ -150,28 +147,26 @@ def _dead(checked: Exploration, enabled: Exploration,
                       f"never fires: {why}", _where(machine, transition.location), witness)
 
 
-def _leaves(exploration: Exploration, state: str) -> bool:
-    return state in exploration.leaving
-
-
 def _traps(checked: Exploration, enabled: Exploration,
            disabled: Exploration) -> Iterator[Finding]:
     machine = checked.machine
     for state in machine.states:
         name, where = state.name, _where(machine, state.location)
-        if name in enabled.reachable_states and not _leaves(enabled, name):
+        if name in enabled.reachable_states and name not in enabled.leaving:
             yield Finding(ERROR, "E403", f"state '{name}' is a trap: once entered, no "
                           "transition ever leaves it", where,
-                          build_witness(enabled, _entry(enabled, name)))
+                          build_witness(enabled, enabled.entries[name]))
         elif (checked.mode == "disabled" and name in disabled.reachable_states
-              and not _leaves(disabled, name)):
+              and name not in disabled.leaving):
             yield Finding(INFO, "I403", f"state '{name}' is a trap with the RNG disabled: no "
                           "transition leaves it unless random values vary", where,
-                          build_witness(disabled, _entry(disabled, name)))
+                          build_witness(disabled, disabled.entries[name]))
 
 
-def nondeterminism(exploration: Exploration) -> list[tuple[Transition, Transition, Witness]]:
-    """Each pair of transitions that can hold at once, with a shortest witness, in file order."""
+def overlaps(exploration: Exploration) -> list[tuple[Transition, Transition, Configuration,
+                                                     Assignment]]:
+    """Each pair of transitions that can hold at once, with the shallowest configuration and
+    the assignment of the tick where both do, in file order."""
     found: dict[tuple[int, int], tuple[int, Transition, Transition, Configuration, Assignment]] = {}
     for state, classes in exploration.tried.items():
         table = exploration.tables[state]
@@ -185,29 +180,36 @@ def nondeterminism(exploration: Exploration) -> list[tuple[Transition, Transitio
                         key = (a.index, b.index)
                         if key not in found or depth < found[key][0]:
                             found[key] = (depth, a, b, config, assignment)
-    return [(a, b, build_witness(exploration, config, assignment))
+    return [(a, b, config, assignment)
             for _, a, b, config, assignment in (found[key] for key in sorted(found))]
 
 
-def _values_text(assignment: tuple[tuple[str, object], ...]) -> str:
-    shown = [f"{name}={str(value).lower() if isinstance(value, bool) else value}"
-             for name, value in assignment]
+def nondeterminism(exploration: Exploration) -> list[tuple[Transition, Transition, Witness]]:
+    """Each pair of transitions that can hold at once, with a shortest witness, in file order."""
+    return [(a, b, build_witness(exploration, config, assignment))
+            for a, b, config, assignment in overlaps(exploration)]
+
+
+def _values_text(assignment: tuple[tuple[str, Value | RawValue], ...]) -> str:
+    shown = [f"{name}={value_text(value)}" for name, value in assignment]
     return ", ".join(shown) if shown else "any inputs"
 
 
 def _nondeterminism(checked: Exploration, enabled: Exploration) -> Iterator[Finding]:
     machine = checked.machine
-    pairs = nondeterminism(checked)
-    seen = {(a.index, b.index) for a, b, _ in pairs}
+    pairs = overlaps(checked)
+    seen = {(a.index, b.index) for a, b, _, _ in pairs}
     extra = [] if checked.mode == "enabled" else [
-        p for p in nondeterminism(enabled) if (p[0].index, p[1].index) not in seen]
-    for code, severity, items, note in (("E404", ERROR, pairs, _mode_note(checked)),
-                                        ("I404", INFO, extra, "(only with the RNG enabled)")):
-        for a, b, witness in items:
-            values = _values_text(witness.final or ())
+        p for p in overlaps(enabled) if (p[0].index, p[1].index) not in seen]
+    for code, severity, found, items, note in (
+            ("E404", ERROR, checked, pairs, _mode_note(checked)),
+            ("I404", INFO, enabled, extra, "(only with the RNG enabled)")):
+        for a, b, config, assignment in items:
+            values = _values_text((*assignment.inputs, *assignment.randoms))
             yield Finding(severity, code, f"nondeterministic {note}: {a.label} [{a.guard_text}] "
                           f"and {b.label} [{b.guard_text}] both hold when {values}; only the "
-                          "declared order decides", _where(machine, b.location), witness)
+                          "declared order decides", _where(machine, b.location),
+                          build_witness(found, config, assignment))
 
 
 def _sink_sets(checked: Exploration) -> Iterator[Finding]:
@@ -227,27 +229,26 @@ def _sink_sets(checked: Exploration) -> Iterator[Finding]:
         yield Finding(WARNING, "W405", f"states {{{names}}} form a sink set {_mode_note(checked)}: "
                       f"once entered, {', '.join(repr(s) for s in lost)} can never be reached "
                       "again", _where(machine, machine.state(first).location),
-                      build_witness(checked, _entry(checked, first)))
+                      build_witness(checked, checked.entries[first]))
 
 
 def _state_graph(exploration: Exploration) -> dict[str, set[str]]:
     graph: dict[str, set[str]] = {s: set() for s in exploration.reachable_states}
     for config, out in exploration.edges.items():
         for successor, assignment in out.items():
-            if successor.state != config.state or (assignment.fired is not None):
+            if successor.state != config.state or assignment.fired is not None:
                 graph[config.state].add(successor.state)
     return graph
 
 
 def _may_stall(checked: Exploration) -> Iterator[Finding]:
     machine = checked.machine
-    states = {state.name: state for state in machine.states}
     stays: dict[str, dict[Configuration, dict[Configuration, Assignment]]] = {}
     for config, out in checked.edges.items():
         stays.setdefault(config.state, {})[config] = {
             c: a for c, a in out.items() if c.state == config.state}
     for state, nodes in stays.items():
-        if not _leaves(checked, state):
+        if state not in checked.leaving:
             continue  # a trap, reported as E403
         forever = _forever(nodes)
         if not forever:
@@ -255,10 +256,10 @@ def _may_stall(checked: Exploration) -> Iterator[Finding]:
         config = max(forever, key=lambda c: c.ticks)
         assignment = next(a for c, a in nodes[config].items() if c in forever)
         values = _values_text((*assignment.inputs, *assignment.randoms))
-        location = states[state].location
         yield Finding(WARNING, "W406", f"the machine may stay in '{state}' forever "
                       f"{_mode_note(checked)}: while {values}, no transition leaves it",
-                      _where(machine, location), build_witness(checked, config, assignment))
+                      _where(machine, machine.state(state).location),
+                      build_witness(checked, config, assignment))
 
 
 def _forever(nodes: dict[Configuration, dict[Configuration, Assignment]]) -> set[Configuration]:
@@ -295,7 +296,7 @@ def _declarations(machine: Machine) -> Iterator[Finding]:
             if isinstance(node, After) and node.ms % machine.tick_ms:
                 yield Finding(WARNING, "W408", f"'after {node.ms}ms' in {transition.label} is not "
                               f"a multiple of the tick ({machine.tick_ms}ms): it holds from "
-                              f"{-(-node.ms // machine.tick_ms) * machine.tick_ms}ms",
+                              f"{ticks_until(node.ms, machine.tick_ms) * machine.tick_ms}ms",
                               _where(machine, transition.guard_location or transition.location))
     for item in machine.inputs:
         if item.name not in used_names:

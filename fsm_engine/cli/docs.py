@@ -51,7 +51,7 @@ def handle(args: argparse.Namespace, console: Console) -> int:
     out.mkdir(parents=True, exist_ok=True)
     for page in pages:
         svg = render_with_dot(page.dot, "svg")
-        _write_if_changed(out / f"{page.slug}.md", page.markdown.encode("utf-8"), console)
+        _write_if_changed(out / page.page_name, page.markdown.encode("utf-8"), console)
         _write_if_changed(out / page.svg_name, svg, console)
     _write_if_changed(out / INDEX, render_index(pages).encode("utf-8"), console)
     return EXIT_OK
@@ -97,7 +97,7 @@ def _write_if_changed(path: Path, data: bytes, console: Console) -> None:
 def _check(pages: Sequence[MachinePage], out: Path, console: Console) -> int:
     stale = [problem for page in pages for problem in _check_page(page, out)]
     stale += _check_text(out / INDEX, render_index(pages))
-    expected = {f"{page.slug}.md" for page in pages} | {INDEX}
+    expected = {page.page_name for page in pages} | {INDEX}
     stale += [f"{path.as_posix()}: a generated page whose machine was not given"
               for path in sorted(out.glob("*.md"))
               if path.name not in expected and _is_generated(path)]
@@ -113,7 +113,7 @@ def _check(pages: Sequence[MachinePage], out: Path, console: Console) -> int:
 
 
 def _check_page(page: MachinePage, out: Path) -> list[str]:
-    problems = _check_text(out / f"{page.slug}.md", page.markdown)
+    problems = _check_text(out / page.page_name, page.markdown)
     svg_path = out / page.svg_name
     if not svg_path.exists():
         problems.append(f"{svg_path.as_posix()}: missing")

@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from ..errors import Diagnostic
-from ..expr.render import duration_text
+from ..expr.render import duration_text, value_text
 from ..model import Machine
 from .dot import render_dot
 from .graph import from_machine, one_line
@@ -42,6 +42,11 @@ class MachinePage:
     description: str
     markdown: str
     dot: str
+
+    @property
+    def page_name(self) -> str:
+        """The page's file name, relative to the index."""
+        return f"{self.slug}.md"
 
     @property
     def svg_name(self) -> str:
@@ -95,7 +100,7 @@ def _interface(machine: Machine) -> str:
     if machine.inputs:
         parts.append(render_markdown(Table(
             ("Input", "Type", "Raw → value", "Default (raw)", "Description"),
-            tuple((i.name, i.type, ", ".join(f"{raw} → {_value(v)}" for raw, v in i.encoding),
+            tuple((i.name, i.type, ", ".join(f"{raw} → {value_text(v)}" for raw, v in i.encoding),
                    str(i.default), one_line(i.description)) for i in machine.inputs))))
     if machine.random_sources:
         parts.append(render_markdown(Table(
@@ -109,12 +114,6 @@ def _interface(machine: Machine) -> str:
         safe = ", ".join(f"{k}={v}" for k, v in machine.safe_outputs.items())
         parts.append(f"Safe outputs (driven when something goes wrong): {escape_markdown(safe)}\n")
     return "\n".join(parts)
-
-
-def _value(value: object) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    return str(value)
 
 
 def _findings(findings: Sequence[Diagnostic]) -> str:
@@ -140,7 +139,7 @@ def render_index(pages: Sequence[MachinePage]) -> str:
     lines = [f"{GENERATED_MARK}. Do not edit: run `{REGENERATE}`. -->", "", "# Machines", "",
              "Generated from the machine files; each page shows the diagram and the tables.", ""]
     for page in pages:
-        text = f"- [{escape_markdown(page.name)}]({page.slug}.md)"
+        text = f"- [{escape_markdown(page.name)}]({page.page_name})"
         if page.description:
             text += f": {escape_markdown(page.description)}"
         lines.append(text)
