@@ -2,17 +2,18 @@
 
 from __future__ import annotations
 
+from itertools import pairwise
 from pathlib import Path
 
 import pytest
 
-from fsm_engine import load_machine
+from fsm_engine import load_machine, load_machine_text
 from fsm_engine.model import Machine
 from fsm_engine.providers import SeededRandom
 from fsm_engine.providers.base import InputProvider, OutputProvider
 from fsm_engine.sim import DEFAULT_ARENA, World, load_arena, robot_for, simulate, summarize
 from fsm_engine.sim.robot_io import SimMotors, SimSensors
-from fsm_engine.sim.scene import build_scene
+from fsm_engine.sim.scene import PALETTE, build_scene
 from fsm_engine.sim.svg import render_svg
 from fsm_engine.sim.world import clearance
 
@@ -88,3 +89,23 @@ def test_the_picture_has_title_legend_path_and_markers(machine: Machine) -> None
         assert state in svg
     for part in ("<polyline", ">start<", ">end<"):
         assert part in svg
+
+
+def test_a_machine_with_more_states_than_colours_reuses_the_palette(machine: Machine) -> None:
+    names = [f"S{i}" for i in range(45)]
+    text = ("format: 1\nname: many\ntick: 100ms\ninitial: S0\n"
+            "outputs: {Left_motor: {values: [Stop, Forward, Reverse]},\n"
+            "          Right_motor: {values: [Stop, Forward, Reverse]}}\n"
+            "states:\n"
+            + "".join(f"  {n}: {{outputs: {{Left_motor: Forward, Right_motor: Forward}}}}\n"
+                      for n in names)
+            + "transitions:\n"
+            + "".join(f"  - {{from: {a}, to: {b}, guard: after 0.1s}}\n"
+                      for a, b in pairwise(names)))
+    robot = robot_for(machine)
+    blind = type(robot)(robot.body, robot.left, robot.right, (), source="blind")
+    run = simulate(load_machine_text(text), load_arena("open"), blind, seconds=5)
+    scene = build_scene(run, summarize(run))
+    colours = {entry.state: entry.colour for entry in scene.legend}
+    assert colours["S0"] == colours["S10"] == colours["S40"] == PALETTE[0]
+    assert colours["S44"] == PALETTE[4]

@@ -54,3 +54,14 @@ def test_walls_are_seen_like_obstacles() -> None:
     assert hit is not None
     assert abs(hit - 0.2) < 1e-9
     assert nearest_hit(_arena(), Pose(3.7, 1.5, math.pi), RADIUS, CONE) is None
+
+
+def test_an_obstacle_just_inside_the_range_is_seen_and_just_beyond_it_is_not() -> None:
+    # Obstacles out of reach are skipped before any ray is cast; the edge must not move.
+    reach = RADIUS + CONE.range
+    inside = nearest_hit(_arena(Box(ROBOT.x + reach - 1e-6 + 0.05, 1.5, 0.1, 0.4)), ROBOT,
+                         RADIUS, CONE)
+    assert inside is not None
+    assert abs(inside - (CONE.range - 1e-6)) < 1e-9
+    beyond = _arena(Box(ROBOT.x + reach + 1e-6 + 0.05, 1.5, 0.1, 0.4))
+    assert nearest_hit(beyond, ROBOT, RADIUS, CONE) is None

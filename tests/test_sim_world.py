@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from fsm_engine.sim.world import Arena, Body, Box, Circle, Pose, World, clearance
+from fsm_engine.sim.world import Arena, Body, Box, Circle, Pose, World, clearance, gap
 
 BODY = Body(radius=0.1, wheel_base=0.2)
 
@@ -77,3 +77,13 @@ def test_a_glancing_contact_slides_along_the_obstacle() -> None:
 def test_a_start_inside_an_obstacle_is_moved_out() -> None:
     world = World(_arena(Box(1.0, 1.0, 0.4, 0.4)), BODY)
     assert clearance(world.arena, BODY.radius, world.pose.x, world.pose.y) >= -1e-9
+
+
+def test_gap_is_the_distance_to_an_obstacle_and_negative_inside_it() -> None:
+    box, post = Box(2.0, 1.0, 0.4, 0.2), Circle(1.0, 1.0, 0.1)
+    assert box.bounds == pytest.approx((1.8, 0.9, 2.2, 1.1))
+    assert gap(box, 1.5, 1.0) == pytest.approx(0.3)
+    assert gap(box, 2.5, 1.5) == pytest.approx(0.5)  # to the corner (2.2, 1.1)
+    assert gap(box, 2.0, 1.05) == pytest.approx(-0.05)  # inside, 5 cm from the top side
+    assert gap(post, 1.0, 1.5) == pytest.approx(0.4)
+    assert gap(post, 1.0, 1.0) == pytest.approx(-0.1)

@@ -15,7 +15,6 @@ from ..providers.base import RandomProvider
 from ..schema import shipped_file
 from ..sim import (
     DEFAULT_ARENA,
-    Robot,
     format_summary,
     load_arena,
     load_robot,
@@ -112,7 +111,7 @@ def handle(args: argparse.Namespace, console: Console) -> int:
     seconds_ms = parse_seconds(args.seconds, "--seconds")
     machine = load_machine(args.file or str(shipped_file(DEFAULT_MACHINE)))
     arena = load_arena(args.arena)
-    robot: Robot = load_robot(args.robot) if args.robot else robot_for(machine)
+    robot = load_robot(args.robot) if args.robot else robot_for(machine)
     rng, label = _rng(args)
     trace = (TraceWriter.open(args.trace, machine, {"inputs": f"simulation in {arena.name}",
                                                     "random": label, "clock": "virtual"})

@@ -23,10 +23,12 @@ DEFAULT_ARENA = "clutter"
 """The arena ``fsm-engine simulate`` uses without ``--arena``: one where the robot must turn."""
 
 
+_SHIPPED = importlib.resources.files("fsm_engine.sim").joinpath("arenas")
+
+
 def shipped_arenas() -> tuple[str, ...]:
     """Names of the arenas shipped with fsm-engine, sorted."""
-    folder = importlib.resources.files("fsm_engine.sim").joinpath("arenas")
-    return tuple(sorted(p.name.removesuffix(".yaml") for p in folder.iterdir()
+    return tuple(sorted(p.name.removesuffix(".yaml") for p in _SHIPPED.iterdir()
                         if p.name.endswith(".yaml")))
 
 
@@ -38,9 +40,8 @@ def load_arena(name_or_path: str | os.PathLike[str]) -> Arena:
     """
     text = os.fspath(name_or_path)
     if text in shipped_arenas():
-        folder = importlib.resources.files("fsm_engine.sim").joinpath("arenas")
-        resource = folder.joinpath(f"{text}.yaml")
-        return _build(read_checked(resource.read_bytes(), f"arena {text}", "arena"))
+        data = _SHIPPED.joinpath(f"{text}.yaml").read_bytes()
+        return _build(read_checked(data, f"arena {text}", "arena"))
     if not Path(text).exists() and os.sep not in text and not text.endswith((".yaml", ".yml")):
         raise ScriptError([Diagnostic("E602", f"no shipped arena called {text!r}",
                                       Location("--arena"),

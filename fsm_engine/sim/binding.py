@@ -122,15 +122,16 @@ def _wheel_problems(robot: Robot, wheel: WheelBinding, machine: Machine) -> list
     if wheel.output not in names:
         return [Diagnostic("E605", f"machine {machine.name!r} has no output {wheel.output!r}",
                            where, hint=f"outputs: {', '.join(names) or 'none'}")]
-    missing = [v for v in machine.output(wheel.output).values if v not in wheel.speeds]
-    extra = [v for v in wheel.speeds if v not in machine.output(wheel.output).values]
+    values = machine.output(wheel.output).values
+    missing = [v for v in values if v not in wheel.speeds]
+    extra = [v for v in wheel.speeds if v not in values]
     found = []
     if missing:
         found.append(Diagnostic("E606", f"no speed for {wheel.output} = {', '.join(missing)}",
                                 where, hint="give every output value a speed in m/s"))
     if extra:
         found.append(Diagnostic("E606", f"{wheel.output} has no value {', '.join(extra)}", where,
-                                hint=f"values: {', '.join(machine.output(wheel.output).values)}"))
+                                hint=f"values: {', '.join(values)}"))
     return found
 
 

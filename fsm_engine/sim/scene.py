@@ -7,7 +7,7 @@ which points make a stroke, where the markers go). Pure; never imports a rendere
 from __future__ import annotations
 
 from dataclasses import dataclass
-from itertools import pairwise
+from itertools import cycle, pairwise
 
 from .simulation import Run, Sample
 from .summary import Summary
@@ -17,7 +17,8 @@ __all__ = ["PALETTE", "LegendEntry", "Scene", "Stroke", "build_scene"]
 
 PALETTE = ("#2ca02c", "#d62728", "#ff7f0e", "#1f77b4", "#9467bd", "#8c564b", "#e377c2",
            "#17becf", "#bcbd22", "#7f7f7f")
-"""State colours, in order of first use; Move_forward-like states come first in most tables."""
+"""State colours, in order of first use (repeating after ten); Move_forward-like states come
+first in most tables."""
 
 _IDLE_COLOUR = "#9a9a9a"
 _STILL_M = 1e-4  # a period shorter than this is "standing still" (stopped or turning on the spot)
@@ -64,7 +65,7 @@ def _colours(run: Run) -> dict[str, str]:
     # The first state that only waits (no wheel turns) is grey; the rest take the palette.
     colours: dict[str, str] = {}
     robot = run.robot
-    palette = iter(PALETTE * 4)
+    palette = cycle(PALETTE)
     for state in run.machine.states:
         left = robot.left.speeds.get(state.outputs.get(robot.left.output, ""), 0.0)
         right = robot.right.speeds.get(state.outputs.get(robot.right.output, ""), 0.0)

@@ -10,9 +10,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .world import Arena, Box, Pose
+from .world import Arena, Box, Pose, gap
 
 __all__ = ["Cone", "nearest_hit", "ray_directions"]
+
+_MARGIN = 1e-9  # metres: skipping an obstacle must never hide one a ray meets right at range
 
 
 @dataclass(frozen=True, slots=True)
@@ -95,15 +97,17 @@ def nearest_hit(arena: Arena, pose: Pose, body_radius: float, cone: Cone) -> flo
     ``body_radius + cone.range`` from the centre. ``None`` means the cone is clear.
     """
     reach = body_radius + cone.range
-    best = math.inf
-    for angle in ray_directions(cone, pose.heading):
-        dx, dy = math.cos(angle), math.sin(angle)
-        best = min(best, _ray_walls(pose.x, pose.y, dx, dy, arena))
-        for item in arena.obstacles:
+    x, y = pose.x, pose.y
+    rays = [(math.cos(angle), math.sin(angle)) for angle in ray_directions(cone, pose.heading)]
+    best = min(_ray_walls(x, y, dx, dy, arena) for dx, dy in rays)
+    for item in arena.obstacles:
+        if gap(item, x, y) > reach + _MARGIN:
+            continue  # out of every ray's reach, so it cannot be the nearest hit in range
+        for dx, dy in rays:
             if isinstance(item, Box):
-                t = _ray_box(pose.x, pose.y, dx, dy, item)
+                t = _ray_box(x, y, dx, dy, item)
             else:
-                t = _ray_circle(pose.x, pose.y, dx, dy, item.x, item.y, item.radius)
+                t = _ray_circle(x, y, dx, dy, item.x, item.y, item.radius)
             if t is not None and t < best:
                 best = t
     if best > reach:

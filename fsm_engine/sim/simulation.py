@@ -85,6 +85,7 @@ def simulate(machine: Machine, arena: Arena, robot: Robot, *, seconds: float,
     sensors, motors = SimSensors(world, robot), SimMotors(world, robot)
     interpreter = Interpreter(machine, inputs=sensors, rng=rng)
     period_ms = machine.tick_ms
+    period_s = period_ms / 1000
     last = round(seconds * 1000) // period_ms
     motors.write(interpreter.outputs)
     pose = world.pose
@@ -92,7 +93,7 @@ def simulate(machine: Machine, arena: Arena, robot: Robot, *, seconds: float,
     if on_tick is not None:
         on_tick(interpreter.snapshot if snapshots else None, 0, last)
     for tick in range(1, last + 1):
-        moved = world.advance(period_ms / 1000)
+        moved = world.advance(period_s)
         interpreter.step()
         motors.write(interpreter.outputs)
         pose = world.pose

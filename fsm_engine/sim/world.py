@@ -8,7 +8,7 @@ The robot is a disc. Imports nothing from fsm_engine.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 __all__ = [
     "CONTACT_EPSILON",
@@ -21,6 +21,7 @@ __all__ = [
     "Pose",
     "World",
     "clearance",
+    "gap",
 ]
 
 CONTACT_EPSILON = 1e-6
@@ -37,12 +38,12 @@ class Box:
     y: float
     width: float
     height: float
+    bounds: tuple[float, float, float, float] = field(init=False, repr=False, compare=False)
+    """``(xmin, ymin, xmax, ymax)``, worked out once: every sub-step and sensor ray reads it."""
 
-    @property
-    def bounds(self) -> tuple[float, float, float, float]:
-        """``(xmin, ymin, xmax, ymax)``."""
+    def __post_init__(self) -> None:
         hw, hh = self.width / 2, self.height / 2
-        return (self.x - hw, self.y - hh, self.x + hw, self.y + hh)
+        object.__setattr__(self, "bounds", (self.x - hw, self.y - hh, self.x + hw, self.y + hh))
 
 
 @dataclass(frozen=True, slots=True)
@@ -139,19 +140,21 @@ def _push_inside_walls(x: float, y: float, r: float, arena: Arena) -> tuple[floa
     return cx, cy, touching
 
 
+def gap(item: Obstacle, x: float, y: float) -> float:
+    """Distance from the point ``(x, y)`` to ``item``; negative inside it, as deep as it is."""
+    if isinstance(item, Box):
+        xmin, ymin, xmax, ymax = item.bounds
+        qx, qy = min(max(x, xmin), xmax), min(max(y, ymin), ymax)
+        if qx == x and qy == y:  # inside: as deep as the nearest side is far
+            return -min(x - xmin, xmax - x, y - ymin, ymax - y)
+        return math.hypot(x - qx, y - qy)
+    return math.hypot(x - item.x, y - item.y) - item.radius
+
+
 def clearance(arena: Arena, radius: float, x: float, y: float) -> float:
     """Smallest gap between a disc at ``(x, y)`` and any wall or obstacle; negative inside one."""
     gaps = [x - radius, arena.width - radius - x, y - radius, arena.height - radius - y]
-    for item in arena.obstacles:
-        if isinstance(item, Box):
-            xmin, ymin, xmax, ymax = item.bounds
-            qx, qy = min(max(x, xmin), xmax), min(max(y, ymin), ymax)
-            if qx == x and qy == y:  # inside: as deep as the nearest side is far
-                gaps.append(-min(x - xmin, xmax - x, y - ymin, ymax - y) - radius)
-            else:
-                gaps.append(math.hypot(x - qx, y - qy) - radius)
-        else:
-            gaps.append(math.hypot(x - item.x, y - item.y) - item.radius - radius)
+    gaps += (gap(item, x, y) - radius for item in arena.obstacles)
     return min(gaps)
 
 
@@ -226,7 +229,8 @@ class World:
             nx = x + arc * (math.sin(turned) - math.sin(heading))
             ny = y - arc * (math.cos(turned) - math.cos(heading))
         nx, ny, touched = resolve(self.arena, self.body.radius, nx, ny)
-        if clearance(self.arena, self.body.radius, nx, ny) < -1e-9:
+        # Without contact the disc is clear of everything; only a contact can leave it inside.
+        if touched and clearance(self.arena, self.body.radius, nx, ny) < -1e-9:
             # A gap narrower than the robot: the pushes cannot agree, so it does not move.
             nx, ny, touched = x, y, True
         self.pose = Pose(nx, ny, math.remainder(turned, math.tau))
