@@ -16,7 +16,14 @@ from typing import Any
 from .errors import Diagnostic, Location, did_you_mean
 from .expr.ast import Guard, referenced_names
 from .expr.check import Symbol, check_guard
-from .expr.parser import KEYWORDS, GuardProblem, GuardSyntaxError, parse_duration_ms, parse_guard
+from .expr.parser import (
+    KEYWORDS,
+    DurationError,
+    GuardProblem,
+    GuardSyntaxError,
+    parse_duration_ms,
+    parse_guard,
+)
 from .yamlread import DataPath, YamlDocument
 
 # The schema's duration pattern; a tick that does not match it is the schema's to report.
@@ -32,8 +39,8 @@ def duration_hint(value: object) -> str | None:
     text = value if isinstance(value, str) else f"{value}"
     try:
         parse_duration_ms(text)
-    except ValueError as exc:
-        return str(exc).rpartition("; ")[2] or None
+    except DurationError as exc:
+        return exc.hint
     return None
 
 
@@ -123,15 +130,15 @@ class _Checker:
         for section, kind in kinds.items():
             for name in _mapping(self.data.get(section)):
                 self.name((section, name), name, kind, key=True)
-        for section, kind in (("outputs", "output value"), ("inputs", "input value")):
+        for section, kind in (
+            ("outputs", "output value"),
+            ("inputs", "input value"),
+            ("random", "random value"),
+        ):
             for owner, entry in _mapping(self.data.get(section)).items():
                 for i, value in enumerate(_items(_mapping(entry).get("values"))):
                     if isinstance(value, str):
                         self.name((section, owner, "values", i), value, kind, key=False)
-        for owner, entry in _mapping(self.data.get("random")).items():
-            for i, value in enumerate(_items(_mapping(entry).get("values"))):
-                if isinstance(value, str):
-                    self.name(("random", owner, "values", i), value, "random value", key=False)
         inputs = _mapping(self.data.get("inputs"))
         for name in _mapping(self.data.get("random")):
             if name in inputs:
@@ -158,9 +165,8 @@ class _Checker:
             return  # the schema reports its type or shape (E103, E105)
         try:
             ms = parse_duration_ms(tick)
-        except ValueError as exc:
-            message, _, hint = str(exc).partition("; ")
-            self.at_value("E210", ("tick",), f"tick: {message}", hint or None)
+        except DurationError as exc:
+            self.at_value("E210", ("tick",), f"tick: {exc.message}", exc.hint)
             return
         if ms <= 0:
             self.at_value("E210", ("tick",), "tick must be longer than 0ms", "write e.g. 100ms")

@@ -442,6 +442,16 @@ def test_duration_error_keeps_message_and_hint_apart_and_pickles() -> None:
     assert (copy.message, copy.hint) == (err.message, err.hint)
 
 
+@pytest.mark.parametrize("text", ["9" * 5000 + "s", "0." + "5" * 5000 + "s", "9" * 601 + "ms"])
+def test_parse_duration_ms_refuses_absurdly_long_numbers_as_a_duration_error(text: str) -> None:
+    with pytest.raises(DurationError, match="the number is too long"):
+        parse_duration_ms(text)
+
+
+def test_parse_duration_ms_reads_long_numbers_up_to_the_limit() -> None:
+    assert parse_duration_ms("9" * 600 + "ms") == int("9" * 600)
+
+
 def test_parse_duration_ms_refuses_non_text() -> None:
     with pytest.raises(ValueError, match="text like 100ms"):
         parse_duration_ms(100)  # type: ignore[arg-type]

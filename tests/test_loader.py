@@ -245,6 +245,12 @@ def test_e105_duration_pattern_with_hint() -> None:
     assert found.hint == "write 3s"
 
 
+def test_e105_duration_hint_is_given_whole() -> None:
+    """A hint that itself contains '; ' is not cut at it."""
+    found = one(BASE.replace("tick: 100ms", "tick: 2.5 ms"))
+    assert found.hint == "durations count whole milliseconds; write e.g. 2ms"
+
+
 def test_e106_other_schema_errors() -> None:
     text = BASE.replace("[Dark, Lit]", "[Dark, Lit, Dark]")
     found = one(text)
@@ -371,6 +377,12 @@ def test_e209_names_a_guard_could_not_use(old: str, new: str) -> None:
 @pytest.mark.parametrize("tick", ["0ms", "0s", "0.5ms", "0.0001s"])
 def test_e210_tick_positive_whole_ms(tick: str) -> None:
     assert at(one(BASE.replace("tick: 100ms", f"tick: {tick}"))) == ("E210", 3, 7)
+
+
+def test_e210_message_and_hint_of_a_fractional_tick() -> None:
+    found = one(BASE.replace("tick: 100ms", "tick: 0.5ms"))
+    assert found.message == "tick: bad duration '0.5ms': not a whole number of milliseconds"
+    assert found.hint == "durations count whole milliseconds; write e.g. 1ms"
 
 
 # --- guards ------------------------------------------------------------------------------------

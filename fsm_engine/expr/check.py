@@ -14,7 +14,8 @@ from dataclasses import dataclass
 from typing import Literal
 
 from fsm_engine.errors import did_you_mean
-from fsm_engine.expr.ast import Compare, Guard, LiteralValue, Name, walk
+from fsm_engine.expr.ast import Compare, Guard, Name, walk
+from fsm_engine.expr.evaluate import same_value
 from fsm_engine.expr.parser import KEYWORDS, GuardProblem
 from fsm_engine.expr.render import value_text
 
@@ -97,7 +98,7 @@ def _check_compare(node: Compare, symbols: Mapping[str, Symbol]) -> Iterable[Gua
                 hint,
             )
         return
-    if any(_same(node.value, allowed) for allowed in symbol.values):
+    if any(same_value(allowed, node.value) for allowed in symbol.values):
         return
     domain = [value_text(v) for v in symbol.values]
     what = "random source" if symbol.kind == "random" else "input"
@@ -107,11 +108,6 @@ def _check_compare(node: Compare, symbols: Mapping[str, Symbol]) -> Iterable[Gua
         offset,
         did_you_mean(written, domain),
     )
-
-
-def _same(a: LiteralValue, b: LiteralValue) -> bool:
-    # Python's 1 == True must not make 'Rnd == true' valid for values [0, 1].
-    return isinstance(a, bool) is isinstance(b, bool) and a == b
 
 
 def _unknown(name: str, offset: int, symbols: Mapping[str, Symbol]) -> GuardProblem:

@@ -68,6 +68,9 @@ _UNIT_ALIASES: dict[str, tuple[str, int]] = {
 }
 _UNIT_MS = {"s": 1000, "ms": 1}
 _DURATION_EXAMPLE = "write e.g. 100ms or 0.5s"
+# Below 640, the least Python's int/str conversion limit can be set to, so no duration number
+# (nor its suggestion, at most 3600 times larger) can hit that limit and raise a bare ValueError.
+_MAX_DURATION_DIGITS = 600
 _NUMBER = re.compile(r"(-?)([0-9]*)(?:(\.)([0-9]*))?(.*)", re.ASCII | re.DOTALL)
 _INTEGER = re.compile(r"-?[0-9]+", re.ASCII)
 
@@ -208,6 +211,8 @@ def _read_duration(text: str) -> int | tuple[str, str]:
     sign, whole, dot, frac, unit = match.groups()
     if not whole and not frac:
         return f"{shown} is not a duration", _DURATION_EXAMPLE
+    if len(whole) + len(frac or "") > _MAX_DURATION_DIGITS:
+        return f"bad duration {shown}: the number is too long", _DURATION_EXAMPLE
     number = Fraction(f"{whole or '0'}.{frac or '0'}")
     alias = _UNIT_ALIASES.get(unit.lower())
     suggest_unit, factor = alias if alias is not None else ("s", 1)
