@@ -6,6 +6,7 @@ import threading
 import time
 from collections.abc import Mapping
 from pathlib import Path
+from types import MappingProxyType
 
 import pytest
 
@@ -289,3 +290,82 @@ def test_timing_stats_are_mean_nearest_rank_p99_max_and_drift() -> None:
     assert stats.max_ms == 50.0
     assert stats.drift_ms == 49.0
     assert TimingLog().stats().count == 0
+
+
+def test_the_deadline_reader_hands_on_what_the_provider_returned_as_it_is() -> None:
+    """Even ``None``: judging the row is the interpreter's job, as without the thread."""
+    row = MappingProxyType({"x": 1})
+    answers = iter([row, None])
+    reader = DeadlineReader(as_input_provider(lambda t: next(answers)), 1.0)
+    assert reader.read(1) is row
+    assert reader.read(2) is None
+    reader.close()
+
+
+@pytest.mark.xfail(reason="the interpreter takes a None row for 'unchanged' (its _last_got "
+                   "starts as None); reported to the lead")
+def test_a_provider_returning_no_mapping_is_a_fault_on_the_worker_thread_too(
+        robot: Machine) -> None:
+    """A read that forgets to return (``None``) must not pass for "no change"."""
+    for threaded in (False, True):
+        runner, _, actuator, _ = make(robot, lambda t: None, threaded_inputs=threaded)
+        report = runner.run(5)
+        assert report.reason == "fault"
+        assert [(f.tick, f.kind) for f in report.faults] == [(1, FaultKind.INPUT_DOMAIN)]
+        assert actuator.written[-1] == SAFE
+
+
+@pytest.mark.parametrize("policy", ["stop", "hold-safe"])
+def test_an_actuator_failing_in_a_tick_counts_that_tick_and_always_stops(
+        robot: Machine, policy: str) -> None:
+    def broken(outputs: Mapping[str, str]) -> None:
+        if outputs == FORWARD:
+            raise OSError("driver board gone")
+
+    runner = RealtimeRunner(robot, outputs=[broken], time_source=FakeTime(),
+                            threaded_inputs=False, policy=policy)
+    report = runner.run(100)
+    assert report.reason == "fault"
+    assert (report.ticks, report.steps) == (30, 30)  # tick 30 stepped, then its write failed
+    assert [(f.tick, f.kind) for f in report.faults] == [(30, FaultKind.OUTPUT_ERROR)]
+
+
+def test_every_actuator_gets_the_safe_outputs_even_if_one_refuses_them(robot: Machine) -> None:
+    moved: list[bool] = []
+
+    def refuses_safe(outputs: Mapping[str, str]) -> None:
+        moved.append(outputs == FORWARD)
+        if any(moved) and outputs == SAFE:
+            raise OSError("stuck relay")
+
+    after = Actuator()
+    runner = RealtimeRunner(robot, outputs=[refuses_safe, after], time_source=FakeTime(),
+                            threaded_inputs=False)
+    report = runner.run(32)
+    assert report.reason == "done"
+    assert after.written[-2:] == [FORWARD, SAFE]
+    assert [(f.tick, f.kind) for f in report.faults] == [(32, FaultKind.OUTPUT_ERROR)]
+    assert "writing the safe outputs raised OSError('stuck relay')" in report.faults[0].message
+
+
+def test_an_unexpected_error_still_leaves_the_safe_outputs(robot: Machine) -> None:
+    def on_tick(record: TickRecord) -> None:
+        if record.tick == 31:
+            raise RuntimeError("bug in the caller")
+
+    runner, _, actuator, _ = make(robot)
+    runner._on_tick = on_tick
+    with pytest.raises(RuntimeError, match="bug in the caller"):
+        runner.run(100)
+    assert actuator.written[-2] == FORWARD
+    assert actuator.written[-1] == SAFE
+
+
+def test_until_ms_ends_the_run_at_the_last_tick_due_by_then(robot: Machine) -> None:
+    runner, clock, _, records = make(robot)
+    start = clock.now
+    report = runner.run(until_ms=350)
+    assert report.reason == "done"
+    assert report.ticks == 3
+    assert [r.tick for r in records] == [0, 1, 2, 3]
+    assert clock.now - start == 300 * MS

@@ -32,7 +32,7 @@ class FaultKind(str, Enum):
     RANDOM_ERROR = "random-error"
     """The random provider raised or returned a value outside the source's values."""
     OVERRUN = "overrun"
-    """The tick's outputs were ready later after its deadline than the overrun bound allows."""
+    """The tick's outputs were ready longer after its deadline than the overrun limit allows."""
     OUTPUT_ERROR = "output-error"
     """An actuator raised while being written; the run always stops."""
 
@@ -66,7 +66,8 @@ class ReadTimeoutError(Exception):
     """The input provider did not answer within the deadline."""
 
 
-_Result = tuple[int, Mapping[str, RawValue] | None, BaseException | None]
+_Result = tuple[int, Mapping[str, RawValue] | BaseException]
+"""A read's request number and what the provider returned or raised."""
 
 
 class DeadlineReader:
@@ -92,14 +93,15 @@ class DeadlineReader:
         while (request := self._requests.get()) is not None:
             sequence, time_ms = request
             try:
-                self._results.put((sequence, self._provider.read(time_ms), None))
+                got: Mapping[str, RawValue] | BaseException = self._provider.read(time_ms)
             except BaseException as exc:  # handed to the runner, which reports it
-                self._results.put((sequence, None, exc))
+                got = exc
+            self._results.put((sequence, got))
 
     def _still_hanging(self) -> bool:
         while self._hanging is not None:
             try:
-                sequence, _, _ = self._results.get_nowait()
+                sequence, _ = self._results.get_nowait()
             except queue.Empty:
                 return True
             if sequence == self._hanging:
@@ -118,15 +120,16 @@ class DeadlineReader:
         self._sequence += 1
         self._requests.put((self._sequence, time_ms))
         try:
-            _, got, error = self._results.get(timeout=self._deadline_s)
+            _, got = self._results.get(timeout=self._deadline_s)
         except queue.Empty:
             self._hanging = self._sequence
             raise ReadTimeoutError(f"no answer within {self._deadline_s * 1000:g} ms; "
                               "the read is abandoned") from None
-        # One request is in flight at a time, so ``sequence`` is ours.
-        if error is not None:
-            raise error
-        return got if got is not None else {}
+        # One request is in flight at a time, so ``sequence`` is ours. Whatever the provider
+        # returned goes on as it is: the interpreter faults a non-mapping, as without a thread.
+        if isinstance(got, BaseException):
+            raise got
+        return got
 
     def close(self) -> None:
         """Let the worker end once its current read (if any) returns."""

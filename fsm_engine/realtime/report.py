@@ -70,7 +70,7 @@ class RunReport:
         ticks: runner ticks after tick 0 (wall-clock ticks, stepped or not).
         steps: ticks at which the machine stepped (faulty ticks do not step it).
         lateness: wake-up lateness figures.
-        overruns: ticks whose outputs were written after the next tick's deadline.
+        overruns: ticks whose outputs were ready after the next tick's deadline.
         faults: every fault, in order.
         reason: why the run ended: ``"done"``, ``"fault"``, ``"SIGINT"``, ``"SIGTERM"`` ...
         final_outputs: what the actuators were left with (the safe outputs).

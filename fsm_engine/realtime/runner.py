@@ -126,7 +126,8 @@ class RealtimeRunner:
         on_tick: called with every :class:`TickRecord`, tick 0 included.
 
     Raises:
-        ValueError: no safe outputs, or safe outputs that are not the machine's output values.
+        ValueError: no safe outputs, safe outputs that are not the machine's output values, an
+            unknown policy, or ``resume_after`` below 1.
     """
 
     def __init__(self, machine: Machine, *, inputs: InputsLike = None, rng: RandomLike = None,
@@ -178,8 +179,8 @@ class RealtimeRunner:
                 self._sleep_until(deadline)
                 if self._stop_reason is not None:
                     break  # stop asked while sleeping: no new tick
+                state.ticks = k  # counted before it runs: an actuator failing in it ends the run
                 self._tick(state, k, deadline)
-                state.ticks = k
                 if state.faults and state.faults[-1].tick == k and self.policy is Policy.STOP:
                     self.stop("fault")
         except _ActuatorFailedError:
