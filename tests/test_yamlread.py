@@ -164,6 +164,11 @@ def test_yaml_11_booleans_and_other_forms_stay_text(text: str) -> None:
     assert resolve_scalar(text) == text
 
 
+def test_a_yaml_11_directive_does_not_bring_back_yaml_11_booleans() -> None:
+    doc = read_yaml_text("%YAML 1.1\n---\na: on\nb: yes\nc: Off\n", "m.yaml")
+    assert doc.data == {"a": "on", "b": "yes", "c": "Off"}
+
+
 def test_nan_resolves_to_nan() -> None:
     value = resolve_scalar(".nan")
     assert isinstance(value, float)
