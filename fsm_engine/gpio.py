@@ -75,6 +75,7 @@ class GpioInputs:
         Raises:
             gpiozero.GPIODeviceClosed: the pins were released (or lost).
         """
+        # A closed device has no pin; asking for its value then raises GPIODeviceClosed.
         return {name: int(device.pin.state) if device.pin is not None else device.value
                 for name, device in self._devices.items()}
 
@@ -94,38 +95,40 @@ class GpioOutputs:
 
     def __init__(self, wiring: Wiring, pin_factory: Any = None) -> None:
         gpiozero = import_gpiozero()
-        self._devices: dict[str, tuple[Any, Mapping[str, str], float | None]] = {}
+        self._devices: list[Any] = []
+        # Per output, value -> the device call: looked up once here, not at every tick.
+        self._calls: dict[str, dict[str, Callable[[], object]]] = {}
         try:
             for item in wiring.outputs:
-                self._devices[item.name] = self._open(gpiozero, wiring, item, pin_factory)
+                self._calls[item.name] = self._open(gpiozero, wiring, item, pin_factory)
         except ScriptError:
             self.close()
             raise
 
-    @staticmethod
-    def _open(gpiozero: ModuleType, wiring: Wiring, item: MotorWiring | DigitalOutputWiring,
-              pin_factory: Any) -> tuple[Any, Mapping[str, str], float | None]:
+    def _open(self, gpiozero: ModuleType, wiring: Wiring, item: MotorWiring | DigitalOutputWiring,
+              pin_factory: Any) -> dict[str, Callable[[], object]]:
         if isinstance(item, MotorWiring):
             device = _opened(wiring, item.name, functools.partial(
                 gpiozero.Motor, item.forward_pin, item.backward_pin, pwm=item.pwm,
                 pin_factory=pin_factory))
-            return device, item.actions, item.speed
-        device = _opened(wiring, item.name, functools.partial(
-            gpiozero.DigitalOutputDevice, item.pin, pin_factory=pin_factory))
-        return device, item.actions, None
+        else:
+            device = _opened(wiring, item.name, functools.partial(
+                gpiozero.DigitalOutputDevice, item.pin, pin_factory=pin_factory))
+        self._devices.append(device)
+        # The schema limits actions to forward/backward/stop/on/off: gpiozero's method names.
+        return {value: (functools.partial(getattr(device, action), item.speed)
+                        if isinstance(item, MotorWiring) and action != "stop"
+                        else getattr(device, action))
+                for value, action in item.actions.items()}
 
     def write(self, outputs: Mapping[str, str]) -> None:
         """Call each device's method for its output's value (``Motor.forward(speed)`` …)."""
-        for name, (device, actions, speed) in self._devices.items():
-            # The schema limits actions to forward/backward/stop/on/off: gpiozero's method names.
-            method = getattr(device, actions[outputs[name]])
-            if speed is not None and actions[outputs[name]] != "stop":
-                method(speed)
-            else:
-                method()
+        for name, calls in self._calls.items():
+            calls[outputs[name]]()
 
     def close(self) -> None:
         """Release the pins (a Motor's pins go low)."""
-        for device, _, _ in self._devices.values():
+        for device in self._devices:
             device.close()
         self._devices.clear()
+        self._calls.clear()

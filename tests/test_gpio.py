@@ -114,6 +114,29 @@ def test_a_failing_sensor_stops_the_motors_within_one_tick(robot: Machine,
     outputs.close()
 
 
+def test_a_pwm_motor_runs_at_its_speed_and_a_digital_output_switches(
+        robot: Machine, tmp_path: Path) -> None:
+    from gpiozero.pins.mock import MockPWMPin
+
+    from fsm_engine.gpio import GpioOutputs
+
+    path = tmp_path / "w.yaml"
+    path.write_text("format: 1\ninputs: {Obstacle_detector: {pin: 17}}\noutputs:\n"
+                    "  Left_motor: {motor: {forward: 5, backward: 6}, speed: 0.5, actions: "
+                    "{Forward: forward, Reverse: backward, Stop: stop}}\n"
+                    "  Right_motor: {digital: {pin: 4}, actions: {Forward: on, Reverse: on, "
+                    "Stop: off}}\n")
+    pins = MockFactory(pin_class=MockPWMPin)
+    outputs = GpioOutputs(load_wiring(path, robot), pins)
+    levels = []
+    for value in ("Forward", "Reverse", "Stop"):
+        outputs.write({"Left_motor": value, "Right_motor": value})
+        levels.append((pins.pin(5).state, pins.pin(6).state, pins.pin(4).state))
+    outputs.close()
+    pins.reset()
+    assert levels == [(0.5, 0, 1), (0, 0.5, 1), (0, 0, 0)]
+
+
 @pytest.mark.parametrize(("text", "where", "message"), [
     ("format: 1\ninputs: {Obstacle_detector: {pin: 17}}\noutputs: {}\n", ":3:1:",
      "output 'Left_motor' is not wired"),
