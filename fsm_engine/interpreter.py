@@ -63,6 +63,10 @@ class TickInputs:
     draw: Callable[[RandomSource], RawValue]
 
 
+_Rules = tuple[tuple[Callable[["_TickView"], bool], Transition], ...]
+"""A state's transitions in priority order, each with its compiled guard."""
+
+
 class _CompiledMachine:
     """Per-state guard closures and lookups, built once per machine."""
 
@@ -75,7 +79,7 @@ class _CompiledMachine:
             for item in machine.inputs
         }
         self.outputs = {state.name: state.outputs for state in machine.states}
-        self.rules: dict[str, tuple[tuple[Callable[[_TickView], bool], Transition], ...]] = {
+        self.rules: dict[str, _Rules] = {
             state.name: tuple(
                 (compile_guard(t.guard, random_names), t)
                 for t in machine.transitions_from(state.name)
@@ -191,6 +195,14 @@ def _decode(
     return raw, values
 
 
+def _first_enabled(rules: _Rules, view: _TickView) -> Transition | None:
+    """The first transition whose guard holds, in priority order (S5, S6)."""
+    for guard, transition in rules:
+        if guard(view):
+            return transition
+    return None
+
+
 def initial_snapshot(machine: Machine) -> Snapshot:
     """Tick 0: the initial state, time in state 0, its outputs, inputs at their defaults."""
     compiled = _compiled(machine)
@@ -219,11 +231,9 @@ def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snaps
     raw, values = _decode(compiled, snapshot.raw_inputs, tick_inputs.raw, tick)
     view = _TickView(compiled.sources)
     view.reset(tick, time_in_state, values, tick_inputs.draw)
-    state, fired = snapshot.state, None
-    for guard, transition in compiled.rules[state]:
-        if guard(view):
-            state, fired, time_in_state = transition.target, transition, 0
-            break
+    state, fired = snapshot.state, _first_enabled(compiled.rules[snapshot.state], view)
+    if fired is not None:
+        state, time_in_state = fired.target, 0
     return Snapshot(
         tick,
         tick * machine.tick_ms,
@@ -336,7 +346,8 @@ class Interpreter:
             self._state,
             self._time_in_state,
             self.outputs,
-            MappingProxyType(dict(self._raw)),
+            # _raw is replaced on every change, never mutated, so a read-only view is a copy.
+            MappingProxyType(self._raw),
             self.draws,
             self._fired,
         )
@@ -361,11 +372,9 @@ class Interpreter:
             raw, values = _decode(self._compiled, raw, got, tick)
         view = self._view
         view.reset(tick, time_in_state, values, self._draw)
-        state, fired = self._state, None
-        for guard, transition in self._rules[state]:
-            if guard(view):
-                state, fired, time_in_state = transition.target, transition, 0
-                break
+        state, fired = self._state, _first_enabled(self._rules[self._state], view)
+        if fired is not None:
+            state, time_in_state = fired.target, 0
         if self._rows_are_immutable:
             # Our providers hand back the same read-only row while nothing changes: decode once.
             self._last_got = got
