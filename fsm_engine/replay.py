@@ -27,7 +27,8 @@ class Divergence:
 
     Attributes:
         line: the tick's line in the trace file.
-        what: ``"state"``, ``"outputs"``, ``"fired"``, ``"draws"`` or ``"inputs"``.
+        what: ``"state"``, ``"outputs"``, ``"fired"``, ``"draws"``, ``"inputs"`` (a recorded
+            raw value the machine does not accept), or ``"tick"`` (tick lines are missing).
     """
 
     tick: int
@@ -112,11 +113,11 @@ def replay(trace: Trace, machine: Machine) -> ReplayResult:
     compared = 0
     for recorded in (t for t in trace.ticks if t.stepped):
         if recorded.tick != interpreter.tick:
-            provider.tick = recorded
             if recorded.tick != interpreter.tick + 1:
                 gap = Divergence(recorded.tick, recorded.line, "tick", interpreter.tick + 1,
                                  recorded.tick)
                 return ReplayResult(compared, gap, same)
+            provider.tick = recorded
             try:
                 interpreter.step()
             except ProviderError as exc:

@@ -5,6 +5,8 @@ from __future__ import annotations
 import io
 from pathlib import Path
 
+import pytest
+
 from fsm_engine.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -60,3 +62,22 @@ def test_a_machine_without_safe_outputs_runs_unwired_with_a_warning(tmp_path: Pa
     status, _, err = cli("run", "--realtime", "--ticks", "1", "--format", "jsonl", str(machine))
     assert status == 0
     assert "declares no safe_outputs; using the initial state's outputs" in err
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (("--input-deadline", "0.01"), "--input-deadline needs --realtime"),
+    (("--overrun-limit", "0.01"), "--overrun-limit needs --realtime"),
+    (("--realtime", "--resume-after", "0"), "--resume-after must be at least 1"),
+])
+def test_bad_realtime_options_exit_2(argv: tuple[str, ...], message: str) -> None:
+    status, _, err = cli("run", "--ticks", "1", *argv, str(ROBOT))
+    assert status == 2
+    assert f"E503 {message}" in err
+
+
+def test_hold_safe_keeps_running_through_faults_and_exits_0() -> None:
+    status, _, err = cli("run", "--realtime", "--ticks", "2", "--format", "jsonl",
+                           "--overrun-limit", "0", "--policy", "hold-safe", str(ROBOT))
+    assert status == 0
+    assert "realtime: 2 ticks (2 stepped), stopped: done" in err
+    assert "2 faults" in err  # with the default policy (stop) the first one ends the run

@@ -82,3 +82,34 @@ def test_replay_tolerates_a_trace_cut_short_by_a_kill(tmp_path: Path) -> None:
     assert status == 0
     assert "W701" in err
     assert "100 ticks" in out
+
+
+def test_a_missing_tick_line_is_a_divergence(tmp_path: Path) -> None:
+    trace = record(tmp_path)
+    lines = trace.read_text().splitlines(keepends=True)
+    del lines[11]  # tick 10
+    trace.write_text("".join(lines))
+    result = replay(read_trace(trace), load_machine(ROBOT))
+    assert result.ticks == 10
+    assert str(result.divergence) == "tick 11 (trace line 12): tick: expected 10, got 11"
+
+
+def test_a_recorded_input_the_edited_machine_does_not_accept_is_a_divergence(
+        tmp_path: Path) -> None:
+    trace = record(tmp_path)
+    machine = edited(tmp_path, "{raw: 0, value: true}", "{raw: 2, value: true}")
+    result = replay(read_trace(trace), load_machine(machine))
+    assert result.divergence is not None
+    assert result.divergence.what == "inputs"
+    assert "outside its raw values" in str(result.divergence.got)
+
+
+def test_a_trace_naming_no_machine_file_needs_file(tmp_path: Path) -> None:
+    trace = record(tmp_path)
+    lines = trace.read_text().splitlines(keepends=True)
+    lines[0] = lines[0].replace('"machine_file":', '"was":')
+    trace.write_text("".join(lines))
+    status, _, err = cli("replay", str(trace))
+    assert status == 2
+    assert "E704 the trace header names no machine file" in err
+    assert cli("replay", str(trace), str(ROBOT))[0] == 0
