@@ -9,9 +9,9 @@ from pathlib import Path
 from typing import Any
 
 from ..analysis import Finding, Report, analyse
-from ..errors import Diagnostic, Location, MachineError, ScriptError
-from ..loader import load_machine
+from ..errors import Diagnostic, Location, ScriptError
 from ._console import EXIT_FOUND, EXIT_INVALID, EXIT_OK, Console
+from .validate import load_reporting
 
 
 def register(subparsers: Any) -> None:
@@ -38,10 +38,8 @@ def handle(args: argparse.Namespace, console: Console) -> int:
     status = EXIT_OK
     documents = []
     for path in args.files:
-        try:
-            machine = load_machine(path)
-        except MachineError as exc:
-            console.diagnostics(exc.diagnostics)
+        machine = load_reporting(path, console)
+        if machine is None:
             status = EXIT_INVALID
             continue
         report = analyse(machine, args.rng)

@@ -7,6 +7,7 @@ from typing import Any
 
 from ..errors import MachineError
 from ..loader import load_machine
+from ..model import Machine
 from ._console import EXIT_INVALID, EXIT_OK, Console
 
 
@@ -22,14 +23,22 @@ def register(subparsers: Any) -> None:
     parser.set_defaults(handler=handle)
 
 
+def load_reporting(path: str, console: Console) -> Machine | None:
+    """The machine in ``path``, or ``None`` after printing every problem it has, so that a
+    command given several files goes on to the next one."""
+    try:
+        return load_machine(path)
+    except MachineError as exc:
+        console.diagnostics(exc.diagnostics)
+        return None
+
+
 def handle(args: argparse.Namespace, console: Console) -> int:
     """Validate every file given; report all of them, not only the first bad one."""
     status = EXIT_OK
     for path in args.files:
-        try:
-            machine = load_machine(path)
-        except MachineError as exc:
-            console.diagnostics(exc.diagnostics)
+        machine = load_reporting(path, console)
+        if machine is None:
             status = EXIT_INVALID
             continue
         console.out.write(
