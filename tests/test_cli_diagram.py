@@ -122,6 +122,38 @@ def test_check_fails_when_the_svg_is_missing(obstacle_avoider_path: Path, tmp_pa
     assert (status, "robot.svg: missing" in report) == (1, True)
 
 
+def test_docs_rewrites_only_what_changed(obstacle_avoider_path: Path, tmp_path: Path) -> None:
+    copy, out = _docs_dir(obstacle_avoider_path, tmp_path)
+    assert run("docs", str(copy), "-o", str(out))[:2] == (0, "")
+    (out / "robot.md").write_text("edited by hand\n")
+    status, report, _ = run("docs", str(copy), "-o", str(out))
+    assert (status, report) == (0, f"wrote {(out / 'robot.md').as_posix()}\n")
+
+
+def test_check_reports_a_generated_page_whose_machine_was_not_given(
+        obstacle_avoider_path: Path, tmp_path: Path) -> None:
+    copy, out = _docs_dir(obstacle_avoider_path, tmp_path)
+    shutil.copy(out / "robot.md", out / "old_robot.md")
+    (out / "notes.md").write_text("# Hand-written notes\n")  # not generated: left alone
+    status, report, _ = run("docs", "--check", str(copy), "-o", str(out))
+    assert status == 1
+    assert "old_robot.md: a generated page whose machine was not given" in report
+    assert "notes.md" not in report
+
+
+def test_two_machines_with_one_page_name_are_refused(obstacle_avoider_path: Path,
+                                                     tmp_path: Path) -> None:
+    (tmp_path / "a").mkdir()
+    copy = tmp_path / "a" / "obstacle_avoider.yaml"
+    copy.write_text(obstacle_avoider_path.read_text())
+    status, out, err = run("docs", str(obstacle_avoider_path), str(copy), "-o",
+                           str(tmp_path / "pages"))
+    assert (status, out) == (2, "")
+    assert "E505" in err
+    assert "obstacle_avoider.md" in err
+    assert not (tmp_path / "pages").exists()
+
+
 def test_committed_machine_pages_are_up_to_date(monkeypatch: pytest.MonkeyPatch) -> None:
     """What CI runs: docs/machines matches machines/*.yaml."""
     root = Path(__file__).resolve().parents[1]
