@@ -122,17 +122,19 @@ def _machine_problems(doc: YamlDocument, machine: Machine) -> Iterator[Diagnosti
     if data.get("machine", machine.name) != machine.name:
         yield _problem(doc, ("machine",), f"this wiring is for machine {data['machine']!r}, "
                        f"not {machine.name!r}", key=False)
-    yield from _wired_names(doc, "inputs", [i.name for i in machine.inputs])
-    yield from _wired_names(doc, "outputs", [o.name for o in machine.outputs])
+    inputs = {item.name: item for item in machine.inputs}
+    outputs = {item.name: item for item in machine.outputs}
+    yield from _wired_names(doc, "inputs", list(inputs))
+    yield from _wired_names(doc, "outputs", list(outputs))
     for name in data["inputs"]:
-        if name in (i.name for i in machine.inputs):
-            raw = set(machine.input(name).raw_values)
+        if name in inputs:
+            raw = set(inputs[name].raw_values)
             if raw != {0, 1} or not all(isinstance(r, int) for r in raw):
                 yield _problem(doc, ("inputs", name), f"input {name} has raw values "
                                f"{sorted(raw, key=str)!r}; a digital pin reads 0 or 1")
     for name, entry in data["outputs"].items():
-        if name in (o.name for o in machine.outputs):
-            yield from _action_problems(doc, name, entry, machine.output(name).values)
+        if name in outputs:
+            yield from _action_problems(doc, name, entry, outputs[name].values)
     yield from _pin_reuse(doc)
 
 
@@ -145,7 +147,7 @@ def _wired_names(doc: YamlDocument, section: str, declared: list[str]) -> Iterat
     for name in declared:
         if name not in wired:
             yield _problem(doc, (section,), f"{section[:-1]} {name!r} is not wired",
-                           f"add {name}: under {section}:", key=True)
+                           f"add {name}: under {section}:")
 
 
 def _action_problems(doc: YamlDocument, name: str, entry: Mapping[str, Any],

@@ -184,3 +184,16 @@ def test_broken_wiring_yaml_is_a_script_error_with_position(robot: Machine,
     with pytest.raises(ScriptError) as caught:
         load_wiring(path, robot)
     assert str(caught.value.diagnostics[0].location).startswith(f"{path}:")
+
+
+def test_a_wiring_for_another_machine_or_a_non_digital_input_is_refused(tmp_path: Path) -> None:
+    machine = tmp_path / "m.yaml"
+    machine.write_text(ROBOT.read_text().replace("{raw: 0, value: true}", "{raw: 2, value: true}"))
+    path = tmp_path / "w.yaml"
+    path.write_text(WIRING.read_text().replace("machine: obstacle_avoider", "machine: other"))
+    with pytest.raises(ScriptError) as caught:
+        load_wiring(path, load_machine(machine))
+    shown = [str(d) for d in caught.value.diagnostics]
+    assert len(shown) == 2
+    assert "this wiring is for machine 'other', not 'obstacle_avoider'" in shown[0]
+    assert "input Obstacle_detector has raw values [1, 2]; a digital pin reads 0 or 1" in shown[1]
