@@ -17,9 +17,23 @@ def blocks(language: str) -> list[str]:
     return re.findall(rf"```{language}\n(.*?)```", README, flags=re.DOTALL)
 
 
-def test_the_quick_start_has_exactly_two_shell_blocks() -> None:
+def quick_start_commands() -> list[str]:
     section = README.split("## Quick start", 1)[1].split("\n## ", 1)[0]
-    assert len(re.findall(r"```sh\n", section)) == 2
+    return [block.strip() for block in re.findall(r"```sh\n(.*?)```", section, flags=re.DOTALL)]
+
+
+def test_the_quick_start_is_two_commands_main_job_then_tests() -> None:
+    main_job, tests = quick_start_commands()
+    assert "\n" not in main_job
+    assert "\n" not in tests
+    assert main_job.endswith("fsm-engine simulate")
+    assert tests.endswith("python -m pytest")
+
+
+def test_ci_runs_the_quick_start_commands_as_written() -> None:
+    ci = (ROOT / ".ci" / "run").read_text(encoding="utf-8").splitlines()
+    for command in quick_start_commands():
+        assert command in ci
 
 
 @pytest.mark.parametrize("code", blocks("python"))
