@@ -25,6 +25,7 @@ from .providers.base import (
 __all__ = ["Interpreter", "Snapshot", "TickInputs", "initial_snapshot", "step"]
 
 _EMPTY: Mapping[str, RawValue] = MappingProxyType({})
+_NOTHING_READ = object()
 
 
 @dataclass(frozen=True, slots=True)
@@ -281,7 +282,8 @@ class Interpreter:
         self._state = machine.initial
         self._time_in_state = 0
         self._fired: Transition | None = None
-        self._last_got: Mapping[str, RawValue] | None = None
+        # A sentinel, not None: a provider that returns None must be decoded, and refused.
+        self._last_got: object = _NOTHING_READ
         self._rows_are_immutable = getattr(self._inputs, "returns_immutable_rows", False) is True
         self._raw: Mapping[str, RawValue] = self._compiled.default_raw
         _, values = _decode(self._compiled, self._raw, _EMPTY, 0)

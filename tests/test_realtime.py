@@ -302,8 +302,6 @@ def test_the_deadline_reader_hands_on_what_the_provider_returned_as_it_is() -> N
     reader.close()
 
 
-@pytest.mark.xfail(reason="the interpreter takes a None row for 'unchanged' (its _last_got "
-                   "starts as None); reported to the lead")
 def test_a_provider_returning_no_mapping_is_a_fault_on_the_worker_thread_too(
         robot: Machine) -> None:
     """A read that forgets to return (``None``) must not pass for "no change"."""

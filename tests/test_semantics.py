@@ -83,6 +83,14 @@ def test_s4_a_raw_value_outside_the_domain_or_an_unknown_input_stops_the_run(
     assert (caught.value.provider, caught.value.tick) == ("inputs", 1)
 
 
+@pytest.mark.parametrize("returned", [None, 42, ["Button"]])
+def test_s4_a_provider_that_returns_no_mapping_stops_the_run(returned: object) -> None:
+    interpreter = Interpreter(small_machine([]), inputs=lambda t: returned)  # type: ignore[arg-type,return-value]
+    with pytest.raises(ProviderError, match="not a mapping of input names") as caught:
+        interpreter.step()
+    assert (caught.value.provider, interpreter.tick) == ("inputs", 0)
+
+
 def test_s5_transitions_are_tried_in_declared_order() -> None:
     machine = small_machine([("A", "C", "Button"), ("A", "B", "Button or Mode == Fast")])
     interpreter = Interpreter(machine, inputs={"Button": 1})
