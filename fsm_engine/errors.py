@@ -17,6 +17,7 @@ import difflib
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from enum import Enum
+from typing import Protocol
 
 __all__ = [
     "Diagnostic",
@@ -28,6 +29,7 @@ __all__ = [
     "ScriptError",
     "Severity",
     "did_you_mean",
+    "file_order",
 ]
 
 PathPart = str | int
@@ -82,6 +84,19 @@ class Diagnostic:
         if self.hint:
             text += f" ({self.hint})"
         return text
+
+
+class _Placed(Protocol):
+    @property
+    def code(self) -> str: ...
+
+    @property
+    def location(self) -> Location: ...
+
+
+def file_order(item: _Placed) -> tuple[int, int, str]:
+    """Sort key for diagnostics and findings: by line, then column, then code."""
+    return (item.location.line or 0, item.location.col or 0, item.code)
 
 
 def did_you_mean(word: object, options: Iterable[object]) -> str | None:

@@ -14,7 +14,7 @@ from typing import Any
 from jsonschema import Draft202012Validator, ValidationError
 
 from .checks import check_document, duration_hint
-from .errors import Diagnostic, Location, MachineError, did_you_mean
+from .errors import Diagnostic, Location, MachineError, did_you_mean, file_order
 from .expr.ast import Guard
 from .expr.parser import parse_duration_ms
 from .model import Input, Machine, Output, RandomSource, State, Transition, Value, frozen_mapping
@@ -80,13 +80,8 @@ def _load(doc: YamlDocument) -> Machine:
     diagnostics.extend(checked.diagnostics)
     if diagnostics:
         unique = dict.fromkeys(diagnostics)
-        raise MachineError(sorted(unique, key=_order))
+        raise MachineError(sorted(unique, key=file_order))
     return _build(doc, checked.guards)
-
-
-def _order(diagnostic: Diagnostic) -> tuple[int, int, str, str]:
-    where = diagnostic.location
-    return (where.line or 0, where.col or 0, diagnostic.code, diagnostic.message)
 
 
 def schema_diagnostics(

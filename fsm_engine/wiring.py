@@ -15,7 +15,7 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from .errors import Diagnostic, Location, MachineError, ScriptError, did_you_mean
+from .errors import Diagnostic, Location, MachineError, ScriptError, did_you_mean, file_order
 from .model import Machine, frozen_mapping
 from .schema import schema_validator
 from .yamlread import YamlDocument, read_yaml_file
@@ -89,8 +89,7 @@ def load_wiring(path: str | os.PathLike[str], machine: Machine) -> Wiring:
     if not problems:
         problems = list(_machine_problems(doc, machine))
     if problems:
-        raise ScriptError(sorted(problems, key=lambda d: (d.location.line or 0,
-                                                         d.location.col or 0)))
+        raise ScriptError(sorted(problems, key=file_order))
     return _build(doc)
 
 

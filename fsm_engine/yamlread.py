@@ -21,7 +21,7 @@ from typing import Any, Protocol
 
 import yaml
 
-from .errors import Diagnostic, Location, MachineError
+from .errors import Diagnostic, Location, MachineError, file_order
 
 __all__ = [
     "MAX_DEPTH",
@@ -194,12 +194,8 @@ def read_yaml_text(text: str, source: str) -> YamlDocument:
     except yaml.YAMLError as exc:
         builder.add("E004", f"YAML syntax error: {exc}", Location(source))
     if builder.diagnostics:
-        raise MachineError(sorted(builder.diagnostics, key=_order))
+        raise MachineError(sorted(builder.diagnostics, key=file_order))
     return YamlDocument(builder.root, source, builder.values, builder.keys, builder.scalars)
-
-
-def _order(diagnostic: Diagnostic) -> tuple[int, int, str]:
-    return (diagnostic.location.line or 0, diagnostic.location.col or 0, diagnostic.code)
 
 
 def _too_big(source: str) -> Diagnostic:

@@ -12,7 +12,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
 
-from ..errors import Location, Severity
+from ..errors import Location, Severity, file_order
 from ..expr.ast import After, Const, referenced_names, walk
 from ..expr.render import value_text
 from ..model import Machine, RawValue, Transition, Value
@@ -66,7 +66,7 @@ def find_all(checked: Exploration, enabled: Exploration, disabled: Exploration) 
         *_always_true(checked),
         *_declarations(checked.machine),
     ]
-    return sorted(found, key=lambda f: (f.location.line or 0, f.location.col or 0, f.code))
+    return sorted(found, key=file_order)
 
 
 def _where(machine: Machine, location: Location | None) -> Location:
