@@ -8,14 +8,13 @@ the schema helpers and the loader's schema translation; never the interpreter or
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
 from ..errors import Diagnostic, Location, MachineError, ScriptError
 from ..loader import schema_diagnostics
 from ..schema import schema_validator
 from ..yamlread import DataPath, YamlDocument, read_yaml_bytes
 
-__all__ = ["number", "problem", "read_checked"]
+__all__ = ["problem", "read_bytes", "read_checked"]
 
 
 def read_checked(data: bytes, source: str, schema: str) -> YamlDocument:
@@ -47,8 +46,3 @@ def problem(doc: YamlDocument, code: str, message: str, path: DataPath,
             hint: str | None = None) -> Diagnostic:
     """A diagnostic at the value ``path`` of ``doc``."""
     return Diagnostic(code, message, doc.value_location(path), hint=hint)
-
-
-def number(value: Any) -> float:
-    """A schema-checked YAML number as a float."""
-    return float(value)

@@ -14,7 +14,7 @@ from pathlib import Path
 
 from ..errors import Diagnostic, Location, ScriptError
 from ..yamlread import YamlDocument
-from ._files import number, problem, read_bytes, read_checked
+from ._files import problem, read_bytes, read_checked
 from .world import Arena, Box, Circle, Obstacle, Pose, clearance
 
 __all__ = ["DEFAULT_ARENA", "load_arena", "load_arena_text", "shipped_arenas"]
@@ -62,10 +62,10 @@ def load_arena_text(text: str, source: str = "<string>") -> Arena:
 def _obstacle(entry: dict[str, dict[str, float]]) -> Obstacle:
     if "box" in entry:
         box = entry["box"]
-        return Box(number(box["x"]), number(box["y"]), number(box["width"]),
-                   number(box["height"]))
+        return Box(float(box["x"]), float(box["y"]), float(box["width"]),
+                   float(box["height"]))
     circle = entry["circle"]
-    return Circle(number(circle["x"]), number(circle["y"]), number(circle["radius"]))
+    return Circle(float(circle["x"]), float(circle["y"]), float(circle["radius"]))
 
 
 def _build(doc: YamlDocument) -> Arena:
@@ -73,11 +73,11 @@ def _build(doc: YamlDocument) -> Arena:
     start = data["start"]
     arena = Arena(
         name=data["name"],
-        width=number(data["size"]["width"]),
-        height=number(data["size"]["height"]),
+        width=float(data["size"]["width"]),
+        height=float(data["size"]["height"]),
         obstacles=tuple(_obstacle(entry) for entry in data.get("obstacles", [])),
-        start=Pose(number(start["x"]), number(start["y"]),
-                   math.radians(number(start.get("heading", 0)))),
+        start=Pose(float(start["x"]), float(start["y"]),
+                   math.radians(float(start.get("heading", 0)))),
         description=data.get("description", ""),
         source=doc.source,
     )

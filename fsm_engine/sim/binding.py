@@ -19,7 +19,7 @@ from types import MappingProxyType
 from ..errors import Diagnostic, Location, ScriptError
 from ..model import Machine, RawValue
 from ..yamlread import YamlDocument
-from ._files import number, read_bytes, read_checked
+from ._files import read_bytes, read_checked
 from .sensor import Cone
 from .world import Body
 
@@ -93,7 +93,7 @@ def robot_for(machine: Machine) -> Robot:
 
 def _wheel(doc: YamlDocument, side: str) -> WheelBinding:
     entry = doc.data["wheels"][side]
-    speeds = {name: number(v) for name, v in entry["speeds"].items()}
+    speeds = {name: float(v) for name, v in entry["speeds"].items()}
     return WheelBinding(entry["output"], MappingProxyType(speeds),
                         doc.value_location(("wheels", side)))
 
@@ -104,10 +104,10 @@ def _build(doc: YamlDocument) -> Robot:
     sensors = tuple(
         SensorBinding(
             name,
-            Cone(number(entry["range"]), math.radians(number(entry["cone"])), entry["rays"]),
+            Cone(float(entry["range"]), math.radians(float(entry["cone"])), entry["rays"]),
             entry["obstacle"], entry["clear"], doc.key_location(("sensors", name)))
         for name, entry in data["sensors"].items())
-    return Robot(Body(number(body["radius"]), number(body["wheel_base"])),
+    return Robot(Body(float(body["radius"]), float(body["wheel_base"])),
                  _wheel(doc, "left"), _wheel(doc, "right"), sensors,
                  data.get("description", ""), doc.source)
 
