@@ -103,3 +103,9 @@ def test_a_robot_file_binds_by_name_and_is_checked_against_the_machine() -> None
     codes = sorted(d.code for d in caught.value.diagnostics)
     assert codes == ["E605", "E606", "E608"]
     assert all(d.location.line is not None for d in caught.value.diagnostics)
+
+
+def test_a_misspelled_arena_name_gets_a_did_you_mean() -> None:
+    with pytest.raises(ScriptError) as caught:
+        load_arena("coridor")
+    assert caught.value.diagnostics[0].hint == "did you mean 'corridor'?"

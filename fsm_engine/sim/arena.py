@@ -12,7 +12,7 @@ import math
 import os
 from pathlib import Path
 
-from ..errors import Diagnostic, Location, ScriptError
+from ..errors import Diagnostic, Location, ScriptError, did_you_mean
 from ..yamlread import YamlDocument
 from ._files import problem, read_bytes, read_checked
 from .world import Arena, Box, Circle, Obstacle, Pose, clearance
@@ -45,7 +45,8 @@ def load_arena(name_or_path: str | os.PathLike[str]) -> Arena:
     if not Path(text).exists() and os.sep not in text and not text.endswith((".yaml", ".yml")):
         raise ScriptError([Diagnostic("E602", f"no shipped arena called {text!r}",
                                       Location("--arena"),
-                                      hint=f"shipped: {', '.join(shipped_arenas())}; "
+                                      hint=did_you_mean(text, shipped_arenas())
+                                      or f"shipped: {', '.join(shipped_arenas())}; "
                                       "or give the path of an arena file")])
     return _build(read_checked(read_bytes(text, "arena"), text, "arena"))
 

@@ -16,7 +16,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
-from ..errors import Diagnostic, Location, ScriptError
+from ..errors import Diagnostic, Location, ScriptError, did_you_mean
 from ..model import Machine, RawValue
 from ..yamlread import YamlDocument
 from ._files import read_bytes, read_checked
@@ -121,7 +121,8 @@ def _wheel_problems(robot: Robot, wheel: WheelBinding, machine: Machine) -> list
     names = [o.name for o in machine.outputs]
     if wheel.output not in names:
         return [Diagnostic("E605", f"machine {machine.name!r} has no output {wheel.output!r}",
-                           where, hint=f"outputs: {', '.join(names) or 'none'}")]
+                           where, hint=did_you_mean(wheel.output, names)
+                           or f"outputs: {', '.join(names) or 'none'}")]
     values = machine.output(wheel.output).values
     missing = [v for v in values if v not in wheel.speeds]
     extra = [v for v in wheel.speeds if v not in values]
@@ -140,7 +141,8 @@ def _sensor_problems(robot: Robot, sensor: SensorBinding, machine: Machine) -> l
     names = [i.name for i in machine.inputs]
     if sensor.input not in names:
         return [Diagnostic("E607", f"machine {machine.name!r} has no input {sensor.input!r}",
-                           where, hint=f"inputs: {', '.join(names) or 'none'}")]
+                           where, hint=did_you_mean(sensor.input, names)
+                           or f"inputs: {', '.join(names) or 'none'}")]
     domain = machine.input(sensor.input).raw_values
     found = []
     for key in ("obstacle", "clear"):
