@@ -1,6 +1,6 @@
 """gpiozero adapter: input and output providers for the pins a wiring file names.
 
-gpiozero (the optional extra ``fsm-engine[gpio]``) is imported only when devices are opened,
+gpiozero (the optional extra ``robot-fsm-engine[gpio]``) is imported only when devices are opened,
 so the rest of fsm-engine works without it. Inputs read the raw pin level (0 low, 1 high) of a
 ``DigitalInputDevice``; the machine's ``encoding`` says what a level means (an FC-51 IR module
 reads 0 when it sees something). Outputs call ``forward()`` / ``backward()`` / ``stop()`` on a
@@ -34,7 +34,7 @@ def import_gpiozero() -> ModuleType:
     except ImportError as exc:
         raise ScriptError([Diagnostic("E610", "--wiring needs gpiozero, which is not installed",
                                       Location("--wiring"),
-                                      hint="pip install 'fsm-engine[gpio]'")]) from exc
+                                      hint="pip install 'robot-fsm-engine[gpio]'")]) from exc
 
 
 def _opened(wiring: Wiring, name: str, make: Callable[[], Any]) -> Any:

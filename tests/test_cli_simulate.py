@@ -98,5 +98,5 @@ def test_png_without_matplotlib_says_what_to_install(
     monkeypatch.setitem(sys.modules, "matplotlib", None)  # import fails as if not installed
     status, _, err = _run("--seconds", "1", "-o", str(tmp_path / "x.png"))
     assert status == 2
-    assert "pip install 'fsm-engine[png]'" in err
+    assert "pip install 'robot-fsm-engine[png]'" in err
     assert not (tmp_path / "x.png").exists()

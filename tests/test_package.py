@@ -1,12 +1,17 @@
-"""Packaging: the wheel carries the schema and the machines, and works outside the checkout."""
+"""Packaging: the sdist and wheel pass twine's checks, carry the licence, the metadata, the schema
+and the machines; the wheel works outside the checkout; the sdist holds every tracked file."""
 
 from __future__ import annotations
 
+import email
 import filecmp
 import os
+import shutil
 import subprocess
 import sys
+import tarfile
 import zipfile
+from email.message import Message
 from pathlib import Path
 
 import pytest
@@ -17,20 +22,39 @@ ROOT = Path(__file__).resolve().parents[1]
 DATA_DIRS = ("schemas", "machines")
 
 
+DISTRIBUTION = "robot-fsm-engine"  # "fsm-engine" on PyPI is someone else's project
+
+
 @pytest.fixture(scope="module")
-def unpacked_wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The project's wheel, built without network (hatchling from this environment), unzipped."""
-    dist = tmp_path_factory.mktemp("dist")
+def dist(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The sdist and the wheel, built without network by hatchling from this environment."""
+    target = tmp_path_factory.mktemp("dist")
     build = subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q",
-         "-w", str(dist), str(ROOT)],
-        check=False, capture_output=True, text=True,
+        [sys.executable, "-m", "hatchling", "build", "-d", str(target)],
+        check=False, capture_output=True, text=True, cwd=ROOT,
     )
     assert build.returncode == 0, build.stderr
-    (wheel,) = dist.glob("fsm_engine-*.whl")
+    return target
+
+
+@pytest.fixture(scope="module")
+def wheel(dist: Path) -> Path:
+    (built,) = dist.glob("robot_fsm_engine-*.whl")
+    return built
+
+
+@pytest.fixture(scope="module")
+def sdist(dist: Path) -> Path:
+    (built,) = dist.glob("robot_fsm_engine-*.tar.gz")
+    return built
+
+
+@pytest.fixture(scope="module")
+def unpacked_wheel(wheel: Path, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The wheel, unzipped: what pip would put in site-packages."""
     target = tmp_path_factory.mktemp("site")
     with zipfile.ZipFile(wheel) as archive:
-        archive.extractall(target)
+        archive.extractall(target)  # noqa: S202 - the wheel we just built
     return target
 
 
@@ -50,7 +74,7 @@ def test_the_wheel_holds_copies_equal_to_the_top_level_files(unpacked_wheel: Pat
 
 def test_the_wheel_is_typed_and_has_the_console_script(unpacked_wheel: Path) -> None:
     assert (unpacked_wheel / "fsm_engine" / "py.typed").is_file()
-    (entry_points,) = unpacked_wheel.glob("fsm_engine-*.dist-info/entry_points.txt")
+    (entry_points,) = unpacked_wheel.glob("robot_fsm_engine-*.dist-info/entry_points.txt")
     assert "fsm-engine = fsm_engine.cli:main" in entry_points.read_text(encoding="utf-8")
 
 
@@ -74,3 +98,50 @@ def test_the_installed_cli_finds_its_files_outside_the_checkout(
 def test_the_version_is_the_projects() -> None:
     pyproject = (ROOT / "pyproject.toml").read_text(encoding="utf-8")
     assert f'version = "{fsm_engine.__version__}"' in pyproject
+
+
+def test_twine_check_strict_passes_on_both_artefacts(dist: Path) -> None:
+    artefacts = sorted(str(p) for p in dist.iterdir())
+    assert len(artefacts) == 2
+    result = subprocess.run([sys.executable, "-m", "twine", "check", "--strict", *artefacts],
+                            capture_output=True, text=True, check=False)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert result.stdout.count("PASSED") == 2
+
+
+def wheel_metadata(unpacked_wheel: Path) -> Message:
+    (metadata,) = unpacked_wheel.glob("robot_fsm_engine-*.dist-info/METADATA")
+    return email.message_from_string(metadata.read_text(encoding="utf-8"))
+
+
+def test_the_wheel_holds_the_licence_and_names_our_distribution(unpacked_wheel: Path) -> None:
+    (licence,) = unpacked_wheel.glob("robot_fsm_engine-*.dist-info/licenses/LICENSE")
+    assert licence.read_text(encoding="utf-8") == (ROOT / "LICENSE").read_text(encoding="utf-8")
+    metadata = wheel_metadata(unpacked_wheel)
+    assert metadata["Name"] == DISTRIBUTION
+    assert metadata["License-Expression"] == "MIT"
+    assert any(url.startswith("Documentation, https://")
+               for url in metadata.get_all("Project-URL", []))
+
+
+def test_the_classifiers_name_versions_status_audience_and_topic(unpacked_wheel: Path) -> None:
+    classifiers = set(wheel_metadata(unpacked_wheel).get_all("Classifier", []))
+    for minor in range(10, 14):
+        assert f"Programming Language :: Python :: 3.{minor}" in classifiers
+    assert "Topic :: Software Development :: Embedded Systems" in classifiers
+    assert "Operating System :: OS Independent" in classifiers
+    assert any(c.startswith("Development Status :: ") for c in classifiers)
+    assert any(c.startswith("Intended Audience :: ") for c in classifiers)
+
+
+def test_the_sdist_holds_every_tracked_file(sdist: Path) -> None:
+    """What the tests read (mkdocs.yml, .ci/run, tests/js/…) is in the sdist, so they run there."""
+    if shutil.which("git") is None or not (ROOT / ".git").exists():
+        pytest.skip("needs a git checkout to list the tracked files (this is an unpacked sdist)")
+    tracked = subprocess.run(["git", "ls-files"], capture_output=True, text=True, check=True,
+                             cwd=ROOT).stdout.split()
+    with tarfile.open(sdist) as archive:
+        members = {name.split("/", 1)[1] for name in archive.getnames() if "/" in name}
+    assert "LICENSE" in members
+    assert [name for name in tracked if name not in members] == []
+    assert not any(name.startswith("tests/js/node_modules/") for name in members)

@@ -34,7 +34,7 @@ def add_options(parser: argparse.ArgumentParser) -> None:
                        "stops with the safe outputs")
     group.add_argument("--wiring", metavar="YAML",
                        help="with --realtime: read inputs from and drive outputs on the GPIO pins "
-                       "of this wiring file (needs fsm-engine[gpio])")
+                       "of this wiring file (needs robot-fsm-engine[gpio])")
     group.add_argument("--trace", metavar="FILE",
                        help="also write a JSONL trace (header, one line per tick) to FILE")
     group.add_argument("--policy", choices=[p.value for p in Policy], default="stop",

@@ -16,7 +16,7 @@ from .world import Box
 
 __all__ = ["MISSING_MATPLOTLIB", "PngUnavailableError", "write_png"]
 
-MISSING_MATPLOTLIB = ("PNG output needs matplotlib: pip install 'fsm-engine[png]' "
+MISSING_MATPLOTLIB = ("PNG output needs matplotlib: pip install 'robot-fsm-engine[png]' "
                       "(or write an .svg, which needs nothing)")
 
 
