@@ -40,6 +40,7 @@ nav:
   - Command line: cli.md
   - Checking a machine: analysis.md
   - Python API: api.md
+  - Testing your machines: testing.md
   - Simulation: simulation.md
   - On the robot: robot.md
   - Machines:

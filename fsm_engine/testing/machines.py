@@ -1,0 +1,117 @@
+"""Hypothesis strategies for random valid machines, as YAML text and as loaded Machines.
+
+A generated machine has 1-4 states, one output, up to two bool inputs (active high or low),
+an optional enum input, an optional random source, and up to six transitions whose guards mix
+``after`` (on and off the tick), inputs, random comparisons, ``and`` / ``or`` / ``not`` and
+``true`` / ``false``. Sizes are small on purpose: fsm-engine's own analysis tests compare
+against brute force. Import them from :mod:`fsm_engine.testing`.
+
+Imports Hypothesis and the loader; nothing imports this module but :mod:`fsm_engine.testing`.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+
+from hypothesis import strategies as st
+
+from ..loader import load_machine_text
+from ..model import Machine
+
+__all__ = ["MachineSpec", "machine_specs", "machine_texts", "machines"]
+
+
+@dataclass(frozen=True)
+class MachineSpec:
+    """The parts of a generated machine, before rendering to YAML."""
+
+    tick_ms: int
+    bools: tuple[tuple[str, bool], ...]  # (name, active_low)
+    enum_values: tuple[str, ...]  # empty: no enum input
+    random_values: tuple[int, ...]  # empty: no random source
+    random_disabled: int
+    states: tuple[tuple[str, str], ...]  # (name, Motor value)
+    transitions: tuple[tuple[str, str, str], ...]  # (from, to, guard)
+
+    def yaml(self) -> str:
+        """The machine as a YAML document the loader accepts."""
+        lines = ["format: 1", "name: generated", f"tick: {self.tick_ms}ms",
+                 f"initial: {self.states[0][0]}"]
+        if self.bools or self.enum_values:
+            lines.append("inputs:")
+        for name, active_low in self.bools:
+            encoding = (", encoding: [{raw: 0, value: true}, {raw: 1, value: false}]"
+                        if active_low else "")
+            lines.append(f"  {name}: {{type: bool, default: 0{encoding}}}")
+        if self.enum_values:
+            values, first = ", ".join(self.enum_values), self.enum_values[0]
+            lines.append(f"  e0: {{type: enum, values: [{values}], default: {first}}}")
+        if self.random_values:
+            values = ", ".join(str(v) for v in self.random_values)
+            lines += ["random:", f"  r0: {{values: [{values}], disabled: {self.random_disabled}}}"]
+        lines += ["outputs:", "  Motor: {values: [Stop, Go]}", "states:"]
+        lines += [f"  {name}: {{outputs: {{Motor: {value}}}}}" for name, value in self.states]
+        lines.append("transitions:" if self.transitions else "transitions: []")
+        lines += [f"  - {{from: {a}, to: {b}, guard: {json.dumps(g)}}}"
+                  for a, b, g in self.transitions]
+        return "\n".join(lines) + "\n"
+
+
+def _atoms(spec_bools: tuple[str, ...], enum_values: tuple[str, ...],
+           random_values: tuple[int, ...]) -> st.SearchStrategy[str]:
+    options: list[st.SearchStrategy[str]] = [
+        st.sampled_from(["after 100ms", "after 200ms", "after 250ms", "after 300ms", "true",
+                         "false"]),
+    ]
+    if spec_bools:
+        options.append(st.sampled_from(spec_bools))
+    if enum_values:
+        options.append(st.builds(lambda op, v: f"e0 {op} {v}", st.sampled_from(["==", "!="]),
+                                 st.sampled_from(enum_values)))
+    if random_values:
+        options.append(st.builds(lambda op, v: f"r0 {op} {v}", st.sampled_from(["==", "!="]),
+                                 st.sampled_from(random_values)))
+    return st.one_of(options)
+
+
+def _guards(atoms: st.SearchStrategy[str]) -> st.SearchStrategy[str]:
+    return st.recursive(
+        atoms,
+        lambda inner: st.one_of(
+            inner.map(lambda g: f"not ({g})"),
+            st.builds(lambda a, op, b: f"({a}) {op} ({b})", inner,
+                      st.sampled_from(["and", "or"]), inner),
+        ),
+        max_leaves=3,
+    )
+
+
+@st.composite
+def machine_specs(draw: st.DrawFn, max_states: int = 4) -> MachineSpec:
+    """A :class:`MachineSpec` for a small random valid machine."""
+    tick_ms = draw(st.sampled_from([50, 100]))
+    bool_count = draw(st.integers(0, 2))
+    bools = tuple((f"b{i}", draw(st.booleans())) for i in range(bool_count))
+    enum_values = draw(st.sampled_from([(), ("A", "B"), ("A", "B", "C")]))
+    random_values = draw(st.sampled_from([(), (0, 1), (0, 1, 2)]))
+    random_disabled = draw(st.sampled_from(random_values)) if random_values else 0
+    count = draw(st.integers(1, max_states))
+    names = [f"S{i}" for i in range(count)]
+    states = tuple((name, draw(st.sampled_from(["Stop", "Go"]))) for name in names)
+    guards = _guards(_atoms(tuple(n for n, _ in bools), enum_values, random_values))
+    transitions = tuple(draw(st.lists(
+        st.tuples(st.sampled_from(names), st.sampled_from(names), guards), max_size=6,
+        unique_by=lambda t: (t[0], t[2]))))
+    return MachineSpec(tick_ms, bools, enum_values, random_values, random_disabled, states,
+                       transitions)
+
+
+def machine_texts(max_states: int = 4) -> st.SearchStrategy[str]:
+    """YAML text of small random valid machines."""
+    return machine_specs(max_states).map(MachineSpec.yaml)
+
+
+def machines(max_states: int = 4) -> st.SearchStrategy[Machine]:
+    """Small random valid machines, loaded through the real loader."""
+    return machine_texts(max_states).map(lambda text: load_machine_text(text, "<generated>"))

@@ -1,0 +1,138 @@
+"""fsm_engine.testing: its strategies respect the machine, run_script runs it, and the user's
+property test of docs/testing.md holds for the shipped robot (the suite runs that exact code)."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from collections.abc import Callable
+from itertools import pairwise
+from pathlib import Path
+from typing import Any
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from fsm_engine import Interpreter, Machine, load_machine
+from fsm_engine.providers import ScriptedInputs
+from fsm_engine.testing import (
+    DrawSequence,
+    InputScript,
+    draw_sequences,
+    input_scripts,
+    machines,
+    run_script,
+)
+
+ROOT = Path(__file__).resolve().parents[1]
+ROBOT = load_machine(ROOT / "machines" / "obstacle_avoider.yaml")
+
+
+def page_tests(monkeypatch: pytest.MonkeyPatch) -> dict[str, Callable[..., Any]]:
+    """The test functions docs/testing.md defines, run from the repository root as a user's."""
+    page = (ROOT / "docs" / "testing.md").read_text(encoding="utf-8")
+    (code,) = re.findall(r"```python\n(.*?)```", page, flags=re.DOTALL)
+    monkeypatch.chdir(ROOT)
+    namespace: dict[str, Any] = {}
+    exec(compile(code, "docs/testing.md", "exec"), namespace)  # noqa: S102 - our own docs page
+    return {name: f for name, f in namespace.items() if name.startswith("test_")}
+
+
+def test_the_users_property_test_from_the_docs_holds(monkeypatch: pytest.MonkeyPatch) -> None:
+    tests = page_tests(monkeypatch)
+    assert list(tests) == ["test_never_forward_into_a_seen_obstacle"]
+    tests["test_never_forward_into_a_seen_obstacle"]()
+
+
+def test_the_tighter_property_fails_at_the_start_tick_as_the_docs_say() -> None:
+    """docs/testing.md: 'never forward after two ticks of obstacle' is broken by Start's 3 s."""
+    detector = ROBOT.input("Obstacle_detector")
+    failures: list[int] = []
+
+    @settings(max_examples=300, database=None, derandomize=True)
+    @given(input_scripts(ROBOT, max_ticks=60), draw_sequences(ROBOT))
+    def tighter(script: InputScript, draws: DrawSequence) -> None:
+        snapshots = run_script(ROBOT, script, draws)
+        for before, now in pairwise(snapshots):
+            seen = all(detector.decode(s.raw_inputs["Obstacle_detector"]) for s in (before, now))
+            if seen and now.outputs["Left_motor"] == now.outputs["Right_motor"] == "Forward":
+                failures.append(now.tick)
+                raise AssertionError(script.csv(ROBOT))
+
+    with pytest.raises(AssertionError) as caught:
+        tighter()
+    assert failures[-1] == 30  # Start -> Move_forward at 3 s, blind to the sensor
+    assert str(caught.value) == "t,Obstacle_detector\n0.1,0\n"  # shrunk: seen from tick 1 on
+
+
+@given(st.data())
+def test_input_scripts_use_raw_values_on_ticks_and_end_after_the_last_row(data: st.DataObject
+                                                                          ) -> None:
+    machine = data.draw(machines())
+    script = data.draw(input_scripts(machine, max_ticks=40))
+    raw = {i.name: set(i.raw_values) for i in machine.inputs}
+    times = [t for t, _ in script.rows]
+    assert times == sorted(set(times))
+    for time_ms, values in script.rows:
+        assert time_ms % machine.tick_ms == 0
+        assert 0 < time_ms <= script.ticks * machine.tick_ms
+        assert set(values) == set(raw)
+        assert all(values[name] in raw[name] for name in values)
+    assert 1 <= script.ticks <= 40
+
+
+@given(st.data())
+def test_draw_sequences_take_each_sources_declared_values(data: st.DataObject) -> None:
+    machine = data.draw(machines())
+    draws = data.draw(draw_sequences(machine, max_length=5))
+    assert set(draws.values) == {s.name for s in machine.random_sources}
+    for source in machine.random_sources:
+        assert 1 <= len(draws.values[source.name]) <= 5
+        assert set(draws.values[source.name]) <= set(source.values)
+
+
+def test_a_draw_sequence_cycles_and_each_provider_starts_afresh() -> None:
+    (source,) = ROBOT.random_sources
+    draws = DrawSequence({source.name: (1, 0, 0)})
+    first = draws.provider()
+    assert [first.draw(source) for _ in range(4)] == [1, 0, 0, 1]
+    assert draws.provider().draw(source) == 1
+    assert DrawSequence({}).provider().draw(source) == source.disabled
+
+
+@given(st.data())
+def test_run_script_equals_an_interpreter_on_the_same_providers(data: st.DataObject) -> None:
+    machine: Machine = data.draw(machines())
+    script = data.draw(input_scripts(machine, max_ticks=30))
+    draws = data.draw(draw_sequences(machine))
+    snapshots = run_script(machine, script, draws)
+    robot = Interpreter(machine, inputs=ScriptedInputs(script.rows), rng=draws.provider())
+    assert snapshots == list(robot.run(script.ticks))
+    assert [s.tick for s in snapshots] == list(range(script.ticks + 1))
+    assert run_script(machine, script, draws) == snapshots  # draws start afresh on each call
+
+
+def test_a_scripts_csv_is_an_input_scenario_the_cli_runs(tmp_path: Path) -> None:
+    script = InputScript(((400, {"Obstacle_detector": 0}), (600, {"Obstacle_detector": 1})), 40)
+    text = script.csv(ROBOT)
+    assert text == "t,Obstacle_detector\n0.4,0\n0.6,1\n"
+    scenario = tmp_path / "fail.csv"
+    scenario.write_text(text, encoding="utf-8")
+    assert ScriptedInputs.from_csv(scenario, ROBOT).read(500) == {"Obstacle_detector": 0}
+
+
+def test_importing_fsm_engine_does_not_import_hypothesis() -> None:
+    probe = "import sys, fsm_engine, fsm_engine.cli; print('hypothesis' in sys.modules)"
+    result = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                            check=True, cwd=ROOT)
+    assert result.stdout.strip() == "False"
+
+
+def test_without_hypothesis_the_testing_package_names_the_extra() -> None:
+    probe = ("import sys; sys.modules['hypothesis'] = None\n"
+             "try:\n    import fsm_engine.testing\nexcept ImportError as exc:\n    print(exc)")
+    result = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                            check=True, cwd=ROOT)
+    assert "pip install 'robot-fsm-engine[testing]'" in result.stdout
