@@ -212,3 +212,47 @@ transitions:
 @pytest.mark.parametrize(("ms", "text"), [(0, "0"), (100, "0.1"), (3000, "3"), (1250, "1.25")])
 def test_seconds_text(ms: int, text: str) -> None:
     assert seconds_text(ms) == text
+
+
+ENUM_HEAD = """format: 1
+name: m
+tick: 100ms
+initial: A
+inputs:
+  mode: {type: enum, values: [X, Y, Z], encoding: [{raw: 0, value: X}, {raw: 1, value: Z},
+         {raw: "z", value: Z}], default: 0}
+outputs:
+  Motor: {values: [Stop, Go]}
+"""
+
+
+def test_enum_value_no_raw_reading_gives_is_never_assumed() -> None:
+    """By S4 only decodable values can be read: 'mode == Y' never fires, B is unreachable."""
+    report = machine("""states:
+  A: {outputs: {Motor: Stop}}
+  B: {outputs: {Motor: Go}}
+  C: {outputs: {Motor: Go}}
+transitions:
+  - {from: A, to: B, guard: mode == Y}
+  - {from: A, to: C, guard: mode == Z}
+  - {from: C, to: A, guard: mode != Z}
+""", ENUM_HEAD)
+    assert report.unreachable == ("B",)
+    assert [t.guard_text for t in report.dead] == ["mode == Y"]
+    (w412,) = (f for f in report.findings if f.code == "W412")
+    assert "can never read Y" in w412.message
+    assert w412.location.line == 6
+
+
+def test_unreadable_enum_value_trap_has_a_witness_not_a_crash() -> None:
+    """The issue's crash: B has no way back; check reports and builds every witness."""
+    report = machine("""states:
+  A: {outputs: {Motor: Stop}}
+  B: {outputs: {Motor: Go}}
+transitions:
+  - {from: A, to: B, guard: mode == Y}
+""", ENUM_HEAD)
+    assert {"E401", "E402", "E403", "W412"} <= set(codes(report))
+    for finding in report.findings:
+        if finding.witness is not None:
+            assert finding.witness.csv_text().startswith("t,mode\n")

@@ -6,6 +6,11 @@ import json
 from io import StringIO
 from pathlib import Path
 
+import pytest
+
+from fsm_engine import Machine
+from fsm_engine.analysis import Report
+
 from fsm_engine.cli import main
 from tests.analysis_helpers import HEAD
 
@@ -93,3 +98,24 @@ def test_several_files_give_a_json_list(obstacle_avoider_path: Path) -> None:
                          "--format", "json")
     assert status == 0
     assert [r["machine"] for r in json.loads(out)] == ["obstacle_avoider"] * 2
+
+
+def test_internal_failure_is_exit_4_with_a_message_not_1(
+        tmp_path: Path, obstacle_avoider_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """A bug inside check (here: analyse raising KeyError) is exit 4; other files still run."""
+    from fsm_engine.analysis import analyse
+    from fsm_engine.cli import check
+
+    def broken(machine: Machine, rng: str = "enabled") -> Report:
+        if machine.name == "overlap":
+            raise KeyError("mode has no raw value for 'Y'")
+        return analyse(machine, rng)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(check, "analyse", broken)
+    path = tmp_path / "overlap.yaml"
+    path.write_text(OVERLAP)
+    status, out, err = run("check", str(path), str(obstacle_avoider_path))
+    assert status == 4
+    assert f"fsm-engine: error: internal error while checking {path}: KeyError:" in err
+    assert "Traceback" not in err
+    assert "obstacle_avoider (rng enabled): 6 of 6 states reachable" in out

@@ -20,7 +20,7 @@ from typing import Literal, NamedTuple
 
 from ..expr.ast import after_thresholds, referenced_names
 from ..expr.evaluate import compile_guard, same_value
-from ..model import Machine, RawValue, Transition, Value
+from ..model import Input, Machine, RawValue, Transition, Value
 
 __all__ = [
     "Assignment",
@@ -31,6 +31,7 @@ __all__ = [
     "configuration_of",
     "explore",
     "raw_for",
+    "readable_values",
     "ticks_until",
 ]
 
@@ -103,7 +104,7 @@ class StateTable:
         self.cap = _cap(self.thresholds, machine.tick_ms)
         self._tick_ms = machine.tick_ms
         names = dict.fromkeys(n for t in self.transitions for n in referenced_names(t.guard))
-        self._inputs = [(i.name, i.values) for i in machine.inputs if i.name in names]
+        self._inputs = [(i.name, readable_values(i)) for i in machine.inputs if i.name in names]
         self._randoms = [(r.name, r.values if mode == "enabled" else (r.disabled,))
                          for r in machine.random_sources if r.name in names]
         self._tables: dict[int, tuple[Assignment, ...]] = {}
@@ -274,6 +275,16 @@ def _thresholds(transitions: tuple[Transition, ...]) -> tuple[int, ...]:
 def _cap(thresholds: tuple[int, ...], tick_ms: int) -> int:
     """The tick in state from which every threshold holds (0 without thresholds)."""
     return ticks_until(thresholds[-1], tick_ms) if thresholds else 0
+
+
+def readable_values(item: Input) -> tuple[Value, ...]:
+    """The logical values some raw reading of ``item`` decodes to, in declared order.
+
+    By S4 a raw value outside the encoding stops the run, so an enum value that no raw value
+    encodes can never be read: the analysis never assumes it.
+    """
+    encoded = [logical for _, logical in item.encoding]
+    return tuple(v for v in item.values if any(same_value(e, v) for e in encoded))
 
 
 def raw_for(machine: Machine, name: str, value: Value) -> RawValue:

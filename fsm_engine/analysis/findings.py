@@ -16,7 +16,7 @@ from ..errors import Location, Severity, file_order
 from ..expr.ast import After, Const, referenced_names, walk
 from ..expr.render import value_text
 from ..model import Machine, RawValue, Transition, Value
-from .explore import Assignment, Configuration, Exploration, ticks_until
+from .explore import Assignment, Configuration, Exploration, readable_values, ticks_until
 from .graph import bottom_components
 from .witness import Witness, build_witness
 
@@ -301,6 +301,12 @@ def _declarations(machine: Machine) -> Iterator[Finding]:
     for item in machine.inputs:
         if item.name not in used_names:
             yield Finding(WARNING, "W409", f"input '{item.name}' is never read by a guard",
+                          _where(machine, item.location))
+        unread = [v for v in item.values if v not in readable_values(item)]
+        if unread:
+            shown = ", ".join(value_text(v) for v in unread)
+            yield Finding(WARNING, "W412", f"input '{item.name}' can never read {shown}: no raw "
+                          "value of its encoding gives it (S4), so check assumes it never occurs",
                           _where(machine, item.location))
     for source in machine.random_sources:
         if source.name not in used_names:

@@ -6,6 +6,7 @@ arguments, runs the command and turns every error into a message and an exit sta
 - 0 success; 1 the command found what it checks for (e.g. ``check`` found an error);
 - 2 invalid input: a machine file, an input script, an option;
 - 3 the run failed (a provider raised or returned a value outside its domain);
+- 4 ``check`` failed inside fsm-engine (a bug, reported with a message, never a finding);
 - 130 interrupted.
 """
 

@@ -12,6 +12,8 @@ EXIT_OK = 0
 EXIT_FOUND = 1
 EXIT_INVALID = 2
 EXIT_RUN_FAILED = 3
+EXIT_INTERNAL = 4
+"""A command failed inside fsm-engine (a bug, not a finding): never confused with 1."""
 
 
 @dataclass

@@ -1,4 +1,10 @@
-"""``fsm-engine check FILE...``: exact analysis of each machine, with witness scripts."""
+"""``fsm-engine check FILE...``: exact analysis of each machine, with witness scripts.
+
+Exit status: 0 no error finding, 1 an error finding, 2 an invalid file (or a machine past the
+analysis limits), 4 ``check`` itself failed: an unexpected exception is a bug in fsm-engine,
+reported as ``internal error while checking FILE: ...`` and never as exit 1, so CI can tell
+a crash from a finding. Every file is checked either way.
+"""
 
 from __future__ import annotations
 
@@ -9,8 +15,9 @@ from pathlib import Path
 from typing import Any
 
 from ..analysis import Finding, Report, analyse
-from ..errors import Diagnostic, Location, ScriptError
-from ._console import EXIT_FOUND, EXIT_INVALID, EXIT_OK, Console
+from ..errors import Diagnostic, FsmError, Location, ScriptError
+from ..model import Machine
+from ._console import EXIT_FOUND, EXIT_INTERNAL, EXIT_INVALID, EXIT_OK, Console
 from .validate import load_reporting
 
 
@@ -21,7 +28,7 @@ def register(subparsers: Any) -> None:
         description="Explore every configuration each machine can reach over all input "
         "sequences and report unreachable states, dead transitions, traps, nondeterminism and "
         "more, each with a witness input script. Exit 0 without errors, 1 with an error "
-        "finding, 2 for an invalid file.")
+        "finding, 2 for an invalid file, 4 if check itself failed (a bug).")
     parser.add_argument("files", nargs="+", metavar="FILE", help="machine YAML files")
     parser.add_argument("--rng", choices=("enabled", "disabled"), default="enabled",
                         help="enabled (default): every random value is possible; disabled: each "
@@ -42,23 +49,38 @@ def handle(args: argparse.Namespace, console: Console) -> int:
         if machine is None:
             status = EXIT_INVALID
             continue
-        report = analyse(machine, args.rng)
-        paths = _write_witnesses(report, Path(args.witness_dir)) if args.witness_dir else {}
-        if args.format == "json":
-            document = report.to_json()
-            for finding_json, key in zip(document["findings"], range(len(report.findings)),
-                                         strict=True):
-                if key in paths:
-                    finding_json["witness"]["file"] = paths[key]
-            documents.append(document)
-        else:
-            _print_text(report, paths, console)
-        if report.has_errors and status == EXIT_OK:
+        try:
+            found = _check_one(machine, args, console, documents)
+        except FsmError:
+            raise
+        except Exception as exc:  # noqa: BLE001 - a bug must not look like a finding (exit 1)
+            console.error(f"internal error while checking {path}: {type(exc).__name__}: {exc} "
+                          "(a bug in fsm-engine: please report it with the machine file)")
+            status = EXIT_INTERNAL
+            continue
+        if found and status == EXIT_OK:
             status = EXIT_FOUND
     if args.format == "json" and documents:
         shown = documents[0] if len(args.files) == 1 else documents
         console.out.write(json.dumps(shown, indent=2) + "\n")
     return status
+
+
+def _check_one(machine: Machine, args: argparse.Namespace, console: Console,
+               documents: list[dict[str, Any]]) -> bool:
+    """Analyse one machine and print (or collect) its report; whether it has an error."""
+    report = analyse(machine, args.rng)
+    paths = _write_witnesses(report, Path(args.witness_dir)) if args.witness_dir else {}
+    if args.format == "json":
+        document = report.to_json()
+        for finding_json, key in zip(document["findings"], range(len(report.findings)),
+                                     strict=True):
+            if key in paths:
+                finding_json["witness"]["file"] = paths[key]
+        documents.append(document)
+    else:
+        _print_text(report, paths, console)
+    return report.has_errors
 
 
 def _write_witnesses(report: Report, directory: Path) -> dict[int, str]:
