@@ -10,7 +10,6 @@ import pytest
 
 from fsm_engine import Machine
 from fsm_engine.analysis import Report
-
 from fsm_engine.cli import main
 from tests.analysis_helpers import HEAD
 

@@ -43,7 +43,7 @@ def register(subparsers: Any) -> None:
 def handle(args: argparse.Namespace, console: Console) -> int:
     """Check every file given; report all of them, not only the first bad one."""
     status = EXIT_OK
-    documents = []
+    documents: list[dict[str, Any]] = []
     for path in args.files:
         machine = load_reporting(path, console)
         if machine is None:
@@ -53,7 +53,7 @@ def handle(args: argparse.Namespace, console: Console) -> int:
             found = _check_one(machine, args, console, documents)
         except FsmError:
             raise
-        except Exception as exc:  # noqa: BLE001 - a bug must not look like a finding (exit 1)
+        except Exception as exc:
             console.error(f"internal error while checking {path}: {type(exc).__name__}: {exc} "
                           "(a bug in fsm-engine: please report it with the machine file)")
             status = EXIT_INTERNAL
