@@ -110,6 +110,10 @@ class State:
     description: str = ""
     location: Location | None = field(default=None, compare=False)
 
+    def __hash__(self) -> int:
+        # Consistent with the generated ``__eq__``: the outputs mapping hashed as its items.
+        return hash((self.name, tuple(self.outputs.items()), self.description))
+
 
 @dataclass(frozen=True, slots=True)
 class Transition:
@@ -163,6 +167,7 @@ class Machine:
     _transitions_by_source: Mapping[str, tuple[Transition, ...]] = field(
         init=False, repr=False, compare=False
     )
+    _hash: int | None = field(init=False, default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         grouped: dict[str, list[Transition]] = {}
@@ -176,6 +181,20 @@ class Machine:
             "_transitions_by_source",
             MappingProxyType({name: tuple(group) for name, group in grouped.items()}),
         )
+
+    def __hash__(self) -> int:
+        """A content hash, consistent with ``==``, computed once (the machine is frozen).
+
+        Hashable so that per-machine caches (the compiled tick) key on the machine itself.
+        """
+        cached = self._hash
+        if cached is None:
+            safe = None if self.safe_outputs is None else tuple(self.safe_outputs.items())
+            cached = hash((self.name, self.description, self.tick_ms, self.initial, self.inputs,
+                           self.random_sources, self.outputs, self.states, self.transitions,
+                           safe, self.source))
+            object.__setattr__(self, "_hash", cached)
+        return cached
 
     def state(self, name: str) -> State:
         """The state called ``name``. Raises ``KeyError`` if there is none."""

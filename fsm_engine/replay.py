@@ -9,7 +9,7 @@ model and the trace reader; never the CLI.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -27,8 +27,9 @@ class Divergence:
 
     Attributes:
         line: the tick's line in the trace file.
-        what: ``"state"``, ``"outputs"``, ``"fired"``, ``"draws"``, ``"inputs"`` (a recorded
-            raw value the machine does not accept), or ``"tick"`` (tick lines are missing).
+        what: ``"state"``, ``"outputs"``, ``"fired"``, ``"draws"`` (a draw the trace does not
+            record, or a recorded value the source does not have), ``"inputs"`` (a recorded raw
+            value the machine does not accept), or ``"tick"`` (tick lines are missing).
     """
 
     tick: int
@@ -61,20 +62,15 @@ class _NotRecordedError(Exception):
     pass
 
 
-class _Recorded:
-    """Input and random provider answering with one trace tick's recorded values."""
+def _recorded_draws(recorded: TraceTick) -> Callable[[RandomSource], RawValue]:
+    """A tick's draw function: the value the trace recorded for each source, or refusal."""
 
-    def __init__(self) -> None:
-        self.tick: TraceTick | None = None
-
-    def read(self, time_ms: int) -> Mapping[str, RawValue]:
-        return self.tick.inputs if self.tick is not None else {}
-
-    def draw(self, source: RandomSource) -> RawValue:
-        draws = self.tick.draws if self.tick is not None else {}
-        if source.name not in draws:
+    def draw(source: RandomSource) -> RawValue:
+        if source.name not in recorded.draws:
             raise _NotRecordedError(source.name)
-        return draws[source.name]
+        return recorded.draws[source.name]
+
+    return draw
 
 
 def _fired(value: Mapping[str, Any] | None) -> str | None:
@@ -97,6 +93,8 @@ def _step_failure(recorded: TraceTick, exc: ProviderError) -> Divergence:
     if isinstance(cause, _NotRecordedError):
         return Divergence(recorded.tick, recorded.line, "draws", dict(recorded.draws),
                           f"a draw of {cause.args[0]}, which the trace does not record")
+    if exc.provider == "random":  # a recorded draw the machine does not accept
+        return Divergence(recorded.tick, recorded.line, "draws", dict(recorded.draws), str(exc))
     return Divergence(recorded.tick, recorded.line, "inputs", dict(recorded.inputs), str(exc))
 
 
@@ -108,8 +106,7 @@ def replay(trace: Trace, machine: Machine) -> ReplayResult:
     recorded_hash = trace.header.get("sha256")
     current_hash = file_sha256(machine.source)
     same = None if recorded_hash is None or current_hash is None else recorded_hash == current_hash
-    provider = _Recorded()
-    interpreter = Interpreter(machine, inputs=provider, rng=provider)
+    interpreter = Interpreter(machine)
     compared = 0
     for recorded in (t for t in trace.ticks if t.stepped):
         if recorded.tick != interpreter.tick:
@@ -117,9 +114,8 @@ def replay(trace: Trace, machine: Machine) -> ReplayResult:
                 gap = Divergence(recorded.tick, recorded.line, "tick", interpreter.tick + 1,
                                  recorded.tick)
                 return ReplayResult(compared, gap, same)
-            provider.tick = recorded
             try:
-                interpreter.step()
+                interpreter.step_with(recorded.inputs, _recorded_draws(recorded))
             except ProviderError as exc:
                 return ReplayResult(compared, _step_failure(recorded, exc), same)
         divergence = _compare(recorded, interpreter.snapshot)

@@ -20,6 +20,7 @@ from fsm_engine.providers import (
     ConstantInputs,
     DisabledRandom,
     FixedRandom,
+    HeldInputProvider,
     InputProvider,
     MonotonicClock,
     RandomProvider,
@@ -50,6 +51,7 @@ def test_the_package_is_typed() -> None:
 @pytest.mark.parametrize(
     ("provider", "protocol"),
     [(ConstantInputs({}), InputProvider), (ScriptedInputs([]), InputProvider),
+     (ConstantInputs({}), HeldInputProvider), (ScriptedInputs([]), HeldInputProvider),
      (DisabledRandom(), RandomProvider), (FixedRandom(0), RandomProvider),
      (SequenceRandom([0]), RandomProvider), (SeededRandom(0), RandomProvider),
      (VirtualClock(), Clock), (MonotonicClock(), Clock)],
@@ -68,6 +70,7 @@ def test_the_error_tree_extends_builtins() -> None:
 
 # Checked statically by mypy: a concrete class that drifts from its Protocol fails CI.
 _inputs: list[InputProvider] = [ConstantInputs({}), ScriptedInputs([])]
+_held: list[HeldInputProvider] = [ConstantInputs({}), ScriptedInputs([])]
 _random: list[RandomProvider] = [DisabledRandom(), FixedRandom(0), SequenceRandom([0]),
                                  SeededRandom(0)]
 _clocks: list[Clock] = [VirtualClock(), MonotonicClock()]

@@ -27,7 +27,8 @@ class StepTime:
     def now_ns(self) -> int:
         return self.now
 
-    def sleep_ns(self, duration_ns: int) -> None:
+    def sleep_until_ns(self, deadline_ns: int) -> None:
+        duration_ns = max(0, deadline_ns - self.now_ns())
         self.now += duration_ns
 
 
@@ -76,7 +77,7 @@ def test_sensor_low_drives_the_motors_through_the_spec_sequence(robot: Machine,
         if record.tick == 40:
             sensor.drive_high()
 
-    runner = RealtimeRunner(robot, inputs=inputs, outputs=[outputs], time_source=StepTime(),
+    runner = RealtimeRunner(robot, inputs=inputs, outputs=[outputs], clock=StepTime(),
                             threaded_inputs=False, on_tick=on_tick)
     runner.run(55)
     states = {tick: (state, pins) for tick, state, pins in seen}
@@ -104,7 +105,7 @@ def test_a_failing_sensor_stops_the_motors_within_one_tick(robot: Machine,
         if record.tick == 33:
             inputs.close()  # the sensor goes away: reading its pin now raises
 
-    runner = RealtimeRunner(robot, inputs=inputs, outputs=[outputs], time_source=StepTime(),
+    runner = RealtimeRunner(robot, inputs=inputs, outputs=[outputs], clock=StepTime(),
                             threaded_inputs=False, on_tick=on_tick)
     report = runner.run(100)
     assert pins_at[33] == (FWD, FWD)

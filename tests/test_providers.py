@@ -167,15 +167,15 @@ def test_bad_random_specs_are_script_errors(spec: str) -> None:
 
 def test_virtual_clock_jumps_and_never_goes_back() -> None:
     clock = VirtualClock()
-    clock.sleep_until(500)
-    clock.sleep_until(200)
-    assert clock.now_ms() == 500
+    clock.sleep_until_ns(500)
+    clock.sleep_until_ns(200)
+    assert clock.now_ns() == 500
 
 
 def test_monotonic_clock_sleeps_until_an_absolute_deadline() -> None:
     clock = MonotonicClock()
-    clock.sleep_until(20)
-    assert clock.now_ms() >= 20
+    clock.sleep_until_ns(20_000_000)
+    assert clock.now_ns() >= 20_000_000
 
 
 def test_adapters_accept_mappings_callables_and_providers() -> None:

@@ -38,7 +38,8 @@ class FakeTime:
     def now_ns(self) -> int:
         return self.now
 
-    def sleep_ns(self, duration_ns: int) -> None:
+    def sleep_until_ns(self, deadline_ns: int) -> None:
+        duration_ns = max(0, deadline_ns - self.now_ns())
         self.sleeps.append(duration_ns)
         self.now += duration_ns
 
@@ -61,7 +62,7 @@ def make(robot: Machine, inputs: InputsLike = None, clock: FakeTime | None = Non
     clock = clock or FakeTime()
     actuator, records = Actuator(), []
     options.setdefault("threaded_inputs", False)
-    runner = RealtimeRunner(robot, inputs=inputs, outputs=[actuator], time_source=clock,
+    runner = RealtimeRunner(robot, inputs=inputs, outputs=[actuator], clock=clock,
                             on_tick=records.append, **options)  # type: ignore[arg-type]
     return runner, clock, actuator, records
 
@@ -74,7 +75,7 @@ def test_ticks_wake_on_absolute_deadlines_even_when_each_tick_takes_time(robot: 
         return {}
 
     wakes: list[int] = []
-    runner = RealtimeRunner(robot, inputs=slow_read, time_source=clock, threaded_inputs=False,
+    runner = RealtimeRunner(robot, inputs=slow_read, clock=clock, threaded_inputs=False,
                             on_tick=lambda r: wakes.append(clock.now))
     start = clock.now
     report = runner.run(50)
@@ -95,7 +96,7 @@ def test_a_late_tick_runs_at_once_and_later_ticks_stay_on_the_grid(robot: Machin
             clock.now += 250 * MS  # tick 3 stalls for 2.5 ticks
         return {}
 
-    runner = RealtimeRunner(robot, inputs=read, time_source=clock, threaded_inputs=False,
+    runner = RealtimeRunner(robot, inputs=read, clock=clock, threaded_inputs=False,
                             overrun_limit_ms=1000, on_tick=lambda r: lateness.update(
                                 {r.tick: r.late_ms}))
     report = runner.run(8)
@@ -162,7 +163,7 @@ def test_a_bad_random_draw_is_a_fault(robot: Machine) -> None:
 
     clock = FakeTime()
     runner = RealtimeRunner(robot, inputs=lambda t: {"Obstacle_detector": 0 if t > 3000 else 1},
-                            rng=rng, time_source=clock, threaded_inputs=False)
+                            rng=rng, clock=clock, threaded_inputs=False)
     report = runner.run(100)
     assert report.faults[0].kind is FaultKind.RANDOM_ERROR
 
@@ -206,7 +207,7 @@ def test_an_actuator_that_raises_stops_the_run(robot: Machine) -> None:
         if outputs == FORWARD:
             raise OSError("driver board gone")
 
-    runner = RealtimeRunner(robot, outputs=[broken], time_source=FakeTime(),
+    runner = RealtimeRunner(robot, outputs=[broken], clock=FakeTime(),
                             threaded_inputs=False)
     report = runner.run(100)
     assert report.reason == "fault"
@@ -320,7 +321,7 @@ def test_an_actuator_failing_in_a_tick_counts_that_tick_and_always_stops(
         if outputs == FORWARD:
             raise OSError("driver board gone")
 
-    runner = RealtimeRunner(robot, outputs=[broken], time_source=FakeTime(),
+    runner = RealtimeRunner(robot, outputs=[broken], clock=FakeTime(),
                             threaded_inputs=False, policy=policy)
     report = runner.run(100)
     assert report.reason == "fault"
@@ -337,7 +338,7 @@ def test_every_actuator_gets_the_safe_outputs_even_if_one_refuses_them(robot: Ma
             raise OSError("stuck relay")
 
     after = Actuator()
-    runner = RealtimeRunner(robot, outputs=[refuses_safe, after], time_source=FakeTime(),
+    runner = RealtimeRunner(robot, outputs=[refuses_safe, after], clock=FakeTime(),
                             threaded_inputs=False)
     report = runner.run(32)
     assert report.reason == "done"

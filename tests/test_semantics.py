@@ -262,12 +262,12 @@ def test_s14_run_sleeps_the_clock_until_each_tick_time() -> None:
         def __init__(self) -> None:
             self.slept: list[int] = []
 
-        def now_ms(self) -> int:
+        def now_ns(self) -> int:
             return self.slept[-1] if self.slept else 0
 
-        def sleep_until(self, time_ms: int) -> None:
-            self.slept.append(time_ms)
+        def sleep_until_ns(self, deadline_ns: int) -> None:
+            self.slept.append(deadline_ns)
 
     clock = RecordingClock()
     list(Interpreter(small_machine([]), clock=clock).run(3))
-    assert clock.slept == [100, 200, 300]
+    assert clock.slept == [100_000_000, 200_000_000, 300_000_000]

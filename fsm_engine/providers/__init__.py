@@ -7,6 +7,7 @@ suffices (see :func:`fsm_engine.providers.base.as_input_provider`).
 
 from .base import (
     Clock,
+    HeldInputProvider,
     InputProvider,
     InputsLike,
     OutputProvider,
@@ -26,6 +27,7 @@ __all__ = [
     "ConstantInputs",
     "DisabledRandom",
     "FixedRandom",
+    "HeldInputProvider",
     "InputProvider",
     "InputsLike",
     "MonotonicClock",

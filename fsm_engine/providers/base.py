@@ -12,6 +12,7 @@ from ..model import RandomSource, RawValue
 
 __all__ = [
     "Clock",
+    "HeldInputProvider",
     "InputProvider",
     "InputsLike",
     "OutputProvider",
@@ -27,14 +28,18 @@ __all__ = [
 
 @runtime_checkable
 class Clock(Protocol):
-    """Time for a running machine, in integer milliseconds since the run started."""
+    """The one clock port: monotonic time in integer nanoseconds since the clock started.
 
-    def now_ms(self) -> int:
-        """Milliseconds since the clock started."""
+    It paces :meth:`Interpreter.run <fsm_engine.Interpreter.run>` and times the real-time
+    runner's deadlines and lateness alike; inject a fake one in tests.
+    """
+
+    def now_ns(self) -> int:
+        """Nanoseconds since the clock started; never goes backwards."""
         ...
 
-    def sleep_until(self, time_ms: int) -> None:
-        """Return once ``now_ms() >= time_ms`` (at once for a virtual clock)."""
+    def sleep_until_ns(self, deadline_ns: int) -> None:
+        """Return once ``now_ns() >= deadline_ns`` (at once for a virtual clock)."""
         ...
 
 
@@ -45,9 +50,26 @@ class InputProvider(Protocol):
     def read(self, time_ms: int) -> Mapping[str, RawValue]:
         """Raw values at ``time_ms``. Inputs left out keep their previous raw value.
 
-        A provider whose class sets ``returns_immutable_rows = True`` promises that returning
-        the very same mapping object again means nothing changed, so it is decoded once.
+        Two optional promises make a provider cheaper to read (the interpreter looks for them):
+
+        - a class attribute ``returns_immutable_rows = True``: returning the very same mapping
+          object again means nothing changed, so it is not compared or decoded again;
+        - a method ``read_held(time_ms) -> (row, until_ms)`` (see :class:`HeldInputProvider`):
+          the row is also the answer for every time before ``until_ms``, so the provider is not
+          called again until then.
+
+        Any answer equal to the one before, value for value the same objects, is decoded once.
         """
+        ...
+
+
+@runtime_checkable
+class HeldInputProvider(InputProvider, Protocol):
+    """An input provider that can also say how long its answer holds."""
+
+    def read_held(self, time_ms: int) -> tuple[Mapping[str, RawValue], int | None]:
+        """``(read(time_ms), until_ms)``: that row is the answer for every time from
+        ``time_ms`` up to (not including) ``until_ms``; ``None`` means for ever."""
         ...
 
 

@@ -1,4 +1,8 @@
-"""Clocks: a virtual clock (the default, instant) and the monotonic wall clock."""
+"""Clocks: a virtual clock (the default, instant) and the monotonic wall clock.
+
+Both implement :class:`~fsm_engine.providers.base.Clock`: integer nanoseconds since the clock
+started.
+"""
 
 from __future__ import annotations
 
@@ -6,20 +10,24 @@ import time
 
 __all__ = ["MonotonicClock", "VirtualClock"]
 
+# A sleep returns this long before the deadline at most, then the clock is read again; so an
+# oversleeping time.sleep never makes a deadline late by its whole request.
+_SLEEP_SLICE_NS = 50_000_000
+
 
 class VirtualClock:
-    """Simulated time: ``sleep_until`` jumps there at once, so runs are as fast as the CPU."""
+    """Simulated time: ``sleep_until_ns`` jumps there at once, so runs are as fast as the CPU."""
 
     def __init__(self) -> None:
-        self._now_ms = 0
+        self._now_ns = 0
 
-    def now_ms(self) -> int:
+    def now_ns(self) -> int:
         """The time last slept until."""
-        return self._now_ms
+        return self._now_ns
 
-    def sleep_until(self, time_ms: int) -> None:
-        """Advance to ``time_ms`` (never backwards)."""
-        self._now_ms = max(self._now_ms, time_ms)
+    def sleep_until_ns(self, deadline_ns: int) -> None:
+        """Advance to ``deadline_ns`` (never backwards)."""
+        self._now_ns = max(self._now_ns, deadline_ns)
 
 
 class MonotonicClock:
@@ -28,12 +36,11 @@ class MonotonicClock:
     def __init__(self) -> None:
         self._start_ns = time.monotonic_ns()
 
-    def now_ms(self) -> int:
-        """Whole milliseconds since the clock was made."""
-        return (time.monotonic_ns() - self._start_ns) // 1_000_000
+    def now_ns(self) -> int:
+        """Nanoseconds since the clock was made."""
+        return time.monotonic_ns() - self._start_ns
 
-    def sleep_until(self, time_ms: int) -> None:
-        """Sleep until ``time_ms`` after the start; absolute, so delays do not accumulate."""
-        deadline_ns = self._start_ns + time_ms * 1_000_000
-        while (remaining := deadline_ns - time.monotonic_ns()) > 0:
-            time.sleep(remaining / 1e9)
+    def sleep_until_ns(self, deadline_ns: int) -> None:
+        """Sleep until ``deadline_ns`` after the start; absolute, so delays do not accumulate."""
+        while (remaining := deadline_ns - self.now_ns()) > 0:
+            time.sleep(min(remaining, _SLEEP_SLICE_NS) / 1e9)

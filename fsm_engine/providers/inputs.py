@@ -35,6 +35,10 @@ class ConstantInputs:
         """The constant values."""
         return self._values
 
+    def read_held(self, time_ms: int) -> tuple[Mapping[str, RawValue], int | None]:
+        """The constant values, which hold for ever."""
+        return self._values, None
+
     def __repr__(self) -> str:
         return f"ConstantInputs({dict(self._values)!r})"
 
@@ -75,6 +79,13 @@ class ScriptedInputs:
         """The values of the last row at or before ``time_ms``."""
         index = bisect.bisect_right(self._times, time_ms) - 1
         return self._values[index] if index >= 0 else self._empty
+
+    def read_held(self, time_ms: int) -> tuple[Mapping[str, RawValue], int | None]:
+        """:meth:`read`, and the next row's time (until which it holds), ``None`` after the last."""
+        times = self._times
+        index = bisect.bisect_right(times, time_ms)
+        until = times[index] if index < len(times) else None
+        return (self._values[index - 1] if index > 0 else self._empty), until
 
     @classmethod
     def from_csv(cls, path: str | os.PathLike[str], machine: Machine) -> ScriptedInputs:

@@ -7,28 +7,19 @@ interpreter and providers; never the loader, the CLI or gpiozero.
 
 from .faults import DeadlineReader, Fault, FaultKind, Policy, ReadTimeoutError
 from .report import LatenessStats, RunReport, TimingLog
-from .runner import (
-    MonotonicTime,
-    OutputsLike,
-    RealtimeRunner,
-    TickRecord,
-    TimeSource,
-    handle_signals,
-)
+from .runner import OutputsLike, RealtimeRunner, TickRecord, handle_signals
 
 __all__ = [
     "DeadlineReader",
     "Fault",
     "FaultKind",
     "LatenessStats",
-    "MonotonicTime",
     "OutputsLike",
     "Policy",
     "ReadTimeoutError",
     "RealtimeRunner",
     "RunReport",
     "TickRecord",
-    "TimeSource",
     "TimingLog",
     "handle_signals",
 ]

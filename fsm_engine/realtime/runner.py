@@ -13,17 +13,16 @@ from __future__ import annotations
 
 import signal
 import threading
-import time
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from types import FrameType, MappingProxyType
-from typing import Protocol
 
 from ..errors import ProviderError
 from ..interpreter import Interpreter, Snapshot
 from ..model import Machine, RawValue
 from ..providers.base import (
+    Clock,
     InputProvider,
     InputsLike,
     OutputsLike,
@@ -31,40 +30,11 @@ from ..providers.base import (
     as_input_provider,
     as_output_provider,
 )
+from ..providers.clock import MonotonicClock
 from .faults import DeadlineReader, Fault, FaultKind, Policy, ReadTimeoutError
 from .report import RunReport, TimingLog
 
-__all__ = [
-    "MonotonicTime",
-    "OutputsLike",
-    "RealtimeRunner",
-    "TickRecord",
-    "TimeSource",
-    "handle_signals",
-]
-
-class TimeSource(Protocol):
-    """The runner's clock: monotonic nanoseconds and a sleep. Inject a fake one in tests."""
-
-    def now_ns(self) -> int:
-        """Monotonic time in nanoseconds."""
-        ...
-
-    def sleep_ns(self, duration_ns: int) -> None:
-        """Sleep about ``duration_ns`` (never much less)."""
-        ...
-
-
-class MonotonicTime:
-    """The real clock: :func:`time.monotonic_ns` and :func:`time.sleep`."""
-
-    def now_ns(self) -> int:
-        """:func:`time.monotonic_ns`."""
-        return time.monotonic_ns()
-
-    def sleep_ns(self, duration_ns: int) -> None:
-        """:func:`time.sleep` for ``duration_ns``."""
-        time.sleep(duration_ns / 1e9)
+__all__ = ["OutputsLike", "RealtimeRunner", "TickRecord", "handle_signals"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -90,16 +60,6 @@ class TickRecord:
     holding: bool
 
 
-class _Latched:
-    """The interpreter's input provider: returns the row the runner read for this tick."""
-
-    def __init__(self) -> None:
-        self.row: Mapping[str, RawValue] = MappingProxyType({})
-
-    def read(self, time_ms: int) -> Mapping[str, RawValue]:
-        return self.row
-
-
 class _ActuatorFailedError(Exception):
     """An actuator failed: no tick can be trusted any more."""
 
@@ -122,7 +82,7 @@ class RealtimeRunner:
             fault; ``False`` reads in the runner's thread with no deadline (for fake clocks).
         overrun_limit_ms: a tick whose outputs are ready more than this after its deadline is a
             fault. Default: one tick period.
-        time_source: the clock; :class:`MonotonicTime` by default.
+        clock: the clock; a :class:`~fsm_engine.providers.MonotonicClock` by default.
         on_tick: called with every :class:`TickRecord`, tick 0 included.
 
     Raises:
@@ -134,7 +94,7 @@ class RealtimeRunner:
                  outputs: Sequence[OutputsLike] = (), safe_outputs: Mapping[str, str] | None = None,
                  policy: Policy | str = Policy.STOP, resume_after: int = 10,
                  input_deadline_ms: float | None = None, threaded_inputs: bool = True,
-                 overrun_limit_ms: float | None = None, time_source: TimeSource | None = None,
+                 overrun_limit_ms: float | None = None, clock: Clock | None = None,
                  on_tick: Callable[[TickRecord], None] | None = None) -> None:
         self.machine = machine
         self.safe_outputs = _checked_safe_outputs(machine, safe_outputs)
@@ -149,7 +109,7 @@ class RealtimeRunner:
         self.input_deadline_ms = period_ms / 2 if input_deadline_ms is None else input_deadline_ms
         self.threaded_inputs = threaded_inputs
         self.overrun_limit_ms = period_ms if overrun_limit_ms is None else overrun_limit_ms
-        self._time = time_source if time_source is not None else MonotonicTime()
+        self._time = clock if clock is not None else MonotonicClock()
         self._on_tick = on_tick
         self._stop_reason: str | None = None
         self._period_ns = period_ms * 1_000_000
@@ -163,10 +123,9 @@ class RealtimeRunner:
         """Tick until ``ticks`` ticks after tick 0, the tick time passes ``until_ms``, a fault
         (with ``stop``) or :meth:`stop`; then drive the safe outputs and report.
         """
-        latch = _Latched()
         reader = (DeadlineReader(self._provider, self.input_deadline_ms / 1000)
                   if self.threaded_inputs else None)
-        state = _RunState(Interpreter(self.machine, inputs=latch, rng=self._rng), latch, reader)
+        state = _RunState(Interpreter(self.machine, rng=self._rng), reader)
         start = self._time.now_ns()
         try:
             self._apply(state, 0, (), 0, stepped=True)
@@ -196,10 +155,10 @@ class RealtimeRunner:
     def _sleep_until(self, deadline_ns: int) -> None:
         # Sleep in slices so a stop() from a signal handler ends the wait within ~50 ms.
         while self._stop_reason is None:
-            remaining = deadline_ns - self._time.now_ns()
-            if remaining <= 0:
+            now = self._time.now_ns()
+            if now >= deadline_ns:
                 return
-            self._time.sleep_ns(min(remaining, 50_000_000))
+            self._time.sleep_until_ns(min(deadline_ns, now + 50_000_000))
 
     def _read(self, state: _RunState, k: int, time_ms: int) -> Mapping[str, RawValue] | Fault:
         try:
@@ -221,9 +180,8 @@ class RealtimeRunner:
         if isinstance(got, Fault):
             faults.append(got)
         else:
-            state.latch.row = got
             try:
-                state.interpreter.step()
+                state.interpreter.step_with(got)
                 stepped = True
                 state.steps += 1
             except ProviderError as exc:
@@ -276,10 +234,8 @@ class RealtimeRunner:
 class _RunState:
     """What changes during one :meth:`RealtimeRunner.run`."""
 
-    def __init__(self, interpreter: Interpreter, latch: _Latched,
-                 reader: DeadlineReader | None) -> None:
+    def __init__(self, interpreter: Interpreter, reader: DeadlineReader | None) -> None:
         self.interpreter = interpreter
-        self.latch = latch
         self.reader = reader
         self.timing = TimingLog()
         self.faults: list[Fault] = []

@@ -3,8 +3,8 @@
 Order within tick k >= 1 (time k x tick):
 
 1. the world integrates from (k-1) x tick to k x tick at the wheel speeds set at tick k-1;
-2. the interpreter steps (``docs/semantics.md``): it reads the sensors, which see the pose at
-   k x tick, and takes at most one transition;
+2. the sensors are read at the pose at k x tick and handed to the interpreter, which steps
+   (``docs/semantics.md``) and takes at most one transition;
 3. the new state's outputs set the wheel speeds for the next period.
 
 At tick 0 the initial state's outputs set the wheels; nothing is read. Deterministic: the only
@@ -83,7 +83,7 @@ def simulate(machine: Machine, arena: Arena, robot: Robot, *, seconds: float,
     check_binding(robot, machine)
     world = World(arena, robot.body)
     sensors, motors = SimSensors(world, robot), SimMotors(world, robot)
-    interpreter = Interpreter(machine, inputs=sensors, rng=rng)
+    interpreter = Interpreter(machine, rng=rng)
     period_ms = machine.tick_ms
     period_s = period_ms / 1000
     last = round(seconds * 1000) // period_ms
@@ -94,7 +94,7 @@ def simulate(machine: Machine, arena: Arena, robot: Robot, *, seconds: float,
         on_tick(interpreter.snapshot if snapshots else None, 0, last)
     for tick in range(1, last + 1):
         moved = world.advance(period_s)
-        interpreter.step()
+        interpreter.step_with(sensors.read(tick * period_ms))
         motors.write(interpreter.outputs)
         pose = world.pose
         samples.append(Sample(tick, tick * period_ms, pose.x, pose.y, pose.heading,

@@ -1,0 +1,319 @@
+"""The compiled tick: a machine turned once into per-state Python functions, cached per machine.
+
+Every consumer of the tick — :class:`~fsm_engine.interpreter.Interpreter`, the pure
+:func:`~fsm_engine.interpreter.step`, the real-time runner, replay and the simulation — runs
+these functions, so there is one tick path. :mod:`fsm_engine.reference` is the slow, obvious
+reading of ``docs/semantics.md`` they are proven equal to (``tests/test_compiled.py``).
+
+The source is generated from the validated guard AST, never from user text: every name, value
+and string a machine holds reaches the code as a constant bound in the function's namespace
+(``_k0``, ``_k1``, …); only integers we produce (indices, ``after`` thresholds) and ``True`` /
+``False`` are written into the source, by the one function :func:`_source_literal`.
+
+Imports the model, the guard AST and evaluator and the errors; never a provider, the loader or
+the CLI.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+
+from .errors import ProviderError
+from .expr.ast import After, BoolOp, Compare, Const, Guard, Name, Not, children
+from .expr.evaluate import evaluate
+from .model import Machine, RandomSource, RawValue, Transition, Value
+
+__all__ = ["CompiledMachine", "Draw", "Rule", "compile_machine", "decode_error"]
+
+Draw = Callable[[int], RawValue]
+"""Draws random source number ``j`` (its position in ``machine.random_sources``) for this tick;
+the caller caches it, so a source is drawn at most once per tick (S10)."""
+
+Rule = Callable[[int, tuple[Value, ...], Draw], int | None]
+"""A state's transitions as one function ``rule(time_in_state_ms, values, draw)``: the position
+(in ``machine.transitions``) of the first transition whose guard holds, or ``None`` (S5, S6).
+``values`` are the logical input values in declared input order."""
+
+# Deeper guards (only hand-built ASTs: parsed guards stop at 32) would hit Python's nesting
+# limits in generated source; they are decided by the guard evaluator instead.
+_MAX_INLINE_DEPTH = 48
+_CACHE_SIZE = 64
+
+
+@dataclass(frozen=True, slots=True)
+class CompiledMachine:
+    """One machine, ready to tick.
+
+    Attributes:
+        state_names: state names in declared order; a state is its index here.
+        state_index: state name -> index.
+        rules: per state index, its :data:`Rule`, or ``None`` for a state with no transitions.
+        targets: per transition position, the index of its target state.
+        outputs: per state index, its Moore outputs.
+        input_names: input names in declared order (the order of ``values``).
+        decoders: per input name, ``{(type(raw), raw): logical value}``.
+        sources: the random sources in declared order (``j`` of :data:`Draw`).
+        domains: per random source, ``{(type(value), value)}`` of its declared values.
+        default_raw: every input at its declared default.
+        default_values: the decoded ``default_raw``.
+    """
+
+    machine: Machine
+    state_names: tuple[str, ...]
+    state_index: Mapping[str, int]
+    rules: tuple[Rule | None, ...]
+    targets: tuple[int, ...]
+    outputs: tuple[Mapping[str, str], ...]
+    input_names: tuple[str, ...]
+    decoders: Mapping[str, Mapping[tuple[type, RawValue], Value]]
+    sources: tuple[RandomSource, ...]
+    domains: tuple[frozenset[tuple[type, RawValue]], ...]
+    default_raw: Mapping[str, RawValue]
+    default_values: tuple[Value, ...] = field(default=())
+
+    def decode(
+        self, previous: Mapping[str, RawValue], got: object, tick: int
+    ) -> tuple[Mapping[str, RawValue], tuple[Value, ...]]:
+        """``previous`` updated by the provider's answer ``got``, and its logical values (S4).
+
+        Raises:
+            ProviderError: ``got`` is not a mapping, names an unknown input, or holds a value
+                outside an input's raw domain (an unhashable value included).
+        """
+        try:
+            items = list(got.items())  # type: ignore[attr-defined]
+        except Exception as exc:
+            raise ProviderError(
+                f"returned {got!r}, not a mapping of input names to raw values",
+                provider="inputs",
+                tick=tick,
+            ) from exc
+        raw = dict(previous)
+        decoders = self.decoders
+        for name, value in items:
+            decoder = decoders.get(name) if isinstance(name, str) else None
+            try:
+                known = decoder is not None and (value.__class__, value) in decoder
+            except TypeError as exc:  # an unhashable value ([1], a dict) is outside every domain
+                raise decode_error(self, name, value, tick) from exc
+            if not known:
+                raise decode_error(self, name, value, tick)
+            raw[name] = value
+        values = tuple(
+            decoders[name][(raw[name].__class__, raw[name])] for name in self.input_names
+        )
+        return MappingProxyType(raw), values
+
+    def checked_draw(self, j: int, value: object, tick: int) -> RawValue:
+        """``value`` if it is one of source ``j``'s declared values (S11), else ProviderError."""
+        source = self.sources[j]
+        try:
+            known = (value.__class__, value) in self.domains[j]
+        except TypeError:
+            known = False
+        if not known:
+            raise ProviderError(
+                f"drew {value!r} for {source.name}, which is not one of {list(source.values)!r}",
+                provider="random",
+                tick=tick,
+            )
+        return value  # type: ignore[return-value]
+
+
+def decode_error(
+    compiled: CompiledMachine, name: object, value: object, tick: int
+) -> ProviderError:
+    """The ProviderError for an unknown input ``name`` or a ``value`` outside its raw domain."""
+    decoder = compiled.decoders.get(name) if isinstance(name, str) else None
+    if decoder is None:
+        known = ", ".join(compiled.input_names) or "none"
+        return ProviderError(
+            f"returned unknown input {name!r}; inputs: {known}", provider="inputs", tick=tick
+        )
+    domain = ", ".join(repr(r[1]) for r in decoder)
+    return ProviderError(
+        f"returned {value!r} for {name}, outside its raw values ({domain})",
+        provider="inputs",
+        tick=tick,
+    )
+
+
+_lock = threading.Lock()
+_cache: dict[Machine, CompiledMachine] = {}
+
+
+def compile_machine(machine: Machine) -> CompiledMachine:
+    """The machine's compiled tick, built on first use and cached by machine (thread-safe).
+
+    Equal machines share one entry: compiled code depends only on what ``==`` compares. The
+    cache holds the last 64 machines compiled.
+    """
+    entry = _cache.get(machine)  # one dict lookup: atomic, so safe beside a writer
+    if entry is None:
+        with _lock:  # every change to the cache, and each compilation, under the lock
+            entry = _cache.get(machine)
+            if entry is None:
+                entry = _build(machine)
+                if len(_cache) >= _CACHE_SIZE:
+                    del _cache[next(iter(_cache))]
+                _cache[machine] = entry
+    return entry
+
+
+def _build(machine: Machine) -> CompiledMachine:
+    state_names = tuple(state.name for state in machine.states)
+    state_index = {name: i for i, name in enumerate(state_names)}
+    position = {id(t): i for i, t in enumerate(machine.transitions)}
+    decoders = {
+        item.name: MappingProxyType({(raw.__class__, raw): value for raw, value in item.encoding})
+        for item in machine.inputs
+    }
+    generator = _Generator(machine)
+    rules = tuple(
+        generator.rule([(position[id(t)], t) for t in machine.transitions_from(name)], i)
+        for i, name in enumerate(state_names)
+    )
+    default_raw = MappingProxyType({item.name: item.default for item in machine.inputs})
+    compiled = CompiledMachine(
+        machine=machine,
+        state_names=state_names,
+        state_index=MappingProxyType(state_index),
+        rules=rules,
+        targets=tuple(state_index[t.target] for t in machine.transitions),
+        outputs=tuple(state.outputs for state in machine.states),
+        input_names=tuple(item.name for item in machine.inputs),
+        decoders=MappingProxyType(decoders),
+        sources=machine.random_sources,
+        domains=tuple(
+            frozenset((value.__class__, value) for value in source.values)
+            for source in machine.random_sources
+        ),
+        default_raw=default_raw,
+    )
+    _, values = compiled.decode(default_raw, {}, 0)
+    object.__setattr__(compiled, "default_values", values)
+    return compiled
+
+
+def _source_literal(value: object) -> str | None:
+    """The one escape into generated source: exact ints and bools only; anything else is None.
+
+    ``type(...) is`` rather than isinstance: an int subclass could carry its own ``repr``.
+    """
+    if type(value) is bool:
+        return "True" if value else "False"
+    if type(value) is int:
+        return repr(value)
+    return None
+
+
+class _Generator:
+    """Writes each state's rule as Python source over constants; compiles it with no builtins."""
+
+    def __init__(self, machine: Machine) -> None:
+        self.input_index = {item.name: i for i, item in enumerate(machine.inputs)}
+        self.source_index = {s.name: j for j, s in enumerate(machine.random_sources)}
+        self.random_names = frozenset(self.source_index)
+
+    def rule(self, transitions: list[tuple[int, Transition]], state: int) -> Rule | None:
+        if not transitions:
+            return None
+        self.constants: dict[str, object] = {}
+        lines = ["def rule(t, v, d):"]
+        for position, transition in transitions:
+            lines.append(f"    if {self.guard(transition.guard)}:")
+            lines.append(f"        return {position}")
+        lines.append("    return None")
+        # No builtins: the generated code can reach nothing but its own constants.
+        namespace: dict[str, object] = {"__builtins__": {}, **self.constants}
+        code = compile("\n".join(lines) + "\n", f"<fsm-engine state #{state}>", "exec")
+        exec(code, namespace)  # noqa: S102 - source built from the AST and our own indices only
+        return namespace["rule"]  # type: ignore[return-value]
+
+    def constant(self, value: object) -> str:
+        literal = _source_literal(value)
+        if literal is not None:
+            return literal
+        name = f"_k{len(self.constants)}"
+        self.constants[name] = value
+        return name
+
+    def read(self, name: str) -> str:
+        if name in self.random_names:
+            return f"d({self.source_index[name]})"
+        return f"v[{self.input_index[name]}]"
+
+    def guard(self, node: Guard) -> str:
+        if _depth(node) > _MAX_INLINE_DEPTH:
+            return self.evaluated(node)
+        return self.expression(node)
+
+    def expression(self, node: Guard) -> str:
+        if isinstance(node, After):
+            return f"t >= {self.constant(node.ms)}"
+        if isinstance(node, Const):
+            return "True" if node.value else "False"
+        if isinstance(node, Name):
+            return f"{self.read(node.name)} is True"
+        if isinstance(node, Compare):
+            return self.compare(node)
+        if isinstance(node, Not):
+            return f"not ({self.expression(node.operand)})"
+        if isinstance(node, BoolOp):
+            if not node.operands:
+                return "True" if node.op == "and" else "False"
+            return "(" + f" {node.op} ".join(f"({self.expression(o)})" for o in node.operands) + ")"
+        raise TypeError(f"not a guard node: {node!r}")
+
+    def compare(self, node: Compare) -> str:
+        """``same_value`` of :mod:`fsm_engine.expr.evaluate`, unrolled on the value's type."""
+        read, value = self.read(node.name), node.value
+        if isinstance(value, bool):
+            test = f"{read} is {self.constant(value)}"
+        elif isinstance(value, int):
+            # A bool never equals an int (1 != true), whatever Python's 1 == True says.
+            self.constants.setdefault("_bool", bool)
+            test = f"((_x := {read}) == {self.constant(value)} and _x.__class__ is not _bool)"
+        else:
+            test = f"{read} == {self.constant(value)}"
+        return test if node.op == "==" else f"not ({test})"
+
+    def evaluated(self, node: Guard) -> str:
+        """A guard too deep to inline: the guard evaluator over a view of ``t``, ``v``, ``d``."""
+        input_index, source_index = self.input_index, self.source_index
+        random_names = self.random_names
+
+        def decide(t: int, v: tuple[Value, ...], d: Draw) -> bool:
+            view = _View(t, {name: v[i] for name, i in input_index.items()},
+                         lambda name: d(source_index[name]))
+            return evaluate(node, view, random_names)
+
+        return f"{self.constant(decide)}(t, v, d)"
+
+
+class _View:
+    """A guard's view of one tick, for guards decided by the evaluator."""
+
+    __slots__ = ("_draw", "inputs", "time_in_state_ms")
+
+    def __init__(
+        self, t: int, inputs: Mapping[str, Value], draw: Callable[[str], RawValue]
+    ) -> None:
+        self.time_in_state_ms = t
+        self.inputs = inputs
+        self._draw = draw
+
+    def draw(self, name: str) -> RawValue:
+        return self._draw(name)
+
+
+def _depth(guard: Guard) -> int:
+    deepest, stack = 0, [(guard, 0)]
+    while stack:
+        node, depth = stack.pop()
+        deepest = max(deepest, depth)
+        stack.extend((child, depth + 1) for child in children(node))
+    return deepest

@@ -1,0 +1,98 @@
+"""The reference tick: ``docs/semantics.md`` read clause by clause, slowly and obviously.
+
+Nothing runs on it: it is what the compiled tick (:mod:`fsm_engine.compiled`) is proven equal
+to, tick by tick, in ``tests/test_compiled.py``, and what generated code can be checked
+against. Every lookup is a linear search over the model, every guard goes through the reference
+guard evaluator, nothing is cached between ticks. Imports the model, the guard evaluator, the
+errors and the snapshot types; never the compiled tick, a provider or the CLI.
+"""
+
+from __future__ import annotations
+
+from types import MappingProxyType
+
+from .errors import ProviderError
+from .expr.evaluate import evaluate
+from .model import Machine, RandomSource, RawValue, Value
+from .snapshot import Snapshot, TickInputs
+
+__all__ = ["reference_initial_snapshot", "reference_step"]
+
+
+def reference_initial_snapshot(machine: Machine) -> Snapshot:
+    """Tick 0 (S2): the initial state, time in state 0, its outputs, inputs at their defaults."""
+    defaults = {item.name: item.default for item in machine.inputs}
+    return Snapshot(0, 0, machine.initial, 0, machine.state(machine.initial).outputs,
+                    MappingProxyType(defaults), MappingProxyType({}), None)
+
+
+def _in_domain(value: object, domain: tuple[RawValue, ...]) -> bool:
+    # Type-exact: 1 is not True and 1.0 is not 1.
+    return any(type(value) is type(item) and value == item for item in domain)
+
+
+class _ReferenceView:
+    """A guard's view of one tick; draws each random source on first read, once (S10)."""
+
+    def __init__(self, machine: Machine, tick: int, time_in_state_ms: int,
+                 inputs: dict[str, Value], tick_inputs: TickInputs) -> None:
+        self.machine = machine
+        self.tick = tick
+        self.time_in_state_ms = time_in_state_ms
+        self.inputs = inputs
+        self.tick_inputs = tick_inputs
+        self.draws: dict[str, RawValue] = {}
+
+    def draw(self, name: str) -> RawValue:
+        if name in self.draws:
+            return self.draws[name]
+        source: RandomSource = self.machine.random_source(name)
+        try:
+            value = self.tick_inputs.draw(source)
+        except Exception as exc:  # S11: a provider that raises stops the run
+            raise ProviderError(f"drawing {name} raised {exc!r}", provider="random",
+                                tick=self.tick) from exc
+        if not _in_domain(value, source.values):
+            raise ProviderError(f"drew {value!r} for {name}, which is not one of "
+                                f"{list(source.values)!r}", provider="random", tick=self.tick)
+        self.draws[name] = value
+        return value
+
+
+def reference_step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snapshot:
+    """The snapshot one tick after ``snapshot`` (S3-S7), by the letter of the semantics.
+
+    Raises:
+        ProviderError: the inputs are not a mapping, name an unknown input or hold a value
+            outside its raw domain (S4), or a draw failed (S11).
+    """
+    tick = snapshot.tick + 1
+    time_in_state = snapshot.time_in_state_ms + machine.tick_ms  # S3
+    raw = dict(snapshot.raw_inputs)  # S4: an input left out keeps its raw value
+    try:
+        items = list(tick_inputs.raw.items())
+    except Exception as exc:
+        raise ProviderError(f"returned {tick_inputs.raw!r}, not a mapping of input names to "
+                            "raw values", provider="inputs", tick=tick) from exc
+    names = [item.name for item in machine.inputs]
+    for name, value in items:
+        if name not in names:
+            raise ProviderError(f"returned unknown input {name!r}", provider="inputs", tick=tick)
+        if not _in_domain(value, machine.input(name).raw_values):
+            raise ProviderError(f"returned {value!r} for {name}, outside its raw values",
+                                provider="inputs", tick=tick)
+        raw[name] = value
+    values = {item.name: item.decode(raw[item.name]) for item in machine.inputs}
+    view = _ReferenceView(machine, tick, time_in_state, values, tick_inputs)
+    random_names = {source.name for source in machine.random_sources}
+    fired = None
+    for transition in machine.transitions_from(snapshot.state):  # S5: in declared order
+        if evaluate(transition.guard, view, random_names):
+            fired = transition  # S6: the first that holds, and only one
+            break
+    state = snapshot.state
+    if fired is not None:
+        state, time_in_state = fired.target, 0
+    return Snapshot(tick, tick * machine.tick_ms, state, time_in_state,
+                    machine.state(state).outputs,  # S7: Moore outputs of the current state
+                    MappingProxyType(raw), MappingProxyType(view.draws), fired)

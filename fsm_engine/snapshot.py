@@ -1,0 +1,50 @@
+"""What one tick is and what the world hands it: :class:`Snapshot` and :class:`TickInputs`.
+
+Plain frozen data shared by the compiled tick (:mod:`fsm_engine.interpreter`) and the reference
+tick (:mod:`fsm_engine.reference`). Imports only the model.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+from .model import RandomSource, RawValue, Transition
+
+__all__ = ["Snapshot", "TickInputs"]
+
+
+@dataclass(frozen=True, slots=True)
+class Snapshot:
+    """The machine at one tick: what a trace records.
+
+    Attributes:
+        tick: tick number k; its time is ``k * machine.tick_ms``.
+        time_ms: the tick's time in milliseconds.
+        state: current state after this tick's transition (if any).
+        time_in_state_ms: time in ``state``, 0 on entry.
+        outputs: the Moore outputs of ``state``.
+        raw_inputs: the raw input values read at this tick (the defaults at tick 0).
+        draws: random values drawn during this tick, in draw order.
+        fired: the transition that fired at this tick, or ``None``.
+    """
+
+    tick: int
+    time_ms: int
+    state: str
+    time_in_state_ms: int
+    outputs: Mapping[str, str]
+    raw_inputs: Mapping[str, RawValue]
+    draws: Mapping[str, RawValue]
+    fired: Transition | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class TickInputs:
+    """What the world supplies to one tick: the raw input values and a way to draw randoms.
+
+    ``raw`` may leave inputs out; they keep their value from the snapshot before.
+    """
+
+    raw: Mapping[str, RawValue]
+    draw: Callable[[RandomSource], RawValue]
