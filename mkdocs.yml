@@ -40,6 +40,7 @@ nav:
   - Command line: cli.md
   - Checking a machine: analysis.md
   - Python API: api.md
+  - Diagnostic codes: errors.md
   - Simulation: simulation.md
   - On the robot: robot.md
   - Machines:

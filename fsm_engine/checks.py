@@ -13,6 +13,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
+from .codes import E201, E202, E203, E204, E205, E206, E207, E208, E209, E210
 from .errors import Diagnostic, Location, did_you_mean
 from .expr.ast import Guard, referenced_names
 from .expr.check import Symbol, check_guard
@@ -143,7 +144,7 @@ class _Checker:
         for name in _mapping(self.data.get("random")):
             if name in inputs:
                 self.at_key(
-                    "E208",
+                    E208,
                     ("random", name),
                     f"'{name}' is both an input and a random source",
                     "rename one of them: a guard could not tell them apart",
@@ -157,7 +158,7 @@ class _Checker:
         else:
             hint = "use letters, digits and _, not starting with a digit"
         report = self.at_key if key else self.at_value
-        report("E209", path, f"'{name}' is not a valid {kind} name", hint)
+        report(E209, path, f"'{name}' is not a valid {kind} name", hint)
 
     def tick(self) -> None:
         tick = self.data.get("tick")
@@ -166,10 +167,10 @@ class _Checker:
         try:
             ms = parse_duration_ms(tick)
         except DurationError as exc:
-            self.at_value("E210", ("tick",), f"tick: {exc.message}", exc.hint)
+            self.at_value(E210, ("tick",), f"tick: {exc.message}", exc.hint)
             return
         if ms <= 0:
-            self.at_value("E210", ("tick",), "tick must be longer than 0ms", "write e.g. 100ms")
+            self.at_value(E210, ("tick",), "tick must be longer than 0ms", "write e.g. 100ms")
 
     def state_references(self) -> None:
         states = _mapping(self.data.get("states"))
@@ -179,7 +180,7 @@ class _Checker:
                 refs.append((("transitions", i, key), _mapping(item).get(key)))
         for path, name in refs:
             if isinstance(name, str) and name not in states:
-                self.at_value("E201", path, f"unknown state '{name}'", did_you_mean(name, states))
+                self.at_value(E201, path, f"unknown state '{name}'", did_you_mean(name, states))
 
     def outputs(self, section: str) -> None:
         declared = _mapping(self.data.get("outputs"))
@@ -200,12 +201,12 @@ class _Checker:
             for signal, value in given.items():
                 if signal not in declared:
                     hint = did_you_mean(signal, declared)
-                    self.at_key("E202", (*path, signal), f"unknown output '{signal}'", hint)
+                    self.at_key(E202, (*path, signal), f"unknown output '{signal}'", hint)
                     continue
                 values = _items(_mapping(declared[signal]).get("values"))
                 if isinstance(value, str) and values and value not in values:
                     self.at_value(
-                        "E203",
+                        E203,
                         (*path, signal),
                         f"output '{signal}' has no value '{value}'",
                         did_you_mean(value, values),
@@ -216,7 +217,7 @@ class _Checker:
                 values = _items(_mapping(declared[signal]).get("values"))
                 choices = ", ".join(str(v) for v in values)
                 hint = f"add {signal}: one of {choices}" if choices else None
-                self.at_key("E204", where, f"{owner} sets no value for output '{signal}'", hint)
+                self.at_key(E204, where, f"{owner} sets no value for output '{signal}'", hint)
 
     def duplicate_transitions(self) -> None:
         exact: dict[tuple[str, str, str], int] = {}
@@ -230,7 +231,7 @@ class _Checker:
             if (source, target, text) in exact:
                 first = exact[(source, target, text)]
                 self.at_value(
-                    "E205",
+                    E205,
                     ("transitions", i),
                     f"transition {source} -> {target} is written twice",
                     f"same as transitions[{first}] at line {self.line(('transitions', first))}",
@@ -238,7 +239,7 @@ class _Checker:
             elif (source, text) in by_guard:
                 first = by_guard[(source, text)]
                 self.at_value(
-                    "E205",
+                    E205,
                     ("transitions", i),
                     f"transition {source} -> {target} can never fire: transitions[{first}] "
                     f"leaves {source} on the same guard first",
@@ -267,7 +268,7 @@ class _Checker:
             raw = row.get("raw")
             if _is_raw(raw) and _contains(raws, raw):
                 self.at_value(
-                    "E206",
+                    E206,
                     (*base, "encoding", i, "raw"),
                     f"raw value {_show(raw)} appears twice in the encoding of '{name}'",
                     "each raw value may mean only one thing",
@@ -276,7 +277,7 @@ class _Checker:
             value = row.get("value")
             if kind == "enum" and isinstance(value, str) and values and value not in values:
                 self.at_value(
-                    "E206",
+                    E206,
                     (*base, "encoding", i, "value"),
                     f"'{value}' is not one of the values of input '{name}'",
                     did_you_mean(value, values),
@@ -288,7 +289,7 @@ class _Checker:
             for missing in (True, False):
                 if missing not in logical:
                     self.at_value(
-                        "E206",
+                        E206,
                         (*base, "encoding"),
                         f"the encoding of '{name}' never gives {_show(missing)}",
                         f"add an entry {{raw: ..., value: {_show(missing)}}}",
@@ -301,7 +302,7 @@ class _Checker:
         if _is_raw(default) and domain and not _contains(domain, default):
             shown = ", ".join(_show(v) for v in domain)
             self.at_value(
-                "E206",
+                E206,
                 (*base, "default"),
                 f"default {_show(default)} of input '{name}' is not one of its raw values {shown}",
                 _type_hint(default, domain),
@@ -313,7 +314,7 @@ class _Checker:
         for i, value in enumerate(_items(entry.get("values"))):
             if _is_raw(value) and _contains(values, value):
                 self.at_value(
-                    "E207",
+                    E207,
                     (*base, "values", i),
                     f"random source '{name}' lists {_show(value)} twice",
                     "each value once; list weights are not supported",
@@ -322,7 +323,7 @@ class _Checker:
         disabled = entry.get("disabled")
         if values and _is_raw(disabled) and not _contains(values, disabled):
             self.at_value(
-                "E207",
+                E207,
                 (*base, "disabled"),
                 f"disabled value {_show(disabled)} is not one of the values of '{name}'",
                 _type_hint(disabled, values),

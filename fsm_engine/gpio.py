@@ -16,6 +16,7 @@ from collections.abc import Callable, Mapping
 from types import ModuleType
 from typing import Any
 
+from .codes import E610, E611
 from .errors import Diagnostic, Location, ScriptError
 from .model import RawValue
 from .wiring import DigitalOutputWiring, MotorWiring, Wiring
@@ -32,7 +33,7 @@ def import_gpiozero() -> ModuleType:
     try:
         return importlib.import_module("gpiozero")
     except ImportError as exc:
-        raise ScriptError([Diagnostic("E610", "--wiring needs gpiozero, which is not installed",
+        raise ScriptError([Diagnostic(E610, "--wiring needs gpiozero, which is not installed",
                                       Location("--wiring"),
                                       hint="pip install 'fsm-engine[gpio]'")]) from exc
 
@@ -41,7 +42,7 @@ def _opened(wiring: Wiring, name: str, make: Callable[[], Any]) -> Any:
     try:
         return make()
     except Exception as exc:  # gpiozero raises its own tree, plus ValueError/OSError
-        raise ScriptError([Diagnostic("E611", f"cannot open the pins of {name}: {exc}",
+        raise ScriptError([Diagnostic(E611, f"cannot open the pins of {name}: {exc}",
                                       Location(wiring.source),
                                       hint="check the pin numbers and that no other program "
                                       "uses them")]) from exc

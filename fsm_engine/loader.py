@@ -14,6 +14,7 @@ from typing import Any
 from jsonschema import Draft202012Validator, ValidationError
 
 from .checks import check_document, duration_hint
+from .codes import E101, E102, E103, E104, E105, E106
 from .errors import Diagnostic, Location, MachineError, did_you_mean, file_order
 from .expr.ast import Guard
 from .expr.parser import parse_duration_ms
@@ -126,7 +127,7 @@ def _translate(error: ValidationError, doc: YamlDocument) -> Iterator[Diagnostic
         for name in _as_list(error.validator_value):
             if name not in instance:
                 yield Diagnostic(
-                    "E101",
+                    E101,
                     f"{_describe(path)} is missing the required property '{name}'",
                     value_at,
                     hint=_REQUIRED_HINTS.get(name),
@@ -136,7 +137,7 @@ def _translate(error: ValidationError, doc: YamlDocument) -> Iterator[Diagnostic
         for key in instance:
             if key not in allowed:
                 yield Diagnostic(
-                    "E102",
+                    E102,
                     f"unknown property '{key}' in {_describe(path)}",
                     doc.key_location((*path, key)),
                     hint=did_you_mean(key, allowed) or f"allowed: {', '.join(allowed)}",
@@ -149,7 +150,7 @@ def _translate(error: ValidationError, doc: YamlDocument) -> Iterator[Diagnostic
             hint = None
             if key == "values" and path[:1] == ("inputs",):
                 hint = "only an enum input lists values; a bool input is true or false"
-            yield Diagnostic("E102", f"property '{key}' is not allowed here", where, hint=hint)
+            yield Diagnostic(E102, f"property '{key}' is not allowed here", where, hint=hint)
     elif rule == "type":
         expected = error.validator_value
         names = [expected] if isinstance(expected, str) else _as_list(expected)
@@ -160,7 +161,7 @@ def _translate(error: ValidationError, doc: YamlDocument) -> Iterator[Diagnostic
         elif isinstance(instance, bool) and "string" in names:
             hint = f"quote it if you mean the text: '{str(instance).lower()}'"
         yield Diagnostic(
-            "E103", f"{_describe(path)} must be {wanted}, not {_got(instance)}", value_at, hint=hint
+            E103, f"{_describe(path)} must be {wanted}, not {_got(instance)}", value_at, hint=hint
         )
     elif rule in ("enum", "const"):
         allowed_values = (
@@ -168,20 +169,20 @@ def _translate(error: ValidationError, doc: YamlDocument) -> Iterator[Diagnostic
         )
         shown = ", ".join(repr(v) for v in allowed_values)
         yield Diagnostic(
-            "E104",
+            E104,
             f"{_describe(path)} is {_short(instance)}; expected {shown}",
             value_at,
             hint=did_you_mean(instance, allowed_values),
         )
     elif rule == "pattern":
         yield Diagnostic(
-            "E105",
+            E105,
             f"{_describe(path)} {_short(instance)} is not a duration like 100ms or 0.5s",
             value_at,
             hint=duration_hint(instance),
         )
     else:
-        yield Diagnostic("E106", _other_message(error, path), value_at)
+        yield Diagnostic(E106, _other_message(error, path), value_at)
 
 
 def _other_message(error: ValidationError, path: DataPath) -> str:

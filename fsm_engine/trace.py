@@ -18,6 +18,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, TextIO
 
+from .codes import E701, E702, E703, W701
 from .errors import Diagnostic, Location, ScriptError, Severity
 from .interpreter import Snapshot
 from .model import Machine, Transition
@@ -114,7 +115,7 @@ class TraceWriter:
         try:
             out = open(path, "w", encoding="utf-8")  # noqa: SIM115 - closed by close()
         except OSError as exc:
-            raise ScriptError([Diagnostic("E701", f"cannot write the trace: {exc.strerror}",
+            raise ScriptError([Diagnostic(E701, f"cannot write the trace: {exc.strerror}",
                                           Location(os.fspath(path)))]) from exc
         return cls(out, machine, providers)
 
@@ -185,7 +186,7 @@ def read_trace(path: str | os.PathLike[str]) -> Trace:
             lines = handle.read().split("\n")
     except (OSError, UnicodeDecodeError) as exc:
         reason = exc.strerror if isinstance(exc, OSError) else "it is not UTF-8 text"
-        raise ScriptError([Diagnostic("E702", f"cannot read the trace: {reason}",
+        raise ScriptError([Diagnostic(E702, f"cannot read the trace: {reason}",
                                       Location(source))]) from exc
     return _TraceParser(source).parse(lines)
 
@@ -204,7 +205,7 @@ class _TraceParser:
 
     def problem(self, line: int, message: str, col: int | None = None,
                 hint: str | None = None) -> None:
-        self.problems.append(Diagnostic("E703", message, Location(self.source, line, col),
+        self.problems.append(Diagnostic(E703, message, Location(self.source, line, col),
                                         hint=hint))
 
     def parse(self, lines: list[str]) -> Trace:
@@ -243,7 +244,7 @@ class _TraceParser:
         except json.JSONDecodeError as exc:
             if last:
                 self.warnings.append(Diagnostic(
-                    "W701", "the last line is cut short (the run was killed while writing it); "
+                    W701, "the last line is cut short (the run was killed while writing it); "
                     "ignored", Location(self.source, number), Severity.WARNING))
             else:
                 self.problem(number, f"not JSON: {exc.msg}", exc.colno)

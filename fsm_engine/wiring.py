@@ -15,7 +15,9 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from .codes import E602
 from .errors import Diagnostic, Location, MachineError, ScriptError, did_you_mean, file_order
+from .loader import schema_diagnostics
 from .model import Machine, frozen_mapping
 from .schema import schema_validator
 from .yamlread import YamlDocument, read_yaml_file
@@ -85,7 +87,7 @@ def load_wiring(path: str | os.PathLike[str], machine: Machine) -> Wiring:
         doc = read_yaml_file(path)
     except MachineError as exc:  # the same strict reader as machines; a wiring file is a script
         raise ScriptError(exc.diagnostics) from exc
-    problems = list(_schema_problems(doc))
+    problems = schema_diagnostics(doc, schema_validator("wiring"))
     if not problems:
         problems = list(_machine_problems(doc, machine))
     if problems:
@@ -93,27 +95,10 @@ def load_wiring(path: str | os.PathLike[str], machine: Machine) -> Wiring:
     return _build(doc)
 
 
-def _schema_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
-    for error in schema_validator("wiring").iter_errors(doc.data):
-        path = tuple(error.absolute_path)
-        where = doc.value_location(path)
-        if error.validator == "additionalProperties" and isinstance(error.instance, dict):
-            allowed = list(error.schema.get("properties", {})) if isinstance(error.schema,
-                                                                              dict) else []
-            for key in error.instance:
-                if key not in allowed:
-                    yield Diagnostic("E601", f"unknown key {key!r} in {where.json_path}",
-                                     doc.key_location((*path, key)),
-                                     hint=did_you_mean(key, allowed)
-                                     or f"allowed: {', '.join(allowed)}")
-            continue
-        yield Diagnostic("E601", f"{where.json_path}: {error.message}", where)
-
-
 def _problem(doc: YamlDocument, path: tuple[str | int, ...], message: str,
              hint: str | None = None, *, key: bool = True) -> Diagnostic:
     where = doc.key_location(path) if key else doc.value_location(path)
-    return Diagnostic("E602", message, where, hint=hint)
+    return Diagnostic(E602, message, where, hint=hint)
 
 
 def _machine_problems(doc: YamlDocument, machine: Machine) -> Iterator[Diagnostic]:

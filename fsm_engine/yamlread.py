@@ -21,6 +21,7 @@ from typing import Any, Protocol
 
 import yaml
 
+from .codes import E001, E002, E003, E004, E005, E006, E007, E008, E009, E010
 from .errors import Diagnostic, Location, MachineError, file_order
 
 __all__ = [
@@ -159,7 +160,7 @@ def read_yaml_file(path: str | os.PathLike[str]) -> YamlDocument:
     except (OSError, ValueError) as exc:
         reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
         raise MachineError(
-            [Diagnostic("E001", f"cannot read the file: {reason}", Location(source))]
+            [Diagnostic(E001, f"cannot read the file: {reason}", Location(source))]
         ) from exc
     return read_yaml_bytes(data, source)
 
@@ -192,7 +193,7 @@ def read_yaml_text(text: str, source: str) -> YamlDocument:
     except yaml.reader.ReaderError as exc:
         builder.reader_error(exc)
     except yaml.YAMLError as exc:
-        builder.add("E004", f"YAML syntax error: {exc}", Location(source))
+        builder.add(E004, f"YAML syntax error: {exc}", Location(source))
     if builder.diagnostics:
         raise MachineError(sorted(builder.diagnostics, key=file_order))
     return YamlDocument(builder.root, source, builder.values, builder.keys, builder.scalars)
@@ -200,7 +201,7 @@ def read_yaml_text(text: str, source: str) -> YamlDocument:
 
 def _too_big(source: str) -> Diagnostic:
     return Diagnostic(
-        "E002",
+        E002,
         f"the file is larger than {MAX_FILE_BYTES} bytes; a machine file is a few kilobytes",
         Location(source),
     )
@@ -214,7 +215,7 @@ def _bad_utf8(data: bytes, exc: UnicodeDecodeError, source: str) -> Diagnostic:
         prefix = prefix[1:]
     line = data.count(b"\n", 0, start) + 1
     return Diagnostic(
-        "E003",
+        E003,
         f"the file is not UTF-8: byte 0x{data[start]:02x} cannot be decoded",
         Location(source, line, len(prefix) + 1),
         hint="save the file as UTF-8",
@@ -266,13 +267,13 @@ class _Builder:
             return
         if isinstance(event, yaml.StreamEndEvent):
             if self.documents == 0:
-                self.add("E010", "the file is empty; expected a mapping of keys", self.at(None))
+                self.add(E010, "the file is empty; expected a mapping of keys", self.at(None))
             return
         if isinstance(event, yaml.DocumentStartEvent):
             self.documents += 1
             if self.documents > 1:
                 self.add(
-                    "E010",
+                    E010,
                     "more than one YAML document; a machine file holds exactly one",
                     self.at(event.start_mark),
                     hint="remove the '---' or '...' separator",
@@ -294,7 +295,7 @@ class _Builder:
             self.have_root = True
             if not isinstance(event, yaml.MappingStartEvent):
                 self.add(
-                    "E010",
+                    E010,
                     "the top level must be a mapping of keys (format:, name:, states: ...)",
                     self.at(mark),
                 )
@@ -304,7 +305,7 @@ class _Builder:
         if event.anchor is not None:  # an alias's anchor is the name it refers to
             what = f"aliases (*{event.anchor})" if is_alias else f"anchors (&{event.anchor})"
             self.add(
-                "E006",
+                E006,
                 f"{what} are not supported",
                 self.at(mark),
                 hint="write the value out where it is used",
@@ -315,7 +316,7 @@ class _Builder:
         tag = getattr(event, "tag", None)
         if tag is not None:
             self.add(
-                "E009",
+                E009,
                 f"explicit tags ({tag}) are not supported",
                 self.at(mark),
                 hint="remove the tag; quote the value if it must be text",
@@ -361,7 +362,7 @@ class _Builder:
             shown = "nothing (null)" if value is None else repr(value)
             kind = "a boolean" if isinstance(value, bool) else "not text"
             self.add(
-                "E008",
+                E008,
                 f"mapping key {shown} is {kind}; keys must be text",
                 location,
                 hint=f"quote it: '{event.value}'" if isinstance(event, yaml.ScalarEvent) else None,
@@ -370,7 +371,7 @@ class _Builder:
             return
         if value in frame.seen:
             self.add(
-                "E005",
+                E005,
                 f"duplicate key '{value}'",
                 location,
                 hint=f"first written at line {frame.seen[value]}; each key may appear once",
@@ -398,7 +399,7 @@ class _Builder:
     def open(self, event: yaml.CollectionStartEvent) -> None:
         if len(self.stack) >= MAX_DEPTH:
             self.add(
-                "E007",
+                E007,
                 f"nesting is deeper than {MAX_DEPTH} levels",
                 self.at(event.start_mark),
                 hint="a machine file needs at most four levels",
@@ -415,7 +416,7 @@ class _Builder:
         parent = self.stack[-1]
         if isinstance(parent.value, dict) and not parent.have_key:
             kind = "mapping" if isinstance(value, dict) else "sequence"
-            self.add("E008", f"a {kind} cannot be a mapping key", self.at(event.start_mark))
+            self.add(E008, f"a {kind} cannot be a mapping key", self.at(event.start_mark))
             self.stack.append(_Frame(value, None, is_key=True))
             return
         path = self.child_path(parent)
@@ -428,7 +429,7 @@ class _Builder:
         mark = exc.problem_mark or exc.context_mark
         problem = exc.problem or "invalid YAML"
         context = f" ({exc.context})" if exc.context else ""
-        self.add("E004", f"YAML syntax error: {problem}{context}", self.at(mark))
+        self.add(E004, f"YAML syntax error: {problem}{context}", self.at(mark))
 
     def reader_error(self, exc: yaml.reader.ReaderError) -> None:
         position = exc.position if isinstance(exc.position, int) else 0
@@ -439,7 +440,7 @@ class _Builder:
         code = ord(char) if isinstance(char, str) and len(char) == 1 else char
         shown = f"U+{code:04X}" if isinstance(code, int) else repr(code)
         self.add(
-            "E004",
+            E004,
             f"the file contains the unprintable character {shown}",
             Location(self.source, line, col),
             hint="remove it; YAML allows only printable characters",

@@ -41,7 +41,7 @@ def test_a_bad_wiring_file_exits_2_with_its_position(tmp_path: Path) -> None:
     wiring.write_text("format: 1\ninputs: {}\noutputs: {}\nextra: 1\n")
     status, _, err = cli("run", "--realtime", "--wiring", str(wiring), str(ROBOT))
     assert status == 2
-    assert f"{wiring}:4:1: E601 unknown key 'extra'" in err
+    assert f"{wiring}:4:1: E102 unknown property 'extra' in the file" in err
 
 
 def test_a_fault_stops_the_run_with_exit_3_and_the_report_lists_it(tmp_path: Path) -> None:

@@ -12,6 +12,23 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
 
+from ..codes import (
+    E401,
+    E402,
+    E403,
+    E404,
+    I401,
+    I402,
+    I403,
+    I404,
+    W405,
+    W406,
+    W407,
+    W408,
+    W409,
+    W410,
+    W411,
+)
 from ..errors import Location, Severity, file_order
 from ..expr.ast import After, Const, referenced_names, walk
 from ..expr.render import value_text
@@ -83,10 +100,10 @@ def _reachability(checked: Exploration, enabled: Exploration,
     for state in machine.states:
         where = _where(machine, state.location)
         if state.name not in enabled.reachable_states:
-            yield Finding(ERROR, "E401", f"state '{state.name}' is unreachable: no input "
+            yield Finding(ERROR, E401, f"state '{state.name}' is unreachable: no input "
                           "sequence and no random values lead to it", where)
         elif checked.mode == "disabled" and state.name not in disabled.reachable_states:
-            yield Finding(INFO, "I401", f"state '{state.name}' is reachable only with the RNG "
+            yield Finding(INFO, I401, f"state '{state.name}' is reachable only with the RNG "
                           "enabled; a test with the RNG disabled never gets there", where,
                           build_witness(enabled, enabled.entries[state.name]))
 
@@ -132,7 +149,7 @@ def _dead(checked: Exploration, enabled: Exploration,
         if transition.index not in dead_checked:
             continue
         error = transition.index in dead_enabled
-        code, severity = ("E402", ERROR) if error else ("I402", INFO)
+        code, severity = (E402, ERROR) if error else (I402, INFO)
         tried = _tried_false(checked, transition)
         if transition.source not in checked.reachable_states:
             why = f"its state '{transition.source}' is unreachable"
@@ -153,12 +170,12 @@ def _traps(checked: Exploration, enabled: Exploration,
     for state in machine.states:
         name, where = state.name, _where(machine, state.location)
         if name in enabled.reachable_states and name not in enabled.leaving:
-            yield Finding(ERROR, "E403", f"state '{name}' is a trap: once entered, no "
+            yield Finding(ERROR, E403, f"state '{name}' is a trap: once entered, no "
                           "transition ever leaves it", where,
                           build_witness(enabled, enabled.entries[name]))
         elif (checked.mode == "disabled" and name in disabled.reachable_states
               and name not in disabled.leaving):
-            yield Finding(INFO, "I403", f"state '{name}' is a trap with the RNG disabled: no "
+            yield Finding(INFO, I403, f"state '{name}' is a trap with the RNG disabled: no "
                           "transition leaves it unless random values vary", where,
                           build_witness(disabled, disabled.entries[name]))
 
@@ -202,8 +219,8 @@ def _nondeterminism(checked: Exploration, enabled: Exploration) -> Iterator[Find
     extra = [] if checked.mode == "enabled" else [
         p for p in overlaps(enabled) if (p[0].index, p[1].index) not in seen]
     for code, severity, found, items, note in (
-            ("E404", ERROR, checked, pairs, _mode_note(checked)),
-            ("I404", INFO, enabled, extra, "(only with the RNG enabled)")):
+            (E404, ERROR, checked, pairs, _mode_note(checked)),
+            (I404, INFO, enabled, extra, "(only with the RNG enabled)")):
         for a, b, config, assignment in items:
             values = _values_text((*assignment.inputs, *assignment.randoms))
             yield Finding(severity, code, f"nondeterministic {note}: {a.label} [{a.guard_text}] "
@@ -226,7 +243,7 @@ def _sink_sets(checked: Exploration) -> Iterator[Finding]:
             continue
         first = min(component, key=order.__getitem__)
         names = ", ".join(sorted(component, key=order.__getitem__))
-        yield Finding(WARNING, "W405", f"states {{{names}}} form a sink set {_mode_note(checked)}: "
+        yield Finding(WARNING, W405, f"states {{{names}}} form a sink set {_mode_note(checked)}: "
                       f"once entered, {', '.join(repr(s) for s in lost)} can never be reached "
                       "again", _where(machine, machine.state(first).location),
                       build_witness(checked, checked.entries[first]))
@@ -256,7 +273,7 @@ def _may_stall(checked: Exploration) -> Iterator[Finding]:
         config = max(forever, key=lambda c: c.ticks)
         assignment = next(a for c, a in nodes[config].items() if c in forever)
         values = _values_text((*assignment.inputs, *assignment.randoms))
-        yield Finding(WARNING, "W406", f"the machine may stay in '{state}' forever "
+        yield Finding(WARNING, W406, f"the machine may stay in '{state}' forever "
                       f"{_mode_note(checked)}: while {values}, no transition leaves it",
                       _where(machine, machine.state(state).location),
                       build_witness(checked, config, assignment))
@@ -283,7 +300,7 @@ def _always_true(checked: Exploration) -> Iterator[Finding]:
             results = [a.results[position] for c in classes for a in table.assignments(c)
                        if a.fired is None or a.fired >= position]
             if results and all(results) and transition.guard != Const(True, transition.guard.span):
-                yield Finding(WARNING, "W407", f"the guard of {transition.label} "
+                yield Finding(WARNING, W407, f"the guard of {transition.label} "
                               f"[{transition.guard_text}] holds wherever it is evaluated "
                               f"{_mode_note(checked)}: it could be written 'true'",
                               _where(machine, transition.guard_location or transition.location))
@@ -294,21 +311,21 @@ def _declarations(machine: Machine) -> Iterator[Finding]:
     for transition in machine.transitions:
         for node in walk(transition.guard):
             if isinstance(node, After) and node.ms % machine.tick_ms:
-                yield Finding(WARNING, "W408", f"'after {node.ms}ms' in {transition.label} is not "
+                yield Finding(WARNING, W408, f"'after {node.ms}ms' in {transition.label} is not "
                               f"a multiple of the tick ({machine.tick_ms}ms): it holds from "
                               f"{ticks_until(node.ms, machine.tick_ms) * machine.tick_ms}ms",
                               _where(machine, transition.guard_location or transition.location))
     for item in machine.inputs:
         if item.name not in used_names:
-            yield Finding(WARNING, "W409", f"input '{item.name}' is never read by a guard",
+            yield Finding(WARNING, W409, f"input '{item.name}' is never read by a guard",
                           _where(machine, item.location))
     for source in machine.random_sources:
         if source.name not in used_names:
-            yield Finding(WARNING, "W410", f"random source '{source.name}' is never read by a "
+            yield Finding(WARNING, W410, f"random source '{source.name}' is never read by a "
                           "guard", _where(machine, source.location))
     used_values = {(o, v) for s in machine.states for o, v in s.outputs.items()}
     for output in machine.outputs:
         for value in output.values:
             if (output.name, value) not in used_values:
-                yield Finding(WARNING, "W411", f"output value {output.name}={value} is never "
+                yield Finding(WARNING, W411, f"output value {output.name}={value} is never "
                               "driven by any state", _where(machine, output.location))

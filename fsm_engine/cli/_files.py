@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..codes import E504
 from ..errors import Diagnostic, Location, ScriptError
 from ._console import Console
 
@@ -21,7 +22,7 @@ def write_file(path: Path, data: bytes) -> None:
     try:
         path.write_bytes(data)
     except OSError as exc:
-        raise ScriptError([Diagnostic("E504", f"cannot write {path}: {exc.strerror or exc}",
+        raise ScriptError([Diagnostic(E504, f"cannot write {path}: {exc.strerror or exc}",
                                       Location(str(path)),
                                       hint="check that the directory exists and is writable")]
                           ) from exc

@@ -14,6 +14,7 @@ from collections.abc import Iterator, Mapping
 from contextlib import ExitStack, contextmanager
 from typing import Any
 
+from ..codes import E503, E620
 from ..errors import Diagnostic, Location, ScriptError
 from ..interpreter import Snapshot
 from ..model import Machine
@@ -76,7 +77,7 @@ def _safe_outputs(machine: Machine, wired: bool, console: Console) -> Mapping[st
         return machine.safe_outputs
     if wired:
         raise ScriptError([Diagnostic(
-            "E620", f"machine {machine.name!r} declares no safe_outputs; refusing to drive "
+            E620, f"machine {machine.name!r} declares no safe_outputs; refusing to drive "
             "hardware without them", Location(machine.source),
             hint="add e.g. safe_outputs: {Left_motor: Stop, Right_motor: Stop}")])
     initial = machine.state(machine.initial).outputs
@@ -174,11 +175,11 @@ def check_options(args: argparse.Namespace) -> None:
     """Refuse real-time options without ``--realtime``."""
     if args.realtime:
         if args.resume_after < 1:
-            raise ScriptError([Diagnostic("E503", "--resume-after must be at least 1",
+            raise ScriptError([Diagnostic(E503, "--resume-after must be at least 1",
                                           Location("--resume-after"))])
         return
     for option in ("wiring", "input_deadline", "overrun_limit"):
         if getattr(args, option) is not None:
             name = "--" + option.replace("_", "-")
-            raise ScriptError([Diagnostic("E503", f"{name} needs --realtime", Location(name),
+            raise ScriptError([Diagnostic(E503, f"{name} needs --realtime", Location(name),
                                           hint=f"fsm-engine run --realtime {name} ...")])

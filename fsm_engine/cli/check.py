@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from ..analysis import Finding, Report, analyse
+from ..codes import E520
 from ..errors import Diagnostic, Location, ScriptError
 from ._console import EXIT_FOUND, EXIT_INVALID, EXIT_OK, Console
 from .validate import load_reporting
@@ -66,7 +67,7 @@ def _write_witnesses(report: Report, directory: Path) -> dict[int, str]:
     try:
         directory.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise ScriptError([Diagnostic("E520", f"cannot create witness directory: {exc.strerror}",
+        raise ScriptError([Diagnostic(E520, f"cannot create witness directory: {exc.strerror}",
                                       Location(str(directory)))]) from exc
     stem = re.sub(r"[^A-Za-z0-9_.-]", "_", report.machine.name)
     written: dict[int, str] = {}
@@ -77,7 +78,7 @@ def _write_witnesses(report: Report, directory: Path) -> dict[int, str]:
         try:
             path.write_text(finding.witness.csv_text(), encoding="utf-8")
         except OSError as exc:
-            raise ScriptError([Diagnostic("E520", f"cannot write witness: {exc.strerror}",
+            raise ScriptError([Diagnostic(E520, f"cannot write witness: {exc.strerror}",
                                           Location(str(path)))]) from exc
         written[position] = str(path)
     return written

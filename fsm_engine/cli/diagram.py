@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from ..codes import E503
 from ..errors import Diagnostic, Location, ScriptError
 from ..export.dot import render_dot
 from ..export.graph import from_machine
@@ -49,7 +50,7 @@ def handle(args: argparse.Namespace, console: Console) -> int:
     """Render the diagram to ``-o`` or stdout."""
     fmt = _format(args)
     if fmt == "png" and args.output is None:
-        raise ScriptError([Diagnostic("E503", "--format png writes binary data and needs -o OUT",
+        raise ScriptError([Diagnostic(E503, "--format png writes binary data and needs -o OUT",
                                       Location("--format"), hint="e.g. -o diagram.png")])
     graph = from_machine(load_machine(args.file))
     if fmt in TEXT_FORMATS:

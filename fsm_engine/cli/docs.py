@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from ..analysis import analyse
+from ..codes import E505
 from ..errors import Diagnostic, Location, ScriptError
 from ..export.page import GENERATED_MARK, MachinePage, build_page, render_index
 from ..export.render import render_with_dot, source_stamp, svg_stamp
@@ -64,7 +65,7 @@ def _pages(files: Sequence[str]) -> list[MachinePage]:
         slug = path.stem
         if slug in pages or slug == Path(INDEX).stem:
             raise ScriptError([Diagnostic(
-                "E505", f"two machines would share the page {slug}.md", Location(file),
+                E505, f"two machines would share the page {slug}.md", Location(file),
                 hint="give each machine file a different name")])
         machine = load_machine(file)
         pages[slug] = build_page(machine, slug, _display_path(path), findings_for(machine))

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from ..codes import E704, E705
 from ..errors import Diagnostic, Location, ScriptError
 from ..loader import load_machine
 from ..replay import replay
@@ -34,7 +35,7 @@ def handle(args: argparse.Namespace, console: Console) -> int:
     console.diagnostics(trace.warnings)
     path = args.file if args.file is not None else trace.header.get("machine_file")
     if not isinstance(path, str):
-        raise ScriptError([Diagnostic("E704", "the trace header names no machine file",
+        raise ScriptError([Diagnostic(E704, "the trace header names no machine file",
                                       Location(args.trace, 1), hint="give FILE")])
     machine = load_machine(path)
     result = replay(trace, machine)
@@ -42,7 +43,7 @@ def handle(args: argparse.Namespace, console: Console) -> int:
         message = (f"{path} is not the machine file the trace was recorded with "
                    "(SHA-256 differs)")
         if args.strict:
-            raise ScriptError([Diagnostic("E705", message, Location(path),
+            raise ScriptError([Diagnostic(E705, message, Location(path),
                                           hint="drop --strict to compare anyway")])
         console.err.write(f"fsm-engine: warning: {message}\n")
     if result.divergence is not None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from ..codes import E502
 from ..errors import Diagnostic, Location, ScriptError
 from ..interpreter import Interpreter
 from ..loader import load_machine
@@ -83,7 +84,7 @@ def parse_seconds(text: str, option: str) -> int:
     raise ScriptError(
         [
             Diagnostic(
-                "E502",
+                E502,
                 f"{option} {text!r} is not a number of seconds >= 0 in whole milliseconds",
                 Location(option),
                 hint="e.g. 12.5",

@@ -7,6 +7,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from ..codes import E609
 from ..errors import Diagnostic, Location, ScriptError
 from ..interpreter import Snapshot
 from ..loader import load_machine
@@ -95,7 +96,7 @@ def _output_kind(output: str) -> str:
     suffix = Path(output).suffix.lower()
     if suffix in (".svg", ".png"):
         return suffix[1:]
-    raise ScriptError([Diagnostic("E609", f"cannot tell the picture format of {output!r}",
+    raise ScriptError([Diagnostic(E609, f"cannot tell the picture format of {output!r}",
                                   Location("--output"), hint="end the name in .svg or .png")])
 
 

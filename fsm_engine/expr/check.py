@@ -19,6 +19,8 @@ from fsm_engine.expr.evaluate import same_value
 from fsm_engine.expr.parser import KEYWORDS, GuardProblem
 from fsm_engine.expr.render import value_text
 
+from ..codes import E302, E303, E304
+
 __all__ = ["Symbol", "check_guard"]
 
 
@@ -70,7 +72,7 @@ def _check_name(node: Name, symbols: Mapping[str, Symbol]) -> Iterable[GuardProb
         what = "a random source" if symbol.kind == "random" else "an enum input"
         example = value_text(symbol.values[0]) if symbol.values else "…"
         yield GuardProblem(
-            "E304",
+            E304,
             f"'{node.name}' is {what}, not true or false on its own",
             node.span.start,
             f"compare it, e.g. '{node.name} == {example}'",
@@ -92,7 +94,7 @@ def _check_compare(node: Compare, symbols: Mapping[str, Symbol]) -> Iterable[Gua
             else:
                 hint = "a bool input compares with true or false (its logical value)"
             yield GuardProblem(
-                "E304",
+                E304,
                 f"'{node.name}' is a bool input; it cannot equal {written}",
                 offset,
                 hint,
@@ -103,7 +105,7 @@ def _check_compare(node: Compare, symbols: Mapping[str, Symbol]) -> Iterable[Gua
     domain = [value_text(v) for v in symbol.values]
     what = "random source" if symbol.kind == "random" else "input"
     yield GuardProblem(
-        "E303",
+        E303,
         f"'{written}' is not a value of {what} '{node.name}' (values: {', '.join(domain)})",
         offset,
         did_you_mean(written, domain),
@@ -115,4 +117,4 @@ def _unknown(name: str, offset: int, symbols: Mapping[str, Symbol]) -> GuardProb
     lower = name.lower()
     if hint is None and lower in KEYWORDS:
         hint = f"keywords are lower-case: did you mean '{lower}'?"
-    return GuardProblem("E302", f"unknown name '{name}'", offset, hint)
+    return GuardProblem(E302, f"unknown name '{name}'", offset, hint)

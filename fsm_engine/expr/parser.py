@@ -38,6 +38,8 @@ from fsm_engine.expr.ast import (
     Span,
 )
 
+from ..codes import E301, E305, E306, E307
+
 __all__ = [
     "KEYWORDS",
     "MAX_GUARD_DEPTH",
@@ -90,7 +92,7 @@ class GuardProblem:
     """One problem in a guard's text.
 
     Attributes:
-        code: stable diagnostic code, e.g. ``"E301"``.
+        code: stable diagnostic code, e.g. ``E301`` (from :mod:`fsm_engine.codes`).
         message: what is wrong, e.g. ``"unexpected '='"``.
         offset: 0-based character offset in the guard text where the problem is.
         hint: how to fix it, e.g. ``"did you mean '=='?"``, if there is a likely fix.
@@ -153,7 +155,7 @@ def parse_guard(text: str) -> Guard:
     if len(text) > MAX_GUARD_LENGTH:
         raise GuardSyntaxError(
             GuardProblem(
-                "E305",
+                E305,
                 f"guard is too long ({len(text)} characters; at most {MAX_GUARD_LENGTH})",
                 MAX_GUARD_LENGTH,
                 "split the condition, e.g. into more transitions",
@@ -323,7 +325,7 @@ def _bad_token(text: str, i: int) -> _Token:
     if pair in ("&&", "||", "<>", "<=", ">="):
         meant = {"&&": "and", "||": "or", "<>": "!="}.get(pair)
         pair_hint = f"did you mean '{meant}'?" if meant else _CHAR_HINTS["<"]
-        problem = GuardProblem("E301", f"unexpected '{pair}'", i, pair_hint)
+        problem = GuardProblem(E301, f"unexpected '{pair}'", i, pair_hint)
         return _Token("bad", pair, i, i + 2, problem)
     hint: str | None
     hints = {"=": "'=='", "!": "'not'", "&": "'and'", "|": "'or'"}
@@ -335,7 +337,7 @@ def _bad_token(text: str, i: int) -> _Token:
         if char == "-":
             hint = "write a negative number without a space, e.g. -1"
         message = f"unexpected character {_show_char(char)}"
-    return _Token("bad", char, i, i + 1, GuardProblem("E301", message, i, hint))
+    return _Token("bad", char, i, i + 1, GuardProblem(E301, message, i, hint))
 
 
 @dataclass(frozen=True, slots=True)
@@ -394,36 +396,36 @@ class _Parser:
             if variant in ("not", "after"):
                 # 'NOT a' only fails at 'a', but the slip is the capitalised keyword before it.
                 return self.fail(
-                    "E301",
+                    E301,
                     f"'{previous.text}' is not a keyword",
                     previous.start,
                     f"keywords are lower-case: did you mean '{variant}'?",
                 )
         if token.kind == "end":
-            return self.fail("E301", "unexpected end of guard", token.start, expected)
+            return self.fail(E301, "unexpected end of guard", token.start, expected)
         message = f"unexpected {_show_text(token.text)}"
         variant = _keyword_variant(token)
         if variant is not None:
             return self.fail(
-                "E301", message, token.start, f"keywords are lower-case: did you mean '{variant}'?"
+                E301, message, token.start, f"keywords are lower-case: did you mean '{variant}'?"
             )
         if token.kind == "(" and previous is not None and previous.kind == "word":
-            return self.fail("E301", message, token.start, "guards cannot call anything")
+            return self.fail(E301, message, token.start, "guards cannot call anything")
         if token.kind == "word" and token.text == "is":
-            return self.fail("E301", message, token.start, "did you mean '==' or '!='?")
+            return self.fail(E301, message, token.start, "did you mean '==' or '!='?")
         if token.kind == "number" and isinstance(_read_duration(token.text), int):
-            return self.fail("E301", message, token.start, f"did you mean 'after {token.text}'?")
-        return self.fail("E301", message, token.start, expected)
+            return self.fail(E301, message, token.start, f"did you mean 'after {token.text}'?")
+        return self.fail(E301, message, token.start, expected)
 
     # -- grammar --------------------------------------------------------------------------
 
     def parse(self) -> Guard:
         if self.peek().kind == "end":
-            raise self.fail("E301", "guard is empty", 0, "write a condition, e.g. 'true'")
+            raise self.fail(E301, "guard is empty", 0, "write a condition, e.g. 'true'")
         parsed = self.or_expr(0)
         token = self.peek()
         if token.kind == ")":
-            raise self.fail("E301", "unmatched ')'", token.start, "remove it, or add a '(' before")
+            raise self.fail(E301, "unmatched ')'", token.start, "remove it, or add a '(' before")
         if token.kind != "end":
             raise self.unexpected(token, "expected 'and', 'or' or the end of the guard")
         return parsed.node
@@ -431,7 +433,7 @@ class _Parser:
     def check_depth(self, depth: int, offset: int) -> None:
         if depth > MAX_GUARD_DEPTH:
             raise self.fail(
-                "E306",
+                E306,
                 f"guard is nested too deeply (more than {MAX_GUARD_DEPTH} levels)",
                 offset,
                 "simplify it, or split it over several transitions",
@@ -482,7 +484,7 @@ class _Parser:
             close = self.peek()
             if close.kind == "end" and close.problem is None:
                 raise self.fail(
-                    "E301",
+                    E301,
                     "missing ')'",
                     close.start,
                     f"the '(' at col {token.start + 1} is never closed",
@@ -509,7 +511,7 @@ class _Parser:
             )
         if token.kind in ("==", "!="):
             raise self.fail(
-                "E301",
+                E301,
                 f"unexpected '{token.text}'",
                 token.start,
                 f"write an input or random source name before '{token.text}'",
@@ -534,7 +536,7 @@ class _Parser:
         result = _read_duration(lexeme)
         if isinstance(result, tuple):
             message, hint = result
-            raise self.fail("E307", message, token.start, hint)
+            raise self.fail(E307, message, token.start, hint)
         node = After(result, Span(after.start, end))
         return _Parsed(node, after.start, end, 0)
 
@@ -551,7 +553,7 @@ class _Parser:
             value = token.text
         elif token.kind == "number":
             raise self.fail(
-                "E301",
+                E301,
                 f"unexpected {_show_text(token.text)}",
                 token.start,
                 "a value is true, false, a whole number or a name",

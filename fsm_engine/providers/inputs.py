@@ -14,6 +14,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from decimal import Decimal, InvalidOperation
 from types import MappingProxyType
 
+from ..codes import E510, E511, E512, E513, E514, E515, E516, E517, E518
 from ..errors import Diagnostic, Location, ScriptError, did_you_mean
 from ..model import Input, Machine, RawValue
 
@@ -89,13 +90,13 @@ class ScriptedInputs:
                 data = handle.read(MAX_SCRIPT_BYTES + 1)
         except OSError as exc:
             raise ScriptError(
-                [Diagnostic("E510", f"cannot read input script: {exc.strerror}", Location(name))]
+                [Diagnostic(E510, f"cannot read input script: {exc.strerror}", Location(name))]
             ) from exc
         if len(data) > MAX_SCRIPT_BYTES:
             raise ScriptError(
                 [
                     Diagnostic(
-                        "E510",
+                        E510,
                         f"input script is larger than {MAX_SCRIPT_BYTES} bytes",
                         Location(name),
                     )
@@ -109,7 +110,7 @@ class ScriptedInputs:
             raise ScriptError(
                 [
                     Diagnostic(
-                        "E511",
+                        E511,
                         "input script is not UTF-8 text",
                         Location(name, line, col),
                         hint="save the file as UTF-8",
@@ -175,14 +176,14 @@ class _CsvScript:
         try:
             records = list(csv.reader(io.StringIO(text, newline=""), strict=True))
         except csv.Error as exc:
-            self.problem("E512", f"not a CSV file: {exc}", 1, 1)
+            self.problem(E512, f"not a CSV file: {exc}", 1, 1)
             return []
         numbered = [
             (n, rec) for n, rec in enumerate(records, start=1) if any(c.strip() for c in rec)
         ]
         if not numbered:
             self.problem(
-                "E512", "input script is empty", 1, 1, hint="start with a header: t,<input>,..."
+                E512, "input script is empty", 1, 1, hint="start with a header: t,<input>,..."
             )
             return []
         header_line, header = numbered[0]
@@ -201,7 +202,7 @@ class _CsvScript:
         cols = _cell_columns(header)
         if not names or names[0] != "t":
             self.problem(
-                "E513",
+                E513,
                 f"the first column must be 't' (time in seconds), not {names[0]!r}",
                 line,
                 1,
@@ -213,7 +214,7 @@ class _CsvScript:
             if name not in self.inputs:
                 hint = did_you_mean(name, self.inputs)
                 self.problem(
-                    "E514",
+                    E514,
                     f"unknown input column {name!r}",
                     line,
                     col,
@@ -222,7 +223,7 @@ class _CsvScript:
                 ok = False
         duplicates = {n for n in names if names.count(n) > 1}
         for name in sorted(duplicates):
-            self.problem("E514", f"column {name!r} appears twice", line, cols[names.index(name)])
+            self.problem(E514, f"column {name!r} appears twice", line, cols[names.index(name)])
             ok = False
         return names if ok else None
 
@@ -232,13 +233,13 @@ class _CsvScript:
         cols = _cell_columns(record)
         if len(record) != len(columns):
             self.problem(
-                "E515", f"row has {len(record)} cells, the header has {len(columns)}", line, 1
+                E515, f"row has {len(record)} cells, the header has {len(columns)}", line, 1
             )
             return None
         time_ms = seconds_to_ms(record[0])
         if time_ms is None:
             self.problem(
-                "E516",
+                E516,
                 f"time {record[0].strip()!r} is not a number of seconds >= 0 in whole milliseconds",
                 line,
                 1,
@@ -247,7 +248,7 @@ class _CsvScript:
             return None
         if previous_ms is not None and time_ms <= previous_ms:
             self.problem(
-                "E517",
+                E517,
                 f"time {record[0].strip()} s is not after the previous row's "
                 f"{Decimal(previous_ms) / 1000} s",
                 line,
@@ -263,7 +264,7 @@ class _CsvScript:
             if raw is None:
                 domain = ", ".join(str(r) for r in self.inputs[name].raw_values)
                 self.problem(
-                    "E518",
+                    E518,
                     f"{cell.strip()!r} is not a raw value of {name}",
                     line,
                     col,

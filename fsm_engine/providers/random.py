@@ -5,6 +5,7 @@ from __future__ import annotations
 import random
 from collections.abc import Sequence
 
+from ..codes import E501
 from ..errors import Diagnostic, Location, ScriptError
 from ..model import RandomSource, RawValue
 
@@ -106,7 +107,7 @@ def random_from_spec(spec: str, *, source: str = "--rng") -> RandomSpecProvider:
     raise ScriptError(
         [
             Diagnostic(
-                "E501",
+                E501,
                 f"cannot read random provider {spec!r}",
                 Location(source),
                 hint="use disabled, fixed:V, sequence:a,b,... or seed:N",

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..codes import E601
 from ..errors import Diagnostic, Location, MachineError, ScriptError
 from ..loader import schema_diagnostics
 from ..schema import schema_validator
@@ -38,7 +39,7 @@ def read_bytes(path: str | Path, what: str) -> bytes:
     try:
         return Path(path).read_bytes()
     except OSError as exc:
-        raise ScriptError([Diagnostic("E601", f"cannot read the {what} file: {exc.strerror}",
+        raise ScriptError([Diagnostic(E601, f"cannot read the {what} file: {exc.strerror}",
                                       Location(str(path)))]) from exc
 
 

@@ -12,6 +12,7 @@ import math
 import os
 from pathlib import Path
 
+from ..codes import E603, E612
 from ..errors import Diagnostic, Location, ScriptError, did_you_mean
 from ..yamlread import YamlDocument
 from ._files import problem, read_bytes, read_checked
@@ -43,7 +44,7 @@ def load_arena(name_or_path: str | os.PathLike[str]) -> Arena:
         data = _SHIPPED.joinpath(f"{text}.yaml").read_bytes()
         return _build(read_checked(data, f"arena {text}", "arena"))
     if not Path(text).exists() and os.sep not in text and not text.endswith((".yaml", ".yml")):
-        raise ScriptError([Diagnostic("E602", f"no shipped arena called {text!r}",
+        raise ScriptError([Diagnostic(E612, f"no shipped arena called {text!r}",
                                       Location("--arena"),
                                       hint=did_you_mean(text, shipped_arenas())
                                       or f"shipped: {', '.join(shipped_arenas())}; "
@@ -83,7 +84,7 @@ def _build(doc: YamlDocument) -> Arena:
         source=doc.source,
     )
     if clearance(arena, 0.0, arena.start.x, arena.start.y) < 0:
-        raise ScriptError([problem(doc, "E603", "the start point is inside an obstacle or "
+        raise ScriptError([problem(doc, E603, "the start point is inside an obstacle or "
                                    "outside the walls", ("start",),
                                    hint="move start to free floor")])
     return arena

@@ -16,6 +16,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
+from ..codes import E604, E605, E606, E607, E608
 from ..errors import Diagnostic, Location, ScriptError, did_you_mean
 from ..model import Machine, RawValue
 from ..yamlread import YamlDocument
@@ -84,7 +85,7 @@ def robot_for(machine: Machine) -> Robot:
         f"{machine.name}.yaml")
     if not resource.is_file():
         raise ScriptError([Diagnostic(
-            "E604", f"no simulated robot is shipped for machine {machine.name!r}",
+            E604, f"no simulated robot is shipped for machine {machine.name!r}",
             Location(machine.source),
             hint="write a robot file that binds its outputs to wheels and its obstacle input "
             "to a sensor, and pass it with --robot (see docs/simulation.md)")])
@@ -120,7 +121,7 @@ def _wheel_problems(robot: Robot, wheel: WheelBinding, machine: Machine) -> list
     where = _where(wheel.location, robot.source)
     names = [o.name for o in machine.outputs]
     if wheel.output not in names:
-        return [Diagnostic("E605", f"machine {machine.name!r} has no output {wheel.output!r}",
+        return [Diagnostic(E605, f"machine {machine.name!r} has no output {wheel.output!r}",
                            where, hint=did_you_mean(wheel.output, names)
                            or f"outputs: {', '.join(names) or 'none'}")]
     values = machine.output(wheel.output).values
@@ -128,10 +129,10 @@ def _wheel_problems(robot: Robot, wheel: WheelBinding, machine: Machine) -> list
     extra = [v for v in wheel.speeds if v not in values]
     found = []
     if missing:
-        found.append(Diagnostic("E606", f"no speed for {wheel.output} = {', '.join(missing)}",
+        found.append(Diagnostic(E606, f"no speed for {wheel.output} = {', '.join(missing)}",
                                 where, hint="give every output value a speed in m/s"))
     if extra:
-        found.append(Diagnostic("E606", f"{wheel.output} has no value {', '.join(extra)}", where,
+        found.append(Diagnostic(E606, f"{wheel.output} has no value {', '.join(extra)}", where,
                                 hint=f"values: {', '.join(values)}"))
     return found
 
@@ -140,7 +141,7 @@ def _sensor_problems(robot: Robot, sensor: SensorBinding, machine: Machine) -> l
     where = _where(sensor.location, robot.source)
     names = [i.name for i in machine.inputs]
     if sensor.input not in names:
-        return [Diagnostic("E607", f"machine {machine.name!r} has no input {sensor.input!r}",
+        return [Diagnostic(E607, f"machine {machine.name!r} has no input {sensor.input!r}",
                            where, hint=did_you_mean(sensor.input, names)
                            or f"inputs: {', '.join(names) or 'none'}")]
     domain = machine.input(sensor.input).raw_values
@@ -149,7 +150,7 @@ def _sensor_problems(robot: Robot, sensor: SensorBinding, machine: Machine) -> l
         raw = getattr(sensor, key)
         if not any(raw == r and type(raw) is type(r) for r in domain):
             found.append(Diagnostic(
-                "E608", f"{key}: {raw!r} is not a raw value of {sensor.input}", where,
+                E608, f"{key}: {raw!r} is not a raw value of {sensor.input}", where,
                 hint=f"raw values: {', '.join(repr(r) for r in domain)}"))
     return found
 
