@@ -135,7 +135,8 @@ def test_every_code_is_registered_once_under_its_own_name() -> None:
     for code, info in codes.REGISTRY.items():
         assert getattr(codes, code) == code == info.code
         assert info.severity.value[0].upper() == code[0]
-        assert info.summary and info.anchor == f"errors.md#{code.lower()}"
+        assert info.summary
+        assert info.anchor == f"errors.md#{code.lower()}"
 
 
 def test_registering_a_code_twice_is_refused() -> None:

@@ -143,12 +143,12 @@ def test_a_pwm_motor_runs_at_its_speed_and_a_digital_output_switches(
     ("format: 1\ninputs: {Obstacle_detectr: {pin: 17}}\noutputs: {}\n", ":2:10",
      "did you mean 'Obstacle_detector'?"),
     ("format: 1\ninputs: {Obstacle_detector: {pin: 17, pullup: true}}\noutputs: {}\n", ":2:39:",
-     "unknown key 'pullup'"),
+     "unknown property 'pullup' in inputs.Obstacle_detector (did you mean 'pull_up'?)"),
     ("format: 1\ninputs: {Obstacle_detector: {pin: 5}}\noutputs:\n"
      "  Left_motor: {motor: {forward: 5, backward: 6}, actions: {Forward: forward, "
      "Reverse: backward, Stop: stop}}\n"
      "  Right_motor: {motor: {forward: 7, backward: 8}, actions: {Forward: forward, "
-     "Reverse: backward, Stop: halt}}\n", ":5:", "'halt' is not one of"),
+     "Reverse: backward, Stop: halt}}\n", ":5:", "Stop is 'halt'; expected 'forward'"),
     ("format: 1\ninputs: {Obstacle_detector: {pin: 5}}\noutputs:\n"
      "  Left_motor: {motor: {forward: 5, backward: 6}, actions: {Forward: forward, "
      "Reverse: backward, Stop: stop}}\n"
