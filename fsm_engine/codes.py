@@ -121,6 +121,7 @@ W408 = _code("W408", "an 'after' duration is not a multiple of the tick")
 W409 = _code("W409", "an input is never read by a guard")
 W410 = _code("W410", "a random source is never read by a guard")
 W411 = _code("W411", "an output value is never set by any state")
+W412 = _code("W412", "an enum input value that no raw reading of its encoding gives")
 
 # -- E5xx: runs, command-line options, input scripts, output files ----------------------------
 E501 = _code("E501", "a --rng random provider cannot be read")
