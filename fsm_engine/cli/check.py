@@ -15,15 +15,10 @@ from pathlib import Path
 from typing import Any
 
 from ..analysis import Finding, Report, analyse
-<<<<<<< HEAD
 from ..codes import E520
-from ..errors import Diagnostic, Location, ScriptError
-from ._console import EXIT_FOUND, EXIT_INVALID, EXIT_OK, Console
-=======
 from ..errors import Diagnostic, FsmError, Location, ScriptError
 from ..model import Machine
 from ._console import EXIT_FOUND, EXIT_INTERNAL, EXIT_INVALID, EXIT_OK, Console
->>>>>>> main
 from .validate import load_reporting
 
 
