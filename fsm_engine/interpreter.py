@@ -130,6 +130,8 @@ class Interpreter:
         self._read_held = getattr(self._inputs, "read_held", None)
         self._rng_draw = as_random_provider(rng).draw
         self._tick_draw: Callable[[RandomSource], RawValue] = self._rng_draw
+        # Bound once: the compiled rules receive it every tick.
+        self._draw: Callable[[int], RawValue] = self._draw_source
         self.clock: Clock = as_clock(clock)
         compiled = self._compiled = compile_machine(machine)
         self._rules = compiled.rules
@@ -219,8 +221,23 @@ class Interpreter:
                 interpreter is left at the previous tick.
         """
         tick = self._tick + 1
-        if tick < self._next_read:  # the provider said its last answer still holds
-            return self._finish(tick, None, self._values, self._next_read)
+        if tick < self._next_read:
+            # The provider said its last answer still holds: the fast path, written out here
+            # rather than shared with _finish because it runs on nearly every tick.
+            self._pending = None
+            rule = self._rules[self._state]
+            position = (None if rule is None
+                        else rule((tick - self._entry) * self._period, self._values, self._draw))
+            self._tick = tick
+            pending = self._pending
+            self._draws = _EMPTY if pending is None else pending
+            if position is None:
+                self._fired = None
+                return None
+            self._state = self._targets[position]
+            self._entry = tick
+            fired = self._fired = self._transitions[position]
+            return fired
         time_ms = tick * self._period
         try:
             if self._read_held is None:
@@ -296,7 +313,7 @@ class Interpreter:
         fired = self._fired = self._transitions[position]
         return fired
 
-    def _draw(self, j: int) -> RawValue:
+    def _draw_source(self, j: int) -> RawValue:
         """Random source ``j`` for the tick being computed, drawn at most once (S10, S11)."""
         source = self._sources[j]
         pending = self._pending

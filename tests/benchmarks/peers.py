@@ -14,7 +14,8 @@ from typing import Any
 from fsm_engine.model import Machine
 from fsm_engine.providers import ScriptedInputs, SeededRandom
 
-Runner = Callable[[Machine, int], tuple[float, str, int]]
+Runner = Callable[[Machine, int], tuple[float, float, str, int]]
+"""CPU ns per tick, wall ns per tick, the final state, transitions taken."""
 Scenario = Callable[[int], ScriptedInputs]
 
 PEERS = {"transitions": "transitions", "python-statemachine": "statemachine", "sismic": "sismic"}
@@ -80,11 +81,11 @@ class _Conditions:
         return self.world.rnd() == 0
 
 
-def _measure(step: Callable[[], object], ticks: int) -> float:
-    start = time.perf_counter_ns()
+def _measure(step: Callable[[], object], ticks: int) -> tuple[float, float]:
+    cpu, start = time.thread_time_ns(), time.perf_counter_ns()
     for _ in range(ticks):
         step()
-    return (time.perf_counter_ns() - start) / ticks
+    return (time.thread_time_ns() - cpu) / ticks, (time.perf_counter_ns() - start) / ticks
 
 
 def _transitions_runner(scenario: Scenario, seed: int) -> Runner:
@@ -121,7 +122,7 @@ def _transitions_runner(scenario: Scenario, seed: int) -> Runner:
             world.advance()
             model.tick()  # type: ignore[attr-defined]
 
-        return _measure(step, ticks), model.state, world.transitions  # type: ignore[attr-defined]
+        return (*_measure(step, ticks), model.state, world.transitions)  # type: ignore[attr-defined]
 
     return run
 
@@ -160,8 +161,7 @@ def _statemachine_runner(scenario: Scenario, seed: int) -> Runner:
             world.advance()
             robot.tick()
 
-        elapsed = _measure(step, ticks)
-        return elapsed, robot.current_state.id, world.transitions
+        return (*_measure(step, ticks), robot.current_state.id, world.transitions)
 
     return run
 
@@ -216,9 +216,9 @@ def _sismic_runner(scenario: Scenario, seed: int) -> Runner:
             if macro is not None and macro.transitions:
                 transitions += 1
 
-        elapsed = _measure(step, ticks)
+        cpu, wall = _measure(step, ticks)
         leaf = next(s for s in interpreter.configuration if s != "root")
-        return elapsed, leaf, transitions
+        return cpu, wall, leaf, transitions
 
     return run
 
