@@ -42,6 +42,8 @@ nav:
   - Python API: api.md
   - Diagnostic codes: errors.md
   - Testing your machines: testing.md
+  - Editors: editors.md
+  - Hooks and CI: hooks.md
   - Simulation: simulation.md
   - On the robot: robot.md
   - Machines:

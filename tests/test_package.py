@@ -145,3 +145,23 @@ def test_the_sdist_holds_every_tracked_file(sdist: Path) -> None:
     assert "LICENSE" in members
     assert [name for name in tracked if name not in members] == []
     assert not any(name.startswith("tests/js/node_modules/") for name in members)
+
+
+def test_init_from_the_wheel_writes_a_repository_that_validates(
+    unpacked_wheel: Path, tmp_path: Path
+) -> None:
+    """What a wheel user gets: the example machine, the schema and the hooks' configuration."""
+    assert (unpacked_wheel / "fsm_engine/_data/.pre-commit-hooks.yaml").is_file()
+    environment = {**os.environ, "PYTHONPATH": str(unpacked_wheel)}
+    made = subprocess.run([sys.executable, "-m", "fsm_engine", "init", "demo", "--no-git"],
+                          capture_output=True, text=True, check=False, cwd=tmp_path,
+                          env=environment)
+    assert made.returncode == 0, made.stderr
+    demo = tmp_path / "demo"
+    for name in ("machines/obstacle_avoider.yaml", "schemas/machine.schema.json",
+                 ".pre-commit-config.yaml", ".vscode/settings.json"):
+        assert (demo / name).is_file(), name
+    checked = subprocess.run(
+        [sys.executable, "-m", "fsm_engine", "validate", "machines/obstacle_avoider.yaml"],
+        capture_output=True, text=True, check=False, cwd=demo, env=environment)
+    assert checked.returncode == 0, checked.stderr

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from typing import TextIO
 
 from ..errors import Diagnostic
+from ._github import github_annotation
 
 EXIT_OK = 0
 EXIT_FOUND = 1
@@ -18,16 +19,28 @@ EXIT_INTERNAL = 4
 
 @dataclass
 class Console:
-    """The two streams a command writes to."""
+    """The two streams a command writes to, and how diagnostics are written.
+
+    Attributes:
+        github: write diagnostics as GitHub Actions annotations on ``out`` (``--format
+            github``) instead of ``file:line:col`` lines on ``err``.
+    """
 
     out: TextIO
     err: TextIO
+    github: bool = False
 
     def error(self, message: str) -> None:
         """``fsm-engine: error: message`` on stderr."""
         self.err.write(f"fsm-engine: error: {message}\n")
 
     def diagnostics(self, diagnostics: Iterable[Diagnostic]) -> None:
-        """One ``file:line:col: CODE message (hint)`` line per diagnostic on stderr."""
+        """One ``file:line:col: CODE message (hint)`` line per diagnostic on stderr; with
+        :attr:`github`, one ``::error file=…,line=…,col=…::`` line each on stdout."""
         for diagnostic in diagnostics:
-            self.err.write(f"{diagnostic}\n")
+            if self.github:
+                message = diagnostic.message + (f" ({diagnostic.hint})" if diagnostic.hint else "")
+                self.out.write(github_annotation(diagnostic.severity, diagnostic.location,
+                                                 diagnostic.code, message) + "\n")
+            else:
+                self.err.write(f"{diagnostic}\n")

@@ -19,6 +19,7 @@ from ..codes import E520
 from ..errors import Diagnostic, FsmError, Location, ScriptError
 from ..model import Machine
 from ._console import EXIT_FOUND, EXIT_INTERNAL, EXIT_INVALID, EXIT_OK, Console
+from ._github import github_annotation
 from .validate import load_reporting
 
 
@@ -34,8 +35,9 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--rng", choices=("enabled", "disabled"), default="enabled",
                         help="enabled (default): every random value is possible; disabled: each "
                         "random source takes its disabled value")
-    parser.add_argument("--format", choices=("text", "json"), default="text",
-                        help="text (default) or json")
+    parser.add_argument("--format", choices=("text", "json", "github"), default="text",
+                        help="text (default), json, or github: each finding as a GitHub "
+                        "Actions ::error/::warning/::notice annotation")
     parser.add_argument("--witness-dir", metavar="DIR",
                         help="write each witness input script to DIR")
     parser.set_defaults(handler=handle)
@@ -43,6 +45,7 @@ def register(subparsers: Any) -> None:
 
 def handle(args: argparse.Namespace, console: Console) -> int:
     """Check every file given; report all of them, not only the first bad one."""
+    console.github = args.format == "github"
     status = EXIT_OK
     documents: list[dict[str, Any]] = []
     for path in args.files:
@@ -79,6 +82,8 @@ def _check_one(machine: Machine, args: argparse.Namespace, console: Console,
             if key in paths:
                 finding_json["witness"]["file"] = paths[key]
         documents.append(document)
+    elif args.format == "github":
+        _print_github(report, paths, console)
     else:
         _print_text(report, paths, console)
     return report.has_errors
@@ -132,6 +137,17 @@ def _print_finding(finding: Finding, source: str, path: str | None, console: Con
     if path is None:
         for line in witness.csv_text().splitlines():
             out.write(f"      {line}\n")
+
+
+def _print_github(report: Report, paths: dict[int, str], console: Console) -> None:
+    source = report.machine.source
+    for position, finding in enumerate(report.findings):
+        message = finding.message
+        if finding.witness is not None and position in paths:  # a command the reader can run
+            message += f"; witness: {finding.witness.command(source, paths[position])}"
+        console.out.write(github_annotation(finding.severity, finding.location, finding.code,
+                                            message) + "\n")
+    console.out.write(f"{source}: {len(report.findings)} findings\n")
 
 
 def _yes(flag: bool) -> str:

@@ -19,6 +19,7 @@ from typing import Any
 
 import yaml
 
+from ..codes import E504, E506
 from ..errors import Diagnostic, Location, ScriptError
 from ..schema import shipped_file
 from ._console import EXIT_OK, Console
@@ -81,7 +82,7 @@ def _refuse_existing(root: Path) -> None:
     existing = [relative for relative in FILES if (root / relative).exists()]
     if existing:
         raise ScriptError([
-            Diagnostic("E506", "the file exists; init never overwrites a file",
+            Diagnostic(E506, "the file exists; init never overwrites a file",
                        Location(str(root / relative)),
                        hint="move it away, or run init in an empty directory")
             for relative in existing])
@@ -119,7 +120,7 @@ def handle(args: argparse.Namespace, console: Console) -> int:
         try:
             target.parent.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
-            raise ScriptError([Diagnostic("E504", f"cannot create {target.parent}: "
+            raise ScriptError([Diagnostic(E504, f"cannot create {target.parent}: "
                                           f"{exc.strerror or exc}", Location(str(target.parent)),
                                           hint="check that the directory is writable")]) from exc
         write_file(target, contents())

@@ -20,6 +20,9 @@ def register(subparsers: Any) -> None:
         "problem as file:line:col: CODE message and exit 2.",
     )
     parser.add_argument("files", nargs="+", metavar="FILE", help="machine YAML files")
+    parser.add_argument("--format", choices=("text", "github"), default="text",
+                        help="text (default), or github: each problem as a GitHub Actions "
+                        "::error file=...,line=...,col=...:: annotation on stdout")
     parser.set_defaults(handler=handle)
 
 
@@ -35,6 +38,7 @@ def load_reporting(path: str, console: Console) -> Machine | None:
 
 def handle(args: argparse.Namespace, console: Console) -> int:
     """Validate every file given; report all of them, not only the first bad one."""
+    console.github = args.format == "github"
     status = EXIT_OK
     for path in args.files:
         machine = load_reporting(path, console)
