@@ -78,7 +78,7 @@ def test_sensor_low_drives_the_motors_through_the_spec_sequence(robot: Machine,
             sensor.drive_high()
 
     runner = RealtimeRunner(robot, inputs=inputs, outputs=[outputs], clock=StepTime(),
-                            threaded_inputs=False, on_tick=on_tick)
+                            threaded_providers=False, on_tick=on_tick)
     runner.run(55)
     states = {tick: (state, pins) for tick, state, pins in seen}
     assert states[29] == ("Start", (STOP, STOP))
@@ -106,7 +106,7 @@ def test_a_failing_sensor_stops_the_motors_within_one_tick(robot: Machine,
             inputs.close()  # the sensor goes away: reading its pin now raises
 
     runner = RealtimeRunner(robot, inputs=inputs, outputs=[outputs], clock=StepTime(),
-                            threaded_inputs=False, on_tick=on_tick)
+                            threaded_providers=False, on_tick=on_tick)
     report = runner.run(100)
     assert pins_at[33] == (FWD, FWD)
     assert pins_at[34] == (STOP, STOP)

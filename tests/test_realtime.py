@@ -61,7 +61,7 @@ def make(robot: Machine, inputs: InputsLike = None, clock: FakeTime | None = Non
          **options: object) -> tuple[RealtimeRunner, FakeTime, Actuator, list[TickRecord]]:
     clock = clock or FakeTime()
     actuator, records = Actuator(), []
-    options.setdefault("threaded_inputs", False)
+    options.setdefault("threaded_providers", False)
     runner = RealtimeRunner(robot, inputs=inputs, outputs=[actuator], clock=clock,
                             on_tick=records.append, **options)  # type: ignore[arg-type]
     return runner, clock, actuator, records
@@ -75,7 +75,7 @@ def test_ticks_wake_on_absolute_deadlines_even_when_each_tick_takes_time(robot: 
         return {}
 
     wakes: list[int] = []
-    runner = RealtimeRunner(robot, inputs=slow_read, clock=clock, threaded_inputs=False,
+    runner = RealtimeRunner(robot, inputs=slow_read, clock=clock, threaded_providers=False,
                             on_tick=lambda r: wakes.append(clock.now))
     start = clock.now
     report = runner.run(50)
@@ -96,7 +96,7 @@ def test_a_late_tick_runs_at_once_and_later_ticks_stay_on_the_grid(robot: Machin
             clock.now += 250 * MS  # tick 3 stalls for 2.5 ticks
         return {}
 
-    runner = RealtimeRunner(robot, inputs=read, clock=clock, threaded_inputs=False,
+    runner = RealtimeRunner(robot, inputs=read, clock=clock, threaded_providers=False,
                             overrun_limit_ms=1000, on_tick=lambda r: lateness.update(
                                 {r.tick: r.late_ms}))
     report = runner.run(8)
@@ -163,7 +163,7 @@ def test_a_bad_random_draw_is_a_fault(robot: Machine) -> None:
 
     clock = FakeTime()
     runner = RealtimeRunner(robot, inputs=lambda t: {"Obstacle_detector": 0 if t > 3000 else 1},
-                            rng=rng, clock=clock, threaded_inputs=False)
+                            rng=rng, clock=clock, threaded_providers=False)
     report = runner.run(100)
     assert report.faults[0].kind is FaultKind.RANDOM_ERROR
 
@@ -208,7 +208,7 @@ def test_an_actuator_that_raises_stops_the_run(robot: Machine) -> None:
             raise OSError("driver board gone")
 
     runner = RealtimeRunner(robot, outputs=[broken], clock=FakeTime(),
-                            threaded_inputs=False)
+                            threaded_providers=False)
     report = runner.run(100)
     assert report.reason == "fault"
     assert report.faults[0].kind is FaultKind.OUTPUT_ERROR
@@ -233,7 +233,7 @@ def test_a_read_that_hangs_past_the_deadline_is_a_fault_within_that_tick(robot: 
             release.wait(5)
         return {}
 
-    runner, _, actuator, records = make(robot, read, threaded_inputs=True, input_deadline_ms=20,
+    runner, _, actuator, records = make(robot, read, threaded_providers=True, input_deadline_ms=20,
                                         policy="hold-safe", resume_after=2)
 
     def on_tick(record: TickRecord) -> None:
@@ -307,7 +307,7 @@ def test_a_provider_returning_no_mapping_is_a_fault_on_the_worker_thread_too(
         robot: Machine) -> None:
     """A read that forgets to return (``None``) must not pass for "no change"."""
     for threaded in (False, True):
-        runner, _, actuator, _ = make(robot, lambda t: None, threaded_inputs=threaded)
+        runner, _, actuator, _ = make(robot, lambda t: None, threaded_providers=threaded)
         report = runner.run(5)
         assert report.reason == "fault"
         assert [(f.tick, f.kind) for f in report.faults] == [(1, FaultKind.INPUT_DOMAIN)]
@@ -322,7 +322,7 @@ def test_an_actuator_failing_in_a_tick_counts_that_tick_and_always_stops(
             raise OSError("driver board gone")
 
     runner = RealtimeRunner(robot, outputs=[broken], clock=FakeTime(),
-                            threaded_inputs=False, policy=policy)
+                            threaded_providers=False, policy=policy)
     report = runner.run(100)
     assert report.reason == "fault"
     assert (report.ticks, report.steps) == (30, 30)  # tick 30 stepped, then its write failed
@@ -339,7 +339,7 @@ def test_every_actuator_gets_the_safe_outputs_even_if_one_refuses_them(robot: Ma
 
     after = Actuator()
     runner = RealtimeRunner(robot, outputs=[refuses_safe, after], clock=FakeTime(),
-                            threaded_inputs=False)
+                            threaded_providers=False)
     report = runner.run(32)
     assert report.reason == "done"
     assert after.written[-2:] == [FORWARD, SAFE]
@@ -368,3 +368,62 @@ def test_until_ms_ends_the_run_at_the_last_tick_due_by_then(robot: Machine) -> N
     assert report.ticks == 3
     assert [r.tick for r in records] == [0, 1, 2, 3]
     assert clock.now - start == 300 * MS
+
+
+@pytest.mark.parametrize("value", [[1], {"raw": 1}])
+def test_an_unhashable_input_value_is_a_fault_with_a_record_and_a_report(
+        robot: Machine, value: object) -> None:
+    runner, _, actuator, records = make(robot, lambda t: {"Obstacle_detector": value})
+    report = runner.run(10)
+    assert report.reason == "fault"
+    assert report.faults[0].kind is FaultKind.INPUT_DOMAIN
+    assert records[-1].faults == report.faults
+    assert "outside its raw values" in report.faults[0].message
+    assert actuator.written[-1] == SAFE
+
+
+def _obstacle_at_3s(time_ms: int) -> Mapping[str, RawValue]:
+    return {"Obstacle_detector": 0 if time_ms > 3000 else 1}
+
+
+def test_a_random_draw_that_hangs_past_the_deadline_is_a_fault(robot: Machine) -> None:
+    release = threading.Event()
+
+    def rng(source: RandomSource) -> RawValue:
+        release.wait(5)
+        return 0
+
+    runner, _, actuator, records = make(robot, _obstacle_at_3s, rng=rng, threaded_providers=True,
+                                        input_deadline_ms=20)
+    try:
+        report = runner.run(100)
+    finally:
+        release.set()
+    assert report.reason == "fault"
+    assert report.faults[0].kind is FaultKind.RANDOM_TIMEOUT
+    assert report.faults[0].tick == records[-1].tick  # the tick that drew (Move_back's end)
+    assert records[-1].snapshot.state == "Move_back"  # the interpreter did not step
+    assert actuator.written[-1] == SAFE
+
+
+def test_an_actuator_that_hangs_is_a_fault_and_the_others_still_get_the_safe_outputs(
+        robot: Machine) -> None:
+    release = threading.Event()
+    other = Actuator()
+
+    def hangs_on_forward(outputs: Mapping[str, str]) -> None:
+        if outputs == FORWARD:
+            release.wait(5)
+
+    runner = RealtimeRunner(robot, outputs=[hangs_on_forward, other], clock=FakeTime(),
+                            input_deadline_ms=20)
+    try:
+        report = runner.run(100)
+    finally:
+        release.set()
+    assert report.reason == "fault"
+    kinds = [f.kind for f in report.faults]
+    # The hung write, then its safe write refused at once (that worker is still hanging).
+    assert kinds == [FaultKind.OUTPUT_TIMEOUT, FaultKind.OUTPUT_TIMEOUT]
+    assert report.faults[0].tick == 30
+    assert other.written[-1] == SAFE

@@ -5,11 +5,12 @@
 interpreter and providers; never the loader, the CLI or gpiozero.
 """
 
-from .faults import DeadlineReader, Fault, FaultKind, Policy, ReadTimeoutError
+from .faults import DeadlineCaller, DeadlineReader, Fault, FaultKind, Policy, ReadTimeoutError
 from .report import LatenessStats, RunReport, TimingLog
 from .runner import OutputsLike, RealtimeRunner, TickRecord, handle_signals
 
 __all__ = [
+    "DeadlineCaller",
     "DeadlineReader",
     "Fault",
     "FaultKind",

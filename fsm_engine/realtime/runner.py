@@ -20,18 +20,20 @@ from types import FrameType, MappingProxyType
 
 from ..errors import ProviderError
 from ..interpreter import Interpreter, Snapshot
-from ..model import Machine, RawValue
+from ..model import Machine, RandomSource, RawValue
 from ..providers.base import (
     Clock,
     InputProvider,
     InputsLike,
+    OutputProvider,
     OutputsLike,
     RandomLike,
     as_input_provider,
     as_output_provider,
+    as_random_provider,
 )
 from ..providers.clock import MonotonicClock
-from .faults import DeadlineReader, Fault, FaultKind, Policy, ReadTimeoutError
+from .faults import DeadlineCaller, DeadlineReader, Fault, FaultKind, Policy, ReadTimeoutError
 from .report import RunReport, TimingLog
 
 __all__ = ["OutputsLike", "RealtimeRunner", "TickRecord", "handle_signals"]
@@ -77,9 +79,12 @@ class RealtimeRunner:
         policy: after a fault, ``stop`` or ``hold-safe``.
         resume_after: with ``hold-safe``, sane ticks in a row before the machine's outputs are
             applied again.
-        input_deadline_ms: how long a read may take; default: half the tick period.
-        threaded_inputs: read on a worker thread, so a read that hangs past the deadline is a
-            fault; ``False`` reads in the runner's thread with no deadline (for fake clocks).
+        input_deadline_ms: how long a read of the inputs, a draw of the RNG or a write to an
+            actuator may take; default: half the tick period.
+        threaded_providers: call the input provider, the RNG and each actuator on a worker
+            thread of its own, so a call that hangs past the deadline is a fault (the safe
+            outputs still reach every other actuator); ``False`` calls them in the runner's
+            thread with no deadline (for fake clocks).
         overrun_limit_ms: a tick whose outputs are ready more than this after its deadline is a
             fault. Default: one tick period.
         clock: the clock; a :class:`~fsm_engine.providers.MonotonicClock` by default.
@@ -93,7 +98,7 @@ class RealtimeRunner:
     def __init__(self, machine: Machine, *, inputs: InputsLike = None, rng: RandomLike = None,
                  outputs: Sequence[OutputsLike] = (), safe_outputs: Mapping[str, str] | None = None,
                  policy: Policy | str = Policy.STOP, resume_after: int = 10,
-                 input_deadline_ms: float | None = None, threaded_inputs: bool = True,
+                 input_deadline_ms: float | None = None, threaded_providers: bool = True,
                  overrun_limit_ms: float | None = None, clock: Clock | None = None,
                  on_tick: Callable[[TickRecord], None] | None = None) -> None:
         self.machine = machine
@@ -103,11 +108,11 @@ class RealtimeRunner:
             raise ValueError(f"resume_after must be at least 1, not {resume_after}")
         self.resume_after = resume_after
         self._provider: InputProvider = as_input_provider(inputs)
-        self._rng = rng
+        self._rng = as_random_provider(rng)
         self._outputs = [as_output_provider(o) for o in outputs]
         period_ms = machine.tick_ms
         self.input_deadline_ms = period_ms / 2 if input_deadline_ms is None else input_deadline_ms
-        self.threaded_inputs = threaded_inputs
+        self.threaded_providers = threaded_providers
         self.overrun_limit_ms = period_ms if overrun_limit_ms is None else overrun_limit_ms
         self._time = clock if clock is not None else MonotonicClock()
         self._on_tick = on_tick
@@ -123,9 +128,7 @@ class RealtimeRunner:
         """Tick until ``ticks`` ticks after tick 0, the tick time passes ``until_ms``, a fault
         (with ``stop``) or :meth:`stop`; then drive the safe outputs and report.
         """
-        reader = (DeadlineReader(self._provider, self.input_deadline_ms / 1000)
-                  if self.threaded_inputs else None)
-        state = _RunState(Interpreter(self.machine, rng=self._rng), reader)
+        state = self._start()
         start = self._time.now_ns()
         try:
             self._apply(state, 0, (), 0, stepped=True)
@@ -145,12 +148,24 @@ class RealtimeRunner:
         except _ActuatorFailedError:
             self.stop("fault")
         finally:
-            if reader is not None:
-                reader.close()
             self._drive_safe(state)
+            state.close()
         return RunReport(state.ticks, state.steps, state.timing.stats(), state.overruns,
                          tuple(state.faults), self._stop_reason or "done",
                          MappingProxyType(dict(self.safe_outputs)))
+
+    def _start(self) -> _RunState:
+        interpreter = Interpreter(self.machine, rng=self._rng)
+        if not self.threaded_providers:
+            return _RunState(interpreter, None, None, [None] * len(self._outputs))
+        deadline_s = self.input_deadline_ms / 1000
+        rng = DeadlineCaller(deadline_s, "fsm-engine-random")
+        state = _RunState(interpreter, DeadlineReader(self._provider, deadline_s), rng,
+                          [DeadlineCaller(deadline_s, f"fsm-engine-output-{n}")
+                           for n in range(len(self._outputs))])
+        draw = self._rng.draw
+        state.draw = lambda source: rng.call(draw, source)  # a draw bounded like a read
+        return state
 
     def _sleep_until(self, deadline_ns: int) -> None:
         # Sleep in slices so a stop() from a signal handler ends the wait within ~50 ms.
@@ -181,13 +196,11 @@ class RealtimeRunner:
             faults.append(got)
         else:
             try:
-                state.interpreter.step_with(got)
+                state.interpreter.step_with(got, state.draw)
                 stepped = True
                 state.steps += 1
             except ProviderError as exc:
-                kind = (FaultKind.INPUT_DOMAIN if exc.provider == "inputs"
-                        else FaultKind.RANDOM_ERROR)
-                faults.append(Fault(k, kind, str(exc)))
+                faults.append(Fault(k, _provider_fault_kind(exc), str(exc)))
         done_ns = self._time.now_ns() - deadline_ns
         if done_ns > self._period_ns:
             state.overruns += 1
@@ -213,30 +226,53 @@ class RealtimeRunner:
                                      late_ns / 1e6, state.holding))
 
     def _write(self, state: _RunState, k: int, outputs: Mapping[str, str]) -> None:
-        for output in self._outputs:
-            try:
-                output.write(outputs)
-            except Exception as exc:  # an actuator that fails ends the run, safely
-                state.faults.append(Fault(k, FaultKind.OUTPUT_ERROR, f"writing outputs raised "
-                                          f"{exc!r}"))
-                raise _ActuatorFailedError from exc
+        for output, caller in zip(self._outputs, state.writers, strict=True):
+            fault = _written(output, caller, outputs, k, "outputs")
+            if fault is not None:  # an actuator that fails ends the run, safely
+                state.faults.append(fault)
+                raise _ActuatorFailedError
 
     def _drive_safe(self, state: _RunState) -> None:
-        # Every actuator gets the safe outputs, even if another one fails meanwhile.
-        for output in self._outputs:
-            try:
-                output.write(self.safe_outputs)
-            except Exception as exc:
-                state.faults.append(Fault(state.ticks, FaultKind.OUTPUT_ERROR,
-                                          f"writing the safe outputs raised {exc!r}"))
+        # Every actuator gets the safe outputs, even if another one fails or hangs meanwhile.
+        for output, caller in zip(self._outputs, state.writers, strict=True):
+            fault = _written(output, caller, self.safe_outputs, state.ticks, "the safe outputs")
+            if fault is not None:
+                state.faults.append(fault)
+
+
+def _provider_fault_kind(exc: ProviderError) -> FaultKind:
+    if exc.provider == "inputs":
+        return FaultKind.INPUT_DOMAIN
+    if isinstance(exc.__cause__, ReadTimeoutError):
+        return FaultKind.RANDOM_TIMEOUT
+    return FaultKind.RANDOM_ERROR
+
+
+def _written(output: OutputProvider, caller: DeadlineCaller | None, outputs: Mapping[str, str],
+             k: int, what: str) -> Fault | None:
+    """Write ``outputs`` to one actuator (bounded by its caller's deadline); the fault, if any."""
+    try:
+        if caller is None:
+            output.write(outputs)
+        else:
+            caller.call(output.write, outputs)
+    except ReadTimeoutError as exc:
+        return Fault(k, FaultKind.OUTPUT_TIMEOUT, f"writing {what}: {exc}")
+    except Exception as exc:
+        return Fault(k, FaultKind.OUTPUT_ERROR, f"writing {what} raised {exc!r}")
+    return None
 
 
 class _RunState:
     """What changes during one :meth:`RealtimeRunner.run`."""
 
-    def __init__(self, interpreter: Interpreter, reader: DeadlineReader | None) -> None:
+    def __init__(self, interpreter: Interpreter, reader: DeadlineReader | None,
+                 rng: DeadlineCaller | None, writers: list[DeadlineCaller | None]) -> None:
         self.interpreter = interpreter
         self.reader = reader
+        self.rng = rng
+        self.writers = writers
+        self.draw: Callable[[RandomSource], RawValue] | None = None  # None: the interpreter's
         self.timing = TimingLog()
         self.faults: list[Fault] = []
         self.ticks = 0
@@ -244,6 +280,12 @@ class _RunState:
         self.overruns = 0
         self.sane = 0
         self.holding = False
+
+    def close(self) -> None:
+        """Let every worker thread end once its current call (if any) returns."""
+        for caller in (self.reader, self.rng, *self.writers):
+            if caller is not None:
+                caller.close()
 
 
 def _checked_safe_outputs(machine: Machine,
