@@ -21,7 +21,25 @@ markdown_extensions:
   - pymdownx.highlight
   - pymdownx.superfences
 
-plugins: []
+hooks:
+  - mkdocs_hooks.py  # the schemas, published at their $id
+
+plugins:
+  - search  # lunr in the browser: works offline, nothing fetched
+  # The API reference (reference.md) from the docstrings; static analysis, nothing imported.
+  - mkdocstrings:
+      handlers:
+        python:
+          paths: [.]
+          options:
+            docstring_style: google
+            heading_level: 3
+            show_root_heading: true
+            show_root_full_path: true
+            show_source: false
+            members_order: source
+            show_signature_annotations: true
+            separate_signature: true
 
 validation:
   nav:
@@ -40,6 +58,7 @@ nav:
   - Command line: cli.md
   - Checking a machine: analysis.md
   - Python API: api.md
+  - API reference: reference.md
   - Diagnostic codes: errors.md
   - Testing your machines: testing.md
   - Editors: editors.md

@@ -19,6 +19,7 @@ from .loader import load_machine, load_machine_text
 from .model import Input, Machine, Output, RandomSource, State, Transition
 
 __version__ = "0.1.0"
+"""The version of fsm-engine (of the ``robot-fsm-engine`` distribution)."""
 
 __all__ = [
     "Diagnostic",

@@ -26,6 +26,7 @@ __all__ = ["WIRING_SCHEMA_FILE", "DigitalOutputWiring", "InputWiring", "MotorWir
            "load_wiring"]
 
 WIRING_SCHEMA_FILE = "schemas/wiring.schema.json"
+"""Where the wiring schema is, relative to the shipped data root."""
 
 Pin = int | str
 """A pin as gpiozero names it: a BCM number or a name like ``"GPIO17"``."""

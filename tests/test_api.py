@@ -6,6 +6,7 @@ each concrete provider is assignable to its Protocol.
 
 from __future__ import annotations
 
+import builtins
 import importlib
 import importlib.resources
 import inspect
@@ -79,7 +80,7 @@ _clocks: list[Clock] = [VirtualClock(), MonotonicClock()]
 DOCUMENTED_MODULES = ["fsm_engine", "fsm_engine.providers", "fsm_engine.analysis",
                       "fsm_engine.export", "fsm_engine.realtime", "fsm_engine.trace",
                       "fsm_engine.replay", "fsm_engine.sim", "fsm_engine.wiring",
-                      "fsm_engine.gpio", "fsm_engine.testing"]
+                      "fsm_engine.gpio", "fsm_engine.testing", "fsm_engine.codes"]
 
 
 @pytest.mark.parametrize("module_name", DOCUMENTED_MODULES)
@@ -88,3 +89,14 @@ def test_docs_api_md_names_every_public_name(module_name: str) -> None:
     module = importlib.import_module(module_name)
     missing = [name for name in module.__all__ if not re.search(rf"\b{name}\b", page)]
     assert missing == [], f"docs/api.md does not mention {module_name}: {missing}"
+
+
+def test_docs_api_md_writes_bare_only_names_that_are_exported() -> None:
+    """A class-like name written bare (`Table`) must be public somewhere; others are written
+    qualified (`fsm_engine.export.markdown.Table`), so readers know where to import it from."""
+    page = (Path(__file__).resolve().parents[1] / "docs" / "api.md").read_text(encoding="utf-8")
+    public = {name for module_name in [*DOCUMENTED_MODULES, *PUBLIC_MODULES]
+              for name in importlib.import_module(module_name).__all__}
+    bare = set(re.findall(r"`([A-Z][A-Za-z0-9_]*)[`(.\[]", page))
+    unknown = sorted(name for name in bare if name not in public and not hasattr(builtins, name))
+    assert unknown == [], f"docs/api.md names {unknown}, which no documented module exports"

@@ -47,10 +47,12 @@ def _edge_line(edge: Edge) -> str:
 
 
 def render_dot(graph: Graph) -> str:
-    """The DOT text of ``graph``: deterministic, left-to-right, one line per node and edge."""
+    """The DOT text of ``graph``: deterministic, top-to-bottom, one line per node and edge."""
     lines = [
         f"digraph {_graph_id(graph.name)} {{",
-        "  rankdir=LR;",
+        # Top to bottom: a machine grows down the page, not across it, so its diagram stays
+        # legible at the docs' column width (tests/test_docs_site.py measures it).
+        "  rankdir=TB;",
         f"  graph [{_FONT}];",
         f'  node [shape=box style=rounded {_FONT} fontsize="11"];',
         f'  edge [{_FONT} fontsize="10"];',

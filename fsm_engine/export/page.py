@@ -87,10 +87,13 @@ def _header(machine: Machine, source: str) -> str:
 
 
 def _diagram(machine: Machine, slug: str, mermaid: str) -> str:
-    return (f"## Diagram\n\n![State diagram of {escape_markdown(machine.name)}]({slug}.svg)\n\n"
+    # The image links to itself: a large machine shrinks to the column, the link shows it whole.
+    image = f"![State diagram of {escape_markdown(machine.name)}]({slug}.svg)"
+    return (f"## Diagram\n\n[{image}]({slug}.svg)\n\n"
             "Each box is a state with its outputs; the arrow from the dot enters the initial "
             "state (drawn bold). Where a state has several transitions, their rules are "
-            "numbered in the order they are tried.\n\n"
+            "numbered in the order they are tried. Select the diagram to open it full "
+            "size.\n\n"
             "The same diagram as Mermaid (GitHub draws it):\n\n"
             f"```mermaid\n{mermaid}```\n")
 

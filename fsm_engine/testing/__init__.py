@@ -37,7 +37,7 @@ except ImportError as exc:  # the extra is missing: say which one
 from ..interpreter import Interpreter, Snapshot
 from ..model import Machine, RandomSource, RawValue
 from ..providers import RandomProvider, ScriptedInputs
-from .machines import MachineSpec, machine_specs, machine_texts, machines
+from .machine_strategies import MachineSpec, machine_specs, machine_texts, machines
 
 __all__ = [
     "DrawSequence",
