@@ -154,6 +154,7 @@ E609 = _code("E609", "the picture format of a simulate output cannot be told")
 E610 = _code("E610", "--wiring needs gpiozero, which is not installed")
 E611 = _code("E611", "the pins of a wiring file cannot be opened")
 E612 = _code("E612", "no shipped arena has this name")
+E613 = _code("E613", "a wiring file's pin is not a GPIO pin (checked with gpiozero)")
 E620 = _code("E620", "a machine without safe_outputs cannot drive hardware")
 
 # -- E7xx: traces and replay ---------------------------------------------------------------------

@@ -3,19 +3,28 @@
 A wiring file is YAML (read by :mod:`fsm_engine.yamlread`, so positions are exact and YAML 1.1
 booleans stay text), validated by ``schemas/wiring.schema.json``, then checked against the
 machine: every input and output wired, every output value given an action, no pin used twice.
-All problems come at once in one :class:`~fsm_engine.errors.ScriptError`. Plain data: never
-imports gpiozero, the interpreter or the CLI.
+All problems come at once in one :class:`~fsm_engine.errors.ScriptError`.
+
+Pin names are gpiozero's. With gpiozero installed (the ``gpio`` extra) each pin is resolved by
+its ``board_info.to_gpio()`` for the 40-pin header, so ``17``, ``"GPIO17"``, ``"BCM17"``,
+``"BOARD11"``, ``"J8:11"`` and ``"WPI0"`` are one pin, and a name that is no GPIO pin is an
+error (E613). Without gpiozero only BCM numbers and ``GPIO``/``BCM`` names are resolved; other
+names are compared as written (so ``"BOARD11"`` and ``17`` are not seen as one pin) and are
+checked when the pins are opened. gpiozero is imported only for that lookup; never the
+interpreter or the CLI.
 """
 
 from __future__ import annotations
 
+import functools
+import importlib
 import os
 import re
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from .codes import E602
+from .codes import E602, E613
 from .errors import Diagnostic, Location, MachineError, ScriptError, did_you_mean, file_order
 from .loader import schema_diagnostics
 from .model import Machine, frozen_mapping
@@ -160,32 +169,51 @@ def _pins(doc: YamlDocument) -> Iterator[tuple[tuple[str | int, ...], object]]:
                 yield ("outputs", name, "motor", end), entry["motor"][end]
 
 
-# The Raspberry Pi's 40-pin header (BOARD / J8 numbering) to BCM GPIO numbers; the other
-# header pins are power and ground, which nobody wires a sensor or a motor to.
-_HEADER_TO_BCM = {3: 2, 5: 3, 7: 4, 8: 14, 10: 15, 11: 17, 12: 18, 13: 27, 15: 22, 16: 23,
-                  18: 24, 19: 10, 21: 9, 22: 25, 23: 11, 24: 8, 26: 7, 27: 0, 28: 1, 29: 5,
-                  31: 6, 32: 12, 33: 13, 35: 19, 36: 16, 37: 26, 38: 20, 40: 21}
-_PIN_NAME = re.compile(r"(?i)(GPIO|BCM|BOARD|J8:)?(\d+)")
+# Every Raspberry Pi with the 40-pin J8 header (the B+ onwards) numbers it the same way; the
+# Pi 4 Model B stands for them all.
+_HEADER_BOARD_REVISION = 0xC03111
+_BCM_NAME = re.compile(r"(?i)(GPIO|BCM)?(\d+)")
+
+
+@functools.cache
+def _board_info() -> Any | None:
+    """gpiozero's description of the 40-pin header, or ``None`` without gpiozero."""
+    try:
+        pi = importlib.import_module("gpiozero.pins.pi")
+    except ImportError:
+        return None
+    return pi.PiBoardInfo.from_revision(_HEADER_BOARD_REVISION)
 
 
 def pin_key(pin: object) -> object:
-    """One key per physical pin, so ``17``, ``"GPIO17"``, ``"BCM17"``, ``"BOARD11"`` and
-    ``"J8:11"`` are recognised as the same; a name not understood is kept as written."""
-    if isinstance(pin, int) and not isinstance(pin, bool):
-        return ("BCM", pin)
-    match = _PIN_NAME.fullmatch(pin.strip()) if isinstance(pin, str) else None
-    if match is None:
+    """One key per physical pin (``"GPIO17"`` for 17, ``"BCM17"``, ``"BOARD11"``, ``"J8:11"``,
+    ``"WPI0"``), by gpiozero when it is installed; without it only BCM numbers and
+    ``GPIO``/``BCM`` names are resolved, and other names are kept as written.
+
+    Raises:
+        ValueError: gpiozero says ``pin`` is not a GPIO pin (e.g. ``"BOARD1"``, a 3.3 V pin).
+    """
+    if isinstance(pin, bool):
         return pin
-    prefix, number = (match[1] or "").upper(), int(match[2])
-    if prefix in ("BOARD", "J8:"):
-        return ("BCM", _HEADER_TO_BCM[number]) if number in _HEADER_TO_BCM else ("BOARD", number)
-    return ("BCM", number)
+    board = _board_info()
+    if board is not None and isinstance(pin, int | str):
+        return str(board.to_gpio(pin))  # gpiozero's PinInvalidPin is a ValueError
+    if isinstance(pin, int):
+        return f"GPIO{pin}"
+    match = _BCM_NAME.fullmatch(pin.strip()) if isinstance(pin, str) else None
+    return f"GPIO{int(match[2])}" if match else pin
 
 
 def _pin_reuse(doc: YamlDocument) -> Iterator[Diagnostic]:
     seen: dict[object, tuple[tuple[str | int, ...], object]] = {}
     for path, pin in _pins(doc):
-        key = pin_key(pin)
+        try:
+            key = pin_key(pin)
+        except ValueError as exc:
+            yield Diagnostic(E613, f"pin {pin!r} is not a GPIO pin: {exc}",
+                             doc.value_location(path),
+                             hint="name a GPIO pin: 17, GPIO17, BOARD11, J8:11 or WPI0")
+            continue
         if key in seen:
             first_path, first_pin = seen[key]
             first = Location("", path=first_path).json_path
