@@ -61,13 +61,12 @@ def _is_raw(value: object) -> bool:
     return isinstance(value, int | str) and not isinstance(value, bool)
 
 
-def _same(a: object, b: object) -> bool:
-    """Equality that keeps ``1``, ``"1"`` and ``True`` apart, as sensor readings must."""
-    return type(a) is type(b) and a == b
+def _raw_key(value: object) -> tuple[type, object]:
+    """A set key that keeps ``1``, ``"1"`` and ``True`` apart, as sensor readings must.
 
-
-def _contains(options: Iterable[object], value: object) -> bool:
-    return any(_same(option, value) for option in options)
+    Membership goes through a set, not a scan: a list of 100,000 values is checked in
+    linear time (a scan per value made ``validate`` quadratic)."""
+    return type(value), value
 
 
 def _show(value: object) -> str:
@@ -263,9 +262,11 @@ class _Checker:
             and all(_is_raw(e.get("raw")) for e in table)
         )
         raws: list[object] = []
+        seen: set[tuple[type, object]] = set()
+        known_values = set(values)
         for i, row in enumerate(table):
             raw = row.get("raw")
-            if _is_raw(raw) and _contains(raws, raw):
+            if _is_raw(raw) and _raw_key(raw) in seen:
                 self.at_value(
                     "E206",
                     (*base, "encoding", i, "raw"),
@@ -273,8 +274,10 @@ class _Checker:
                     "each raw value may mean only one thing",
                 )
             raws.append(raw)
+            if _is_raw(raw):
+                seen.add(_raw_key(raw))
             value = row.get("value")
-            if kind == "enum" and isinstance(value, str) and values and value not in values:
+            if kind == "enum" and isinstance(value, str) and values and value not in known_values:
                 self.at_value(
                     "E206",
                     (*base, "encoding", i, "value"),
@@ -298,7 +301,7 @@ class _Checker:
         else:
             domain = [0, 1] if kind == "bool" else list(values)
         default = entry.get("default")
-        if _is_raw(default) and domain and not _contains(domain, default):
+        if _is_raw(default) and domain and _raw_key(default) not in {_raw_key(v) for v in domain}:
             shown = ", ".join(_show(v) for v in domain)
             self.at_value(
                 "E206",
@@ -310,8 +313,9 @@ class _Checker:
     def random_source(self, name: str, entry: dict[str, Any]) -> None:
         base: DataPath = ("random", name)
         values: list[object] = []
+        seen: set[tuple[type, object]] = set()
         for i, value in enumerate(_items(entry.get("values"))):
-            if _is_raw(value) and _contains(values, value):
+            if _is_raw(value) and _raw_key(value) in seen:
                 self.at_value(
                     "E207",
                     (*base, "values", i),
@@ -319,8 +323,10 @@ class _Checker:
                     "each value once; list weights are not supported",
                 )
             values.append(value)
+            if _is_raw(value):
+                seen.add(_raw_key(value))
         disabled = entry.get("disabled")
-        if values and _is_raw(disabled) and not _contains(values, disabled):
+        if values and _is_raw(disabled) and _raw_key(disabled) not in seen:
             self.at_value(
                 "E207",
                 (*base, "disabled"),

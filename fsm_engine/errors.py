@@ -28,6 +28,7 @@ __all__ = [
     "RunError",
     "ScriptError",
     "Severity",
+    "clip",
     "did_you_mean",
     "file_order",
 ]
@@ -99,6 +100,16 @@ def file_order(item: _Placed) -> tuple[int, int, str]:
     return (item.location.line or 0, item.location.col or 0, item.code)
 
 
+def clip(text: str, limit: int = 40) -> str:
+    """``text`` cut to ``limit`` characters (ending in ``...``) for a message: a value shown
+    in a diagnostic can be as long as the file it came from."""
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+_HINT_CHARS = 100
+"""Longer words get no did-you-mean hint: difflib's cost grows with the product of lengths."""
+
+
 def did_you_mean(word: object, options: Iterable[object]) -> str | None:
     """``"did you mean 'X'?"`` for the option closest to ``word``, or ``None``.
 
@@ -106,9 +117,9 @@ def did_you_mean(word: object, options: Iterable[object]) -> str | None:
     'of' far from 'Off', which is a likely slip for a human. ``None`` when ``word`` is itself
     an option, or is not text.
     """
-    if not isinstance(word, str):
+    if not isinstance(word, str) or len(word) > _HINT_CHARS:
         return None
-    texts = [o for o in options if isinstance(o, str)]
+    texts = [o for o in options if isinstance(o, str) and len(o) <= _HINT_CHARS]
     if word in texts:
         return None
     folded: dict[str, str] = {}

@@ -14,7 +14,7 @@ from typing import Any
 from jsonschema import Draft202012Validator, ValidationError
 
 from .checks import check_document, duration_hint
-from .errors import Diagnostic, Location, MachineError, did_you_mean, file_order
+from .errors import Diagnostic, Location, MachineError, clip, did_you_mean, file_order
 from .expr.ast import Guard
 from .expr.parser import parse_duration_ms
 from .model import Input, Machine, Output, RandomSource, State, Transition, Value, frozen_mapping
@@ -196,16 +196,12 @@ def _other_message(error: ValidationError, path: DataPath) -> str:
             if item in seen:
                 return f"{where} lists {_short(item)} more than once"
             seen.append(item)
-    return f"{where}: {_clip(error.message, 120)}"
-
-
-def _clip(text: str, limit: int) -> str:
-    return text if len(text) <= limit else text[: limit - 3] + "..."
+    return f"{where}: {clip(error.message, 120)}"
 
 
 def _short(value: object) -> str:
     """``repr`` of a value, cut short: the data can be as large as the file."""
-    return _clip(repr(value), 40)
+    return clip(repr(value), 40)
 
 
 def _as_dict(value: object) -> dict[str, Any]:

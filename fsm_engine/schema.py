@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from jsonschema import Draft202012Validator
+from jsonschema import Draft202012Validator, validators
 
 if sys.version_info >= (3, 11):
     from importlib.resources.abc import Traversable
@@ -65,7 +65,22 @@ def load_schema(name: str = "machine") -> dict[str, Any]:
     return loaded
 
 
+def _is_integer(checker: object, instance: object) -> bool:
+    # JSON Schema counts 5.0 as an integer; a YAML file that writes 5.0 means a float, and
+    # `rays: 5.0` or `raw: 0.0` must not pass as 5 or 0. Booleans are not integers either.
+    return isinstance(instance, int) and not isinstance(instance, bool)
+
+
+_StrictValidator = validators.extend(  # type: ignore[no-untyped-call]  # jsonschema's stubs
+    Draft202012Validator,
+    type_checker=Draft202012Validator.TYPE_CHECKER.redefine("integer", _is_integer),
+)
+
+
 @functools.cache
 def schema_validator(name: str = "machine") -> Draft202012Validator:
-    """A validator for the shipped schema ``name`` (see :func:`load_schema`), built once."""
-    return Draft202012Validator(load_schema(name))
+    """A validator for the shipped schema ``name`` (see :func:`load_schema`), built once.
+
+    Its ``integer`` is a whole number written without a decimal point: ``5.0`` is refused."""
+    validator: Draft202012Validator = _StrictValidator(load_schema(name))
+    return validator

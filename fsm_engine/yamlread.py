@@ -21,7 +21,7 @@ from typing import Any, Protocol
 
 import yaml
 
-from .errors import Diagnostic, Location, MachineError, file_order
+from .errors import Diagnostic, Location, MachineError, clip, file_order
 
 __all__ = [
     "MAX_DEPTH",
@@ -54,6 +54,7 @@ _INT_HEX = re.compile(r"0x[0-9a-fA-F]+")
 _FLOAT = re.compile(r"[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?")
 _INF = re.compile(r"[-+]?\.(inf|Inf|INF)")
 _NAN = re.compile(r"\.(nan|NaN|NAN)")
+_SURROGATE = re.compile("[\ud800-\udfff]")
 _NULLS = frozenset({"", "~", "null", "Null", "NULL"})
 _TRUES = frozenset({"true", "True", "TRUE"})
 _FALSES = frozenset({"false", "False", "FALSE"})
@@ -322,9 +323,32 @@ class _Builder:
             )
         if isinstance(event, yaml.ScalarEvent):
             value = resolve_scalar(event.value) if event.style is None else event.value
+            self.refuse_unusable(value, event)
             self.place_scalar(value, event, self.scalar_info(event))
         elif isinstance(event, yaml.CollectionStartEvent):
             self.open(event)
+
+    def refuse_unusable(self, value: object, event: yaml.ScalarEvent) -> None:
+        """Refuse the two scalars no file kind can use, whatever the key: a number that is not
+        finite (``.nan``, ``.inf``, ``1e999``: no schema bound catches NaN) and text holding a
+        lone surrogate (a ``"\\ud800"`` escape: it cannot be printed or written as UTF-8)."""
+        if isinstance(value, float) and not math.isfinite(value):
+            self.add(
+                "E011",
+                f"{clip(event.value)} is not a finite number",
+                self.at(event.start_mark),
+                hint="write a number such as 0.5; quote it if you mean the text",
+            )
+        elif isinstance(value, str):
+            bad = _SURROGATE.search(value)
+            if bad is not None:
+                self.add(
+                    "E012",
+                    f"the text contains the lone surrogate U+{ord(bad.group()):04X}, "
+                    "which is not a character",
+                    self.at(event.start_mark),
+                    hint="write the character itself, or a \\U00XXXXXX escape for it",
+                )
 
     def scalar_info(self, event: yaml.ScalarEvent) -> ScalarInfo:
         start, end = event.start_mark, event.end_mark

@@ -23,7 +23,7 @@ from ..trace import TraceWriter
 from ._console import EXIT_OK, EXIT_RUN_FAILED, Console
 from ._tickwriters import TickWriter
 
-__all__ = ["add_options", "check_options", "run_realtime", "trace_plain_run"]
+__all__ = ["MAX_DEADLINE_S", "add_options", "check_options", "run_realtime", "trace_plain_run"]
 
 
 def add_options(parser: argparse.ArgumentParser) -> None:
@@ -85,10 +85,15 @@ def _safe_outputs(machine: Machine, wired: bool, console: Console) -> Mapping[st
     return initial
 
 
+MAX_DEADLINE_S = 60
+"""Most seconds ``--input-deadline`` and ``--overrun-limit`` accept (E502): a read allowed to
+hang longer leaves the motors on their last command for that long."""
+
+
 def _seconds_ms(text: str | None, option: str) -> float | None:
     from .run import parse_seconds
 
-    return None if text is None else float(parse_seconds(text, option))
+    return None if text is None else float(parse_seconds(text, option, MAX_DEADLINE_S))
 
 
 class _Sink:
@@ -176,6 +181,9 @@ def check_options(args: argparse.Namespace) -> None:
         if args.resume_after < 1:
             raise ScriptError([Diagnostic("E503", "--resume-after must be at least 1",
                                           Location("--resume-after"))])
+        # Refused here, before any file is opened or tick 0 runs; run_realtime reads them again.
+        _seconds_ms(args.input_deadline, "--input-deadline")
+        _seconds_ms(args.overrun_limit, "--overrun-limit")
         return
     for option in ("wiring", "input_deadline", "overrun_limit"):
         if getattr(args, option) is not None:

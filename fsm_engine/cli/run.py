@@ -5,13 +5,13 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from ..errors import Diagnostic, Location, ScriptError
+from ..errors import Diagnostic, Location, ScriptError, clip
 from ..interpreter import Interpreter
 from ..loader import load_machine
 from ..model import Machine
 from ..providers import ScriptedInputs, random_from_spec
 from ..providers.base import InputProvider
-from ..providers.inputs import seconds_to_ms
+from ..providers.inputs import MAX_SECONDS, seconds_to_ms
 from ..schema import shipped_file
 from ._console import EXIT_OK, Console
 from ._realtime import add_options, check_options, run_realtime, trace_plain_run
@@ -75,16 +75,18 @@ def _non_negative_int(text: str) -> int:
     return value
 
 
-def parse_seconds(text: str, option: str) -> int:
-    """Seconds (``2.5``) as whole milliseconds; a :class:`ScriptError` for anything else."""
-    millis = seconds_to_ms(text)
+def parse_seconds(text: str, option: str, most_s: int = MAX_SECONDS) -> int:
+    """Seconds (``2.5``) as whole milliseconds, from 0 to ``most_s`` seconds; a
+    :class:`ScriptError` (E502) for anything else. Every seconds option goes through here."""
+    millis = seconds_to_ms(text, most_s)
     if millis is not None:
         return millis
     raise ScriptError(
         [
             Diagnostic(
                 "E502",
-                f"{option} {text!r} is not a number of seconds >= 0 in whole milliseconds",
+                f"{option} {clip(text)!r} is not a number of seconds from 0 to {most_s} "
+                "in whole milliseconds",
                 Location(option),
                 hint="e.g. 12.5",
             )

@@ -15,6 +15,7 @@ from ..providers.base import RandomProvider
 from ..schema import shipped_file
 from ..sim import (
     DEFAULT_ARENA,
+    MAX_SIMULATED_SECONDS,
     format_summary,
     load_arena,
     load_robot,
@@ -108,7 +109,7 @@ def _rng(args: argparse.Namespace) -> tuple[RandomProvider, str]:
 def handle(args: argparse.Namespace, console: Console) -> int:
     """Simulate, write the picture (and trace), print the summary."""
     kind = _output_kind(args.output)
-    seconds_ms = parse_seconds(args.seconds, "--seconds")
+    seconds_ms = parse_seconds(args.seconds, "--seconds", MAX_SIMULATED_SECONDS)
     machine = load_machine(args.file or str(shipped_file(DEFAULT_MACHINE)))
     arena = load_arena(args.arena)
     robot = load_robot(args.robot) if args.robot else robot_for(machine)

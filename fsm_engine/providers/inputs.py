@@ -7,20 +7,31 @@ file, line and column and never guesses a value.
 from __future__ import annotations
 
 import bisect
+import collections
 import csv
 import io
 import os
-from collections.abc import Iterable, Mapping, Sequence
-from decimal import Decimal, InvalidOperation
+import re
+from collections.abc import Iterable, Iterator, Mapping, Sequence
+from decimal import Decimal
 from types import MappingProxyType
 
-from ..errors import Diagnostic, Location, ScriptError, did_you_mean
-from ..model import Input, Machine, RawValue
+from ..errors import Diagnostic, Location, ScriptError, clip, did_you_mean
+from ..model import Machine, RawValue
 
-__all__ = ["MAX_SCRIPT_BYTES", "ConstantInputs", "ScriptedInputs", "seconds_to_ms"]
+__all__ = ["MAX_SCRIPT_BYTES", "MAX_SECONDS", "ConstantInputs", "ScriptedInputs", "seconds_to_ms"]
 
 MAX_SCRIPT_BYTES = 16 * 1024 * 1024
 """Input scripts larger than this are refused: a bigger file is not a hand-written scenario."""
+
+
+MAX_SECONDS = 10_000_000
+"""Most seconds any time in a script or option accepts (about 115 days; E502, E516): a run is
+counted in milliseconds, and no scenario is longer. Some options accept less."""
+
+_MAX_SECONDS_CHARS = 40
+_SECONDS = re.compile(r"\+?([0-9]+(\.[0-9]*)?|\.[0-9]+)([eE][-+]?[0-9]+)?", re.ASCII)
+_MILLISECOND = Decimal("0.001")
 
 
 class ConstantInputs:
@@ -55,6 +66,9 @@ class ScriptedInputs:
         self.source = source
         self._times: list[int] = []
         self._values: list[Mapping[str, RawValue]] = []
+        # Rows that merge to the same values share one mapping: a long script of a few
+        # readings costs a pointer per row, not a dict per row (1M rows: ~600 MB before).
+        shared: dict[tuple[tuple[str, RawValue], ...], Mapping[str, RawValue]] = {}
         merged: dict[str, RawValue] = {}
         for time_ms, values in rows:
             if self._times and time_ms <= self._times[-1]:
@@ -62,8 +76,12 @@ class ScriptedInputs:
                     f"row times must increase: {time_ms} ms after {self._times[-1]} ms"
                 )
             merged.update(values)
+            key = tuple(sorted(merged.items(), key=_by_name))
+            row = shared.get(key)
+            if row is None:
+                row = shared[key] = MappingProxyType(dict(merged))
             self._times.append(time_ms)
-            self._values.append(MappingProxyType(dict(merged)))
+            self._values.append(row)
         self._empty: Mapping[str, RawValue] = MappingProxyType({})
 
     @property
@@ -122,10 +140,14 @@ class ScriptedInputs:
     def from_csv_text(cls, text: str, machine: Machine, source: str = "<string>") -> ScriptedInputs:
         """Like :meth:`from_csv`, from text already read."""
         parser = _CsvScript(machine, source)
-        rows = parser.parse(text)
+        script = cls(parser.parse(text), source=source)
         if parser.problems:
             raise ScriptError(parser.problems)
-        return cls(rows, source=source)
+        return script
+
+
+def _by_name(item: tuple[str, RawValue]) -> str:
+    return item[0]
 
 
 def _cell_columns(cells: Sequence[str]) -> list[int]:
@@ -137,32 +159,35 @@ def _cell_columns(cells: Sequence[str]) -> list[int]:
     return columns
 
 
-def seconds_to_ms(text: str) -> int | None:
+def seconds_to_ms(text: str, most_s: int = MAX_SECONDS) -> int | None:
     """Seconds written as text (``"2.5"``) as whole milliseconds, or ``None`` if it is not a
-    number >= 0 in whole milliseconds. Exact: decimal arithmetic, never a float."""
-    try:
-        seconds = Decimal(text.strip())
-    except InvalidOperation:
-        return None
-    if not seconds.is_finite() or seconds < 0:
-        return None
-    millis = seconds * 1000
-    if millis != millis.to_integral_value():
-        return None
-    return int(millis)
+    number from 0 to ``most_s`` in whole milliseconds. Exact: decimal arithmetic, never a float.
 
-
-def _match_raw(item: Input, cell: str) -> RawValue | None:
-    wanted = cell.strip()
-    for raw in item.raw_values:
-        if str(raw) == wanted:
-            return raw
-    return None
+    The one parser of seconds for scripts and options. Safe for any text: the digits are ASCII
+    only, and the size is checked before any arithmetic, so ``1e999999`` is ``None`` (not a
+    ``decimal.Overflow``) and ``1e-999999`` is not taken for 0.
+    """
+    stripped = text.strip()
+    if len(stripped) > _MAX_SECONDS_CHARS or not _SECONDS.fullmatch(stripped):
+        return None
+    seconds = Decimal(stripped)
+    if seconds.is_zero():
+        return 0
+    if seconds.adjusted() < -3 or seconds > most_s:  # below a millisecond, or too large
+        return None
+    millis = seconds.quantize(_MILLISECOND)  # exact: at most 8 + 3 digits
+    if millis != seconds:
+        return None
+    return int(millis.scaleb(3))
 
 
 class _CsvScript:
     def __init__(self, machine: Machine, source: str) -> None:
         self.inputs = {item.name: item for item in machine.inputs}
+        # Each input's raw values by how they are written in a cell: one lookup per cell.
+        self.raw_by_text = {
+            item.name: {str(raw): raw for raw in item.raw_values} for item in machine.inputs
+        }
         self.source = source
         self.problems: list[Diagnostic] = []
 
@@ -171,30 +196,32 @@ class _CsvScript:
     ) -> None:
         self.problems.append(Diagnostic(code, message, Location(self.source, line, col), hint=hint))
 
-    def parse(self, text: str) -> list[tuple[int, dict[str, RawValue]]]:
+    def parse(self, text: str) -> Iterator[tuple[int, dict[str, RawValue]]]:
+        """The rows of ``text`` one at a time (a script is never held as a list of records);
+        the problems are in :attr:`problems` once the rows are used up."""
+        records = csv.reader(io.StringIO(text, newline=""), strict=True)
+        columns: list[str] | None = None
+        previous_ms: int | None = None
         try:
-            records = list(csv.reader(io.StringIO(text, newline=""), strict=True))
+            for line, record in enumerate(records, start=1):
+                if not any(cell.strip() for cell in record):
+                    continue
+                if columns is None:
+                    columns = self.parse_header(line, record)
+                    if columns is None:
+                        return
+                    continue
+                row = self.parse_row(line, record, columns, previous_ms)
+                if row is not None:
+                    previous_ms = row[0]
+                    yield row
         except csv.Error as exc:
-            self.problem("E512", f"not a CSV file: {exc}", 1, 1)
-            return []
-        numbered = [
-            (n, rec) for n, rec in enumerate(records, start=1) if any(c.strip() for c in rec)
-        ]
-        if not numbered:
+            self.problem("E512", f"not a CSV file: {exc}", records.line_num or 1, 1)
+            return
+        if columns is None:
             self.problem(
                 "E512", "input script is empty", 1, 1, hint="start with a header: t,<input>,..."
             )
-            return []
-        header_line, header = numbered[0]
-        columns = self.parse_header(header_line, header)
-        if columns is None:
-            return []
-        rows: list[tuple[int, dict[str, RawValue]]] = []
-        for line, record in numbered[1:]:
-            row = self.parse_row(line, record, columns, rows[-1][0] if rows else None)
-            if row is not None:
-                rows.append(row)
-        return rows
 
     def parse_header(self, line: int, header: list[str]) -> list[str] | None:
         names = [cell.strip() for cell in header]
@@ -220,16 +247,18 @@ class _CsvScript:
                     hint=hint or "columns: " + ", ".join(self.inputs),
                 )
                 ok = False
-        duplicates = {n for n in names if names.count(n) > 1}
-        for name in sorted(duplicates):
-            self.problem("E514", f"column {name!r} appears twice", line, cols[names.index(name)])
+        first_col: dict[str, int] = {}
+        for name, col in zip(names, cols, strict=True):
+            first_col.setdefault(name, col)
+        counted = collections.Counter(names)  # one pass: names.count per name was quadratic
+        for name in sorted(n for n, count in counted.items() if count > 1):
+            self.problem("E514", f"column {name!r} appears twice", line, first_col[name])
             ok = False
         return names if ok else None
 
     def parse_row(
         self, line: int, record: list[str], columns: list[str], previous_ms: int | None
     ) -> tuple[int, dict[str, RawValue]] | None:
-        cols = _cell_columns(record)
         if len(record) != len(columns):
             self.problem(
                 "E515", f"row has {len(record)} cells, the header has {len(columns)}", line, 1
@@ -239,7 +268,8 @@ class _CsvScript:
         if time_ms is None:
             self.problem(
                 "E516",
-                f"time {record[0].strip()!r} is not a number of seconds >= 0 in whole milliseconds",
+                f"time {clip(record[0].strip())!r} is not a number of seconds from 0 to "
+                f"{MAX_SECONDS} in whole milliseconds",
                 line,
                 1,
                 hint="e.g. 0.5",
@@ -256,17 +286,17 @@ class _CsvScript:
             )
             return None
         values: dict[str, RawValue] = {}
-        for name, cell, col in zip(columns[1:], record[1:], cols[1:], strict=True):
-            if not cell.strip():
+        for index, (name, cell) in enumerate(zip(columns, record, strict=True)):
+            if index == 0 or not cell.strip():
                 continue  # an empty cell keeps the value from the row before
-            raw = _match_raw(self.inputs[name], cell)
+            raw = self.raw_by_text[name].get(cell.strip())
             if raw is None:
                 domain = ", ".join(str(r) for r in self.inputs[name].raw_values)
                 self.problem(
                     "E518",
                     f"{cell.strip()!r} is not a raw value of {name}",
                     line,
-                    col,
+                    _cell_columns(record)[index],  # only for a problem: most rows have none
                     hint=f"raw values: {domain}",
                 )
                 continue

@@ -8,12 +8,13 @@ Never imports the cli.
 
 from .arena import DEFAULT_ARENA, load_arena, load_arena_text, shipped_arenas
 from .binding import Robot, check_binding, load_robot, load_robot_text, robot_for
-from .simulation import Run, Sample, simulate
+from .simulation import MAX_SIMULATED_SECONDS, Run, Sample, simulate
 from .summary import Summary, format_summary, summarize
 from .world import Arena, Body, Box, Circle, Pose, World
 
 __all__ = [
     "DEFAULT_ARENA",
+    "MAX_SIMULATED_SECONDS",
     "Arena",
     "Body",
     "Box",

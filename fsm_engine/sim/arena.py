@@ -10,9 +10,8 @@ from __future__ import annotations
 import importlib.resources
 import math
 import os
-from pathlib import Path
 
-from ..errors import Diagnostic, Location, ScriptError, did_you_mean
+from ..errors import Diagnostic, Location, ScriptError, clip, did_you_mean
 from ..yamlread import YamlDocument
 from ._files import problem, read_bytes, read_checked
 from .world import Arena, Box, Circle, Obstacle, Pose, clearance
@@ -42,8 +41,9 @@ def load_arena(name_or_path: str | os.PathLike[str]) -> Arena:
     if text in shipped_arenas():
         data = _SHIPPED.joinpath(f"{text}.yaml").read_bytes()
         return _build(read_checked(data, f"arena {text}", "arena"))
-    if not Path(text).exists() and os.sep not in text and not text.endswith((".yaml", ".yml")):
-        raise ScriptError([Diagnostic("E602", f"no shipped arena called {text!r}",
+    # os.path.exists, not Path.exists: it is False (not OSError) for a name too long to exist.
+    if not os.path.exists(text) and os.sep not in text and not text.endswith((".yaml", ".yml")):
+        raise ScriptError([Diagnostic("E602", f"no shipped arena called {clip(text)!r}",
                                       Location("--arena"),
                                       hint=did_you_mean(text, shipped_arenas())
                                       or f"shipped: {', '.join(shipped_arenas())}; "

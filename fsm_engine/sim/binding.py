@@ -21,7 +21,7 @@ from ..model import Machine, RawValue
 from ..yamlread import YamlDocument
 from ._files import read_bytes, read_checked
 from .sensor import Cone
-from .world import Body
+from .world import MAX_SUBSTEPS, Body, substeps
 
 __all__ = ["Robot", "SensorBinding", "WheelBinding", "check_binding", "load_robot",
            "load_robot_text", "robot_for"]
@@ -57,6 +57,7 @@ class Robot:
     sensors: tuple[SensorBinding, ...]
     description: str = ""
     source: str = "<robot>"
+    body_location: Location | None = field(default=None, compare=False)
 
 
 def load_robot(path: str | os.PathLike[str]) -> Robot:
@@ -109,7 +110,7 @@ def _build(doc: YamlDocument) -> Robot:
         for name, entry in data["sensors"].items())
     return Robot(Body(float(body["radius"]), float(body["wheel_base"])),
                  _wheel(doc, "left"), _wheel(doc, "right"), sensors,
-                 data.get("description", ""), doc.source)
+                 data.get("description", ""), doc.source, doc.value_location(("body", "radius")))
 
 
 def _where(location: Location | None, source: str) -> Location:
@@ -154,8 +155,22 @@ def _sensor_problems(robot: Robot, sensor: SensorBinding, machine: Machine) -> l
     return found
 
 
+def _substep_problems(robot: Robot, machine: Machine) -> list[Diagnostic]:
+    fastest = max(abs(v) for wheel in (robot.left, robot.right) for v in wheel.speeds.values())
+    steps = substeps(fastest * machine.tick_ms / 1000, robot.body.radius)
+    if steps <= MAX_SUBSTEPS:
+        return []
+    return [Diagnostic(
+        "E612", f"radius {robot.body.radius:g} m is too small for this robot's speed: "
+        f"{fastest:g} m/s for a {machine.tick_ms} ms tick needs {steps} sub-steps per tick, "
+        f"more than {MAX_SUBSTEPS}", _where(robot.body_location, robot.source),
+        hint="a sub-step moves at most a quarter of the radius; make the robot larger or "
+        "slower, or the tick shorter (see docs/limits.md)")]
+
+
 def check_binding(robot: Robot, machine: Machine) -> None:
-    """Check that ``robot`` fits ``machine``: every bound signal exists with every value.
+    """Check that ``robot`` fits ``machine``: every bound signal exists with every value, and
+    one tick's travel needs at most :data:`~fsm_engine.sim.world.MAX_SUBSTEPS` sub-steps.
 
     Raises:
         ScriptError: listing every mismatch, at its place in the robot file.
@@ -164,5 +179,7 @@ def check_binding(robot: Robot, machine: Machine) -> None:
     found += _wheel_problems(robot, robot.right, machine)
     for sensor in robot.sensors:
         found += _sensor_problems(robot, sensor, machine)
+    if not found:  # speeds are only known once every output value has one
+        found += _substep_problems(robot, machine)
     if found:
         raise ScriptError(found)

@@ -64,6 +64,11 @@ class Run:
         return self.samples[-1].time_ms / 1000
 
 
+MAX_SIMULATED_SECONDS = 3600
+"""Longest simulation (``--seconds``, E502): an hour of simulated time takes about a minute of
+CPU in the cluttered arena and keeps one sample per tick for the picture."""
+
+
 def simulate(machine: Machine, arena: Arena, robot: Robot, *, seconds: float,
              rng: RandomLike = None, seed_label: str = "",
              on_tick: Callable[[Snapshot | None, int, int], None] | None = None,
@@ -77,9 +82,12 @@ def simulate(machine: Machine, arena: Arena, robot: Robot, *, seconds: float,
             ``None`` unless ``snapshots`` is true (building one costs time).
 
     Raises:
+        ValueError: ``seconds`` is not from 0 to :data:`MAX_SIMULATED_SECONDS`.
         ScriptError: ``robot`` does not fit ``machine``.
         ProviderError: a provider failed (see ``docs/semantics.md`` S12).
     """
+    if not 0 <= seconds <= MAX_SIMULATED_SECONDS:
+        raise ValueError(f"seconds must be from 0 to {MAX_SIMULATED_SECONDS}, not {seconds}")
     check_binding(robot, machine)
     world = World(arena, robot.body)
     sensors, motors = SimSensors(world, robot), SimMotors(world, robot)

@@ -8,10 +8,12 @@ The robot is a disc. Imports nothing from fsm_engine.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, field
 
 __all__ = [
     "CONTACT_EPSILON",
+    "MAX_SUBSTEPS",
     "Advance",
     "Arena",
     "Body",
@@ -22,6 +24,7 @@ __all__ = [
     "World",
     "clearance",
     "gap",
+    "substeps",
 ]
 
 CONTACT_EPSILON = 1e-6
@@ -178,6 +181,20 @@ def resolve(arena: Arena, radius: float, x: float, y: float) -> tuple[float, flo
     return x, y, touched
 
 
+MAX_SUBSTEPS = 10_000
+"""Most sub-steps one tick's travel may need (E612): each sub-step moves at most a quarter of
+the robot's radius, so a tiny robot or a long tick would otherwise never finish a tick."""
+
+
+def substeps(travel: float, radius: float) -> int:
+    """Sub-steps for a straight move of ``travel`` metres by a robot of ``radius``: each moves
+    at most a quarter of the radius, so the robot cannot tunnel through a thin obstacle."""
+    quarter = radius / 4
+    if travel <= quarter:
+        return 1
+    return math.ceil(travel / quarter) if math.isfinite(travel / quarter) else sys.maxsize
+
+
 class World:
     """The one mutable thing of a simulation: the robot's pose and its wheel speeds.
 
@@ -208,7 +225,9 @@ class World:
         """
         linear = (self.left + self.right) / 2
         angular = (self.right - self.left) / self.body.wheel_base
-        steps = max(1, math.ceil(abs(linear) * seconds / (self.body.radius / 4)))
+        steps = substeps(abs(linear) * seconds, self.body.radius)
+        if steps > MAX_SUBSTEPS:  # check_binding refuses such a robot; this guards the API
+            raise ValueError(f"{steps} sub-steps in one advance: more than {MAX_SUBSTEPS}")
         dt = seconds / steps
         distance, contact = 0.0, None
         for _ in range(steps):
