@@ -9,6 +9,7 @@ those), so one run reports every problem it can. Imports :mod:`fsm_engine.errors
 from __future__ import annotations
 
 import re
+import unicodedata
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
@@ -138,6 +139,7 @@ class _Checker:
                 for i, value in enumerate(_items(_mapping(entry).get("values"))):
                     if isinstance(value, str):
                         self.name((section, owner, "values", i), value, kind, key=False)
+        self.same_after_normalising()
         inputs = _mapping(self.data.get("inputs"))
         for name in _mapping(self.data.get("random")):
             if name in inputs:
@@ -147,6 +149,37 @@ class _Checker:
                     f"'{name}' is both an input and a random source",
                     "rename one of them: a guard could not tell them apart",
                 )
+
+    def same_after_normalising(self) -> None:
+        """Refuse two names that differ only in Unicode normalisation ('Café' composed and
+        decomposed, or 'ﬁ' and 'fi'): they look alike, and other tools may fold them."""
+        spaces: list[list[tuple[DataPath, str, bool]]] = [
+            [(("states", n), n, True) for n in _mapping(self.data.get("states"))],
+            [((section, n), n, True) for section in ("inputs", "random")
+             for n in _mapping(self.data.get(section))],
+            [(("outputs", n), n, True) for n in _mapping(self.data.get("outputs"))],
+        ]
+        for section in ("outputs", "inputs"):
+            for owner, entry in _mapping(self.data.get(section)).items():
+                values = _items(_mapping(entry).get("values"))
+                spaces.append([((section, owner, "values", i), v, False)
+                               for i, v in enumerate(values) if isinstance(v, str)])
+        for names in spaces:
+            first: dict[str, tuple[DataPath, str, bool]] = {}
+            for path, name, key in names:
+                folded = unicodedata.normalize("NFKC", name)
+                if folded not in first:
+                    first[folded] = (path, name, key)
+                    continue
+                first_path, first_name, first_key = first[folded]
+                if first_name == name:
+                    continue  # the same spelling twice is the schema's or YAML's to report
+                where = self.doc.key_location(first_path) if first_key else \
+                    self.doc.value_location(first_path)
+                report = self.at_key if key else self.at_value
+                report("E211", path, f"{ascii(name)} and {ascii(first_name)} (line {where.line}) "
+                       "are the same name after Unicode normalisation (NFKC)",
+                       "spell them the same way, or choose different names")
 
     def name(self, path: DataPath, name: str, kind: str, *, key: bool) -> None:
         if is_name(name):

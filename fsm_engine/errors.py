@@ -14,6 +14,7 @@ Exception tree::
 from __future__ import annotations
 
 import difflib
+import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from enum import Enum
@@ -31,6 +32,7 @@ __all__ = [
     "clip",
     "did_you_mean",
     "file_order",
+    "lone_surrogate",
 ]
 
 PathPart = str | int
@@ -104,6 +106,16 @@ def clip(text: str, limit: int = 40) -> str:
     """``text`` cut to ``limit`` characters (ending in ``...``) for a message: a value shown
     in a diagnostic can be as long as the file it came from."""
     return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+_SURROGATE = re.compile("[\ud800-\udfff]")
+
+
+def lone_surrogate(text: str) -> str | None:
+    """The first lone surrogate in ``text`` (from a ``\\ud800`` escape in a YAML or JSON file),
+    or ``None``. Such text cannot be printed or written as UTF-8, so readers refuse it."""
+    found = _SURROGATE.search(text)
+    return None if found is None else found.group()
 
 
 _HINT_CHARS = 100

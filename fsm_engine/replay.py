@@ -27,8 +27,9 @@ class Divergence:
 
     Attributes:
         line: the tick's line in the trace file.
-        what: ``"state"``, ``"outputs"``, ``"fired"``, ``"draws"``, ``"inputs"`` (a recorded
-            raw value the machine does not accept), or ``"tick"`` (tick lines are missing).
+        what: ``"state"``, ``"outputs"``, ``"fired"``, ``"draws"`` (a draw not recorded, or a
+            recorded value the random source cannot give), ``"inputs"`` (a recorded raw value
+            the machine does not accept), or ``"tick"`` (tick lines are missing).
     """
 
     tick: int
@@ -97,6 +98,8 @@ def _step_failure(recorded: TraceTick, exc: ProviderError) -> Divergence:
     if isinstance(cause, _NotRecordedError):
         return Divergence(recorded.tick, recorded.line, "draws", dict(recorded.draws),
                           f"a draw of {cause.args[0]}, which the trace does not record")
+    if exc.provider == "random":  # a recorded draw the machine's random source cannot give
+        return Divergence(recorded.tick, recorded.line, "draws", dict(recorded.draws), str(exc))
     return Divergence(recorded.tick, recorded.line, "inputs", dict(recorded.inputs), str(exc))
 
 

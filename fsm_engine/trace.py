@@ -18,11 +18,12 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, TextIO
 
-from .errors import Diagnostic, Location, ScriptError, Severity
+from .errors import Diagnostic, Location, ScriptError, Severity, clip, lone_surrogate
 from .interpreter import Snapshot
 from .model import Machine, Transition
 
 __all__ = [
+    "MAX_TRACE_LINE",
     "TRACE_FORMAT",
     "Trace",
     "TraceTick",
@@ -190,6 +191,42 @@ def read_trace(path: str | os.PathLike[str]) -> Trace:
     return _TraceParser(source).parse(lines)
 
 
+MAX_TRACE_LINE = 1_000_000
+"""Longest trace line read (E703), in characters: a tick record is a few hundred."""
+
+_MAX_INT_DIGITS = 30
+
+
+class _RefusedNumberError(ValueError):
+    pass
+
+
+def _bounded_int(text: str) -> int:
+    if len(text.lstrip("-")) > _MAX_INT_DIGITS:
+        raise _RefusedNumberError(f"a number of {len(text)} digits; at most {_MAX_INT_DIGITS}")
+    return int(text)
+
+
+def _no_constant(text: str) -> Any:
+    raise _RefusedNumberError(f"{text} is not a finite number")
+
+
+def _has_surrogate(value: object) -> bool:
+    # An explicit stack: a record is already decoded, but its depth is the file's choice.
+    stack = [value]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, str):
+            if lone_surrogate(item) is not None:
+                return True
+        elif isinstance(item, dict):
+            stack.extend(item)
+            stack.extend(item.values())
+        elif isinstance(item, list):
+            stack.extend(item)
+    return False
+
+
 _TICK_FIELDS: dict[str, tuple[type, ...]] = {
     "tick": (int,), "state": (str,), "outputs": (dict,), "inputs": (dict,), "draws": (dict,),
     "fired": (dict, type(None)), "faults": (list,),
@@ -214,6 +251,7 @@ class _TraceParser:
         header: dict[str, Any] = {}
         ticks: list[TraceTick] = []
         end: dict[str, Any] | None = None
+        last_stepped: TraceTick | None = None
         for number, text in enumerate(lines, start=1):
             record = self.decode(number, text, last=truncated and number == len(lines))
             if record is None:
@@ -223,8 +261,10 @@ class _TraceParser:
                 header = self.header(record)
             elif kind == "tick":
                 tick = self.tick(number, record)
-                if tick is not None:
+                if tick is not None and self.in_order(tick, last_stepped):
                     ticks.append(tick)
+                    if tick.stepped:
+                        last_stepped = tick
             elif kind == "end":
                 end = record
             else:
@@ -238,8 +278,12 @@ class _TraceParser:
         return Trace(self.source, header, tuple(ticks), end, tuple(self.warnings))
 
     def decode(self, number: int, text: str, *, last: bool) -> dict[str, Any] | None:
+        if len(text) > MAX_TRACE_LINE:
+            self.problem(number, f"the line is longer than {MAX_TRACE_LINE} characters",
+                         hint="a tick record is a few hundred characters")
+            return None
         try:
-            record = json.loads(text)
+            record = json.loads(text, parse_int=_bounded_int, parse_constant=_no_constant)
         except json.JSONDecodeError as exc:
             if last:
                 self.warnings.append(Diagnostic(
@@ -248,10 +292,31 @@ class _TraceParser:
             else:
                 self.problem(number, f"not JSON: {exc.msg}", exc.colno)
             return None
+        except _RefusedNumberError as exc:
+            self.problem(number, str(exc), hint="a trace records whole numbers and text only")
+            return None
+        except RecursionError:  # json's own recursion limit: [[[[... a hundred thousand deep
+            self.problem(number, "the JSON is nested too deeply to be a trace record")
+            return None
         if not isinstance(record, dict):
             self.problem(number, "not a trace record (a JSON object)")
             return None
+        if "\\u" in text and _has_surrogate(record):
+            self.problem(number, "the line holds a lone surrogate (a \\udXXX escape), which is "
+                         "not a character")
+            return None
         return record
+
+    def in_order(self, tick: TraceTick, previous: TraceTick | None) -> bool:
+        """A stepped tick comes after the previous stepped one (a real-time run repeats the
+        machine's tick number only on ticks it did not step)."""
+        if previous is None or not tick.stepped or tick.tick > previous.tick:
+            return True
+        again = "is recorded again" if tick.tick == previous.tick else "comes after tick " \
+            f"{previous.tick}"
+        self.problem(tick.line, f"tick {tick.tick} {again} (line {previous.line})",
+                     hint="each tick has one line, in increasing order; was the file edited?")
+        return False
 
     def header(self, record: dict[str, Any]) -> dict[str, Any]:
         if record.get("type") != "header":
@@ -266,8 +331,16 @@ class _TraceParser:
         for name, types in _TICK_FIELDS.items():
             value = record.get(name)
             if not isinstance(value, types) or isinstance(value, bool):
-                self.problem(number, f"tick record has no valid {name!r} (got {value!r})")
+                self.problem(number, f"tick record has no valid {name!r} "
+                             f"(got {clip(repr(value))})")
                 return None
+        for name, allowed in (("outputs", (str,)), ("inputs", (int, str)), ("draws", (int, str))):
+            for key, value in record[name].items():
+                if not isinstance(value, allowed) or isinstance(value, bool):
+                    kind = "an output value" if name == "outputs" else "a raw value"
+                    self.problem(number, f"{name}: {clip(key)!r} is {clip(repr(value))}, "
+                                 f"not {kind}")
+                    return None
         fired = record["fired"]
         if fired is not None and not (isinstance(fired.get("from"), str)
                                       and isinstance(fired.get("to"), str)):

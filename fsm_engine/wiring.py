@@ -15,7 +15,15 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from .errors import Diagnostic, Location, MachineError, ScriptError, did_you_mean, file_order
+from .errors import (
+    Diagnostic,
+    Location,
+    MachineError,
+    ScriptError,
+    clip,
+    did_you_mean,
+    file_order,
+)
 from .model import Machine, frozen_mapping
 from .schema import schema_validator
 from .yamlread import YamlDocument, read_yaml_file
@@ -86,6 +94,8 @@ def load_wiring(path: str | os.PathLike[str], machine: Machine) -> Wiring:
     except MachineError as exc:  # the same strict reader as machines; a wiring file is a script
         raise ScriptError(exc.diagnostics) from exc
     problems = list(_schema_problems(doc))
+    if not problems:
+        problems = list(_pin_problems(doc)) + list(_pwm_problems(doc))
     if not problems:
         problems = list(_machine_problems(doc, machine))
     if problems:
@@ -179,7 +189,42 @@ def _pins(doc: YamlDocument) -> Iterator[tuple[tuple[str | int, ...], object]]:
 _HEADER_TO_BCM = {3: 2, 5: 3, 7: 4, 8: 14, 10: 15, 11: 17, 12: 18, 13: 27, 15: 22, 16: 23,
                   18: 24, 19: 10, 21: 9, 22: 25, 23: 11, 24: 8, 26: 7, 27: 0, 28: 1, 29: 5,
                   31: 6, 32: 12, 33: 13, 35: 19, 36: 16, 37: 26, 38: 20, 40: 21}
-_PIN_NAME = re.compile(r"(?i)(GPIO|BCM|BOARD|J8:)?(\d+)")
+_PIN_NAME = re.compile(r"(?i)(GPIO|BCM|BOARD|J8:)?([0-9]{1,2})", re.ASCII)
+_BCM_PINS = frozenset(_HEADER_TO_BCM.values())
+
+
+def pin_problem(pin: object) -> str | None:
+    """Why ``pin`` is not a GPIO pin of the 40-pin header, or ``None`` if it is one.
+
+    Accepted: a BCM number 0-27 (``17``), ``"GPIO17"`` / ``"BCM17"`` / ``"17"``, and ``"BOARD11"`` /
+    ``"J8:11"`` for a header pin that is a GPIO. Refused here, at its line and column, rather
+    than by gpiozero when the pins are opened (E611, with no position)."""
+    if isinstance(pin, int) and not isinstance(pin, bool):
+        return None if pin in _BCM_PINS else f"there is no GPIO{pin}; BCM numbers are 0 to 27"
+    match = _PIN_NAME.fullmatch(pin) if isinstance(pin, str) else None
+    if match is None:
+        return "not a pin: write a BCM number (17) or a name like GPIO17 or BOARD11"
+    prefix, number = (match[1] or "").upper(), int(match[2])
+    if prefix in ("BOARD", "J8:"):
+        return None if number in _HEADER_TO_BCM else \
+            f"header pin {number} is not a GPIO (power, ground or out of 1-40)"
+    return None if number in _BCM_PINS else f"there is no GPIO{number}; BCM numbers are 0 to 27"
+
+
+def _pin_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
+    for path, pin in _pins(doc):
+        problem = pin_problem(pin)
+        if problem is not None:
+            yield Diagnostic("E613", f"pin {clip(repr(pin))}: {problem}", doc.value_location(path))
+
+
+def _pwm_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
+    for name, entry in doc.data["outputs"].items():
+        speed = entry.get("speed", 1.0)
+        if entry.get("pwm", True) is False and speed != 1:
+            yield Diagnostic("E602", f"{name}: speed {speed} needs PWM, but pwm is false",
+                             doc.value_location(("outputs", name, "speed")),
+                             hint="set pwm: true, or leave speed out (full speed)")
 
 
 def pin_key(pin: object) -> object:
@@ -187,7 +232,7 @@ def pin_key(pin: object) -> object:
     ``"J8:11"`` are recognised as the same; a name not understood is kept as written."""
     if isinstance(pin, int) and not isinstance(pin, bool):
         return ("BCM", pin)
-    match = _PIN_NAME.fullmatch(pin.strip()) if isinstance(pin, str) else None
+    match = _PIN_NAME.fullmatch(pin) if isinstance(pin, str) else None
     if match is None:
         return pin
     prefix, number = (match[1] or "").upper(), int(match[2])

@@ -21,7 +21,7 @@ from typing import Any, Protocol
 
 import yaml
 
-from .errors import Diagnostic, Location, MachineError, clip, file_order
+from .errors import Diagnostic, Location, MachineError, clip, file_order, lone_surrogate
 
 __all__ = [
     "MAX_DEPTH",
@@ -54,7 +54,6 @@ _INT_HEX = re.compile(r"0x[0-9a-fA-F]+")
 _FLOAT = re.compile(r"[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?")
 _INF = re.compile(r"[-+]?\.(inf|Inf|INF)")
 _NAN = re.compile(r"\.(nan|NaN|NAN)")
-_SURROGATE = re.compile("[\ud800-\udfff]")
 _NULLS = frozenset({"", "~", "null", "Null", "NULL"})
 _TRUES = frozenset({"true", "True", "TRUE"})
 _FALSES = frozenset({"false", "False", "FALSE"})
@@ -340,11 +339,11 @@ class _Builder:
                 hint="write a number such as 0.5; quote it if you mean the text",
             )
         elif isinstance(value, str):
-            bad = _SURROGATE.search(value)
+            bad = lone_surrogate(value)
             if bad is not None:
                 self.add(
                     "E012",
-                    f"the text contains the lone surrogate U+{ord(bad.group()):04X}, "
+                    f"the text contains the lone surrogate U+{ord(bad):04X}, "
                     "which is not a character",
                     self.at(event.start_mark),
                     hint="write the character itself, or a \\U00XXXXXX escape for it",
