@@ -177,7 +177,7 @@ class _Checker:
                 where = self.doc.key_location(first_path) if first_key else \
                     self.doc.value_location(first_path)
                 report = self.at_key if key else self.at_value
-                report("E211", path, f"{ascii(name)} and {ascii(first_name)} (line {where.line}) "
+                report("E211", path, f"{name!a} and {first_name!a} (line {where.line}) "
                        "are the same name after Unicode normalisation (NFKC)",
                        "spell them the same way, or choose different names")
 
