@@ -189,7 +189,7 @@ def _pins(doc: YamlDocument) -> Iterator[tuple[tuple[str | int, ...], object]]:
 _HEADER_TO_BCM = {3: 2, 5: 3, 7: 4, 8: 14, 10: 15, 11: 17, 12: 18, 13: 27, 15: 22, 16: 23,
                   18: 24, 19: 10, 21: 9, 22: 25, 23: 11, 24: 8, 26: 7, 27: 0, 28: 1, 29: 5,
                   31: 6, 32: 12, 33: 13, 35: 19, 36: 16, 37: 26, 38: 20, 40: 21}
-_PIN_NAME = re.compile(r"(?i)(GPIO|BCM|BOARD|J8:)?([0-9]{1,2})", re.ASCII)
+_PIN_NAME = re.compile(r"(GPIO|BCM|BOARD|J8:)?(0|[1-9][0-9]?)", re.ASCII)  # gpiozero: case matters
 _BCM_PINS = frozenset(_HEADER_TO_BCM.values())
 
 
