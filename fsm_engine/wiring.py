@@ -15,6 +15,7 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from .codes import E602, E614
 from .errors import (
     Diagnostic,
     Location,
@@ -24,6 +25,7 @@ from .errors import (
     did_you_mean,
     file_order,
 )
+from .loader import schema_diagnostics
 from .model import Machine, frozen_mapping
 from .schema import schema_validator
 from .yamlread import YamlDocument, read_yaml_file
@@ -93,7 +95,7 @@ def load_wiring(path: str | os.PathLike[str], machine: Machine) -> Wiring:
         doc = read_yaml_file(path)
     except MachineError as exc:  # the same strict reader as machines; a wiring file is a script
         raise ScriptError(exc.diagnostics) from exc
-    problems = list(_schema_problems(doc))
+    problems = schema_diagnostics(doc, schema_validator("wiring"))
     if not problems:
         problems = list(_pin_problems(doc)) + list(_pwm_problems(doc))
     if not problems:
@@ -103,27 +105,10 @@ def load_wiring(path: str | os.PathLike[str], machine: Machine) -> Wiring:
     return _build(doc)
 
 
-def _schema_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
-    for error in schema_validator("wiring").iter_errors(doc.data):
-        path = tuple(error.absolute_path)
-        where = doc.value_location(path)
-        if error.validator == "additionalProperties" and isinstance(error.instance, dict):
-            allowed = list(error.schema.get("properties", {})) if isinstance(error.schema,
-                                                                              dict) else []
-            for key in error.instance:
-                if key not in allowed:
-                    yield Diagnostic("E601", f"unknown key {key!r} in {where.json_path}",
-                                     doc.key_location((*path, key)),
-                                     hint=did_you_mean(key, allowed)
-                                     or f"allowed: {', '.join(allowed)}")
-            continue
-        yield Diagnostic("E601", f"{where.json_path}: {error.message}", where)
-
-
 def _problem(doc: YamlDocument, path: tuple[str | int, ...], message: str,
              hint: str | None = None, *, key: bool = True) -> Diagnostic:
     where = doc.key_location(path) if key else doc.value_location(path)
-    return Diagnostic("E602", message, where, hint=hint)
+    return Diagnostic(E602, message, where, hint=hint)
 
 
 def _machine_problems(doc: YamlDocument, machine: Machine) -> Iterator[Diagnostic]:
@@ -198,7 +183,7 @@ def pin_problem(pin: object) -> str | None:
 
     Accepted: a BCM number 0-27 (``17``), ``"GPIO17"`` / ``"BCM17"`` / ``"17"``, and ``"BOARD11"`` /
     ``"J8:11"`` for a header pin that is a GPIO. Refused here, at its line and column, rather
-    than by gpiozero when the pins are opened (E611, with no position)."""
+    than by gpiozero when the pins are opened (E611, with no position); E614."""
     if isinstance(pin, int) and not isinstance(pin, bool):
         return None if pin in _BCM_PINS else f"there is no GPIO{pin}; BCM numbers are 0 to 27"
     match = _PIN_NAME.fullmatch(pin) if isinstance(pin, str) else None
@@ -215,14 +200,14 @@ def _pin_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
     for path, pin in _pins(doc):
         problem = pin_problem(pin)
         if problem is not None:
-            yield Diagnostic("E613", f"pin {clip(repr(pin))}: {problem}", doc.value_location(path))
+            yield Diagnostic(E614, f"pin {clip(repr(pin))}: {problem}", doc.value_location(path))
 
 
 def _pwm_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
     for name, entry in doc.data["outputs"].items():
         speed = entry.get("speed", 1.0)
         if entry.get("pwm", True) is False and speed != 1:
-            yield Diagnostic("E602", f"{name}: speed {speed} needs PWM, but pwm is false",
+            yield Diagnostic(E602, f"{name}: speed {speed} needs PWM, but pwm is false",
                              doc.value_location(("outputs", name, "speed")),
                              hint="set pwm: true, or leave speed out (full speed)")
 

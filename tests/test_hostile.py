@@ -123,8 +123,8 @@ def test_a_non_finite_number_is_refused_at_its_position(tmp_path: Path, kind: st
 FLOAT_INTEGERS = [
     ("machine", "format: 1", "format: 1.0", "E103"),
     ("machine", "{raw: 0, value: true}", "{raw: 0.0, value: true}", "E103"),
-    ("wiring", "format: 1", "format: 1.0", "E601"),
-    ("wiring", "{pin: 17,", "{pin: 17.0,", "E601"),
+    ("wiring", "format: 1", "format: 1.0", "E103"),
+    ("wiring", "{pin: 17,", "{pin: 17.0,", "E103"),
     ("arena", "format: 1", "format: 1.0", "E103"),
     ("robot", "format: 1", "format: 1.0", "E103"),
     ("robot", "rays: 5", "rays: 5.0", "E103"),
@@ -146,8 +146,8 @@ def test_a_float_is_not_taken_for_an_integer(tmp_path: Path, kind: str, old: str
 def test_a_pin_gpiozero_would_refuse_is_refused_at_its_line_and_column(tmp_path: Path,
                                                                         pin: str) -> None:
     path = edit(tmp_path, WIRING, "{pin: 17,", f"{{pin: {pin},")
-    err = refused(_wiring_argv(path), "E613", path)
-    assert f"{path}:10:28: E613" in err
+    err = refused(_wiring_argv(path), "E614", path)
+    assert f"{path}:10:28: E614" in err
 
 
 def test_every_pin_the_wiring_accepts_opens_on_gpiozero_and_the_others_do_not() -> None:
@@ -164,12 +164,13 @@ def test_every_pin_the_wiring_accepts_opens_on_gpiozero_and_the_others_do_not() 
         try:
             factory.pin(spec)
             theirs = True
-        except Exception:  # noqa: BLE001 - any refusal by gpiozero counts
+        except Exception:
             theirs = False
         if ours and not theirs:
             disagree.append(spec)
     assert disagree == []
-    assert pin_problem(17) is None and pin_problem("BOARD11") is None
+    assert pin_problem(17) is None
+    assert pin_problem("BOARD11") is None
 
 
 def test_pwm_false_with_a_speed_below_one_is_refused_at_the_speed(tmp_path: Path) -> None:
@@ -184,8 +185,8 @@ def test_pwm_false_with_a_speed_below_one_is_refused_at_the_speed(tmp_path: Path
                          "  Cafe\u0301: {outputs: {Left_motor: Stop, Right_motor: Stop}}\n"
                          "  Start:        {"),
     ("values: [Stop, Forward, Reverse]", "values: [Stop, Forward, Reverse, \ufb01ne, fine]"),
-    ("  Right_motor:\n", "  Left_mo\u0301tor:\n    values: [A]\n  Left_m\u00f3tor:\n    values: [A]\n"
-                         "  Right_motor:\n"),
+    ("  Right_motor:\n", "  Left_mo\u0301tor:\n    values: [A]\n"
+                         "  Left_m\u00f3tor:\n    values: [A]\n  Right_motor:\n"),
 ], ids=["states", "output-values", "outputs"])
 def test_names_equal_after_unicode_normalisation_are_refused_naming_both(
         tmp_path: Path, old: str, new: str) -> None:
@@ -231,8 +232,9 @@ def test_a_lone_surrogate_is_refused_in_every_yaml_kind(tmp_path: Path, kind: st
 def test_a_surrogate_pair_written_as_one_escape_is_accepted(tmp_path: Path) -> None:
     path = edit(tmp_path, MACHINE, "description: >-", 'description: "robot \\U0001F916"\n'
                 "x_old_description: >-")
-    status, _, err = cli("validate", str(path))
-    assert "E012" not in err and "E102" in err  # only the made-up key is refused
+    _status, _, err = cli("validate", str(path))
+    assert "E012" not in err
+    assert "E102" in err
 
 
 # -- Class 3: one seconds parser for scripts and options --------------------------------------
@@ -276,7 +278,8 @@ def test_simulate_seconds_has_an_upper_bound_and_the_bound_itself_is_accepted() 
     from fsm_engine.sim import MAX_SIMULATED_SECONDS
 
     status, _, err = cli("simulate", "--seconds", "1e9", str(MACHINE))
-    assert status == 2 and f"from 0 to {MAX_SIMULATED_SECONDS}" in err
+    assert status == 2
+    assert f"from 0 to {MAX_SIMULATED_SECONDS}" in err
     assert seconds_to_ms(str(MAX_SIMULATED_SECONDS), MAX_SIMULATED_SECONDS) is not None
 
 
@@ -284,23 +287,26 @@ def test_an_input_deadline_too_long_is_an_option_error_before_tick_0(tmp_path: P
     trace = tmp_path / "t.jsonl"
     status, out, err = cli("run", "--realtime", "--ticks", "1", "--input-deadline", "1e12",
                            "--trace", str(trace), str(MACHINE))
-    assert status == 2 and "E502" in err
-    assert out == "" and not trace.exists()  # nothing ran, nothing was opened
+    assert status == 2
+    assert "E502" in err
+    assert out == ""
+    assert not trace.exists()
 
 
 # -- Class 3: the simulator's files and names -------------------------------------------------
 
 def test_a_robot_too_small_for_its_speed_is_refused_before_the_run(tmp_path: Path) -> None:
     path = edit(tmp_path, ROBOT, "radius: 0.1 ", "radius: 1e-9")
-    err = refused(_robot_argv(path), "E612", path)
+    err = refused(_robot_argv(path), "E613", path)
     assert "sub-steps per tick" in err
 
 
 @pytest.mark.parametrize("name", ["a" * 300, "a" * 300 + ".yaml", "d/" + "a" * 300])
 def test_an_arena_name_too_long_for_the_file_system_is_a_clear_error(name: str) -> None:
     status, _, err = cli("simulate", "--seconds", "1", "--arena", name, str(MACHINE))
-    assert status == 2 and "Traceback" not in err
-    assert re.search(r"E60[12] ", err), err
+    assert status == 2
+    assert "Traceback" not in err
+    assert re.search(r"E60[12] |E612 ", err), err
     if "/" not in name and not name.endswith(".yaml"):  # a name, not a path: cut short
         assert len(err.splitlines()[0]) < 200
 
@@ -346,7 +352,8 @@ def test_a_damaged_trace_line_is_e703_at_its_line(tmp_path: Path, trace_lines: l
     status, _, err = cli("replay", str(path), str(MACHINE))
     assert status == 2, err
     assert "Traceback" not in err
-    assert f"{path}:4" in err and "E703" in err
+    assert f"{path}:4" in err
+    assert "E703" in err
 
 
 @pytest.mark.parametrize(("at", "line_of"), [(3, 2), (4, 1)], ids=["repeated", "backwards"])
@@ -358,7 +365,8 @@ def test_a_duplicated_or_reordered_tick_line_is_refused(tmp_path: Path, trace_li
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     status, _, err = cli("replay", str(path), str(MACHINE))
     assert status == 2, err
-    assert f"{path}:{at + 1}" in err and "E703 tick" in err
+    assert f"{path}:{at + 1}" in err
+    assert "E703 tick" in err
 
 
 def test_a_bad_recorded_draw_is_a_draws_divergence(tmp_path: Path) -> None:

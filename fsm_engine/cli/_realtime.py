@@ -14,6 +14,7 @@ from collections.abc import Iterator, Mapping
 from contextlib import ExitStack, contextmanager
 from typing import Any
 
+from ..codes import E503, E620
 from ..errors import Diagnostic, Location, ScriptError
 from ..interpreter import Snapshot
 from ..model import Machine
@@ -34,7 +35,7 @@ def add_options(parser: argparse.ArgumentParser) -> None:
                        "stops with the safe outputs")
     group.add_argument("--wiring", metavar="YAML",
                        help="with --realtime: read inputs from and drive outputs on the GPIO pins "
-                       "of this wiring file (needs fsm-engine[gpio])")
+                       "of this wiring file (needs robot-fsm-engine[gpio])")
     group.add_argument("--trace", metavar="FILE",
                        help="also write a JSONL trace (header, one line per tick) to FILE")
     group.add_argument("--policy", choices=[p.value for p in Policy], default="stop",
@@ -76,7 +77,7 @@ def _safe_outputs(machine: Machine, wired: bool, console: Console) -> Mapping[st
         return machine.safe_outputs
     if wired:
         raise ScriptError([Diagnostic(
-            "E620", f"machine {machine.name!r} declares no safe_outputs; refusing to drive "
+            E620, f"machine {machine.name!r} declares no safe_outputs; refusing to drive "
             "hardware without them", Location(machine.source),
             hint="add e.g. safe_outputs: {Left_motor: Stop, Right_motor: Stop}")])
     initial = machine.state(machine.initial).outputs
@@ -179,7 +180,7 @@ def check_options(args: argparse.Namespace) -> None:
     """Refuse real-time options without ``--realtime``."""
     if args.realtime:
         if args.resume_after < 1:
-            raise ScriptError([Diagnostic("E503", "--resume-after must be at least 1",
+            raise ScriptError([Diagnostic(E503, "--resume-after must be at least 1",
                                           Location("--resume-after"))])
         # Refused here, before any file is opened or tick 0 runs; run_realtime reads them again.
         _seconds_ms(args.input_deadline, "--input-deadline")
@@ -188,5 +189,5 @@ def check_options(args: argparse.Namespace) -> None:
     for option in ("wiring", "input_deadline", "overrun_limit"):
         if getattr(args, option) is not None:
             name = "--" + option.replace("_", "-")
-            raise ScriptError([Diagnostic("E503", f"{name} needs --realtime", Location(name),
+            raise ScriptError([Diagnostic(E503, f"{name} needs --realtime", Location(name),
                                           hint=f"fsm-engine run --realtime {name} ...")])

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from ..codes import E502
 from ..errors import Diagnostic, Location, ScriptError, clip
 from ..interpreter import Interpreter
 from ..loader import load_machine
@@ -84,7 +85,7 @@ def parse_seconds(text: str, option: str, most_s: int = MAX_SECONDS) -> int:
     raise ScriptError(
         [
             Diagnostic(
-                "E502",
+                E502,
                 f"{option} {clip(text)!r} is not a number of seconds from 0 to {most_s} "
                 "in whole milliseconds",
                 Location(option),

@@ -16,6 +16,7 @@ from collections.abc import Iterable, Iterator, Mapping, Sequence
 from decimal import Decimal
 from types import MappingProxyType
 
+from ..codes import E510, E511, E512, E513, E514, E515, E516, E517, E518
 from ..errors import Diagnostic, Location, ScriptError, clip, did_you_mean
 from ..model import Machine, RawValue
 
@@ -45,6 +46,10 @@ class ConstantInputs:
     def read(self, time_ms: int) -> Mapping[str, RawValue]:
         """The constant values."""
         return self._values
+
+    def read_held(self, time_ms: int) -> tuple[Mapping[str, RawValue], int | None]:
+        """The constant values, which hold for ever."""
+        return self._values, None
 
     def __repr__(self) -> str:
         return f"ConstantInputs({dict(self._values)!r})"
@@ -94,6 +99,13 @@ class ScriptedInputs:
         index = bisect.bisect_right(self._times, time_ms) - 1
         return self._values[index] if index >= 0 else self._empty
 
+    def read_held(self, time_ms: int) -> tuple[Mapping[str, RawValue], int | None]:
+        """:meth:`read`, and the next row's time (until which it holds), ``None`` after the last."""
+        times = self._times
+        index = bisect.bisect_right(times, time_ms)
+        until = times[index] if index < len(times) else None
+        return (self._values[index - 1] if index > 0 else self._empty), until
+
     @classmethod
     def from_csv(cls, path: str | os.PathLike[str], machine: Machine) -> ScriptedInputs:
         """Read a CSV script (header ``t`` plus one column per input, raw values).
@@ -107,13 +119,13 @@ class ScriptedInputs:
                 data = handle.read(MAX_SCRIPT_BYTES + 1)
         except OSError as exc:
             raise ScriptError(
-                [Diagnostic("E510", f"cannot read input script: {exc.strerror}", Location(name))]
+                [Diagnostic(E510, f"cannot read input script: {exc.strerror}", Location(name))]
             ) from exc
         if len(data) > MAX_SCRIPT_BYTES:
             raise ScriptError(
                 [
                     Diagnostic(
-                        "E510",
+                        E510,
                         f"input script is larger than {MAX_SCRIPT_BYTES} bytes",
                         Location(name),
                     )
@@ -127,7 +139,7 @@ class ScriptedInputs:
             raise ScriptError(
                 [
                     Diagnostic(
-                        "E511",
+                        E511,
                         "input script is not UTF-8 text",
                         Location(name, line, col),
                         hint="save the file as UTF-8",
@@ -216,11 +228,11 @@ class _CsvScript:
                     previous_ms = row[0]
                     yield row
         except csv.Error as exc:
-            self.problem("E512", f"not a CSV file: {exc}", records.line_num or 1, 1)
+            self.problem(E512, f"not a CSV file: {exc}", records.line_num or 1, 1)
             return
         if columns is None:
             self.problem(
-                "E512", "input script is empty", 1, 1, hint="start with a header: t,<input>,..."
+                E512, "input script is empty", 1, 1, hint="start with a header: t,<input>,..."
             )
 
     def parse_header(self, line: int, header: list[str]) -> list[str] | None:
@@ -228,7 +240,7 @@ class _CsvScript:
         cols = _cell_columns(header)
         if not names or names[0] != "t":
             self.problem(
-                "E513",
+                E513,
                 f"the first column must be 't' (time in seconds), not {names[0]!r}",
                 line,
                 1,
@@ -240,7 +252,7 @@ class _CsvScript:
             if name not in self.inputs:
                 hint = did_you_mean(name, self.inputs)
                 self.problem(
-                    "E514",
+                    E514,
                     f"unknown input column {name!r}",
                     line,
                     col,
@@ -252,7 +264,7 @@ class _CsvScript:
             first_col.setdefault(name, col)
         counted = collections.Counter(names)  # one pass: names.count per name was quadratic
         for name in sorted(n for n, count in counted.items() if count > 1):
-            self.problem("E514", f"column {name!r} appears twice", line, first_col[name])
+            self.problem(E514, f"column {name!r} appears twice", line, first_col[name])
             ok = False
         return names if ok else None
 
@@ -261,13 +273,13 @@ class _CsvScript:
     ) -> tuple[int, dict[str, RawValue]] | None:
         if len(record) != len(columns):
             self.problem(
-                "E515", f"row has {len(record)} cells, the header has {len(columns)}", line, 1
+                E515, f"row has {len(record)} cells, the header has {len(columns)}", line, 1
             )
             return None
         time_ms = seconds_to_ms(record[0])
         if time_ms is None:
             self.problem(
-                "E516",
+                E516,
                 f"time {clip(record[0].strip())!r} is not a number of seconds from 0 to "
                 f"{MAX_SECONDS} in whole milliseconds",
                 line,
@@ -277,7 +289,7 @@ class _CsvScript:
             return None
         if previous_ms is not None and time_ms <= previous_ms:
             self.problem(
-                "E517",
+                E517,
                 f"time {record[0].strip()} s is not after the previous row's "
                 f"{Decimal(previous_ms) / 1000} s",
                 line,
@@ -293,7 +305,7 @@ class _CsvScript:
             if raw is None:
                 domain = ", ".join(str(r) for r in self.inputs[name].raw_values)
                 self.problem(
-                    "E518",
+                    E518,
                     f"{cell.strip()!r} is not a raw value of {name}",
                     line,
                     _cell_columns(record)[index],  # only for a problem: most rows have none
