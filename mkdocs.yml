@@ -41,6 +41,7 @@ nav:
   - Checking a machine: analysis.md
   - Python API: api.md
   - Diagnostic codes: errors.md
+  - Limits: limits.md
   - Testing your machines: testing.md
   - Simulation: simulation.md
   - On the robot: robot.md

@@ -14,8 +14,8 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
-from .codes import E201, E202, E203, E204, E205, E206, E207, E208, E209, E210, E211
-from .errors import Diagnostic, Location, did_you_mean
+from .codes import E201, E202, E203, E204, E205, E206, E207, E208, E209, E210, E212
+from .errors import Diagnostic, Location, clip, did_you_mean
 from .expr.ast import Guard, referenced_names
 from .expr.check import Symbol, check_guard
 from .expr.parser import (
@@ -29,9 +29,12 @@ from .expr.parser import (
 from .yamlread import DataPath, YamlDocument
 
 # The schema's duration pattern; a tick that does not match it is the schema's to report.
+MAX_NAME_LENGTH = 64
+"""Longest name of a state, input, random source, output or value (E209)."""
+
 _DURATION = re.compile(r"[0-9]+(\.[0-9]+)?(ms|s)")
 
-__all__ = ["CheckResult", "check_document", "duration_hint", "is_name"]
+__all__ = ["MAX_NAME_LENGTH", "CheckResult", "check_document", "duration_hint", "is_name"]
 
 
 def duration_hint(value: object) -> str | None:
@@ -178,18 +181,22 @@ class _Checker:
                 where = self.doc.key_location(first_path) if first_key else \
                     self.doc.value_location(first_path)
                 report = self.at_key if key else self.at_value
-                report(E211, path, f"{name!a} and {first_name!a} (line {where.line}) "
+                report(E212, path, f"{name!a} and {first_name!a} (line {where.line}) "
                        "are the same name after Unicode normalisation (NFKC)",
                        "spell them the same way, or choose different names")
 
     def name(self, path: DataPath, name: str, kind: str, *, key: bool) -> None:
+        report = self.at_key if key else self.at_value
+        if len(name) > MAX_NAME_LENGTH:
+            report(E209, path, f"{kind} name {clip(name)!r} is longer than {MAX_NAME_LENGTH} "
+                   "characters", "a name is shown in every table, diagram and trace; shorten it")
+            return
         if is_name(name):
             return
         if name in KEYWORDS:
             hint = f"'{name}' is a word of the guard language; choose another name"
         else:
             hint = "use letters, digits and _, not starting with a digit"
-        report = self.at_key if key else self.at_value
         report(E209, path, f"'{name}' is not a valid {kind} name", hint)
 
     def tick(self) -> None:

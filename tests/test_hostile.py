@@ -191,7 +191,7 @@ def test_pwm_false_with_a_speed_below_one_is_refused_at_the_speed(tmp_path: Path
 def test_names_equal_after_unicode_normalisation_are_refused_naming_both(
         tmp_path: Path, old: str, new: str) -> None:
     path = edit(tmp_path, MACHINE, old, new)
-    err = refused(_machine_argv(path), "E211", path)
+    err = refused(_machine_argv(path), "E212", path)
     assert "same name after Unicode normalisation" in err
 
 
@@ -432,3 +432,21 @@ def test_script_rows_with_the_same_values_share_one_mapping() -> None:
     assert [dict(r) for r in read[:3]] == [{"Obstacle_detector": 0}, {"Obstacle_detector": 1},
                                            {"Obstacle_detector": 0}]
     assert len({id(r) for r in read}) == 2
+
+
+@pytest.mark.parametrize(("old", "new", "code"), [
+    ("  Start:        {", "  " + "S" * 65 + ": {outputs: {Left_motor: Stop, Right_motor: Stop}}\n"
+     "  Start:        {", "E209"),
+    ("name: obstacle_avoider", "name: " + "n" * 101, "E106"),
+], ids=["state", "machine"])
+def test_names_have_a_length_limit(tmp_path: Path, old: str, new: str, code: str) -> None:
+    path = edit(tmp_path, MACHINE, old, new)
+    err = refused(_machine_argv(path), code, path)
+    assert "longer than" in err
+
+
+def test_the_longest_name_allowed_is_accepted(tmp_path: Path) -> None:
+    path = edit(tmp_path, MACHINE, "  Start:        {", "  " + "S" * 64 + ": {outputs: "
+                "{Left_motor: Stop, Right_motor: Stop}}\n  Start:        {")
+    status, _, err = cli("validate", str(path))
+    assert (status, err) == (0, "")
