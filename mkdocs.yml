@@ -43,6 +43,8 @@ nav:
   - Diagnostic codes: errors.md
   - Limits: limits.md
   - Testing your machines: testing.md
+  - Editors: editors.md
+  - Hooks and CI: hooks.md
   - Simulation: simulation.md
   - On the robot: robot.md
   - Machines:
