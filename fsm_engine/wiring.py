@@ -2,16 +2,18 @@
 
 A wiring file is YAML (read by :mod:`fsm_engine.yamlread`, so positions are exact and YAML 1.1
 booleans stay text), validated by ``schemas/wiring.schema.json``, then checked against the
-machine: every input and output wired, every output value given an action, no pin used twice.
-All problems come at once in one :class:`~fsm_engine.errors.ScriptError`.
+machine: every pin a GPIO pin, every input and output wired, every output value given an
+action, no pin used twice. All problems come at once in one
+:class:`~fsm_engine.errors.ScriptError`.
 
-Pin names are gpiozero's. With gpiozero installed (the ``gpio`` extra) each pin is resolved by
-its ``board_info.to_gpio()`` for the 40-pin header, so ``17``, ``"GPIO17"``, ``"BCM17"``,
-``"BOARD11"``, ``"J8:11"`` and ``"WPI0"`` are one pin, and a name that is no GPIO pin is an
-error (E613). Without gpiozero only BCM numbers and ``GPIO``/``BCM`` names are resolved; other
-names are compared as written (so ``"BOARD11"`` and ``17`` are not seen as one pin) and are
-checked when the pins are opened. gpiozero is imported only for that lookup; never the
-interpreter or the CLI.
+Pin names are gpiozero's. With gpiozero installed (the ``gpio`` extra) each pin is looked up
+by its ``board_info.to_gpio()`` for the 40-pin header, so a pin is refused exactly when gpiozero
+would refuse it (E614, at its line and column), and ``17``, ``"GPIO17"``, ``"BCM17"``,
+``"BOARD11"``, ``"J8:11"`` and ``"WPI0"`` are one pin. Without gpiozero, BCM numbers 0-27 and
+their ``GPIO``/``BCM`` names are checked and resolved; ``BOARD``/``J8:``/``WPI`` names are
+accepted as written and compared as written (``"BOARD11"`` and ``17`` are not seen as one pin),
+and gpiozero checks them when the pins are opened. gpiozero is imported only for that lookup;
+never the interpreter or the CLI.
 """
 
 from __future__ import annotations
@@ -24,8 +26,16 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from .codes import E602, E613
-from .errors import Diagnostic, Location, MachineError, ScriptError, did_you_mean, file_order
+from .codes import E602, E614
+from .errors import (
+    Diagnostic,
+    Location,
+    MachineError,
+    ScriptError,
+    clip,
+    did_you_mean,
+    file_order,
+)
 from .loader import schema_diagnostics
 from .model import Machine, frozen_mapping
 from .schema import schema_validator
@@ -98,6 +108,8 @@ def load_wiring(path: str | os.PathLike[str], machine: Machine) -> Wiring:
     except MachineError as exc:  # the same strict reader as machines; a wiring file is a script
         raise ScriptError(exc.diagnostics) from exc
     problems = schema_diagnostics(doc, schema_validator("wiring"))
+    if not problems:
+        problems = list(_pin_problems(doc)) + list(_pwm_problems(doc))
     if not problems:
         problems = list(_machine_problems(doc, machine))
     if problems:
@@ -172,7 +184,9 @@ def _pins(doc: YamlDocument) -> Iterator[tuple[tuple[str | int, ...], object]]:
 # Every Raspberry Pi with the 40-pin J8 header (the B+ onwards) numbers it the same way; the
 # Pi 4 Model B stands for them all.
 _HEADER_BOARD_REVISION = 0xC03111
-_BCM_NAME = re.compile(r"(?i)(GPIO|BCM)?(\d+)")
+_BCM_COUNT = 28  # GPIO0-GPIO27 on the header
+_BCM_NAME = re.compile(r"(GPIO|BCM)?(0|[1-9][0-9]?)", re.ASCII)  # as gpiozero: case matters
+_HEADER_NAME = re.compile(r"(BOARD|J8:|WPI)(0|[1-9][0-9]?)", re.ASCII)
 
 
 @functools.cache
@@ -185,35 +199,70 @@ def _board_info() -> Any | None:
     return pi.PiBoardInfo.from_revision(_HEADER_BOARD_REVISION)
 
 
-def pin_key(pin: object) -> object:
-    """One key per physical pin (``"GPIO17"`` for 17, ``"BCM17"``, ``"BOARD11"``, ``"J8:11"``,
-    ``"WPI0"``), by gpiozero when it is installed; without it only BCM numbers and
-    ``GPIO``/``BCM`` names are resolved, and other names are kept as written.
-
-    Raises:
-        ValueError: gpiozero says ``pin`` is not a GPIO pin (e.g. ``"BOARD1"``, a 3.3 V pin).
-    """
-    if isinstance(pin, bool):
+def _bcm_number(pin: object) -> int | None:
+    """The BCM number of ``17`` / ``"17"`` / ``"GPIO17"`` / ``"BCM17"``, else ``None``."""
+    if isinstance(pin, int) and not isinstance(pin, bool):
         return pin
+    match = _BCM_NAME.fullmatch(pin) if isinstance(pin, str) else None
+    return int(match[2]) if match else None
+
+
+def pin_problem(pin: object) -> str | None:
+    """Why ``pin`` is not a GPIO pin of the 40-pin header, or ``None`` if it is one.
+
+    gpiozero's own answer when it is installed; without it, BCM numbers and names are checked
+    and header names (``BOARD11``, ``J8:11``, ``WPI0``) are left to gpiozero when the pins are
+    opened. Refused here, at its line and column (E614), rather than with no position (E611).
+    """
+    if isinstance(pin, bool) or not isinstance(pin, int | str):
+        return "not a pin: write a BCM number (17) or a name like GPIO17 or BOARD11"
     board = _board_info()
-    if board is not None and isinstance(pin, int | str):
-        return str(board.to_gpio(pin))  # gpiozero's PinInvalidPin is a ValueError
-    if isinstance(pin, int):
-        return f"GPIO{pin}"
-    match = _BCM_NAME.fullmatch(pin.strip()) if isinstance(pin, str) else None
-    return f"GPIO{int(match[2])}" if match else pin
+    if board is not None:
+        try:
+            board.to_gpio(pin)
+        except ValueError as exc:  # gpiozero's PinInvalidPin, or int() of a huge number
+            return clip(str(exc))
+        return None
+    number = _bcm_number(pin)
+    if number is not None:
+        return None if 0 <= number < _BCM_COUNT else \
+            f"there is no GPIO{number}; BCM numbers are 0 to 27"
+    if isinstance(pin, str) and _HEADER_NAME.fullmatch(pin):
+        return None  # gpiozero (the gpio extra) is needed to map header pins
+    return "not a pin: write a BCM number (17) or a name like GPIO17 or BOARD11"
+
+
+def _pin_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
+    for path, pin in _pins(doc):
+        problem = pin_problem(pin)
+        if problem is not None:
+            yield Diagnostic(E614, f"pin {clip(repr(pin))}: {problem}", doc.value_location(path))
+
+
+def _pwm_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
+    for name, entry in doc.data["outputs"].items():
+        speed = entry.get("speed", 1.0)
+        if entry.get("pwm", True) is False and speed != 1:
+            yield Diagnostic(E602, f"{name}: speed {speed} needs PWM, but pwm is false",
+                             doc.value_location(("outputs", name, "speed")),
+                             hint="set pwm: true, or leave speed out (full speed)")
+
+
+def pin_key(pin: object) -> object:
+    """One key per physical pin of a valid ``pin`` (see :func:`pin_problem`): ``"GPIO17"`` for
+    ``17``, ``"BCM17"``, ``"BOARD11"``, ``"J8:11"``, ``"WPI0"`` by gpiozero when it is
+    installed; without it BCM numbers and names are resolved and other names kept as written."""
+    board = _board_info()
+    if board is not None:
+        return str(board.to_gpio(pin))
+    number = _bcm_number(pin)
+    return pin if number is None else f"GPIO{number}"
 
 
 def _pin_reuse(doc: YamlDocument) -> Iterator[Diagnostic]:
     seen: dict[object, tuple[tuple[str | int, ...], object]] = {}
     for path, pin in _pins(doc):
-        try:
-            key = pin_key(pin)
-        except ValueError as exc:
-            yield Diagnostic(E613, f"pin {pin!r} is not a GPIO pin: {exc}",
-                             doc.value_location(path),
-                             hint="name a GPIO pin: 17, GPIO17, BOARD11, J8:11 or WPI0")
-            continue
+        key = pin_key(pin)
         if key in seen:
             first_path, first_pin = seen[key]
             first = Location("", path=first_path).json_path

@@ -1,5 +1,5 @@
 """Wiring pins: gpiozero's board_info.to_gpio() resolves every pin name when gpiozero is
-installed (so one physical pin under two names is caught, and a non-GPIO pin is E613); without
+installed (so one physical pin under two names is caught, and a non-GPIO pin is E614 by gpiozero's word); without
 gpiozero, BCM numbers and GPIO/BCM names are still resolved and validation still works."""
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ import pytest
 
 from fsm_engine import Machine, ScriptError, load_machine
 from fsm_engine import wiring as wiring_module
-from fsm_engine.wiring import load_wiring, pin_key
+from fsm_engine.wiring import load_wiring, pin_key, pin_problem
 
 ROOT = Path(__file__).resolve().parents[1]
 ACTIONS = "actions: {Forward: forward, Reverse: backward, Stop: stop}"
@@ -58,10 +58,23 @@ def test_one_pin_under_two_names_is_used_twice(robot: Machine, tmp_path: Path,
         "(as 17: the same pin)"]
 
 
-def test_a_pin_that_is_no_gpio_pin_is_e613_at_its_value(robot: Machine, tmp_path: Path) -> None:
-    (shown,) = problems(robot, tmp_path, wiring_text("BOARD1", 5))
-    assert shown.startswith("w.yaml:2:35: E613 pin 'BOARD1' is not a GPIO pin: ")
-    assert "(name a GPIO pin: 17, GPIO17, BOARD11, J8:11 or WPI0)" in shown
+def test_a_pin_that_is_no_gpio_pin_is_e614_at_its_value(robot: Machine, tmp_path: Path) -> None:
+    assert problems(robot, tmp_path, wiring_text("BOARD1", 5)) == [
+        "w.yaml:2:35: E614 pin 'BOARD1': BOARD1 is not a GPIO pin"]
+
+
+def test_the_pins_accepted_are_exactly_those_gpiozero_opens() -> None:
+    from gpiozero.pins.mock import MockFactory
+
+    factory = MockFactory()
+    specs: list[object] = [*range(-1, 42), "WPI0", "WPI30", "J8:11", "BOARD1", "gpio17", ""]
+    for spec in specs:
+        try:
+            factory.pin(spec)
+            opens = True
+        except Exception:
+            opens = False
+        assert (pin_problem(spec) is None) == opens, spec
 
 
 def test_the_shipped_wiring_loads(robot: Machine) -> None:
@@ -73,7 +86,9 @@ def test_the_shipped_wiring_loads(robot: Machine) -> None:
 def test_without_gpiozero_bcm_numbers_and_names_are_still_one_pin(
     robot: Machine, tmp_path: Path
 ) -> None:
-    assert [pin_key(p) for p in (17, "17", "GPIO17", "bcm17")] == ["GPIO17"] * 4
+    assert [pin_key(p) for p in (17, "17", "GPIO17", "BCM17")] == ["GPIO17"] * 4
+    assert pin_problem(28) == "there is no GPIO28; BCM numbers are 0 to 27"
+    assert pin_problem("banana") is not None
     assert problems(robot, tmp_path, wiring_text(17, "GPIO17")) == [
         "w.yaml:4:33: E602 pin 'GPIO17' is already used by $.inputs.Obstacle_detector.pin "
         "(as 17: the same pin)"]
