@@ -1,6 +1,6 @@
 """Wiring pins: gpiozero's board_info.to_gpio() resolves every pin name when gpiozero is
-installed (so one physical pin under two names is caught, and a non-GPIO pin is E614 by gpiozero's word); without
-gpiozero, BCM numbers and GPIO/BCM names are still resolved and validation still works."""
+installed (one physical pin under two names is caught; a pin gpiozero refuses is E614); without
+gpiozero, BCM numbers and GPIO/BCM names are still checked and validation still works."""
 
 from __future__ import annotations
 
