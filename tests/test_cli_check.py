@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from io import StringIO
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -105,10 +106,10 @@ def test_internal_failure_is_exit_4_with_a_message_not_1(
     from fsm_engine.analysis import analyse
     from fsm_engine.cli import check
 
-    def broken(machine: Machine, rng: str = "enabled") -> Report:
+    def broken(machine: Machine, rng: str = "enabled", **options: Any) -> Report:
         if machine.name == "overlap":
             raise KeyError("mode has no raw value for 'Y'")
-        return analyse(machine, rng)  # type: ignore[arg-type]
+        return analyse(machine, rng, **options)  # type: ignore[arg-type]
 
     monkeypatch.setattr(check, "analyse", broken)
     path = tmp_path / "overlap.yaml"

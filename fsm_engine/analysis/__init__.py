@@ -2,18 +2,28 @@
 
 :func:`analyse` explores the machine's configuration graph with the RNG enabled and disabled
 (see :mod:`.explore`), runs the checks of :mod:`.findings` for the mode asked, and returns a
-:class:`Report`. Imports the model and the guard evaluator; never the loader, the interpreter
-or the CLI (the CLI and the tests replay witnesses through the interpreter).
+:class:`Report`. Imports the model, the errors and the guard compiler; never the loader, the
+interpreter or the CLI (the CLI and the tests replay witnesses through the interpreter).
 """
 
 from __future__ import annotations
 
+import gc
 from dataclasses import dataclass, replace
 from typing import Any
 
 from ..errors import Severity
 from ..model import Machine, Transition
-from .explore import Configuration, Exploration, Mode, configuration_of, explore
+from .explore import (
+    Configuration,
+    Exploration,
+    Guards,
+    Mode,
+    Progress,
+    TooLargeError,
+    configuration_of,
+    explore,
+)
 from .findings import Finding, dead_transitions, find_all, overlaps
 from .witness import Witness, build_witness
 
@@ -21,7 +31,9 @@ __all__ = [
     "Configuration",
     "Finding",
     "Mode",
+    "Progress",
     "Report",
+    "TooLargeError",
     "Witness",
     "analyse",
     "configuration_of",
@@ -82,23 +94,42 @@ def _transition_json(transition: Transition) -> dict[str, Any]:
             "guard": transition.guard_text}
 
 
-def analyse(machine: Machine, rng: Mode = "enabled") -> Report:
+def analyse(machine: Machine, rng: Mode = "enabled", *,
+            progress: Progress | None = None) -> Report:
     """Explore every configuration of ``machine`` and check it.
 
     Args:
         machine: a loaded machine.
         rng: ``"enabled"`` (every random value possible) or ``"disabled"`` (each random
             source fixed to its disabled value).
+        progress: called now and then with a line saying how far a long analysis got.
 
     Returns:
-        The report for that mode; ``deterministic`` covers both modes.
+        The report for that mode; ``deterministic`` covers both modes. Witnesses are built
+        when first read (:attr:`Finding.witness`).
+
+    Raises:
+        TooLargeError: the machine is past a documented limit of the analysis (E405).
     """
     if rng not in ("enabled", "disabled"):
         raise ValueError(f"rng must be 'enabled' or 'disabled', not {rng!r}")
-    enabled = explore(machine, "enabled")
+    # The analysis builds hundreds of thousands of small objects and no reference cycles:
+    # the cyclic garbage collector, rescanning them all again and again, only costs time.
+    paused = gc.isenabled()
+    gc.disable()
+    try:
+        return _analyse(machine, rng, progress)
+    finally:
+        if paused:
+            gc.enable()
+
+
+def _analyse(machine: Machine, rng: Mode, progress: Progress | None) -> Report:
+    guards = Guards(machine)
+    enabled = explore(machine, "enabled", guards, progress)
     # Without random sources both modes explore the same graph: explore it once.
-    disabled = explore(machine, "disabled") if machine.random_sources else replace(
-        enabled, mode="disabled")
+    disabled = explore(machine, "disabled", guards, progress) if machine.random_sources else (
+        replace(enabled, mode="disabled"))
     checked = enabled if rng == "enabled" else disabled
     reachable = checked.reachable_states
     return Report(

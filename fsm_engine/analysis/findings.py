@@ -8,16 +8,18 @@ info (I401-I403). Imports the model, :mod:`.explore` and :mod:`.witness`; never 
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-from dataclasses import dataclass
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 from ..errors import Location, Severity, file_order
-from ..expr.ast import After, Const, referenced_names, walk
+from ..expr.ast import Const
 from ..expr.render import value_text
 from ..model import Machine, RawValue, Transition, Value
 from .explore import Assignment, Configuration, Exploration, readable_values, ticks_until
 from .graph import bottom_components
+from .stall import stalls
 from .witness import Witness, build_witness
 
 __all__ = ["Finding", "dead_transitions", "find_all", "nondeterminism", "overlaps"]
@@ -25,21 +27,32 @@ __all__ = ["Finding", "dead_transitions", "find_all", "nondeterminism", "overlap
 ERROR, WARNING, INFO = Severity.ERROR, Severity.WARNING, Severity.INFO
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True)
 class Finding:
     """One result of the analysis.
 
     Attributes:
         code: stable code, e.g. ``E401``.
         location: where in the YAML file the finding points.
-        witness: a run that shows it, when there is one.
+        build: how to build the witness; it is built on first use of :attr:`witness`, so a
+            report with thousands of findings builds only the witnesses someone reads.
     """
 
     severity: Severity
     code: str
     message: str
     location: Location
-    witness: Witness | None = None
+    build: Callable[[], Witness] | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def has_witness(self) -> bool:
+        """Whether the finding comes with a witness (without building it)."""
+        return self.build is not None
+
+    @cached_property
+    def witness(self) -> Witness | None:
+        """A run that shows the finding, when there is one."""
+        return None if self.build is None else self.build()
 
     def to_json(self) -> dict[str, Any]:
         """A JSON-ready dictionary."""
@@ -54,6 +67,11 @@ class Finding:
         }
 
 
+def _witness(exploration: Exploration, config: Configuration, last: Assignment | None = None,
+             cycle: Sequence[tuple[Configuration, Assignment]] = ()) -> Callable[[], Witness]:
+    return lambda: build_witness(exploration, config, last, cycle=cycle)
+
+
 def find_all(checked: Exploration, enabled: Exploration, disabled: Exploration) -> list[Finding]:
     """Every finding for the mode of ``checked``, in file order."""
     found = [
@@ -64,7 +82,7 @@ def find_all(checked: Exploration, enabled: Exploration, disabled: Exploration) 
         *_sink_sets(checked),
         *_may_stall(checked),
         *_always_true(checked),
-        *_declarations(checked.machine),
+        *_declarations(checked),
     ]
     return sorted(found, key=file_order)
 
@@ -88,7 +106,7 @@ def _reachability(checked: Exploration, enabled: Exploration,
         elif checked.mode == "disabled" and state.name not in disabled.reachable_states:
             yield Finding(INFO, "I401", f"state '{state.name}' is reachable only with the RNG "
                           "enabled; a test with the RNG disabled never gets there", where,
-                          build_witness(enabled, enabled.entries[state.name]))
+                          _witness(enabled, enabled.entries[state.name]))
 
 
 def fired_indexes(exploration: Exploration) -> set[int]:
@@ -98,7 +116,7 @@ def fired_indexes(exploration: Exploration) -> set[int]:
         table = exploration.tables[state]
         for time_class in classes:
             fired.update(table.transitions[p].index
-                         for p in table.successors(time_class) if p is not None)
+                         for p in table.outcomes(time_class) if p is not None)
     return fired
 
 
@@ -115,7 +133,7 @@ def _tried_false(exploration: Exploration,
     position = table.transitions.index(transition)
     best: tuple[Configuration, Assignment] | None = None
     for time_class, config in exploration.tried.get(transition.source, {}).items():
-        for assignment in table.assignments(time_class):
+        for assignment in table.cases(time_class):
             if assignment.fired is None or assignment.fired > position:
                 if best is None or exploration.depth[config] < exploration.depth[best[0]]:
                     best = (config, assignment)
@@ -142,7 +160,7 @@ def _dead(checked: Exploration, enabled: Exploration,
             why = "its guard is false wherever it is evaluated"
         if not error:
             why += " with the RNG disabled; it can fire with the RNG enabled"
-        witness = None if tried is None else build_witness(checked, *tried)
+        witness = None if tried is None else _witness(checked, *tried)
         yield Finding(severity, code, f"transition {transition.label} [{transition.guard_text}] "
                       f"never fires: {why}", _where(machine, transition.location), witness)
 
@@ -155,33 +173,34 @@ def _traps(checked: Exploration, enabled: Exploration,
         if name in enabled.reachable_states and name not in enabled.leaving:
             yield Finding(ERROR, "E403", f"state '{name}' is a trap: once entered, no "
                           "transition ever leaves it", where,
-                          build_witness(enabled, enabled.entries[name]))
+                          _witness(enabled, enabled.entries[name]))
         elif (checked.mode == "disabled" and name in disabled.reachable_states
               and name not in disabled.leaving):
             yield Finding(INFO, "I403", f"state '{name}' is a trap with the RNG disabled: no "
                           "transition leaves it unless random values vary", where,
-                          build_witness(disabled, disabled.entries[name]))
+                          _witness(disabled, disabled.entries[name]))
 
 
 def overlaps(exploration: Exploration) -> list[tuple[Transition, Transition, Configuration,
                                                      Assignment]]:
     """Each pair of transitions that can hold at once, with the shallowest configuration and
-    the assignment of the tick where both do, in file order."""
-    found: dict[tuple[int, int], tuple[int, Transition, Transition, Configuration, Assignment]] = {}
+    a case of the tick where both do, in file order."""
+    found: list[tuple[Transition, Transition, Configuration, Assignment]] = []
     for state, classes in exploration.tried.items():
         table = exploration.tables[state]
-        for time_class, config in classes.items():
-            depth = exploration.depth[config]
-            for assignment in table.assignments(time_class):
-                enabled = assignment.enabled
-                for i, first in enumerate(enabled):
-                    for second in enabled[i + 1:]:
-                        a, b = table.transitions[first], table.transitions[second]
-                        key = (a.index, b.index)
-                        if key not in found or depth < found[key][0]:
-                            found[key] = (depth, a, b, config, assignment)
-    return [(a, b, config, assignment)
-            for _, a, b, config, assignment in (found[key] for key in sorted(found))]
+        if len(table.transitions) < 2:
+            continue
+        pairs: dict[tuple[int, int], Assignment] = {}
+        where: dict[tuple[int, int], Configuration] = {}
+        for time_class, config in sorted(classes.items(),
+                                         key=lambda item: exploration.depth[item[1]]):
+            for pair, case in table.overlapping(time_class).items():
+                if pair not in pairs:
+                    pairs[pair], where[pair] = case, config
+        found.extend((table.transitions[a], table.transitions[b], where[a, b], case)
+                     for (a, b), case in pairs.items())
+    found.sort(key=lambda item: (item[0].index, item[1].index))
+    return found
 
 
 def nondeterminism(exploration: Exploration) -> list[tuple[Transition, Transition, Witness]]:
@@ -209,7 +228,7 @@ def _nondeterminism(checked: Exploration, enabled: Exploration) -> Iterator[Find
             yield Finding(severity, code, f"nondeterministic {note}: {a.label} [{a.guard_text}] "
                           f"and {b.label} [{b.guard_text}] both hold when {values}; only the "
                           "declared order decides", _where(machine, b.location),
-                          build_witness(found, config, assignment))
+                          _witness(found, config, assignment))
 
 
 def _sink_sets(checked: Exploration) -> Iterator[Finding]:
@@ -229,74 +248,68 @@ def _sink_sets(checked: Exploration) -> Iterator[Finding]:
         yield Finding(WARNING, "W405", f"states {{{names}}} form a sink set {_mode_note(checked)}: "
                       f"once entered, {', '.join(repr(s) for s in lost)} can never be reached "
                       "again", _where(machine, machine.state(first).location),
-                      build_witness(checked, checked.entries[first]))
+                      _witness(checked, checked.entries[first]))
 
 
 def _state_graph(exploration: Exploration) -> dict[str, set[str]]:
+    """Per reachable state, the states its transitions lead to (a firing self-loop counts)."""
     graph: dict[str, set[str]] = {s: set() for s in exploration.reachable_states}
-    for config, out in exploration.edges.items():
-        for successor, assignment in out.items():
-            if successor.state != config.state or assignment.fired is not None:
-                graph[config.state].add(successor.state)
+    for state, classes in exploration.tried.items():
+        table = exploration.tables[state]
+        for time_class in classes:
+            graph[state].update(table.targets[p] for p in table.outcomes(time_class)
+                                if p is not None)
     return graph
 
 
 def _may_stall(checked: Exploration) -> Iterator[Finding]:
     machine = checked.machine
-    stays: dict[str, dict[Configuration, dict[Configuration, Assignment]]] = {}
-    for config, out in checked.edges.items():
-        stays.setdefault(config.state, {})[config] = {
-            c: a for c, a in out.items() if c.state == config.state}
-    for state, nodes in stays.items():
-        if state not in checked.leaving:
-            continue  # a trap, reported as E403
-        forever = _forever(nodes)
-        if not forever:
+    # A state no transition leaves is a trap, reported as E403.
+    found = stalls(checked, (s for s in checked.reachable_states if s in checked.leaving))
+    for state in machine.state_names:
+        stall = found.get(state)
+        if stall is None:
             continue
-        config = max(forever, key=lambda c: c.ticks)
-        assignment = next(a for c, a in nodes[config].items() if c in forever)
-        values = _values_text((*assignment.inputs, *assignment.randoms))
+        if stall.constant is not None:
+            how = f"while {_values_text(tuple(stall.constant.items()))}"
+        else:
+            each = "; ".join(_values_text((*case.inputs, *case.randoms))
+                             for _, case in stall.ticks)
+            how = f"with values that repeat every {len(stall.ticks)} ticks ({each})"
+        loop = next((t for _, case in stall.ticks if case.fired is not None
+                     for t in [checked.tables[state].transitions[case.fired]]), None)
+        also = "" if loop is None else f"; its self-loop {loop.label} [{loop.guard_text}] fires"
         yield Finding(WARNING, "W406", f"the machine may stay in '{state}' forever "
-                      f"{_mode_note(checked)}: while {values}, no transition leaves it",
+                      f"{_mode_note(checked)}: {how}, no transition leaves it{also}",
                       _where(machine, machine.state(state).location),
-                      build_witness(checked, config, assignment))
-
-
-def _forever(nodes: dict[Configuration, dict[Configuration, Assignment]]) -> set[Configuration]:
-    """Configurations from which the machine can stay in the state for ever."""
-    alive = set(nodes)
-    changed = True
-    while changed:
-        changed = False
-        for config in list(alive):
-            if not any(c in alive for c in nodes[config]):
-                alive.discard(config)
-                changed = True
-    return alive
+                      _witness(checked, stall.start, cycle=stall.ticks))
 
 
 def _always_true(checked: Exploration) -> Iterator[Finding]:
     machine = checked.machine
     for state, classes in checked.tried.items():
         table = checked.tables[state]
+        cases = [case for c in classes for case in table.cases(c)]
         for position, transition in enumerate(table.transitions):
-            results = [a.results[position] for c in classes for a in table.assignments(c)
-                       if a.fired is None or a.fired >= position]
-            if results and all(results) and transition.guard != Const(True, transition.guard.span):
+            evaluated = [case.fired == position for case in cases
+                         if case.fired is None or case.fired >= position]
+            if (evaluated and all(evaluated)
+                    and transition.guard != Const(True, transition.guard.span)):
                 yield Finding(WARNING, "W407", f"the guard of {transition.label} "
                               f"[{transition.guard_text}] holds wherever it is evaluated "
                               f"{_mode_note(checked)}: it could be written 'true'",
                               _where(machine, transition.guard_location or transition.location))
 
 
-def _declarations(machine: Machine) -> Iterator[Finding]:
-    used_names = {name for t in machine.transitions for name in referenced_names(t.guard)}
+def _declarations(checked: Exploration) -> Iterator[Finding]:
+    machine, guards = checked.machine, checked.guards
+    used_names = {name for t in machine.transitions for name in guards.info(t).names}
     for transition in machine.transitions:
-        for node in walk(transition.guard):
-            if isinstance(node, After) and node.ms % machine.tick_ms:
-                yield Finding(WARNING, "W408", f"'after {node.ms}ms' in {transition.label} is not "
+        for ms in guards.info(transition).thresholds:
+            if ms % machine.tick_ms:
+                yield Finding(WARNING, "W408", f"'after {ms}ms' in {transition.label} is not "
                               f"a multiple of the tick ({machine.tick_ms}ms): it holds from "
-                              f"{ticks_until(node.ms, machine.tick_ms) * machine.tick_ms}ms",
+                              f"{ticks_until(ms, machine.tick_ms) * machine.tick_ms}ms",
                               _where(machine, transition.guard_location or transition.location))
     for item in machine.inputs:
         if item.name not in used_names:

@@ -32,7 +32,9 @@ class Witness:
         rng: random values in draw order; empty when the run draws nothing.
         disabled: the run was found with the RNG disabled (replay with ``--rng disabled``).
         final: the logical input and random values of the last tick, for findings about that
-            tick (nondeterminism, a guard evaluated false).
+            tick (nondeterminism, a guard evaluated false, a stall).
+        cycle: the last ``cycle`` ticks come back to the configuration they start from and
+            repeat for ever (a stall, W406); 0 for other witnesses.
     """
 
     target: Configuration
@@ -44,6 +46,7 @@ class Witness:
     rng: tuple[RawValue, ...]
     disabled: bool
     final: tuple[tuple[str, Value | RawValue], ...] | None = None
+    cycle: int = 0
 
     @property
     def rng_spec(self) -> str:
@@ -85,32 +88,62 @@ class Witness:
         }
         if self.final is not None:
             data["last_tick"] = dict(self.final)
+        if self.cycle:
+            data["cycle_ticks"] = self.cycle
         return data
 
 
 def build_witness(exploration: Exploration, config: Configuration,
-                  last: Assignment | None = None) -> Witness:
-    """The witness of a shortest run to ``config``, plus the tick ``last`` if given."""
+                  last: Assignment | None = None, *,
+                  cycle: Sequence[tuple[Configuration, Assignment]] = ()) -> Witness:
+    """The witness of a shortest run to ``config``.
+
+    Args:
+        exploration: the graph ``config`` is in.
+        config: the configuration to reach (by the breadth-first tree's parent links).
+        last: a case of the tick after ``config`` to end with (the tick a finding is about).
+        cycle: ticks (each with its configuration before) that start at ``config`` and come
+            back to it; the witness runs them once and they repeat for ever.
+    """
     machine = exploration.machine
-    path: list[tuple[Configuration | None, Assignment]] = list(exploration.path(config))
-    if last is not None:
-        path.append((None, last))
-    steps, rows = _script(exploration, path)
-    rng = tuple(value for step in steps for _, value in step.draws)
-    final = None if last is None else (*last.inputs, *last.randoms)
-    return Witness(config, len(steps), machine.tick_ms, tuple(i.name for i in machine.inputs),
-                   rows, tuple(i.default for i in machine.inputs), rng,
-                   exploration.mode == "disabled", final)
+    path: list[tuple[Configuration, Assignment]] = exploration.path(config)
+    tail = list(cycle) if cycle else ([] if last is None else [(config, last)])
+    count, rows, rng, final = _script(exploration, path, tail)
+    return Witness(config, count, machine.tick_ms, tuple(i.name for i in machine.inputs),
+                   rows, tuple(i.default for i in machine.inputs), tuple(rng),
+                   exploration.mode == "disabled", final, len(cycle))
+
+
+class _ConcreteView:
+    """A tick with every value known, as the interpreter sees it; records draws in order."""
+
+    __slots__ = ("draws", "inputs", "randoms", "time_in_state_ms")
+
+    def __init__(self, time_in_state_ms: int, inputs: dict[str, Value],
+                 randoms: dict[str, RawValue]) -> None:
+        self.time_in_state_ms = time_in_state_ms
+        self.inputs = inputs
+        self.randoms = randoms
+        self.draws: dict[str, RawValue] = {}
+
+    def draw(self, name: str) -> RawValue:
+        value = self.randoms[name]
+        self.draws.setdefault(name, value)
+        return value
 
 
 def _script(
-    exploration: Exploration, path: Sequence[tuple[Configuration | None, Assignment]]
-) -> tuple[list[Assignment], tuple[tuple[RawValue, ...], ...]]:
-    """The run's assignments and the raw input row read at each of its ticks.
+    exploration: Exploration, path: Sequence[tuple[Configuration, Assignment]],
+    tail: Sequence[tuple[Configuration, Assignment]],
+) -> tuple[int, tuple[tuple[RawValue, ...], ...], list[RawValue],
+           tuple[tuple[str, Value | RawValue], ...] | None]:
+    """The run's raw input rows (one per tick), its draws in order and its last tick's values.
 
-    Inputs keep their value unless a tick needs another one: a state's guards may not read
-    them, or may not care (a short-circuited guard); then an equivalent assignment that keeps
-    the current values is taken. That makes the CSV short and easy to read.
+    Inputs keep their value unless a tick needs another one: a case fixes only what the
+    guards read, and on the path to the target an equivalent case (same transition) that
+    keeps the current values is taken. That makes the CSV short and easy to read. The
+    ``tail`` ticks are taken exactly as given, and decided on the concrete values, so their
+    draws are what the interpreter draws.
     """
     machine = exploration.machine
     raw = {i.name: i.default for i in machine.inputs}
@@ -120,16 +153,46 @@ def _script(
     def changes(step: Assignment) -> int:
         return sum(logical[name] != value for name, value in step.inputs)
 
-    steps, rows = [], []
-    for before, step in path:
-        if before is not None and changes(step):
-            step = min(exploration.equivalents(before, step), key=changes)
+    def apply(step: Assignment) -> None:
         for name, value in step.inputs:
             if logical[name] != value:
                 logical[name], raw[name] = value, raw_for(machine, name, value)
-        steps.append(step)
+
+    rows: list[tuple[RawValue, ...]] = []
+    rng: list[RawValue] = []
+    for before, step in path:
+        if changes(step):
+            step = min(exploration.equivalents(before, step), key=changes)
+        apply(step)
+        rng.extend(value for _, value in step.randoms)
         rows.append(tuple(raw.values()))
-    return steps, tuple(rows)
+    final = None
+    for before, step in tail:
+        apply(step)
+        drawn = _draws(exploration, before, step, logical)
+        rng.extend(drawn.values())
+        rows.append(tuple(raw.values()))
+        final = (*step.inputs, *{**dict(step.randoms), **drawn}.items())
+    return len(rows), tuple(rows), rng, final
+
+
+def _draws(exploration: Exploration, before: Configuration, step: Assignment,
+           logical: dict[str, Value]) -> dict[str, RawValue]:
+    """What the interpreter draws at the tick after ``before`` with these values, in order.
+
+    A random source the case leaves free takes its first possible value.
+    """
+    machine = exploration.machine
+    table = exploration.tables[before.state]
+    randoms = {r.name: r.values[0] if exploration.mode == "enabled" else r.disabled
+               for r in machine.random_sources}
+    randoms.update(step.randoms)
+    ticks = min(before.ticks + 1, table.cap)
+    view = _ConcreteView(ticks * machine.tick_ms, logical, randoms)
+    for transition in table.transitions:
+        if exploration.guards.compiled(transition)(view):
+            break
+    return view.draws
 
 
 def seconds_text(ms: int) -> str:

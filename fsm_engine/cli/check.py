@@ -11,14 +11,21 @@ from __future__ import annotations
 import argparse
 import json
 import re
+import time
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
 
-from ..analysis import Finding, Report, analyse
+from ..analysis import Finding, Report, TooLargeError, analyse
 from ..errors import Diagnostic, FsmError, Location, ScriptError
 from ..model import Machine
 from ._console import EXIT_FOUND, EXIT_INTERNAL, EXIT_INVALID, EXIT_OK, Console
 from .validate import load_reporting
+
+DEFAULT_LIMIT = 10
+"""Findings of one code shown in text; the rest are counted (thousands of similar findings)."""
+
+PROGRESS_AFTER_S = 1.0
+"""A check that runs longer than this shows progress on stderr (on a terminal only)."""
 
 
 def register(subparsers: Any) -> None:
@@ -37,7 +44,20 @@ def register(subparsers: Any) -> None:
                         help="text (default) or json")
     parser.add_argument("--witness-dir", metavar="DIR",
                         help="write each witness input script to DIR")
+    parser.add_argument("--limit", type=_count, default=DEFAULT_LIMIT, metavar="N",
+                        help=f"text: show at most N findings of each code (default "
+                        f"{DEFAULT_LIMIT}; 0 shows all); JSON always lists every finding")
     parser.set_defaults(handler=handle)
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 0, not {text!r}")
+    return value
 
 
 def handle(args: argparse.Namespace, console: Console) -> int:
@@ -47,13 +67,21 @@ def handle(args: argparse.Namespace, console: Console) -> int:
     for path in args.files:
         machine = load_reporting(path, console)
         if machine is None:
-            status = EXIT_INVALID
+            status = max(status, EXIT_INVALID)
             continue
+        progress = _Progress(path, console.err)
         try:
-            found = _check_one(machine, args, console, documents)
+            found = _check_one(machine, args, console, documents, progress)
+        except TooLargeError as exc:
+            progress.clear()
+            console.diagnostics(exc.diagnostics)
+            status = max(status, EXIT_INVALID)
+            continue
         except FsmError:
+            progress.clear()
             raise
         except Exception as exc:
+            progress.clear()
             console.error(f"internal error while checking {path}: {type(exc).__name__}: {exc} "
                           "(a bug in fsm-engine: please report it with the machine file)")
             status = EXIT_INTERNAL
@@ -66,20 +94,50 @@ def handle(args: argparse.Namespace, console: Console) -> int:
     return status
 
 
+class _Progress:
+    """A progress line on stderr for a check that takes more than a second, on a terminal only."""
+
+    def __init__(self, path: str, stream: TextIO) -> None:
+        self._path = path
+        self._stream = stream
+        isatty = getattr(stream, "isatty", None)
+        self._enabled = bool(isatty and isatty())
+        self._start = time.monotonic()
+        self._shown = False
+
+    def __call__(self, message: str) -> None:
+        if self._enabled and time.monotonic() - self._start > PROGRESS_AFTER_S:
+            self._stream.write(f"\r{self._path}: {message}\x1b[K")
+            self._stream.flush()
+            self._shown = True
+
+    def clear(self) -> None:
+        """Erase the progress line, if one was shown."""
+        if self._shown:
+            self._stream.write("\r\x1b[K")
+            self._stream.flush()
+            self._shown = False
+
+
 def _check_one(machine: Machine, args: argparse.Namespace, console: Console,
-               documents: list[dict[str, Any]]) -> bool:
+               documents: list[dict[str, Any]], progress: _Progress) -> bool:
     """Analyse one machine and print (or collect) its report; whether it has an error."""
-    report = analyse(machine, args.rng)
+    report = analyse(machine, args.rng, progress=progress)
+    if args.witness_dir:
+        progress("writing witnesses")
     paths = _write_witnesses(report, Path(args.witness_dir)) if args.witness_dir else {}
     if args.format == "json":
+        progress("building witnesses")
         document = report.to_json()
         for finding_json, key in zip(document["findings"], range(len(report.findings)),
                                      strict=True):
             if key in paths:
                 finding_json["witness"]["file"] = paths[key]
         documents.append(document)
+        progress.clear()
     else:
-        _print_text(report, paths, console)
+        progress.clear()
+        _print_text(report, paths, console, args.limit)
     return report.has_errors
 
 
@@ -105,7 +163,8 @@ def _write_witnesses(report: Report, directory: Path) -> dict[int, str]:
     return written
 
 
-def _print_text(report: Report, paths: dict[int, str], console: Console) -> None:
+def _print_text(report: Report, paths: dict[int, str], console: Console, limit: int) -> None:
+    """The summary line, the first ``limit`` findings of each code (0: all), then counts."""
     machine = report.machine
     out = console.out
     deterministic = report.deterministic
@@ -113,8 +172,15 @@ def _print_text(report: Report, paths: dict[int, str], console: Console) -> None
               f"{len(machine.states)} states reachable, {len(report.dead)} dead transitions, "
               f"deterministic with the RNG disabled: {_yes(deterministic['disabled'])}, "
               f"enabled: {_yes(deterministic['enabled'])}\n")
+    shown: dict[str, int] = {}
     for position, finding in enumerate(report.findings):
-        _print_finding(finding, machine.source, paths.get(position), console)
+        shown[finding.code] = shown.get(finding.code, 0) + 1
+        if not limit or shown[finding.code] <= limit:
+            _print_finding(finding, machine.source, paths.get(position), console)
+    for code, count in shown.items():
+        if limit and count > limit:
+            out.write(f"{machine.source}: {count - limit:,} more {code} findings not shown "
+                      f"({count:,} in all; --limit 0 or --format json lists every one)\n")
     counts = {s: sum(f.severity.value == s for f in report.findings)
               for s in ("error", "warning", "info")}
     out.write(f"{machine.source}: {counts['error']} errors, {counts['warning']} warnings, "
@@ -127,7 +193,8 @@ def _print_finding(finding: Finding, source: str, path: str | None, console: Con
     witness = finding.witness
     if witness is None:
         return
-    out.write(f"    witness: {witness.command(source, path or 'WITNESS.csv')}\n")
+    repeat = f" (its last {witness.cycle} ticks repeat for ever)" if witness.cycle else ""
+    out.write(f"    witness: {witness.command(source, path or 'WITNESS.csv')}{repeat}\n")
     if path is None:
         for line in witness.csv_text().splitlines():
             out.write(f"      {line}\n")
