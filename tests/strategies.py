@@ -3,8 +3,11 @@
 A generated machine has 1-4 states, one output, up to two bool inputs (active high or low),
 an optional enum input, an optional random source, and up to six transitions whose guards mix
 ``after`` (on and off the tick), inputs, random comparisons, ``and`` / ``or`` / ``not`` and
-``true`` / ``false``. Sizes are small on purpose: the analysis tests compare against brute
-force. Reusable by any test module: ``from tests.strategies import machines``.
+``true`` / ``false``. They hold what real files hold: enum encodings that cover only some
+values, several raw values per logical value, text raws (``HIGH``, ``lo``), names that look
+like keywords or YAML 1.1 booleans (``notX``, ``AND``, ``On``), and self-loops. Sizes are small
+on purpose: the analysis tests compare against brute force. Reusable by any test module:
+``from tests.strategies import machines``.
 """
 
 from __future__ import annotations
@@ -26,6 +29,8 @@ class MachineSpec:
     tick_ms: int
     bools: tuple[tuple[str, bool], ...]  # (name, active_low)
     enum_values: tuple[str, ...]  # empty: no enum input
+    # (raw, value) pairs, the first one's raw is the default; empty: the default encoding
+    enum_encoding: tuple[tuple[int | str, str], ...]
     random_values: tuple[int, ...]  # empty: no random source
     random_disabled: int
     states: tuple[tuple[str, str], ...]  # (name, Motor value)
@@ -41,7 +46,12 @@ class MachineSpec:
             encoding = (", encoding: [{raw: 0, value: true}, {raw: 1, value: false}]"
                         if active_low else "")
             lines.append(f"  {name}: {{type: bool, default: 0{encoding}}}")
-        if self.enum_values:
+        if self.enum_values and self.enum_encoding:
+            rows = ", ".join(f"{{raw: {json.dumps(raw)}, value: {value}}}"
+                             for raw, value in self.enum_encoding)
+            lines.append(f"  e0: {{type: enum, values: [{', '.join(self.enum_values)}], "
+                         f"encoding: [{rows}], default: {json.dumps(self.enum_encoding[0][0])}}}")
+        elif self.enum_values:
             values, first = ", ".join(self.enum_values), self.enum_values[0]
             lines.append(f"  e0: {{type: enum, values: [{values}], default: {first}}}")
         if self.random_values:
@@ -84,24 +94,52 @@ def _guards(atoms: st.SearchStrategy[str]) -> st.SearchStrategy[str]:
     )
 
 
+# Names a tokenizer or a YAML 1.1 reader could take for something else.
+BOOL_NAMES = ("b0", "b1", "notX", "AND", "On", "or_", "true_")
+ENUM_VALUES = ("A", "B", "On", "notX", "Off", "NOT")
+RAWS: tuple[int | str, ...] = (0, 1, 2, 7, "HIGH", "lo", "Off")
+
+
+@st.composite
+def _encodings(draw: st.DrawFn, values: tuple[str, ...]) -> tuple[tuple[int | str, str], ...]:
+    """Empty (the default encoding), or raws for only some values, maybe several per value."""
+    if not values or draw(st.integers(0, 2)) == 0:
+        return ()
+    covered = draw(st.lists(st.sampled_from(values), min_size=1, max_size=len(values),
+                            unique=True))
+    raws = draw(st.lists(st.sampled_from(RAWS), min_size=len(covered),
+                         max_size=len(covered) + 2, unique=True))
+    # Every covered value gets a raw; the extra raws go to covered values too.
+    return tuple((raw, covered[i] if i < len(covered) else draw(st.sampled_from(covered)))
+                 for i, raw in enumerate(raws))
+
+
 @st.composite
 def machine_specs(draw: st.DrawFn, max_states: int = 4) -> MachineSpec:
     """A :class:`MachineSpec` for a small random valid machine."""
     tick_ms = draw(st.sampled_from([50, 100]))
     bool_count = draw(st.integers(0, 2))
-    bools = tuple((f"b{i}", draw(st.booleans())) for i in range(bool_count))
-    enum_values = draw(st.sampled_from([(), ("A", "B"), ("A", "B", "C")]))
+    bool_names = draw(st.lists(st.sampled_from(BOOL_NAMES), min_size=bool_count,
+                               max_size=bool_count, unique=True))
+    bools = tuple((name, draw(st.booleans())) for name in bool_names)
+    enum_count = draw(st.sampled_from([0, 2, 2, 3]))
+    enum_values = tuple(draw(st.lists(st.sampled_from(ENUM_VALUES), min_size=enum_count,
+                                      max_size=enum_count, unique=True)))
+    enum_encoding = draw(_encodings(enum_values))
     random_values = draw(st.sampled_from([(), (0, 1), (0, 1, 2)]))
     random_disabled = draw(st.sampled_from(random_values)) if random_values else 0
     count = draw(st.integers(1, max_states))
     names = [f"S{i}" for i in range(count)]
     states = tuple((name, draw(st.sampled_from(["Stop", "Go"]))) for name in names)
     guards = _guards(_atoms(tuple(n for n, _ in bools), enum_values, random_values))
+    # Self-loops are drawn on purpose, not only when the two names happen to match.
+    edge = st.one_of(st.tuples(st.sampled_from(names), st.sampled_from(names)),
+                     st.sampled_from(names).map(lambda n: (n, n)))
     transitions = tuple(draw(st.lists(
-        st.tuples(st.sampled_from(names), st.sampled_from(names), guards), max_size=6,
+        st.builds(lambda e, g: (*e, g), edge, guards), max_size=6,
         unique_by=lambda t: (t[0], t[2]))))
-    return MachineSpec(tick_ms, bools, enum_values, random_values, random_disabled, states,
-                       transitions)
+    return MachineSpec(tick_ms, bools, enum_values, enum_encoding, random_values,
+                       random_disabled, states, transitions)
 
 
 def machine_texts(max_states: int = 4) -> st.SearchStrategy[str]:

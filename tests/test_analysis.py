@@ -2,17 +2,21 @@
 
 from __future__ import annotations
 
+import importlib
 from pathlib import Path
 
 import pytest
 
 from fsm_engine import load_machine, load_machine_text
-from fsm_engine.analysis import Report, analyse, configuration_of
+from fsm_engine.analysis import Report, TooLargeError, analyse, configuration_of
 from fsm_engine.analysis.explore import explore
 from fsm_engine.analysis.findings import nondeterminism
 from fsm_engine.analysis.witness import seconds_text
 from fsm_engine.errors import Severity
 from tests.analysis_helpers import HEAD, replay
+
+# The module, not the function fsm_engine.analysis re-exports under the same name.
+explore_module = importlib.import_module("fsm_engine.analysis.explore")
 
 
 def machine(body: str, head: str = HEAD) -> Report:
@@ -256,3 +260,71 @@ transitions:
     for finding in report.findings:
         if finding.witness is not None:
             assert finding.witness.csv_text().startswith("t,mode\n")
+
+
+def test_self_loop_stall_names_values_that_really_hold_it() -> None:
+    """The issue's case: go=false fires A -> B at tick 1; go=true keeps A (its self-loop)."""
+    m = load_machine_text(HEAD + """states:
+  A: {outputs: {Motor: Stop}}
+  B: {outputs: {Motor: Go}}
+transitions:
+  - {from: A, to: A, guard: after 300ms}
+  - {from: A, to: B, guard: not go}
+  - {from: B, to: A, guard: go}
+""", "m.yaml")
+    (stall,) = (f for f in analyse(m).findings if f.code == "W406" and "'A'" in f.message)
+    assert "while go=true, no transition leaves it; its self-loop A -> A" in stall.message
+    witness = stall.witness
+    assert witness is not None
+    assert witness.cycle == 3
+    assert witness.csv_text() == "t,go,stop\n0,1,0\n"
+    interpreter = replay(m, witness, witness.ticks + 10)  # the CSV's last row holds
+    assert interpreter.state == "A"
+
+
+def test_after_longer_than_the_limit_is_e405_naming_the_state() -> None:
+    """`after 99999999999999999999999s` is refused before exploring, not explored for ever."""
+    m = load_machine_text(HEAD + """states:
+  A: {outputs: {Motor: Stop}}
+  B: {outputs: {Motor: Go}}
+transitions:
+  - {from: A, to: B, guard: go}
+  - {from: B, to: A, guard: after 99999999999999999999999s}
+""", "m.yaml")
+    with pytest.raises(TooLargeError) as caught:
+        analyse(m)
+    (diagnostic,) = caught.value.diagnostics
+    assert diagnostic.code == "E405"
+    assert "state 'B' is too large to check exactly" in diagnostic.message
+    assert diagnostic.location.line == 15  # the guard of B -> A
+
+
+def test_many_inputs_read_one_at_a_time_are_cases_not_a_product() -> None:
+    """22 inputs, one per transition: 23 cases per tick, checked exactly (2**22 would not)."""
+    names = [f"i{k}" for k in range(22)]
+    text = ("format: 1\nname: m\ntick: 100ms\ninitial: A\ninputs:\n"
+            + "".join(f"  {n}: {{type: bool, default: 0}}\n" for n in names)
+            + "outputs:\n  Motor: {values: [Stop, Go]}\nstates:\n  A: {outputs: {Motor: Stop}}\n"
+            + "".join(f"  S{n}: {{outputs: {{Motor: Go}}}}\n" for n in names)
+            + "transitions:\n" + "".join(f"  - {{from: A, to: S{n}, guard: {n}}}\n"
+                                         f"  - {{from: S{n}, to: A, guard: not {n}}}\n"
+                                         for n in names))
+    report = analyse(load_machine_text(text, "m.yaml"))
+    assert len(report.reachable) == 23
+    assert report.dead == ()
+    assert report.deterministic["enabled"] is False  # i0 and i1 can hold at once
+
+
+def test_guards_that_distinguish_too_many_cases_are_e405_naming_the_state(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    """Past MAX_CASES (lowered here) the error names the state, not a MemoryError."""
+    monkeypatch.setattr(explore_module, "MAX_CASES", 2)
+    m = load_machine_text(HEAD + """states:
+  A: {outputs: {Motor: Stop}}
+  B: {outputs: {Motor: Go}}
+transitions:
+  - {from: A, to: B, guard: go}
+  - {from: B, to: A, guard: go and stop}
+""", "m.yaml")
+    with pytest.raises(TooLargeError, match="state 'B' is too large to check exactly"):
+        analyse(m)

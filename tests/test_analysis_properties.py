@@ -3,18 +3,33 @@
 from __future__ import annotations
 
 import itertools
+import json
+import tempfile
+from collections.abc import Sequence
+from io import StringIO
+from pathlib import Path
 
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fsm_engine import Interpreter, Machine, TickInputs, initial_snapshot, step
-from fsm_engine.analysis import analyse, configuration_of
+from fsm_engine import (
+    Interpreter,
+    Machine,
+    RandomSource,
+    TickInputs,
+    initial_snapshot,
+    load_machine_text,
+    step,
+)
+from fsm_engine.analysis import Witness, analyse, configuration_of
 from fsm_engine.analysis.explore import Mode, explore
 from fsm_engine.analysis.findings import nondeterminism
+from fsm_engine.cli import main
 from fsm_engine.expr.evaluate import evaluate
-from fsm_engine.providers import SeededRandom
+from fsm_engine.model import RawValue
+from fsm_engine.providers import ScriptedInputs, SeededRandom
 from tests.analysis_helpers import RolledRandom, replay, scripted
-from tests.strategies import machines
+from tests.strategies import machine_texts, machines
 
 ROLLS = st.lists(st.integers(0, 255), min_size=1, max_size=30)
 MODES = st.sampled_from(["enabled", "disabled"])
@@ -117,12 +132,90 @@ def _brute_force(machine: Machine, mode: Mode, depth: int) -> tuple[set[object],
     return {configuration_of(machine, *key) for key in seen}, fired, deterministic
 
 
+def _depth_bound(machine: Machine) -> int:
+    """Ticks enough to reach every reachable configuration: a shortest path visits each
+    configuration once, and a state has at most cap + 1 of them (known without analysing)."""
+    return sum(configuration_of(machine, s, 10**12).ticks + 1 for s in machine.state_names) + 1
+
+
 @given(machines(max_states=3), MODES)
 def test_brute_force_bounded_exploration_agrees_exactly(machine: Machine, mode: Mode) -> None:
     """Configurations, firing transitions and determinism all match brute force."""
     report = analyse(machine, mode)
-    depth = len(report.configurations) + 1  # a shortest path visits each configuration once
-    configs, fired, deterministic = _brute_force(machine, mode, depth)
+    configs, fired, deterministic = _brute_force(machine, mode, _depth_bound(machine))
     assert configs == report.configurations
     assert fired == {t.index for t in machine.transitions} - {t.index for t in report.dead}
     assert deterministic == report.deterministic[mode]
+
+
+@settings(max_examples=100)
+@given(machine_texts(max_states=3), MODES)
+def test_check_agrees_with_brute_force_on_reachable_states_and_dead_transitions(
+        text: str, mode: Mode) -> None:
+    """`fsm-engine check --format json` against brute force over every raw reading (S4), on
+    machines with partial enum encodings, text raws, keyword-like names and self-loops."""
+    machine = load_machine_text(text, "m.yaml")
+    configs, fired, _ = _brute_force(machine, mode, _depth_bound(machine))
+    with tempfile.TemporaryDirectory() as directory:
+        path = Path(directory) / "m.yaml"
+        path.write_text(text, encoding="utf-8")
+        out, err = StringIO(), StringIO()
+        status = main(["check", str(path), "--format", "json", "--rng", mode], out, err)
+    assert status in (0, 1), err.getvalue()
+    document = json.loads(out.getvalue())
+    reachable = {state for state, _ in configs}
+    assert document["states"]["reachable"] == [s for s in machine.state_names if s in reachable]
+    assert [t["index"] for t in document["transitions"]["dead"]] == [
+        t.index for t in machine.transitions if t.index not in fired]
+
+
+@given(machines(), MODES)
+def test_every_stall_witness_repeats_its_cycle_for_ever(machine: Machine, mode: Mode) -> None:
+    """Replaying a W406 witness with its cycle repeated three more times never leaves the
+    state, and comes back to the cycle's start after each round."""
+    for finding in analyse(machine, mode).findings:
+        if finding.code != "W406":
+            continue
+        witness = finding.witness
+        assert witness is not None
+        assert witness.cycle >= 1
+        state_stall(machine, witness, rounds=3)
+
+
+def state_stall(machine: Machine, witness: Witness, rounds: int) -> None:
+    """Run the witness's prefix, then its cycle ``rounds`` + 1 times, checking each tick."""
+    prefix = witness.ticks - witness.cycle
+    rows = [*witness.rows, *witness.rows[prefix:] * rounds]
+    script = ScriptedInputs([(tick * machine.tick_ms if tick > 1 else 0,
+                              dict(zip(witness.inputs, row, strict=True)))
+                             for tick, row in enumerate(rows, start=1)])
+    counting = _Draws(witness.rng)
+    interpreter = Interpreter(machine, inputs=script, rng=counting if witness.rng else None)
+    for _ in range(prefix):
+        interpreter.step()
+    counting.restart = counting.used  # the cycle's draws repeat, not the prefix's
+    start = configuration_of(machine, interpreter.state, interpreter.time_in_state_ms)
+    assert start == witness.target
+    for tick in range(witness.cycle * (rounds + 1)):
+        interpreter.step()
+        assert interpreter.state == witness.target.state
+        if (tick + 1) % witness.cycle == 0:
+            assert configuration_of(machine, interpreter.state,
+                                    interpreter.time_in_state_ms) == witness.target
+
+
+class _Draws:
+    """The witness's draws in order; after the end, again from ``restart``."""
+
+    def __init__(self, values: Sequence[RawValue]) -> None:
+        self.values = list(values)
+        self.used = 0
+        self.restart = 0
+
+    def draw(self, source: RandomSource) -> RawValue:
+        """The next recorded draw."""
+        if self.used == len(self.values):
+            self.used = self.restart
+        value = self.values[self.used]
+        self.used += 1
+        return value

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib
 import json
 from io import StringIO
 from pathlib import Path
@@ -13,6 +14,9 @@ from fsm_engine import Machine
 from fsm_engine.analysis import Report
 from fsm_engine.cli import main
 from tests.analysis_helpers import HEAD
+
+# The module, not the function fsm_engine.analysis re-exports under the same name.
+explore_module = importlib.import_module("fsm_engine.analysis.explore")
 
 OVERLAP = HEAD.replace("name: m\n", "name: overlap\n") + """states:
   A: {outputs: {Motor: Stop}}
@@ -119,3 +123,76 @@ def test_internal_failure_is_exit_4_with_a_message_not_1(
     assert f"fsm-engine: error: internal error while checking {path}: KeyError:" in err
     assert "Traceback" not in err
     assert "obstacle_avoider (rng enabled): 6 of 6 states reachable" in out
+
+
+def _ring(states: int) -> str:
+    """A ring S0 -> S1 -> ... -> S0 on `go`: every state may stall (W406) while go is false."""
+    lines = [HEAD.replace("initial: A", "initial: S0"), "states:"]
+    lines += [f"  S{i}: {{outputs: {{Motor: Stop}}}}" for i in range(states)]
+    lines.append("transitions:")
+    lines += [f"  - {{from: S{i}, to: S{(i + 1) % states}, guard: go}}" for i in range(states)]
+    return "\n".join(lines) + "\n"
+
+
+def test_text_shows_the_first_findings_of_a_code_and_counts_the_rest(tmp_path: Path) -> None:
+    """25 similar W406: the first 10 in full, one line for the other 15; JSON lists all 25."""
+    path = tmp_path / "ring.yaml"
+    path.write_text(_ring(25))
+    status, out, _ = run("check", str(path))
+    assert status == 0
+    assert out.count("warning W406") == 10
+    assert out.count("    witness: ") == 10
+    assert f"{path}: 15 more W406 findings not shown (25 in all;" in out
+    _, everything, _ = run("check", str(path), "--limit", "0")
+    assert everything.count("warning W406") == 25
+    _, three, _ = run("check", str(path), "--limit", "3")
+    assert three.count("warning W406") == 3
+    _, document, _ = run("check", str(path), "--format", "json")
+    findings = [f for f in json.loads(document)["findings"] if f["code"] == "W406"]
+    assert len(findings) == 25
+    assert all(f["witness"]["cycle_ticks"] == 1 for f in findings)
+
+
+def test_limit_must_be_a_whole_number(tmp_path: Path) -> None:
+    status, _, err = run("check", "x.yaml", "--limit", "-1")
+    assert status == 2
+    assert "expected a whole number >= 0" in err
+
+
+def test_past_an_analysis_limit_is_exit_2_with_a_located_e405(
+        tmp_path: Path, obstacle_avoider_path: Path) -> None:
+    """The issue's `after 99999999999999999999999s`: a clear error at once; others still run."""
+    path = tmp_path / "long.yaml"
+    path.write_text(OVERLAP.replace("guard: not go}", "guard: after 99999999999999999999999s}"))
+    status, out, err = run("check", str(path), str(obstacle_avoider_path))
+    assert status == 2
+    assert f"{path}:18:29: E405 state 'B' is too large to check exactly" in err
+    assert "Traceback" not in err
+    assert "obstacle_avoider (rng enabled)" in out
+
+
+class _Terminal(StringIO):
+    def isatty(self) -> bool:
+        return True
+
+
+def test_progress_goes_to_a_terminal_only_after_a_second(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Progress lines on a TTY once the check has run a second; never on a pipe or file."""
+    from fsm_engine.cli import check
+
+    path = tmp_path / "ring.yaml"
+    path.write_text(_ring(50))
+    monkeypatch.setattr(explore_module, "PROGRESS_EVERY", 10)
+    monkeypatch.setattr(check, "PROGRESS_AFTER_S", 0.0)
+    terminal = _Terminal()
+    assert main(["check", str(path), "--limit", "1"], StringIO(), terminal) == 0
+    assert "exploring (rng enabled):" in terminal.getvalue()
+    assert terminal.getvalue().endswith("\r\x1b[K")  # the line is erased before the report
+    pipe = StringIO()
+    assert main(["check", str(path), "--limit", "1"], StringIO(), pipe) == 0
+    assert pipe.getvalue() == ""
+    monkeypatch.setattr(check, "PROGRESS_AFTER_S", 3600.0)
+    quick = _Terminal()
+    assert main(["check", str(path), "--limit", "1"], StringIO(), quick) == 0
+    assert quick.getvalue() == ""

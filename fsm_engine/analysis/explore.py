@@ -61,6 +61,9 @@ MAX_CASES = 100_000
 """The most cases (distinguishable combinations of inputs and random values) per state and
 time class."""
 
+PROGRESS_EVERY = 4096
+"""Configurations explored between two calls of the progress callback."""
+
 MAX_CONFIGURATIONS = 2_000_000
 """The most configurations one exploration may reach (about 1 GB of memory)."""
 
@@ -508,7 +511,7 @@ def explore(machine: Machine, mode: Mode, guards: Guards | None = None,
                 if successor.state not in entries:
                     entries[successor.state] = successor
                 queue.append(successor)
-        if popped & 0xFFF == 0:
+        if popped % PROGRESS_EVERY == 0:
             if len(parents) > MAX_CONFIGURATIONS:
                 raise too_large(
                     machine, None, f"machine '{machine.name}' is too large to check exactly: "

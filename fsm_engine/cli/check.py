@@ -193,7 +193,8 @@ def _print_finding(finding: Finding, source: str, path: str | None, console: Con
     witness = finding.witness
     if witness is None:
         return
-    repeat = f" (its last {witness.cycle} ticks repeat for ever)" if witness.cycle else ""
+    repeat = ("" if not witness.cycle else " (its last tick repeats for ever)" if witness.cycle == 1
+              else f" (its last {witness.cycle} ticks repeat for ever)")
     out.write(f"    witness: {witness.command(source, path or 'WITNESS.csv')}{repeat}\n")
     if path is None:
         for line in witness.csv_text().splitlines():
