@@ -27,7 +27,8 @@ class StepTime:
     def now_ns(self) -> int:
         return self.now
 
-    def sleep_ns(self, duration_ns: int) -> None:
+    def sleep_until_ns(self, deadline_ns: int) -> None:
+        duration_ns = max(0, deadline_ns - self.now_ns())
         self.now += duration_ns
 
 
@@ -76,8 +77,8 @@ def test_sensor_low_drives_the_motors_through_the_spec_sequence(robot: Machine,
         if record.tick == 40:
             sensor.drive_high()
 
-    runner = RealtimeRunner(robot, inputs=inputs, outputs=[outputs], time_source=StepTime(),
-                            threaded_inputs=False, on_tick=on_tick)
+    runner = RealtimeRunner(robot, inputs=inputs, outputs=[outputs], clock=StepTime(),
+                            threaded_providers=False, on_tick=on_tick)
     runner.run(55)
     states = {tick: (state, pins) for tick, state, pins in seen}
     assert states[29] == ("Start", (STOP, STOP))
@@ -104,8 +105,8 @@ def test_a_failing_sensor_stops_the_motors_within_one_tick(robot: Machine,
         if record.tick == 33:
             inputs.close()  # the sensor goes away: reading its pin now raises
 
-    runner = RealtimeRunner(robot, inputs=inputs, outputs=[outputs], time_source=StepTime(),
-                            threaded_inputs=False, on_tick=on_tick)
+    runner = RealtimeRunner(robot, inputs=inputs, outputs=[outputs], clock=StepTime(),
+                            threaded_providers=False, on_tick=on_tick)
     report = runner.run(100)
     assert pins_at[33] == (FWD, FWD)
     assert pins_at[34] == (STOP, STOP)
@@ -143,12 +144,12 @@ def test_a_pwm_motor_runs_at_its_speed_and_a_digital_output_switches(
     ("format: 1\ninputs: {Obstacle_detectr: {pin: 17}}\noutputs: {}\n", ":2:10",
      "did you mean 'Obstacle_detector'?"),
     ("format: 1\ninputs: {Obstacle_detector: {pin: 17, pullup: true}}\noutputs: {}\n", ":2:39:",
-     "unknown key 'pullup'"),
+     "unknown property 'pullup' in inputs.Obstacle_detector (did you mean 'pull_up'?)"),
     ("format: 1\ninputs: {Obstacle_detector: {pin: 5}}\noutputs:\n"
      "  Left_motor: {motor: {forward: 5, backward: 6}, actions: {Forward: forward, "
      "Reverse: backward, Stop: stop}}\n"
      "  Right_motor: {motor: {forward: 7, backward: 8}, actions: {Forward: forward, "
-     "Reverse: backward, Stop: halt}}\n", ":5:", "'halt' is not one of"),
+     "Reverse: backward, Stop: halt}}\n", ":5:", "Stop is 'halt'; expected 'forward'"),
     ("format: 1\ninputs: {Obstacle_detector: {pin: 5}}\noutputs:\n"
      "  Left_motor: {motor: {forward: 5, backward: 6}, actions: {Forward: forward, "
      "Reverse: backward, Stop: stop}}\n"

@@ -22,6 +22,7 @@ from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from typing import Literal, NamedTuple
 
+from ..codes import E405
 from ..errors import Diagnostic, Location, MachineError
 from ..expr.ast import after_thresholds, referenced_names
 from ..expr.evaluate import CompiledGuard, compile_guard, same_value
@@ -316,7 +317,7 @@ class StateTable:
 def too_large(machine: Machine, location: Location | None, message: str,
               hint: str) -> TooLargeError:
     """The E405 error: the machine is past a limit of the analysis."""
-    return TooLargeError([Diagnostic("E405", message, location or Location(machine.source),
+    return TooLargeError([Diagnostic(E405, message, location or Location(machine.source),
                                      hint=hint)])
 
 

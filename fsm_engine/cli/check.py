@@ -16,9 +16,11 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from ..analysis import Finding, Report, TooLargeError, analyse
+from ..codes import E520
 from ..errors import Diagnostic, FsmError, Location, ScriptError
 from ..model import Machine
 from ._console import EXIT_FOUND, EXIT_INTERNAL, EXIT_INVALID, EXIT_OK, Console
+from ._github import github_annotation
 from .validate import load_reporting
 
 DEFAULT_LIMIT = 10
@@ -40,8 +42,9 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--rng", choices=("enabled", "disabled"), default="enabled",
                         help="enabled (default): every random value is possible; disabled: each "
                         "random source takes its disabled value")
-    parser.add_argument("--format", choices=("text", "json"), default="text",
-                        help="text (default) or json")
+    parser.add_argument("--format", choices=("text", "json", "github"), default="text",
+                        help="text (default), json, or github: each finding as a GitHub "
+                        "Actions ::error/::warning/::notice annotation")
     parser.add_argument("--witness-dir", metavar="DIR",
                         help="write each witness input script to DIR")
     parser.add_argument("--limit", type=_count, default=DEFAULT_LIMIT, metavar="N",
@@ -62,6 +65,7 @@ def _count(text: str) -> int:
 
 def handle(args: argparse.Namespace, console: Console) -> int:
     """Check every file given; report all of them, not only the first bad one."""
+    console.github = args.format == "github"
     status = EXIT_OK
     documents: list[dict[str, Any]] = []
     for path in args.files:
@@ -135,6 +139,9 @@ def _check_one(machine: Machine, args: argparse.Namespace, console: Console,
                 finding_json["witness"]["file"] = paths[key]
         documents.append(document)
         progress.clear()
+    elif args.format == "github":
+        progress.clear()
+        _print_github(report, paths, console)
     else:
         progress.clear()
         _print_text(report, paths, console, args.limit)
@@ -146,7 +153,7 @@ def _write_witnesses(report: Report, directory: Path) -> dict[int, str]:
     try:
         directory.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise ScriptError([Diagnostic("E520", f"cannot create witness directory: {exc.strerror}",
+        raise ScriptError([Diagnostic(E520, f"cannot create witness directory: {exc.strerror}",
                                       Location(str(directory)))]) from exc
     stem = re.sub(r"[^A-Za-z0-9_.-]", "_", report.machine.name)
     written: dict[int, str] = {}
@@ -157,7 +164,7 @@ def _write_witnesses(report: Report, directory: Path) -> dict[int, str]:
         try:
             path.write_text(finding.witness.csv_text(), encoding="utf-8")
         except OSError as exc:
-            raise ScriptError([Diagnostic("E520", f"cannot write witness: {exc.strerror}",
+            raise ScriptError([Diagnostic(E520, f"cannot write witness: {exc.strerror}",
                                           Location(str(path)))]) from exc
         written[position] = str(path)
     return written
@@ -199,6 +206,17 @@ def _print_finding(finding: Finding, source: str, path: str | None, console: Con
     if path is None:
         for line in witness.csv_text().splitlines():
             out.write(f"      {line}\n")
+
+
+def _print_github(report: Report, paths: dict[int, str], console: Console) -> None:
+    source = report.machine.source
+    for position, finding in enumerate(report.findings):
+        message = finding.message
+        if finding.has_witness and position in paths:  # a command the reader can run
+            message += f"; witness: {finding.witness.command(source, paths[position])}"
+        console.out.write(github_annotation(finding.severity, finding.location, finding.code,
+                                            message) + "\n")
+    console.out.write(f"{source}: {len(report.findings)} findings\n")
 
 
 def _yes(flag: bool) -> str:
