@@ -212,8 +212,9 @@ def _print_github(report: Report, paths: dict[int, str], console: Console) -> No
     source = report.machine.source
     for position, finding in enumerate(report.findings):
         message = finding.message
-        if finding.has_witness and position in paths:  # a command the reader can run
-            message += f"; witness: {finding.witness.command(source, paths[position])}"
+        witness = finding.witness if position in paths else None  # built only if written
+        if witness is not None:  # a command the reader can run
+            message += f"; witness: {witness.command(source, paths[position])}"
         console.out.write(github_annotation(finding.severity, finding.location, finding.code,
                                             message) + "\n")
     console.out.write(f"{source}: {len(report.findings)} findings\n")
