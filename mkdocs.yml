@@ -60,6 +60,7 @@ nav:
   - Python API: api.md
   - API reference: reference.md
   - Diagnostic codes: errors.md
+  - Limits: limits.md
   - Testing your machines: testing.md
   - Editors: editors.md
   - Hooks and CI: hooks.md
