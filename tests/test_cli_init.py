@@ -14,6 +14,7 @@ import yaml
 
 from fsm_engine.cli import main
 from fsm_engine.schema import load_schema
+from tests.export_tools import require
 
 ROOT = Path(__file__).resolve().parents[1]
 KINDS = ("machine", "wiring", "arena", "robot")
@@ -113,11 +114,8 @@ def test_init_names_every_existing_file(tmp_path: Path) -> None:
     assert err.count("E506") == len(STARTER)
 
 
-needs_git = pytest.mark.skipif(shutil.which("git") is None, reason="git is not installed")
-
-
-@needs_git
 def test_init_makes_a_git_repository_with_the_files_staged(tmp_path: Path) -> None:
+    require(shutil.which("git") is not None, "git")
     demo = tmp_path / "demo"
     status, out, _ = cli("init", str(demo))
     assert status == 0
@@ -127,8 +125,8 @@ def test_init_makes_a_git_repository_with_the_files_staged(tmp_path: Path) -> No
     assert sorted(staged) == sorted(STARTER)
 
 
-@needs_git
 def test_init_inside_a_repository_leaves_its_index_alone(tmp_path: Path) -> None:
+    require(shutil.which("git") is not None, "git")
     subprocess.run(["git", "init", "-q"], cwd=tmp_path, check=True)
     status, out, _ = cli("init", str(tmp_path / "robot"))
     assert status == 0
@@ -136,3 +134,13 @@ def test_init_inside_a_repository_leaves_its_index_alone(tmp_path: Path) -> None
     staged = subprocess.run(["git", "diff", "--cached", "--name-only"], cwd=tmp_path,
                             capture_output=True, text=True, check=True).stdout
     assert staged == ""
+
+
+def test_init_without_git_writes_the_files_and_says_so(tmp_path: Path,
+                                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr("fsm_engine.cli.init.shutil.which", lambda name: None)
+    status, out, _ = cli("init", str(tmp_path / "demo"))
+    assert status == 0
+    assert "git not found: no repository made (pre-commit needs one)" in out
+    assert not (tmp_path / "demo" / ".git").exists()
+    assert (tmp_path / "demo" / STARTER[0]).is_file()

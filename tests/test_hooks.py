@@ -12,10 +12,11 @@ from pathlib import Path
 
 import pytest
 
+from tests.export_tools import require
+
 ROOT = Path(__file__).resolve().parents[1]
 BROKEN = "format: 1\nname: broken\ntick: 100ms\ninitial: Nowhere\nstates: {}\n"
 
-pytestmark = pytest.mark.skipif(shutil.which("git") is None, reason="pre-commit needs git")
 
 
 def environment(home: Path) -> dict[str, str]:
@@ -30,6 +31,7 @@ def environment(home: Path) -> dict[str, str]:
 @pytest.fixture(scope="module")
 def home(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """One pre-commit cache for the module: try-repo installs the hook environment once."""
+    require(shutil.which("git") is not None, "git (pre-commit needs a repository)")
     return tmp_path_factory.mktemp("pre-commit-home")
 
 
