@@ -17,6 +17,7 @@ from pathlib import Path
 import pytest
 
 import fsm_engine
+from tests.export_tools import require
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA_DIRS = ("schemas", "machines")
@@ -165,3 +166,33 @@ def test_init_from_the_wheel_writes_a_repository_that_validates(
         [sys.executable, "-m", "fsm_engine", "validate", "machines/obstacle_avoider.yaml"],
         capture_output=True, text=True, check=False, cwd=demo, env=environment)
     assert checked.returncode == 0, checked.stderr
+
+
+def test_the_done_when_commands_work_in_a_fresh_venv_from_the_wheel(
+    wheel: Path, tmp_path: Path
+) -> None:
+    """Issue 14's check, outside the checkout: a new venv, the wheel (its two dependencies from
+    the package registry), then `fsm-engine init demo && cd demo && fsm-engine validate
+    machines/*.yaml && pre-commit run --all-files`."""
+    require(shutil.which("git") is not None, "git (init makes a repository for pre-commit)")
+    venv = tmp_path / "venv"
+    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, timeout=120)
+    installed = subprocess.run([str(venv / "bin" / "pip"), "install", "-q",
+                                "--disable-pip-version-check", str(wheel)],
+                               capture_output=True, text=True, check=False, timeout=600)
+    assert installed.returncode == 0, installed.stderr
+    environment = {**os.environ, "PATH": f"{venv / 'bin'}{os.pathsep}{os.environ['PATH']}",
+                   "PRE_COMMIT_HOME": str(tmp_path / "pre-commit-home")}
+    environment.pop("PYTHONPATH", None)
+    # pre-commit itself comes from this environment; the hooks run the venv's fsm-engine.
+    pre_commit = f"'{sys.executable}' -m pre_commit"
+    command = ("fsm-engine init demo && cd demo && fsm-engine validate machines/*.yaml && "
+               f"{pre_commit} run --all-files")
+    done = subprocess.run(["bash", "-c", command], capture_output=True, text=True, check=False,
+                          cwd=tmp_path, env=environment, timeout=600)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "machines/obstacle_avoider.yaml: ok" in done.stdout
+    assert done.stdout.count("Passed") == 2
+    which = subprocess.run(["bash", "-c", "command -v fsm-engine"], capture_output=True,
+                           text=True, check=True, env=environment)
+    assert which.stdout.strip() == str(venv / "bin" / "fsm-engine")
