@@ -18,11 +18,23 @@ from __future__ import annotations
 
 import threading
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from types import MappingProxyType
+from typing import Any
 
 from .errors import ProviderError
-from .expr.ast import After, BoolOp, Compare, Const, Guard, Name, Not, children
+from .expr.ast import (
+    After,
+    BoolOp,
+    Compare,
+    Const,
+    Guard,
+    Name,
+    Not,
+    after_thresholds,
+    children,
+    referenced_names,
+)
 from .expr.evaluate import evaluate
 from .model import Machine, RandomSource, RawValue, Transition, Value
 
@@ -59,6 +71,13 @@ class CompiledMachine:
         domains: per random source, ``{(type(value), value)}`` of its declared values.
         default_raw: every input at its declared default.
         default_values: the decoded ``default_raw``.
+        thresholds: per state index, the distinct ``after`` thresholds (ms, ascending) of its
+            guards, or ``None`` if a guard reads a random source. With the same inputs, the
+            state's rule gives the same answer until time in state reaches the next one.
+        threshold_ticks: ``thresholds`` in ticks in state: each the first whole number of
+            ticks whose time reaches the threshold, distinct, ascending.
+        decode_known: the common case of :meth:`decode`, generated: raises ``KeyError`` or
+            ``TypeError`` for anything it does not decode.
     """
 
     machine: Machine
@@ -72,17 +91,32 @@ class CompiledMachine:
     sources: tuple[RandomSource, ...]
     domains: tuple[frozenset[tuple[type, RawValue]], ...]
     default_raw: Mapping[str, RawValue]
-    default_values: tuple[Value, ...] = field(default=())
+    default_values: tuple[Value, ...]
+    thresholds: tuple[tuple[int, ...] | None, ...]
+    threshold_ticks: tuple[tuple[int, ...] | None, ...]
+    decode_known: Callable[[Mapping[str, RawValue], object],
+                           tuple[dict[str, RawValue], tuple[Value, ...]]]
 
     def decode(
         self, previous: Mapping[str, RawValue], got: object, tick: int
-    ) -> tuple[Mapping[str, RawValue], tuple[Value, ...]]:
+    ) -> tuple[dict[str, RawValue], tuple[Value, ...]]:
         """``previous`` updated by the provider's answer ``got``, and its logical values (S4).
+
+        The raw values come back as a new dict that nothing else holds: the caller hands out
+        read-only views of it.
 
         Raises:
             ProviderError: ``got`` is not a mapping, names an unknown input, or holds a value
                 outside an input's raw domain (an unhashable value included).
         """
+        if type(got) is dict or type(got) is MappingProxyType:
+            # The common case, in generated code. Anything unusual (an unknown or missing name,
+            # a value outside a domain or unhashable) falls through to the loop below, which
+            # also names the problem.
+            try:
+                return self.decode_known(previous, got)
+            except (KeyError, TypeError):
+                pass
         try:
             items = list(got.items())  # type: ignore[attr-defined]
         except Exception as exc:
@@ -96,22 +130,22 @@ class CompiledMachine:
         for name, value in items:
             decoder = decoders.get(name) if isinstance(name, str) else None
             try:
-                known = decoder is not None and (value.__class__, value) in decoder
+                known = decoder is not None and (type(value), value) in decoder
             except TypeError as exc:  # an unhashable value ([1], a dict) is outside every domain
                 raise decode_error(self, name, value, tick) from exc
             if not known:
                 raise decode_error(self, name, value, tick)
             raw[name] = value
         values = tuple(
-            decoders[name][(raw[name].__class__, raw[name])] for name in self.input_names
+            decoders[name][(type(raw[name]), raw[name])] for name in self.input_names
         )
-        return MappingProxyType(raw), values
+        return raw, values
 
     def checked_draw(self, j: int, value: object, tick: int) -> RawValue:
         """``value`` if it is one of source ``j``'s declared values (S11), else ProviderError."""
         source = self.sources[j]
         try:
-            known = (value.__class__, value) in self.domains[j]
+            known = (type(value), value) in self.domains[j]
         except TypeError:
             known = False
         if not known:
@@ -167,8 +201,9 @@ def _build(machine: Machine) -> CompiledMachine:
     state_names = tuple(state.name for state in machine.states)
     state_index = {name: i for i, name in enumerate(state_names)}
     position = {id(t): i for i, t in enumerate(machine.transitions)}
+    # Plain dicts: they are read on every change of the inputs, and nothing hands them out.
     decoders = {
-        item.name: MappingProxyType({(raw.__class__, raw): value for raw, value in item.encoding})
+        item.name: {(type(raw), raw): value for raw, value in item.encoding}
         for item in machine.inputs
     }
     generator = _Generator(machine)
@@ -177,7 +212,10 @@ def _build(machine: Machine) -> CompiledMachine:
         for i, name in enumerate(state_names)
     )
     default_raw = MappingProxyType({item.name: item.default for item in machine.inputs})
-    compiled = CompiledMachine(
+    decode_known = generator.decoder(machine, decoders)
+    thresholds = tuple(_thresholds(machine.transitions_from(name), generator.random_names)
+                       for name in state_names)
+    return CompiledMachine(
         machine=machine,
         state_names=state_names,
         state_index=MappingProxyType(state_index),
@@ -188,14 +226,28 @@ def _build(machine: Machine) -> CompiledMachine:
         decoders=MappingProxyType(decoders),
         sources=machine.random_sources,
         domains=tuple(
-            frozenset((value.__class__, value) for value in source.values)
+            frozenset((type(value), value) for value in source.values)
             for source in machine.random_sources
         ),
         default_raw=default_raw,
+        decode_known=decode_known,
+        default_values=decode_known(default_raw, {})[1],
+        thresholds=thresholds,
+        threshold_ticks=tuple(
+            None if found is None
+            else tuple(sorted({-(-ms // machine.tick_ms) for ms in found}))
+            for found in thresholds),
     )
-    _, values = compiled.decode(default_raw, {}, 0)
-    object.__setattr__(compiled, "default_values", values)
-    return compiled
+
+
+def _thresholds(transitions: tuple[Transition, ...],
+                random_names: frozenset[str]) -> tuple[int, ...] | None:
+    found: set[int] = set()
+    for transition in transitions:
+        if random_names.intersection(referenced_names(transition.guard)):
+            return None
+        found.update(after_thresholds(transition.guard))
+    return tuple(sorted(found))
 
 
 def _source_literal(value: object) -> str | None:
@@ -227,11 +279,30 @@ class _Generator:
             lines.append(f"    if {self.guard(transition.guard)}:")
             lines.append(f"        return {position}")
         lines.append("    return None")
+        return self.function(lines, f"state #{state}")
+
+    def decoder(self, machine: Machine,
+                decoders: Mapping[str, dict[tuple[type, RawValue], Value]]) -> Callable[..., Any]:
+        """``decode_known(previous, got)``: merge, check every input is there, decode each."""
+        self.constants = {"_dict": dict, "_len": len, "_type": type, "_KeyError": KeyError}
+        lines = ["def decode_known(previous, got):", "    raw = _dict(previous)",
+                 "    raw.update(got)", f"    if _len(raw) != {len(machine.inputs)}:",
+                 "        raise _KeyError(raw)"]
+        values = []
+        for i, item in enumerate(machine.inputs):
+            lines.append(f"    r{i} = raw[{self.constant(item.name)}]")
+            values.append(f"{self.constant(decoders[item.name])}[(_type(r{i}), r{i})]")
+        lines.append(f"    return raw, ({''.join(v + ', ' for v in values)})")
+        return self.function(lines, "decoder")
+
+    def function(self, lines: list[str], what: str) -> Callable[..., Any]:
+        """Compile the generated ``lines`` (one function) over the constants collected."""
         # No builtins: the generated code can reach nothing but its own constants.
         namespace: dict[str, object] = {"__builtins__": {}, **self.constants}
-        code = compile("\n".join(lines) + "\n", f"<fsm-engine state #{state}>", "exec")
+        code = compile("\n".join(lines) + "\n", f"<fsm-engine {what}>", "exec")
         exec(code, namespace)  # noqa: S102 - source built from the AST and our own indices only
-        return namespace["rule"]  # type: ignore[return-value]
+        function: Callable[..., Any] = namespace[lines[0][4:lines[0].index("(")]]  # type: ignore[assignment]
+        return function
 
     def constant(self, value: object) -> str:
         literal = _source_literal(value)

@@ -9,6 +9,7 @@ Protocols; never the loader, the CLI or an exporter.
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from collections.abc import Callable, Iterator, Mapping
 from operator import is_
 from types import MappingProxyType
@@ -30,11 +31,14 @@ __all__ = ["Interpreter", "Snapshot", "TickInputs", "initial_snapshot", "step"]
 
 _EMPTY: Mapping[str, RawValue] = MappingProxyType({})
 _NOTHING_READ = object()
+_MEMO_SIZE = 256
 _NEVER = 1 << 62
 """A tick number no run reaches: "read again at tick _NEVER" is "the answer holds for ever"."""
 
-_Decoded = tuple[Mapping[str, RawValue], tuple[Value, ...], object, dict[str, RawValue]]
-"""A newly decoded answer: raw values, logical values, the answer, and a copy to compare with."""
+
+
+_Incoming = tuple[Mapping[str, RawValue], tuple[Value, ...], object]
+"""A decoded answer: its raw values, its logical values, and what to compare the next with."""
 
 
 def initial_snapshot(machine: Machine) -> Snapshot:
@@ -98,7 +102,7 @@ def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snaps
         fired = machine.transitions[position]
         state, time_in_state = compiled.targets[position], 0
     return Snapshot(tick, tick * machine.tick_ms, compiled.state_names[state], time_in_state,
-                    compiled.outputs[state], raw,
+                    compiled.outputs[state], MappingProxyType(raw),
                     MappingProxyType(draws.drawn) if draws.drawn else _EMPTY, fired)
 
 
@@ -125,13 +129,13 @@ class Interpreter:
     ) -> None:
         self.machine = machine
         self._inputs = as_input_provider(inputs)
+        self._read = self._inputs.read
         # The optional hold protocol: a provider that can say how long its answer holds is not
         # called again until then.
         self._read_held = getattr(self._inputs, "read_held", None)
+        self._trust_identity = getattr(self._inputs, "returns_immutable_rows", False) is True
         self._rng_draw = as_random_provider(rng).draw
         self._tick_draw: Callable[[RandomSource], RawValue] = self._rng_draw
-        # Bound once: the compiled rules receive it every tick.
-        self._draw: Callable[[int], RawValue] = self._draw_source
         self.clock: Clock = as_clock(clock)
         compiled = self._compiled = compile_machine(machine)
         self._rules = compiled.rules
@@ -141,20 +145,33 @@ class Interpreter:
         self._sources = compiled.sources
         self._domains = compiled.domains
         self._period = machine.tick_ms
+        # Bound once: the compiled rules receive it every tick.
+        self._draw: Callable[[int], RawValue] = self._draw_source
         self._tick = 0
         self._state = compiled.state_index[machine.initial]
         self._entry = 0  # the tick the current state was entered: time in state is derived
+        # What fired and what was drawn are stamped with their tick instead of being cleared
+        # on every tick that has neither.
         self._fired: Transition | None = None
+        self._fired_tick = -1
+        self._drawn: dict[str, RawValue] = {}
+        self._drawn_tick = -1
+        self._drawing: dict[str, RawValue] = {}  # draws of the tick being computed
+        self._drawing_tick = -1
         self._raw: Mapping[str, RawValue] = compiled.default_raw
         self._values = compiled.default_values
-        self._draws: Mapping[str, RawValue] = _EMPTY
-        self._pending: dict[str, RawValue] | None = None
-        self._next_read = 1
-        # The answer last decoded (a sentinel, not None: a provider returning None is refused)
-        # and a copy of it, so an equal answer is not decoded again.
-        self._last_got: object = _NOTHING_READ
-        self._last_copy: dict[str, RawValue] | None = None
-        self._trust_identity = getattr(self._inputs, "returns_immutable_rows", False) is True
+        self._thresholds = compiled.threshold_ticks
+        self._next_read = 1  # the first tick at which the provider is read again
+        self._next_eval = 1  # the first tick at which the current state's rule runs again
+        self._quiet_until = 1  # min(_next_read, _next_eval)
+        # The answer last decoded, to compare the next one with: a copy of it, or the answer
+        # itself from a provider whose rows are immutable. A sentinel, not None, at first: a
+        # provider that returns None must be decoded, and refused.
+        self._last: object = _NOTHING_READ
+        # An answer decoded during the tick being computed, committed only if the tick is.
+        self._incoming: _Incoming | None = None
+        self._memo: dict[int, tuple[object, _Incoming]] = {}
+        self._input_count = len(compiled.input_names)
 
     @property
     def tick(self) -> int:
@@ -189,7 +206,7 @@ class Interpreter:
     @property
     def raw_inputs(self) -> Mapping[str, RawValue]:
         """The raw input values read at the current tick."""
-        return self._raw
+        return MappingProxyType(self._raw)
 
     @property
     def inputs(self) -> Mapping[str, Value]:
@@ -199,19 +216,22 @@ class Interpreter:
     @property
     def draws(self) -> Mapping[str, RawValue]:
         """Random values drawn during the current tick."""
-        return self._draws if self._draws is _EMPTY else MappingProxyType(self._draws)
+        if self._drawing_tick == self._tick:
+            return MappingProxyType(self._drawing)
+        return MappingProxyType(self._drawn) if self._drawn_tick == self._tick else _EMPTY
 
     @property
     def fired(self) -> Transition | None:
         """The transition that fired at the current tick, if any."""
-        return self._fired
+        return self._fired if self._fired_tick == self._tick else None
 
     @property
     def snapshot(self) -> Snapshot:
         """The current tick as a :class:`Snapshot`."""
         return Snapshot(self._tick, self._tick * self._period, self.state,
                         (self._tick - self._entry) * self._period,
-                        self._state_outputs[self._state], self._raw, self.draws, self._fired)
+                        self._state_outputs[self._state], MappingProxyType(self._raw), self.draws,
+                        self.fired)
 
     def step(self) -> Transition | None:
         """Compute the next tick, reading the input provider; return the transition that fired.
@@ -221,37 +241,55 @@ class Interpreter:
                 interpreter is left at the previous tick.
         """
         tick = self._tick + 1
-        if tick < self._next_read:
-            # The provider said its last answer still holds: the fast path, written out here
-            # rather than shared with _finish because it runs on nearly every tick.
-            self._pending = None
-            rule = self._rules[self._state]
-            position = (None if rule is None
-                        else rule((tick - self._entry) * self._period, self._values, self._draw))
+        if tick < self._quiet_until:
+            # The fast path, nearly every tick: the provider's answer still holds and no guard
+            # of this state can change its result before then (see _evaluate).
             self._tick = tick
-            pending = self._pending
-            self._draws = _EMPTY if pending is None else pending
-            if position is None:
-                self._fired = None
+            return None
+        if self._read_held is None:
+            # A provider read on every tick: a plain callable, a sensor.
+            try:
+                got = self._read(tick * self._period)
+            except Exception as exc:
+                raise ProviderError(f"reading inputs raised {exc!r}", provider="inputs",
+                                    tick=tick) from exc
+            last = self._last
+            if got is not last or not self._trust_identity:
+                try:
+                    # Equal, and every value the very same object: exactly the answer decoded
+                    # last time (an equal value of another type, 1 for True, is decoded and
+                    # refused).
+                    same = got == last and all(map(is_, got.values(), last.values()))
+                except Exception:  # not a mapping, or a strange one: the decode judges it
+                    same = False
+                if not same:
+                    self._take(got, tick)
+            if self._incoming is None and tick < self._next_eval:
+                # The quiet tick of _evaluate, without the call. _next_read and _quiet_until
+                # may stay behind: this provider is read on every tick anyway.
+                self._tick = tick
                 return None
-            self._state = self._targets[position]
-            self._entry = tick
-            fired = self._fired = self._transitions[position]
-            return fired
-        time_ms = tick * self._period
-        try:
-            if self._read_held is None:
-                got, next_read = self._inputs.read(time_ms), tick + 1
-            else:
-                got, until_ms = self._read_held(time_ms)
-                next_read = (_NEVER if until_ms is None
-                             else max(tick + 1, -(-until_ms // self._period)))
-        except Exception as exc:
-            raise ProviderError(f"reading inputs raised {exc!r}", provider="inputs",
-                                tick=tick) from exc
-        decoded = self._decoded(got, tick, self._trust_identity)
-        values = self._values if decoded is None else decoded[1]
-        return self._finish(tick, decoded, values, next_read)
+            return self._evaluate(tick, tick + 1)
+        next_read = self._next_read
+        if tick >= next_read:
+            try:
+                got, until_ms = self._read_held(tick * self._period)
+            except Exception as exc:
+                raise ProviderError(f"reading inputs raised {exc!r}", provider="inputs",
+                                    tick=tick) from exc
+            if until_ms is None:
+                next_read = _NEVER
+            else:  # the first tick at or after until_ms, and never this one again
+                next_read = -(-until_ms // self._period)
+                if next_read <= tick:
+                    next_read = tick + 1
+            if got is not self._last:
+                # A provider that says how long its rows hold hands out a new row when they
+                # change: no comparison, decode it.
+                self._take(got, tick)
+            elif not self._trust_identity:
+                self._take(got, tick)  # the same object, but perhaps changed since
+        return self._evaluate(tick, next_read)
 
     def step_with(self, raw: Mapping[str, RawValue],
                   draw: Callable[[RandomSource], RawValue] | None = None) -> Transition | None:
@@ -266,75 +304,129 @@ class Interpreter:
             ProviderError: as :meth:`step`; the interpreter is left at the previous tick.
         """
         tick = self._tick + 1
-        decoded = self._decoded(raw, tick, False)
-        values = self._values if decoded is None else decoded[1]
-        if draw is not None:
-            self._tick_draw = draw
+        if not self._unchanged(raw, False):
+            self._take(raw, tick, False)
+        if draw is None:
+            # The provider is read at the next pull: a push may have changed what holds.
+            return self._evaluate(tick, tick + 1)
+        self._tick_draw = draw
         try:
-            # Read the provider at the next pull: a push may have changed what holds.
-            return self._finish(tick, decoded, values, tick + 1)
+            return self._evaluate(tick, tick + 1)
         finally:
             self._tick_draw = self._rng_draw
 
-    def _decoded(self, got: object, tick: int, trust_identity: bool) -> _Decoded | None:
-        """``got`` decoded, or ``None`` when it is the answer decoded last time (S4)."""
-        if got is self._last_got and trust_identity:
+    def _evaluate(self, tick: int, next_read: int) -> Transition | None:
+        """Run the current state's rule at ``tick`` unless its result cannot have changed, and
+        commit the tick; nothing changes if it raises (S12)."""
+        incoming = self._incoming
+        if incoming is None and tick < self._next_eval:
+            # Same inputs, and time in state has not reached the next `after` threshold of
+            # this state's guards (which read no random source): the rule would say no again.
+            self._tick, self._next_read = tick, next_read
+            self._quiet_until = min(next_read, self._next_eval)
             return None
-        last = self._last_copy
-        if last is not None:
-            try:
-                # Equal, and every value the very same object: exactly the same answer (an
-                # equal value of another type, 1 for True, would be caught by the decode).
-                if got == last and all(map(is_, got.values(), last.values())):
-                    return None
-            except Exception:  # noqa: S110 - not a mapping, or a strange one: decode judges it
-                pass
-        raw, values = self._compiled.decode(self._raw, got, tick)
-        return raw, values, got, dict(got.items())  # type: ignore[attr-defined]
-
-    def _finish(self, tick: int, decoded: _Decoded | None, values: tuple[Value, ...],
-                next_read: int) -> Transition | None:
-        """Run the current state's rule at ``tick`` and commit; nothing changes if it raises."""
-        self._pending = None
         rule = self._rules[self._state]
-        position = (None if rule is None
-                    else rule((tick - self._entry) * self._period, values, self._draw))
-        if decoded is not None:
-            self._raw, self._values, self._last_got, self._last_copy = decoded
-        self._next_read = next_read
-        self._tick = tick
-        pending = self._pending
-        self._draws = _EMPTY if pending is None else pending
+        position = None
+        if rule is not None:
+            try:
+                position = rule((tick - self._entry) * self._period,
+                                self._values if incoming is None else incoming[1], self._draw)
+            except BaseException:
+                self._refused()
+                raise
+        if incoming is not None:
+            self._raw, self._values, self._last = incoming
+            self._incoming = None
+        self._tick, self._next_read = tick, next_read
         if position is None:
-            self._fired = None
+            # The first tick at which the rule, having said no, could say yes with the same
+            # inputs: guards compare time in state only with the state's `after` thresholds,
+            # so their results stay the same until it reaches the next one.
+            thresholds = self._thresholds[self._state]
+            if thresholds is None:  # its guards read a random source: each tick draws (S10)
+                next_eval = tick + 1
+            elif not thresholds:  # its guards never look at time
+                next_eval = _NEVER
+            else:
+                entry = self._entry
+                index = bisect_right(thresholds, tick - entry)
+                next_eval = _NEVER if index == len(thresholds) else entry + thresholds[index]
+            self._next_eval = next_eval
+            self._quiet_until = next_read if next_read < next_eval else next_eval
             return None
         self._state = self._targets[position]
-        self._entry = tick
+        self._entry = self._fired_tick = tick
+        self._next_eval = self._quiet_until = tick + 1  # a new state: its rule runs next tick
         fired = self._fired = self._transitions[position]
         return fired
+
+    def _unchanged(self, got: object, trusted: bool = True) -> bool:
+        """Whether ``got`` is exactly the answer decoded last time (S4: decode on change)."""
+        last = self._last
+        if got is last and trusted and self._trust_identity:
+            return True
+        try:
+            # Equal, and every value the very same object: exactly the same answer (an equal
+            # value of another type, 1 for True, goes to the decode, which refuses it).
+            return bool(got == last and all(map(is_, got.values(), last.values())))  # type: ignore[attr-defined]
+        except Exception:  # not a mapping, or a strange one: the decode judges it
+            return False
+
+    def _take(self, got: object, tick: int, trusted: bool = True) -> None:
+        """Decode a new answer; it is committed with the tick (S12: nothing changes on a
+        refusal)."""
+        previous = self._raw
+        if trusted and self._trust_identity and len(got) == self._input_count:  # type: ignore[arg-type]
+            # An immutable row naming every input decodes the same whatever came before, and
+            # such rows come back (a script that alternates, a sensor's few readings): each
+            # is decoded once.
+            memo = self._memo
+            entry = memo.get(id(got))
+            if entry is not None and entry[0] is got:
+                self._incoming = entry[1]
+                return
+            raw, values = self._compiled.decode(previous, got, tick)
+            if len(memo) >= _MEMO_SIZE:
+                memo.clear()
+            incoming = self._incoming = (raw, values, got)
+            memo[id(got)] = (got, incoming)  # holding the row keeps its id unique
+            return
+        raw, values = self._compiled.decode(previous, got, tick)
+        self._incoming = (raw, values, dict(got.items()))  # type: ignore[attr-defined]
+
+    def _refused(self) -> None:
+        """The tick being computed is refused: forget what it decoded and drew."""
+        self._incoming = None
+        # The refused tick's answer is read again, and its rule run, when it is retried.
+        self._next_read = self._quiet_until = 0
+        if self._drawing_tick == self._tick + 1:
+            self._drawing_tick = -1
 
     def _draw_source(self, j: int) -> RawValue:
         """Random source ``j`` for the tick being computed, drawn at most once (S10, S11)."""
         source = self._sources[j]
-        pending = self._pending
-        if pending is None:
-            pending = self._pending = {}
-        elif source.name in pending:
-            return pending[source.name]
         tick = self._tick + 1
+        drawn = self._drawing
+        if self._drawing_tick != tick:
+            if self._drawing_tick == self._tick:  # the current tick's draws: keep them
+                self._drawn, self._drawn_tick = drawn, self._drawing_tick
+            drawn = self._drawing = {}
+            self._drawing_tick = tick
+        elif source.name in drawn:
+            return drawn[source.name]
         try:
             value = self._tick_draw(source)
         except Exception as exc:
             raise ProviderError(f"drawing {source.name} raised {exc!r}", provider="random",
                                 tick=tick) from exc
         try:
-            known = (value.__class__, value) in self._domains[j]
+            known = (type(value), value) in self._domains[j]
         except TypeError:  # an unhashable value is in no domain
             known = False
         if not known:
             raise ProviderError(f"drew {value!r} for {source.name}, which is not one of "
                                 f"{list(source.values)!r}", provider="random", tick=tick)
-        pending[source.name] = value
+        drawn[source.name] = value
         return value
 
     def run(self, ticks: int | None = None, *, until_ms: int | None = None) -> Iterator[Snapshot]:

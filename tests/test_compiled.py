@@ -327,3 +327,24 @@ def test_a_provider_that_says_its_answer_holds_is_not_called_until_then() -> Non
     snapshots = list(interpreter.run(40))
     assert calls == [100, 1000, 2600]
     assert [s.raw_inputs["Button"] for s in snapshots[1:]] == [0] * 9 + [1] * 16 + [0] * 15
+
+
+@pytest.mark.parametrize(("pressed_ms", "fires_at"), [(200, 2), (300, None), (0, 1)])
+def test_a_guard_that_stops_holding_with_time_is_not_skipped_past(
+        pressed_ms: int, fires_at: int | None) -> None:
+    # `not after 250ms` holds at 100 and 200 ms in state and never after: the quiet ticks
+    # between thresholds must neither miss the press nor fire after 250 ms.
+    machine = small_machine([("A", "B", "Button and not after 250ms")])
+    script = ScriptedInputs([(pressed_ms, {"Button": 1})]) if pressed_ms else ConstantInputs(
+        {"Button": 1})
+    states = [s.state for s in Interpreter(machine, inputs=script).run(6)]
+    expected = ["A"] * 7 if fires_at is None else ["A"] * fires_at + ["B"] * (7 - fires_at)
+    assert states == expected
+
+
+def test_equal_scripted_rows_share_one_object_but_keep_their_times() -> None:
+    script = ScriptedInputs([(0, {"Button": 0}), (100, {"Button": 1}), (200, {"Button": 0})])
+    assert script.read(0) is script.read(200)
+    assert script.read(100) == {"Button": 1}
+    assert script.read_held(0) == ({"Button": 0}, 100)
+    assert script.read_held(250) == ({"Button": 0}, None)

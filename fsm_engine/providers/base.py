@@ -104,11 +104,11 @@ OutputsLike = OutputProvider | Callable[[Mapping[str, str]], None]
 
 
 class _CallableInputs:
-    def __init__(self, function: Callable[[int], Mapping[str, RawValue]]) -> None:
-        self._function = function
+    read: Callable[[int], Mapping[str, RawValue]]
 
-    def read(self, time_ms: int) -> Mapping[str, RawValue]:
-        return self._function(time_ms)
+    def __init__(self, function: Callable[[int], Mapping[str, RawValue]]) -> None:
+        # The function itself, not a method calling it: one Python call less on every tick.
+        self.read = function
 
 
 class _CallableRandom:

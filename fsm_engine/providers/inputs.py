@@ -61,6 +61,9 @@ class ScriptedInputs:
         self._times: list[int] = []
         self._values: list[Mapping[str, RawValue]] = []
         merged: dict[str, RawValue] = {}
+        # Equal rows (exactly: same names, values and value types) share one object, so a
+        # reader that decodes each object once decodes each distinct row once.
+        distinct: dict[tuple[tuple[str, type, RawValue], ...], Mapping[str, RawValue]] = {}
         for time_ms, values in rows:
             if self._times and time_ms <= self._times[-1]:
                 raise ValueError(
@@ -68,8 +71,17 @@ class ScriptedInputs:
                 )
             merged.update(values)
             self._times.append(time_ms)
-            self._values.append(MappingProxyType(dict(merged)))
+            try:
+                key = tuple((name, type(raw), raw) for name, raw in merged.items())
+                row = distinct.setdefault(key, MappingProxyType(dict(merged)))
+            except TypeError:  # an unhashable value: the interpreter will refuse it
+                row = MappingProxyType(dict(merged))
+            self._values.append(row)
         self._empty: Mapping[str, RawValue] = MappingProxyType({})
+        # _held[i]: the answer of read_held when i rows have started, precomputed.
+        untils: list[int | None] = [*self._times, None]
+        self._held = [(row, until) for row, until in
+                      zip([self._empty, *self._values], untils, strict=True)]
 
     @property
     def times_ms(self) -> tuple[int, ...]:
@@ -83,10 +95,7 @@ class ScriptedInputs:
 
     def read_held(self, time_ms: int) -> tuple[Mapping[str, RawValue], int | None]:
         """:meth:`read`, and the next row's time (until which it holds), ``None`` after the last."""
-        times = self._times
-        index = bisect.bisect_right(times, time_ms)
-        until = times[index] if index < len(times) else None
-        return (self._values[index - 1] if index > 0 else self._empty), until
+        return self._held[bisect.bisect_right(self._times, time_ms)]
 
     @classmethod
     def from_csv(cls, path: str | os.PathLike[str], machine: Machine) -> ScriptedInputs:

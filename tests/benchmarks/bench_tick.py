@@ -10,7 +10,8 @@ printed beside wall time: on a shared machine CPU time is the steadier of the tw
 - ``Interpreter`` + ``ScriptedInputs`` (the hold fast path: no call while a row holds);
 - ``Interpreter`` + a plain callable returning a fresh dict every tick;
 - ``Interpreter.step_with`` (the push entry of the real-time runner, replay and simulation);
-- the pure ``step()``, which also builds a ``Snapshot`` every tick;
+- ``Interpreter.step_with`` and its ``.snapshot`` every tick, the work the pure ``step()`` does;
+- the pure ``step()``, which builds a ``Snapshot`` every tick;
 - ``Interpreter`` + ``ScriptedInputs`` on a 10,000-state machine (1,667 copies of the robot in
   a ring), as a ratio to the robot's row too;
 - ``transitions``, ``python-statemachine`` and ``sismic`` where installed.
@@ -211,6 +212,23 @@ def run_push(machine: Machine, ticks: int) -> Result:
     return _timed(make, ticks)
 
 
+def run_snapshots(machine: Machine, ticks: int) -> Result:
+    raws = scenario_list(ticks, machine.tick_ms)
+
+    def make() -> tuple[Interpreter, Callable[[], object]]:
+        interpreter = Interpreter(machine, rng=SeededRandom(SEED))
+        step_with, ticks_done = interpreter.step_with, iter(range(1, ticks + 1))
+
+        def advance() -> object:
+            fired = step_with({"Obstacle_detector": raws[next(ticks_done)]})
+            interpreter.snapshot  # noqa: B018 - the work measured: a Snapshot per tick
+            return fired
+
+        return interpreter, advance
+
+    return _timed(make, ticks)
+
+
 def run_pure(machine: Machine, ticks: int) -> Result:
     raws, rng = scenario_list(ticks, machine.tick_ms), SeededRandom(SEED)
     by_raw = {raw: TickInputs({"Obstacle_detector": raw}, rng.draw) for raw in (0, 1)}
@@ -260,6 +278,7 @@ def main() -> int:
         "Interpreter+ScriptedInputs": run_scripted,
         "Interpreter+callable": run_callable,
         "Interpreter.step_with": run_push,
+        "step_with+.snapshot": run_snapshots,
         "pure step()": run_pure,
     }
     runners.update(peers.available(lambda ticks: scenario(ticks, machine.tick_ms), SEED))
