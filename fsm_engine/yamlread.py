@@ -21,8 +21,8 @@ from typing import Any, Protocol
 
 import yaml
 
-from .codes import E001, E002, E003, E004, E005, E006, E007, E008, E009, E010
-from .errors import Diagnostic, Location, MachineError, file_order
+from .codes import E001, E002, E003, E004, E005, E006, E007, E008, E009, E010, E011, E012
+from .errors import Diagnostic, Location, MachineError, clip, file_order, lone_surrogate
 
 __all__ = [
     "MAX_DEPTH",
@@ -323,9 +323,32 @@ class _Builder:
             )
         if isinstance(event, yaml.ScalarEvent):
             value = resolve_scalar(event.value) if event.style is None else event.value
+            self.refuse_unusable(value, event)
             self.place_scalar(value, event, self.scalar_info(event))
         elif isinstance(event, yaml.CollectionStartEvent):
             self.open(event)
+
+    def refuse_unusable(self, value: object, event: yaml.ScalarEvent) -> None:
+        """Refuse the two scalars no file kind can use, whatever the key: a number that is not
+        finite (``.nan``, ``.inf``, ``1e999``: no schema bound catches NaN) and text holding a
+        lone surrogate (a ``"\\ud800"`` escape: it cannot be printed or written as UTF-8)."""
+        if isinstance(value, float) and not math.isfinite(value):
+            self.add(
+                E011,
+                f"{clip(event.value)} is not a finite number",
+                self.at(event.start_mark),
+                hint="write a number such as 0.5; quote it if you mean the text",
+            )
+        elif isinstance(value, str):
+            bad = lone_surrogate(value)
+            if bad is not None:
+                self.add(
+                    E012,
+                    f"the text contains the lone surrogate U+{ord(bad):04X}, "
+                    "which is not a character",
+                    self.at(event.start_mark),
+                    hint="write the character itself, or a \\U00XXXXXX escape for it",
+                )
 
     def scalar_info(self, event: yaml.ScalarEvent) -> ScalarInfo:
         start, end = event.start_mark, event.end_mark
