@@ -2,13 +2,24 @@
 
 A wiring file is YAML (read by :mod:`fsm_engine.yamlread`, so positions are exact and YAML 1.1
 booleans stay text), validated by ``schemas/wiring.schema.json``, then checked against the
-machine: every input and output wired, every output value given an action, no pin used twice.
-All problems come at once in one :class:`~fsm_engine.errors.ScriptError`. Plain data: never
-imports gpiozero, the interpreter or the CLI.
+machine: every pin a GPIO pin, every input and output wired, every output value given an
+action, no pin used twice. All problems come at once in one
+:class:`~fsm_engine.errors.ScriptError`.
+
+Pin names are gpiozero's. With gpiozero installed (the ``gpio`` extra) each pin is looked up
+by its ``board_info.to_gpio()`` for the 40-pin header, so a pin is refused exactly when gpiozero
+would refuse it (E614, at its line and column), and ``17``, ``"GPIO17"``, ``"BCM17"``,
+``"BOARD11"``, ``"J8:11"`` and ``"WPI0"`` are one pin. Without gpiozero, BCM numbers 0-27 and
+their ``GPIO``/``BCM`` names are checked and resolved; ``BOARD``/``J8:``/``WPI`` names are
+accepted as written and compared as written (``"BOARD11"`` and ``17`` are not seen as one pin),
+and gpiozero checks them when the pins are opened. gpiozero is imported only for that lookup;
+never the interpreter or the CLI.
 """
 
 from __future__ import annotations
 
+import functools
+import importlib
 import os
 import re
 from collections.abc import Iterator, Mapping
@@ -170,31 +181,55 @@ def _pins(doc: YamlDocument) -> Iterator[tuple[tuple[str | int, ...], object]]:
                 yield ("outputs", name, "motor", end), entry["motor"][end]
 
 
-# The Raspberry Pi's 40-pin header (BOARD / J8 numbering) to BCM GPIO numbers; the other
-# header pins are power and ground, which nobody wires a sensor or a motor to.
-_HEADER_TO_BCM = {3: 2, 5: 3, 7: 4, 8: 14, 10: 15, 11: 17, 12: 18, 13: 27, 15: 22, 16: 23,
-                  18: 24, 19: 10, 21: 9, 22: 25, 23: 11, 24: 8, 26: 7, 27: 0, 28: 1, 29: 5,
-                  31: 6, 32: 12, 33: 13, 35: 19, 36: 16, 37: 26, 38: 20, 40: 21}
-_PIN_NAME = re.compile(r"(GPIO|BCM|BOARD|J8:)?(0|[1-9][0-9]?)", re.ASCII)  # gpiozero: case matters
-_BCM_PINS = frozenset(_HEADER_TO_BCM.values())
+# Every Raspberry Pi with the 40-pin J8 header (the B+ onwards) numbers it the same way; the
+# Pi 4 Model B stands for them all.
+_HEADER_BOARD_REVISION = 0xC03111
+_BCM_COUNT = 28  # GPIO0-GPIO27 on the header
+_BCM_NAME = re.compile(r"(GPIO|BCM)?(0|[1-9][0-9]?)", re.ASCII)  # as gpiozero: case matters
+_HEADER_NAME = re.compile(r"(BOARD|J8:|WPI)(0|[1-9][0-9]?)", re.ASCII)
+
+
+@functools.cache
+def _board_info() -> Any | None:
+    """gpiozero's description of the 40-pin header, or ``None`` without gpiozero."""
+    try:
+        pi = importlib.import_module("gpiozero.pins.pi")
+    except ImportError:
+        return None
+    return pi.PiBoardInfo.from_revision(_HEADER_BOARD_REVISION)
+
+
+def _bcm_number(pin: object) -> int | None:
+    """The BCM number of ``17`` / ``"17"`` / ``"GPIO17"`` / ``"BCM17"``, else ``None``."""
+    if isinstance(pin, int) and not isinstance(pin, bool):
+        return pin
+    match = _BCM_NAME.fullmatch(pin) if isinstance(pin, str) else None
+    return int(match[2]) if match else None
 
 
 def pin_problem(pin: object) -> str | None:
     """Why ``pin`` is not a GPIO pin of the 40-pin header, or ``None`` if it is one.
 
-    Accepted: a BCM number 0-27 (``17``), ``"GPIO17"`` / ``"BCM17"`` / ``"17"``, and ``"BOARD11"`` /
-    ``"J8:11"`` for a header pin that is a GPIO. Refused here, at its line and column, rather
-    than by gpiozero when the pins are opened (E611, with no position); E614."""
-    if isinstance(pin, int) and not isinstance(pin, bool):
-        return None if pin in _BCM_PINS else f"there is no GPIO{pin}; BCM numbers are 0 to 27"
-    match = _PIN_NAME.fullmatch(pin) if isinstance(pin, str) else None
-    if match is None:
+    gpiozero's own answer when it is installed; without it, BCM numbers and names are checked
+    and header names (``BOARD11``, ``J8:11``, ``WPI0``) are left to gpiozero when the pins are
+    opened. Refused here, at its line and column (E614), rather than with no position (E611).
+    """
+    if isinstance(pin, bool) or not isinstance(pin, int | str):
         return "not a pin: write a BCM number (17) or a name like GPIO17 or BOARD11"
-    prefix, number = (match[1] or "").upper(), int(match[2])
-    if prefix in ("BOARD", "J8:"):
-        return None if number in _HEADER_TO_BCM else \
-            f"header pin {number} is not a GPIO (power, ground or out of 1-40)"
-    return None if number in _BCM_PINS else f"there is no GPIO{number}; BCM numbers are 0 to 27"
+    board = _board_info()
+    if board is not None:
+        try:
+            board.to_gpio(pin)
+        except ValueError as exc:  # gpiozero's PinInvalidPin, or int() of a huge number
+            return clip(str(exc))
+        return None
+    number = _bcm_number(pin)
+    if number is not None:
+        return None if 0 <= number < _BCM_COUNT else \
+            f"there is no GPIO{number}; BCM numbers are 0 to 27"
+    if isinstance(pin, str) and _HEADER_NAME.fullmatch(pin):
+        return None  # gpiozero (the gpio extra) is needed to map header pins
+    return "not a pin: write a BCM number (17) or a name like GPIO17 or BOARD11"
 
 
 def _pin_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
@@ -214,17 +249,14 @@ def _pwm_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
 
 
 def pin_key(pin: object) -> object:
-    """One key per physical pin, so ``17``, ``"GPIO17"``, ``"BCM17"``, ``"BOARD11"`` and
-    ``"J8:11"`` are recognised as the same; a name not understood is kept as written."""
-    if isinstance(pin, int) and not isinstance(pin, bool):
-        return ("BCM", pin)
-    match = _PIN_NAME.fullmatch(pin) if isinstance(pin, str) else None
-    if match is None:
-        return pin
-    prefix, number = (match[1] or "").upper(), int(match[2])
-    if prefix in ("BOARD", "J8:"):
-        return ("BCM", _HEADER_TO_BCM[number]) if number in _HEADER_TO_BCM else ("BOARD", number)
-    return ("BCM", number)
+    """One key per physical pin of a valid ``pin`` (see :func:`pin_problem`): ``"GPIO17"`` for
+    ``17``, ``"BCM17"``, ``"BOARD11"``, ``"J8:11"``, ``"WPI0"`` by gpiozero when it is
+    installed; without it BCM numbers and names are resolved and other names kept as written."""
+    board = _board_info()
+    if board is not None:
+        return str(board.to_gpio(pin))
+    number = _bcm_number(pin)
+    return pin if number is None else f"GPIO{number}"
 
 
 def _pin_reuse(doc: YamlDocument) -> Iterator[Diagnostic]:
