@@ -1,9 +1,9 @@
 """Semantic checks of a machine document: references, domains, encodings and guards (E2xx, E3xx).
 
-Runs on the plain data from :mod:`fsm_engine.yamlread` *whether or not* the schema passed: every
+Runs on the plain data from :mod:`fsm_engine.documents` *whether or not* the schema passed: every
 check looks only at the parts that have the right shape and skips the rest (the schema reports
 those), so one run reports every problem it can. Imports :mod:`fsm_engine.errors`,
-:mod:`fsm_engine.yamlread` and :mod:`fsm_engine.expr`; never the interpreter, cli or exporters.
+:mod:`fsm_engine.documents` and :mod:`fsm_engine.expr`; never the interpreter, cli or exporters.
 """
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .codes import E201, E202, E203, E204, E205, E206, E207, E208, E209, E210
+from .documents.strict_yaml import DataPath, YamlDocument
 from .errors import Diagnostic, Location, did_you_mean
 from .expr.ast import Guard, referenced_names
 from .expr.check import Symbol, check_guard
@@ -22,27 +23,15 @@ from .expr.parser import (
     DurationError,
     GuardProblem,
     GuardSyntaxError,
+    duration_hint,
     parse_duration_ms,
     parse_guard,
 )
-from .yamlread import DataPath, YamlDocument
 
 # The schema's duration pattern; a tick that does not match it is the schema's to report.
 _DURATION = re.compile(r"[0-9]+(\.[0-9]+)?(ms|s)")
 
 __all__ = ["CheckResult", "check_document", "duration_hint", "is_name"]
-
-
-def duration_hint(value: object) -> str | None:
-    """How to write ``value`` as a duration (``'3 sec'`` → ``"write 3s"``), if it can be said."""
-    if isinstance(value, bool) or not isinstance(value, int | float | str):
-        return None
-    text = value if isinstance(value, str) else f"{value}"
-    try:
-        parse_duration_ms(text)
-    except DurationError as exc:
-        return exc.hint
-    return None
 
 
 def is_name(value: object) -> bool:

@@ -65,9 +65,9 @@ def code_info(code: str) -> CodeInfo:
 
 
 # -- E0xx: a user file as a whole --------------------------------------------------------------
-E001 = _code("E001", "the file cannot be read (missing, a directory, a FIFO or a device)")
+E001 = _code("E001", "a user file cannot be read, or is not a regular file (a FIFO, a device)")
 E002 = _code("E002", "the file is larger than the limit for its kind")
-E003 = _code("E003", "the file is not UTF-8 text")
+E003 = _code("E003", "a user file is not UTF-8 text")
 E004 = _code("E004", "YAML syntax error")
 E005 = _code("E005", "a mapping key is written twice")
 E006 = _code("E006", "YAML anchors and aliases are not supported")
@@ -129,8 +129,6 @@ E502 = _code("E502", "a time option is not a number of seconds")
 E503 = _code("E503", "an option is out of range or needs another option")
 E504 = _code("E504", "an output file cannot be written")
 E505 = _code("E505", "two machines would share a docs page")
-E510 = _code("E510", "an input script cannot be read, or is too large")
-E511 = _code("E511", "an input script is not UTF-8 text")
 E512 = _code("E512", "an input script is not CSV, or is empty")
 E513 = _code("E513", "an input script's first column is not t")
 E514 = _code("E514", "an input script's header names an unknown or repeated column")
@@ -141,7 +139,6 @@ E518 = _code("E518", "an input script cell is not a raw value of its input")
 E520 = _code("E520", "a witness file cannot be written")
 
 # -- E6xx: simulation (arena, robot) and wiring ------------------------------------------------
-E601 = _code("E601", "an arena or robot file cannot be read")
 E602 = _code("E602", "a wiring file does not fit the machine")
 E603 = _code("E603", "an arena's start point is not on free floor")
 E604 = _code("E604", "no simulated robot is shipped for the machine")
@@ -157,7 +154,6 @@ E620 = _code("E620", "a machine without safe_outputs cannot drive hardware")
 
 # -- E7xx: traces and replay ---------------------------------------------------------------------
 E701 = _code("E701", "a trace file cannot be written")
-E702 = _code("E702", "a trace file cannot be read")
 E703 = _code("E703", "a trace line is not a trace record")
 W701 = _code("W701", "a trace's last line is cut short")
 E704 = _code("E704", "a trace header names no machine file")

@@ -2,13 +2,21 @@
 
 This module imports nothing from the rest of fsm_engine; every other module may import it.
 
-Exception tree::
+Exception tree (every class fsm-engine raises on purpose; each defined where it is raised)::
 
-    FsmError                      root of everything fsm-engine raises on purpose
-    ├── MachineError(ValueError)  a machine file is invalid; carries every Diagnostic
-    ├── ScriptError(ValueError)   an input script, option or other user file is invalid
-    └── RunError(RuntimeError)    a failure while a machine runs
-        └── ProviderError         a provider raised, or returned a value outside its domain
+    FsmError                           root of everything fsm-engine raises on purpose
+    ├── DocumentError(ValueError)      a user file or option is invalid; carries every
+    │   │                              Diagnostic and the file's ``kind``
+    │   ├── MachineError               a machine file (kind "machine")
+    │   └── ScriptError                any other user file (wiring, arena, robot, input script,
+    │                                  trace) or a command-line option
+    ├── GuardSyntaxError(ValueError)   expr.parser: a guard's text is not a guard
+    ├── DurationError(ValueError)      expr.parser: a duration's text is not a duration
+    ├── RenderError                    export.render: Graphviz failed to draw a diagram
+    │   └── DotMissingError            export.render: Graphviz ``dot`` is not installed
+    ├── PngUnavailableError            sim.png: PNG output needs an optional dependency
+    └── RunError(RuntimeError)         a failure while a machine runs
+        └── ProviderError              a provider raised, or returned a value outside its domain
 """
 
 from __future__ import annotations
@@ -21,6 +29,7 @@ from typing import Protocol
 
 __all__ = [
     "Diagnostic",
+    "DocumentError",
     "FsmError",
     "Location",
     "MachineError",
@@ -29,6 +38,7 @@ __all__ = [
     "ScriptError",
     "Severity",
     "did_you_mean",
+    "document_error",
     "file_order",
 ]
 
@@ -129,18 +139,41 @@ class FsmError(Exception):
     """Root of every error fsm-engine raises on purpose."""
 
 
-class _DiagnosticError(FsmError):
-    def __init__(self, diagnostics: Iterable[Diagnostic]) -> None:
+class DocumentError(FsmError, ValueError):
+    """A user file (or an option) is invalid: every problem found, and which kind of file.
+
+    Raise it through :func:`document_error`, which picks the subclass callers catch.
+
+    Attributes:
+        diagnostics: every problem found, in file order.
+        kind: ``"machine"``, ``"wiring"``, ``"arena"``, ``"robot"``, ``"script"`` (an input
+            script), ``"trace"``, or ``"option"`` for a command-line option.
+    """
+
+    default_kind = "option"
+
+    def __init__(self, diagnostics: Iterable[Diagnostic], kind: str | None = None) -> None:
         self.diagnostics: tuple[Diagnostic, ...] = tuple(diagnostics)
+        self.kind: str = kind or self.default_kind
         super().__init__(_summary(self.diagnostics))
 
 
-class MachineError(_DiagnosticError, ValueError):
+class MachineError(DocumentError):
     """A machine file is invalid. ``diagnostics`` lists every problem found, in file order."""
 
+    default_kind = "machine"
 
-class ScriptError(_DiagnosticError, ValueError):
-    """An input script (CSV), a command-line option or another user file is invalid."""
+
+class ScriptError(DocumentError):
+    """An input script (CSV), a wiring, arena, robot or trace file, or an option is invalid."""
+
+
+def document_error(kind: str, diagnostics: Iterable[Diagnostic]) -> DocumentError:
+    """The error for a bad file of ``kind``: a :class:`MachineError` for a machine file, a
+    :class:`ScriptError` (carrying ``kind``) for every other kind."""
+    if kind == "machine":
+        return MachineError(diagnostics)
+    return ScriptError(diagnostics, kind)
 
 
 class RunError(FsmError, RuntimeError):

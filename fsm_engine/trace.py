@@ -18,7 +18,8 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, TextIO
 
-from .codes import E701, E702, E703, W701
+from .codes import E701, E703, W701
+from .documents.source import read_source
 from .errors import Diagnostic, Location, ScriptError, Severity
 from .interpreter import Snapshot
 from .model import Machine, Transition
@@ -180,15 +181,10 @@ def read_trace(path: str | os.PathLike[str]) -> Trace:
         ScriptError: the file cannot be read, or a line is not a trace record; each problem
             names the file and line.
     """
-    source = os.fspath(path)
-    try:
-        with open(path, encoding="utf-8") as handle:
-            lines = handle.read().split("\n")
-    except (OSError, UnicodeDecodeError) as exc:
-        reason = exc.strerror if isinstance(exc, OSError) else "it is not UTF-8 text"
-        raise ScriptError([Diagnostic(E702, f"cannot read the trace: {reason}",
-                                      Location(source))]) from exc
-    return _TraceParser(source).parse(lines)
+    source = read_source(path, "trace")
+    # Only \n ends a JSON Lines record: a lone \r or U+2028 may sit inside a JSON string.
+    lines = source.text.split("\n")
+    return _TraceParser(source.name).parse(lines)
 
 
 _TICK_FIELDS: dict[str, tuple[type, ...]] = {
@@ -235,7 +231,7 @@ class _TraceParser:
         if not lines:
             self.problem(1, "the trace is empty; expected a header line")
         if self.problems:
-            raise ScriptError(self.problems)
+            raise ScriptError(self.problems, "trace")
         return Trace(self.source, header, tuple(ticks), end, tuple(self.warnings))
 
     def decode(self, number: int, text: str, *, last: bool) -> dict[str, Any] | None:

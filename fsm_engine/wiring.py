@@ -1,6 +1,6 @@
 """Wiring files: which GPIO pins a machine's inputs and outputs use, read strictly and checked.
 
-A wiring file is YAML (read by :mod:`fsm_engine.yamlread`, so positions are exact and YAML 1.1
+A wiring file is YAML (read by :mod:`fsm_engine.documents`, so positions are exact and YAML 1.1
 booleans stay text), validated by ``schemas/wiring.schema.json``, then checked against the
 machine: every input and output wired, every output value given an action, no pin used twice.
 All problems come at once in one :class:`~fsm_engine.errors.ScriptError`. Plain data: never
@@ -16,11 +16,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from .codes import E602
-from .errors import Diagnostic, Location, MachineError, ScriptError, did_you_mean, file_order
-from .loader import schema_diagnostics
+from .documents import YamlDocument, read_document
+from .errors import Diagnostic, Location, did_you_mean, document_error, file_order
 from .model import Machine, frozen_mapping
-from .schema import schema_validator
-from .yamlread import YamlDocument, read_yaml_file
 
 __all__ = ["WIRING_SCHEMA_FILE", "DigitalOutputWiring", "InputWiring", "MotorWiring", "Wiring",
            "load_wiring"]
@@ -81,17 +79,13 @@ def load_wiring(path: str | os.PathLike[str], machine: Machine) -> Wiring:
     """Read the wiring file at ``path`` and check it against ``machine``.
 
     Raises:
-        ScriptError: with every problem, each at its file, line and column.
+        ScriptError: with every problem, each at its file, line and column (``kind`` is
+            ``"wiring"``).
     """
-    try:
-        doc = read_yaml_file(path)
-    except MachineError as exc:  # the same strict reader as machines; a wiring file is a script
-        raise ScriptError(exc.diagnostics) from exc
-    problems = schema_diagnostics(doc, schema_validator("wiring"))
-    if not problems:
-        problems = list(_machine_problems(doc, machine))
+    doc = read_document(path, "wiring")
+    problems = sorted(_machine_problems(doc, machine), key=file_order)
     if problems:
-        raise ScriptError(sorted(problems, key=file_order))
+        raise document_error("wiring", problems)
     return _build(doc)
 
 

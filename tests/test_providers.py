@@ -109,11 +109,11 @@ def test_s15_garbage_scripts_get_a_coded_error(text: str, code: str) -> None:
 
 
 def test_s15_a_missing_or_non_utf8_file_is_a_script_error(tmp_path: Path) -> None:
-    with pytest.raises(ScriptError, match="E510 cannot read input script"):
+    with pytest.raises(ScriptError, match="E001 cannot read the input script"):
         ScriptedInputs.from_csv(tmp_path / "nope.csv", MACHINE)
     bad = tmp_path / "bad.csv"
     bad.write_bytes(b"t,Button\n0,\xff\n")
-    with pytest.raises(ScriptError, match=r"bad.csv:2:3: E511"):
+    with pytest.raises(ScriptError, match=r"bad.csv:2:3: E003"):
         ScriptedInputs.from_csv(bad, MACHINE)
 
 

@@ -13,12 +13,14 @@ arguments, runs the command and turns every error into a message and an exit sta
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 from collections.abc import Sequence
 from typing import Any, TextIO
 
 from .. import __version__
-from ..errors import FsmError, MachineError, RunError, ScriptError
+from ..documents.source import size_limit
+from ..errors import DocumentError, FsmError, RunError
 from . import check, diagram, docs, replay, run, simulate, table, validate
 from ._console import EXIT_INVALID, EXIT_RUN_FAILED, Console
 
@@ -61,7 +63,21 @@ def build_parser(console: Console) -> argparse.ArgumentParser:
     )
     for command in COMMANDS:
         command.register(subparsers)
+    for command_parser in subparsers.choices.values():
+        command_parser.add_argument(
+            "--max-file-size", type=_byte_count, metavar="BYTES", default=None,
+            help="refuse user files larger than this, e.g. 20000000 or 20M (default: per kind, "
+            "8M for a machine file; see docs/errors.md#e002)")
     return parser
+
+
+def _byte_count(text: str) -> int:
+    """``--max-file-size``: a whole number of bytes, optionally with a K, M or G suffix."""
+    scale = {"K": 1024, "M": 1024**2, "G": 1024**3}.get(text[-1:].upper(), 1)
+    digits = text[:-1] if scale > 1 else text
+    if re.fullmatch(r"[0-9]{1,15}", digits) is None or int(digits) == 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of bytes like 20000000 or 20M")
+    return int(digits) * scale
 
 
 def main(
@@ -74,10 +90,11 @@ def main(
     parser = build_parser(console)
     try:
         args = parser.parse_args(argv)
-        status: int = args.handler(args, console)
+        with size_limit(args.max_file_size):
+            status: int = args.handler(args, console)
     except _ParserExitError as exc:
         return exc.status
-    except (MachineError, ScriptError) as exc:
+    except DocumentError as exc:
         console.diagnostics(exc.diagnostics)
         return EXIT_INVALID
     except RunError as exc:

@@ -47,6 +47,7 @@ __all__ = [
     "DurationError",
     "GuardProblem",
     "GuardSyntaxError",
+    "duration_hint",
     "parse_duration_ms",
     "parse_guard",
 ]
@@ -570,3 +571,15 @@ class _Parser:
             Span(token.start, token.end),
         )
         return _Parsed(node, name.start, token.end, 0)
+
+
+def duration_hint(value: object) -> str | None:
+    """How to write ``value`` as a duration (``'3 sec'`` → ``"write 3s"``), if it can be said."""
+    if isinstance(value, bool) or not isinstance(value, int | float | str):
+        return None
+    text = value if isinstance(value, str) else f"{value}"
+    try:
+        parse_duration_ms(text)
+    except DurationError as exc:
+        return exc.hint
+    return None

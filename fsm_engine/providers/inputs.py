@@ -14,14 +14,15 @@ from collections.abc import Iterable, Mapping, Sequence
 from decimal import Decimal, InvalidOperation
 from types import MappingProxyType
 
-from ..codes import E510, E511, E512, E513, E514, E515, E516, E517, E518
+from ..codes import E512, E513, E514, E515, E516, E517, E518
+from ..documents.source import MAX_BYTES, read_source
 from ..errors import Diagnostic, Location, ScriptError, did_you_mean
 from ..model import Input, Machine, RawValue
 
 __all__ = ["MAX_SCRIPT_BYTES", "ConstantInputs", "ScriptedInputs", "seconds_to_ms"]
 
-MAX_SCRIPT_BYTES = 16 * 1024 * 1024
-"""Input scripts larger than this are refused: a bigger file is not a hand-written scenario."""
+MAX_SCRIPT_BYTES = MAX_BYTES["script"]
+"""Input scripts larger than this are refused (E002): a bigger file is not a scenario."""
 
 
 class ConstantInputs:
@@ -84,40 +85,8 @@ class ScriptedInputs:
         Raises:
             ScriptError: with every problem found, each at its line and column.
         """
-        name = os.fspath(path)
-        try:
-            with open(path, "rb") as handle:
-                data = handle.read(MAX_SCRIPT_BYTES + 1)
-        except OSError as exc:
-            raise ScriptError(
-                [Diagnostic(E510, f"cannot read input script: {exc.strerror}", Location(name))]
-            ) from exc
-        if len(data) > MAX_SCRIPT_BYTES:
-            raise ScriptError(
-                [
-                    Diagnostic(
-                        E510,
-                        f"input script is larger than {MAX_SCRIPT_BYTES} bytes",
-                        Location(name),
-                    )
-                ]
-            )
-        try:
-            text = data.decode("utf-8-sig")
-        except UnicodeDecodeError as exc:
-            line = data.count(b"\n", 0, exc.start) + 1
-            col = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
-            raise ScriptError(
-                [
-                    Diagnostic(
-                        E511,
-                        "input script is not UTF-8 text",
-                        Location(name, line, col),
-                        hint="save the file as UTF-8",
-                    )
-                ]
-            ) from exc
-        return cls.from_csv_text(text, machine, source=name)
+        source = read_source(path, "script")
+        return cls.from_csv_text(source.text, machine, source=source.name)
 
     @classmethod
     def from_csv_text(cls, text: str, machine: Machine, source: str = "<string>") -> ScriptedInputs:
@@ -125,7 +94,7 @@ class ScriptedInputs:
         parser = _CsvScript(machine, source)
         rows = parser.parse(text)
         if parser.problems:
-            raise ScriptError(parser.problems)
+            raise ScriptError(parser.problems, "script")
         return cls(rows, source=source)
 
 
@@ -161,6 +130,21 @@ def _match_raw(item: Input, cell: str) -> RawValue | None:
     return None
 
 
+def _records(text: str) -> list[tuple[int, list[str]]]:
+    """The non-blank records of ``text``, each with the line it starts on.
+
+    Lines end at ``\n``, ``\r\n`` or ``\r`` (as editors count them, never at U+2028); a
+    quoted cell spanning lines does not shift the numbers of the records after it.
+    """
+    reader = csv.reader(io.StringIO(text, newline=""), strict=True)
+    numbered, line = [], 1
+    for record in reader:
+        if any(cell.strip() for cell in record):
+            numbered.append((line, record))
+        line = reader.line_num + 1
+    return numbered
+
+
 class _CsvScript:
     def __init__(self, machine: Machine, source: str) -> None:
         self.inputs = {item.name: item for item in machine.inputs}
@@ -174,13 +158,10 @@ class _CsvScript:
 
     def parse(self, text: str) -> list[tuple[int, dict[str, RawValue]]]:
         try:
-            records = list(csv.reader(io.StringIO(text, newline=""), strict=True))
+            numbered = _records(text)
         except csv.Error as exc:
             self.problem(E512, f"not a CSV file: {exc}", 1, 1)
             return []
-        numbered = [
-            (n, rec) for n, rec in enumerate(records, start=1) if any(c.strip() for c in rec)
-        ]
         if not numbered:
             self.problem(
                 E512, "input script is empty", 1, 1, hint="start with a header: t,<input>,..."

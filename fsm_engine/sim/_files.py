@@ -1,46 +1,49 @@
-"""Reading the simulator's YAML files (arenas, robots): strict YAML, then their JSON Schema.
+"""Reading the simulator's YAML files (arenas, robots) through the document pipeline.
 
-The same strict reader and schema-error wording as machine files, but every problem is a
-:class:`~fsm_engine.errors.ScriptError`: these are not machine files. Imports the YAML reader,
-the schema helpers and the loader's schema translation; never the interpreter or the cli.
+The same bounded reader, strict YAML and schema wording as every user file; each problem is a
+:class:`~fsm_engine.errors.ScriptError` whose ``kind`` is ``"arena"`` or ``"robot"``. Shipped
+files are found by :func:`fsm_engine.documents.shipped_file`. Never imports the interpreter or
+the cli.
 """
 
 from __future__ import annotations
 
-from pathlib import Path
+import os
 
-from ..codes import E601
-from ..errors import Diagnostic, Location, MachineError, ScriptError
-from ..loader import schema_diagnostics
-from ..schema import schema_validator
-from ..yamlread import DataPath, YamlDocument, read_yaml_bytes
+from ..documents import (
+    DataPath,
+    YamlDocument,
+    check_schema,
+    read_document,
+    read_yaml_bytes,
+    shipped_file,
+)
+from ..errors import Diagnostic
 
-__all__ = ["problem", "read_bytes", "read_checked"]
+__all__ = ["problem", "read_checked", "read_shipped", "read_user_file"]
 
 
-def read_checked(data: bytes, source: str, schema: str) -> YamlDocument:
-    """Read ``data`` strictly and check it against ``schemas/<schema>.schema.json``.
+def read_checked(data: bytes, source: str, kind: str) -> YamlDocument:
+    """Read ``data`` strictly and check it against ``schemas/<kind>.schema.json``.
 
     Raises:
         ScriptError: with every YAML and schema problem, each at its line and column.
     """
-    try:
-        doc = read_yaml_bytes(data, source)
-    except MachineError as exc:
-        raise ScriptError(exc.diagnostics) from exc
-    found = schema_diagnostics(doc, schema_validator(schema))
-    if found:
-        raise ScriptError(found)
-    return doc
+    return check_schema(read_yaml_bytes(data, source, kind), kind)
 
 
-def read_bytes(path: str | Path, what: str) -> bytes:
-    """The bytes of a user file; a :class:`ScriptError` (E601) naming it if it cannot be read."""
-    try:
-        return Path(path).read_bytes()
-    except OSError as exc:
-        raise ScriptError([Diagnostic(E601, f"cannot read the {what} file: {exc.strerror}",
-                                      Location(str(path)))]) from exc
+def read_user_file(path: str | os.PathLike[str], kind: str) -> YamlDocument:
+    """Read and schema-check the user's ``kind`` file at ``path`` (bounded, regular files only).
+
+    Raises:
+        ScriptError: it cannot be read or breaks the schema; every problem is listed.
+    """
+    return read_document(path, kind)
+
+
+def read_shipped(relative: str, source: str, kind: str) -> YamlDocument:
+    """Read and schema-check a file shipped with fsm-engine, e.g. ``arenas/clutter.yaml``."""
+    return read_checked(shipped_file(relative).read_bytes(), source, kind)
 
 
 def problem(doc: YamlDocument, code: str, message: str, path: DataPath,

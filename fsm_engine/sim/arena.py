@@ -1,21 +1,20 @@
 """Arena files: YAML (strict, with positions) → ``schemas/arena.schema.json`` → :class:`Arena`.
 
-The shipped arenas live in ``fsm_engine/sim/arenas/`` and are found with importlib.resources,
-so they work from a checkout and from an installed wheel. Touches files; never imports the
-interpreter or the cli.
+The shipped arenas live in ``fsm_engine/sim/arenas/`` and are found by
+:func:`fsm_engine.documents.shipped_file`, from a checkout and from an installed wheel. Touches
+files; never imports the interpreter or the cli.
 """
 
 from __future__ import annotations
 
-import importlib.resources
 import math
 import os
 from pathlib import Path
 
 from ..codes import E603, E612
+from ..documents import YamlDocument, shipped_names
 from ..errors import Diagnostic, Location, ScriptError, did_you_mean
-from ..yamlread import YamlDocument
-from ._files import problem, read_bytes, read_checked
+from ._files import problem, read_checked, read_shipped, read_user_file
 from .world import Arena, Box, Circle, Obstacle, Pose, clearance
 
 __all__ = ["DEFAULT_ARENA", "load_arena", "load_arena_text", "shipped_arenas"]
@@ -24,13 +23,9 @@ DEFAULT_ARENA = "clutter"
 """The arena ``fsm-engine simulate`` uses without ``--arena``: one where the robot must turn."""
 
 
-_SHIPPED = importlib.resources.files("fsm_engine.sim").joinpath("arenas")
-
-
 def shipped_arenas() -> tuple[str, ...]:
     """Names of the arenas shipped with fsm-engine, sorted."""
-    return tuple(sorted(p.name.removesuffix(".yaml") for p in _SHIPPED.iterdir()
-                        if p.name.endswith(".yaml")))
+    return shipped_names("arenas")
 
 
 def load_arena(name_or_path: str | os.PathLike[str]) -> Arena:
@@ -41,15 +36,14 @@ def load_arena(name_or_path: str | os.PathLike[str]) -> Arena:
     """
     text = os.fspath(name_or_path)
     if text in shipped_arenas():
-        data = _SHIPPED.joinpath(f"{text}.yaml").read_bytes()
-        return _build(read_checked(data, f"arena {text}", "arena"))
+        return _build(read_shipped(f"arenas/{text}.yaml", f"arena {text}", "arena"))
     if not Path(text).exists() and os.sep not in text and not text.endswith((".yaml", ".yml")):
         raise ScriptError([Diagnostic(E612, f"no shipped arena called {text!r}",
                                       Location("--arena"),
                                       hint=did_you_mean(text, shipped_arenas())
                                       or f"shipped: {', '.join(shipped_arenas())}; "
                                       "or give the path of an arena file")])
-    return _build(read_checked(read_bytes(text, "arena"), text, "arena"))
+    return _build(read_user_file(text, "arena"))
 
 
 def load_arena_text(text: str, source: str = "<string>") -> Arena:

@@ -9,7 +9,6 @@ never changes. Touches files; never imports the interpreter or the cli.
 
 from __future__ import annotations
 
-import importlib.resources
 import math
 import os
 from collections.abc import Mapping
@@ -17,10 +16,10 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 from ..codes import E604, E605, E606, E607, E608
+from ..documents import YamlDocument, shipped_names
 from ..errors import Diagnostic, Location, ScriptError, did_you_mean
 from ..model import Machine, RawValue
-from ..yamlread import YamlDocument
-from ._files import read_bytes, read_checked
+from ._files import read_checked, read_shipped, read_user_file
 from .sensor import Cone
 from .world import Body
 
@@ -66,8 +65,7 @@ def load_robot(path: str | os.PathLike[str]) -> Robot:
     Raises:
         ScriptError: it cannot be read or is not a valid robot file.
     """
-    source = os.fspath(path)
-    return _build(read_checked(read_bytes(source, "robot"), source, "robot"))
+    return _build(read_user_file(path, "robot"))
 
 
 def load_robot_text(text: str, source: str = "<string>") -> Robot:
@@ -81,15 +79,13 @@ def robot_for(machine: Machine) -> Robot:
     Raises:
         ScriptError: fsm-engine ships no robot for this machine.
     """
-    resource = importlib.resources.files("fsm_engine.sim").joinpath("robots").joinpath(
-        f"{machine.name}.yaml")
-    if not resource.is_file():
+    if machine.name not in shipped_names("robots"):
         raise ScriptError([Diagnostic(
             E604, f"no simulated robot is shipped for machine {machine.name!r}",
             Location(machine.source),
             hint="write a robot file that binds its outputs to wheels and its obstacle input "
             "to a sensor, and pass it with --robot (see docs/simulation.md)")])
-    return _build(read_checked(resource.read_bytes(), f"robot {machine.name}", "robot"))
+    return _build(read_shipped(f"robots/{machine.name}.yaml", f"robot {machine.name}", "robot"))
 
 
 def _wheel(doc: YamlDocument, side: str) -> WheelBinding:

@@ -1,0 +1,214 @@
+"""The shipped JSON Schemas and the one translation of their errors into Diagnostics (E1xx).
+
+Machine, wiring, arena and robot files are all checked here, against
+``schemas/<kind>.schema.json``, with the same words: "is missing the required property",
+"unknown property 'x' (did you mean 'y'?)", "must be a number, not text" ... at the line and
+column of the value (or key) concerned. Each validator is built once (the schema checked once)
+and cached; jsonschema is imported only when a file is first validated.
+
+Imports errors, codes, the strict YAML document and the duration hint of :mod:`fsm_engine.expr`.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+from collections.abc import Iterator
+from typing import TYPE_CHECKING, Any
+
+from ..codes import E101, E102, E103, E104, E105, E106
+from ..errors import Diagnostic, Location, did_you_mean
+from ..expr.parser import duration_hint
+from .shipped import shipped_file
+from .strict_yaml import DataPath, YamlDocument
+
+if TYPE_CHECKING:
+    from jsonschema import Draft202012Validator, ValidationError
+
+__all__ = ["SCHEMA_KINDS", "load_schema", "schema_diagnostics", "schema_validator"]
+
+SCHEMA_KINDS = ("machine", "wiring", "arena", "robot")
+"""The file kinds that have a shipped JSON Schema."""
+
+
+@functools.cache
+def load_schema(name: str = "machine") -> dict[str, Any]:
+    """The shipped JSON Schema ``schemas/<name>.schema.json`` (draft 2020-12), parsed once:
+    ``machine``, ``wiring``, ``arena`` or ``robot``. Do not mutate the result."""
+    text = shipped_file(f"schemas/{name}.schema.json").read_text(encoding="utf-8")
+    loaded: dict[str, Any] = json.loads(text)
+    return loaded
+
+
+@functools.cache
+def schema_validator(name: str = "machine") -> Draft202012Validator:
+    """A validator for the shipped schema ``name`` (see :func:`load_schema`), built and its
+    schema checked once."""
+    from jsonschema import Draft202012Validator  # here: importing jsonschema costs ~50 ms
+
+    schema = load_schema(name)
+    Draft202012Validator.check_schema(schema)
+    return Draft202012Validator(schema)
+
+
+# What to write for a missing required property, as a hint.
+_REQUIRED_HINTS = {
+    "format": "add format: 1",
+    "tick": "add e.g. tick: 100ms",
+    "guard": "add guard: true for a transition that always fires",
+    "default": "add the raw value the input holds before its first reading, e.g. default: 0",
+    "disabled": "add the value used when the random generator is disabled",
+}
+
+_TYPE_NAMES = {
+    "string": "text",
+    "integer": "an integer",
+    "number": "a number",
+    "boolean": "true or false",
+    "object": "a mapping (key: value)",
+    "array": "a list",
+    "null": "empty",
+}
+
+
+def schema_diagnostics(doc: YamlDocument, kind: str = "machine") -> list[Diagnostic]:
+    """One diagnostic per JSON Schema error in ``doc`` (E101-E106), at the instance's location.
+
+    ``kind`` names the schema: ``machine``, ``wiring``, ``arena`` or ``robot``. Each diagnostic
+    appears once: jsonschema reports one ``required`` error per missing property, and each is
+    translated into all of them.
+    """
+    found: dict[Diagnostic, None] = {}
+    for error in schema_validator(kind).iter_errors(doc.data):
+        found.update(dict.fromkeys(_translate(error, doc)))
+    return list(found)
+
+
+def _describe(path: DataPath) -> str:
+    if not path:
+        return "the file"  # the same words for machine, arena and robot files
+    return Location("", path=path).json_path.removeprefix("$.")
+
+
+def _got(value: object) -> str:
+    if value is None:
+        return "nothing"
+    if isinstance(value, bool):
+        return f"the boolean {str(value).lower()}"
+    if isinstance(value, int | float):
+        return f"the number {value}"
+    if isinstance(value, str):
+        return "text"
+    return "a mapping" if isinstance(value, dict) else "a list"
+
+
+def _translate(error: ValidationError, doc: YamlDocument) -> Iterator[Diagnostic]:
+    path: DataPath = tuple(error.absolute_path)
+    instance = error.instance
+    value_at = doc.value_location(path)
+    rule = error.validator
+    if rule == "required" and isinstance(instance, dict):
+        for name in _as_list(error.validator_value):
+            if name not in instance:
+                yield Diagnostic(
+                    E101,
+                    f"{_describe(path)} is missing the required property '{name}'",
+                    value_at,
+                    hint=_REQUIRED_HINTS.get(name),
+                )
+    elif rule == "additionalProperties" and isinstance(instance, dict):
+        allowed = list(_as_dict(error.schema).get("properties", {}))
+        for key in instance:
+            if key not in allowed:
+                yield Diagnostic(
+                    E102,
+                    f"unknown property '{key}' in {_describe(path)}",
+                    doc.key_location((*path, key)),
+                    hint=did_you_mean(key, allowed) or f"allowed: {', '.join(allowed)}",
+                )
+    elif rule is None:  # a `false` subschema; jsonschema reports it on the parent object
+        parent = _value_at(doc.data, path)
+        keys = [k for k, v in parent.items() if v is instance] if isinstance(parent, dict) else []
+        for key in keys or [None]:
+            where = doc.key_location((*path, key)) if key is not None else value_at
+            hint = None
+            if key == "values" and path[:1] == ("inputs",):
+                hint = "only an enum input lists values; a bool input is true or false"
+            yield Diagnostic(E102, f"property '{key}' is not allowed here", where, hint=hint)
+    elif rule == "type":
+        expected = error.validator_value
+        names = [expected] if isinstance(expected, str) else _as_list(expected)
+        wanted = " or ".join(_TYPE_NAMES.get(n, n) for n in names)
+        hint = None
+        if path == ("tick",):
+            hint = duration_hint(instance)
+        elif isinstance(instance, bool) and "string" in names:
+            hint = f"quote it if you mean the text: '{str(instance).lower()}'"
+        yield Diagnostic(
+            E103, f"{_describe(path)} must be {wanted}, not {_got(instance)}", value_at, hint=hint
+        )
+    elif rule in ("enum", "const"):
+        allowed_values = (
+            _as_list(error.validator_value) if rule == "enum" else [error.validator_value]
+        )
+        shown = ", ".join(repr(v) for v in allowed_values)
+        yield Diagnostic(
+            E104,
+            f"{_describe(path)} is {_short(instance)}; expected {shown}",
+            value_at,
+            hint=did_you_mean(instance, allowed_values),
+        )
+    elif rule == "pattern":
+        yield Diagnostic(
+            E105,
+            f"{_describe(path)} {_short(instance)} is not a duration like 100ms or 0.5s",
+            value_at,
+            hint=duration_hint(instance),
+        )
+    else:
+        yield Diagnostic(E106, _other_message(error, path), value_at)
+
+
+def _other_message(error: ValidationError, path: DataPath) -> str:
+    where = _describe(path)
+    if error.validator in ("minItems", "minProperties", "minLength"):
+        return f"{where} must not be empty"
+    if error.validator == "maxLength":
+        return f"{where} is longer than {error.validator_value} characters"
+    if error.validator == "uniqueItems" and isinstance(error.instance, list):
+        seen: list[object] = []
+        for item in error.instance:
+            if item in seen:
+                return f"{where} lists {_short(item)} more than once"
+            seen.append(item)
+    return f"{where}: {_clip(error.message, 120)}"
+
+
+def _clip(text: str, limit: int) -> str:
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _short(value: object) -> str:
+    """``repr`` of a value, cut short: the data can be as large as the file."""
+    return _clip(repr(value), 40)
+
+
+def _as_dict(value: object) -> dict[str, Any]:
+    return value if isinstance(value, dict) else {}
+
+
+def _as_list(value: object) -> list[Any]:
+    return list(value) if isinstance(value, list | tuple) else []
+
+
+def _value_at(data: object, path: DataPath) -> object:
+    for part in path:
+        if isinstance(data, dict) and isinstance(part, str):
+            data = data.get(part)
+        elif isinstance(data, list) and isinstance(part, int) and 0 <= part < len(data):
+            data = data[part]
+        else:
+            return None
+    return data
+
+
