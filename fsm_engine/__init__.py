@@ -6,6 +6,7 @@ inputs and random values are in :mod:`fsm_engine.providers`.
 
 from .errors import (
     Diagnostic,
+    DocumentError,
     FsmError,
     Location,
     MachineError,
@@ -22,6 +23,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "Diagnostic",
+    "DocumentError",
     "FsmError",
     "Input",
     "Interpreter",

@@ -62,6 +62,9 @@ def test_each_provider_satisfies_its_protocol_at_run_time(provider: object, prot
 
 def test_the_error_tree_extends_builtins() -> None:
     assert issubclass(fsm_engine.MachineError, fsm_engine.FsmError)
+    assert issubclass(fsm_engine.MachineError, fsm_engine.DocumentError)
+    assert issubclass(fsm_engine.ScriptError, fsm_engine.DocumentError)
+    assert issubclass(fsm_engine.DocumentError, ValueError)
     assert issubclass(fsm_engine.MachineError, ValueError)
     assert issubclass(fsm_engine.ScriptError, ValueError)
     assert issubclass(fsm_engine.ProviderError, fsm_engine.RunError)

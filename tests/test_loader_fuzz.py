@@ -2,11 +2,14 @@
 
 The shipped machine is garbled at the byte, line and data level, and replaced by random YAML,
 text and bytes; each result either loads or is refused with diagnostics. Alias bombs and deep
-nesting are refused by code, without expanding or recursing.
+nesting are refused by code, without expanding or recursing. Every text of the corpus is also
+read by both YAML parsers — LibYAML's and the pure-Python one — which must agree exactly: the
+same data, positions and scalar styles, or the same diagnostics.
 """
 
 from __future__ import annotations
 
+import contextlib
 import re
 import tempfile
 import time
@@ -17,10 +20,10 @@ import yaml
 from hypothesis import given
 from hypothesis import strategies as st
 
-from fsm_engine.errors import MachineError
+from fsm_engine.documents import HAVE_LIBYAML, read_yaml_source, read_yaml_text, text_source
+from fsm_engine.errors import DocumentError, MachineError
 from fsm_engine.loader import load_machine, load_machine_text
 from fsm_engine.model import Machine
-from fsm_engine.yamlread import read_yaml_text
 
 SHIPPED = Path(__file__).resolve().parents[1] / "machines" / "obstacle_avoider.yaml"
 SHIPPED_BYTES = SHIPPED.read_bytes()
@@ -29,8 +32,28 @@ SHIPPED_DATA: dict[str, Any] = read_yaml_text(SHIPPED_TEXT, "shipped").data
 CODE = re.compile(r"E[0-9]{3}")
 
 
+def strict_read(text: str, *, fast: bool) -> object:
+    """What the strict reader makes of ``text`` with one parser: the document or the refusal."""
+    try:
+        doc = read_yaml_source(text_source(text, "fuzz.yaml", "machine"), fast=fast)
+    except DocumentError as exc:
+        return exc.diagnostics
+    # repr: NaN is not equal to itself, but prints the same
+    return repr(doc.data), doc.values, doc.keys, doc.scalars
+
+
+def assert_parsers_agree(text: str) -> None:
+    """LibYAML's parser and the pure-Python one give the same document or diagnostics."""
+    assert strict_read(text, fast=True) == strict_read(text, fast=False)
+
+
+def test_the_fast_parser_is_used_when_libyaml_is_installed() -> None:
+    assert bool(yaml.__with_libyaml__) == HAVE_LIBYAML
+
+
 def outcome_of_text(text: str) -> Machine | MachineError:
     """Load ``text``; a MachineError is returned, any other exception fails the test."""
+    assert_parsers_agree(text)
     try:
         return load_machine_text(text, "fuzz.yaml")
     except MachineError as exc:
@@ -40,6 +63,8 @@ def outcome_of_text(text: str) -> Machine | MachineError:
 
 def outcome_of_bytes(data: bytes) -> Machine | MachineError:
     """Write ``data`` to a file and load it by path."""
+    with contextlib.suppress(UnicodeDecodeError):  # else refused before any parser sees it
+        assert_parsers_agree(data.decode("utf-8-sig"))
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "fuzz.yaml"
         path.write_bytes(data)

@@ -7,12 +7,13 @@ non-text keys, explicit tags, several documents. Plain scalars resolve by the YA
 schema, so ``on``/``off``/``yes``/``no`` stay text.
 
 Events come from LibYAML's C parser when PyYAML has it (about 25 times faster), else from the
-pure-Python parser. Both see the same text and yield the same events for a well-formed file;
-positions are computed here from each mark's character offset (:class:`LineIndex`), so they
-are the same for both and count lines as editors do. A file either parser refuses is read again
-with the pure-Python parser, whose error wording the plain-words translation below knows, and
-characters PyYAML's reader refuses are looked for first: the diagnostics of a bad file are
-therefore the pure-Python path's exactly (``tests/test_loader_fuzz.py`` proves the two equal).
+pure-Python parser. Positions are computed here from each mark's character offset
+(:class:`LineIndex`), so they are the same for both and count lines as editors do. The fast
+path is taken only where the two are known to agree: a file with any problem is read again
+with the pure-Python parser (whose wording the plain-words translation below knows), and so is
+a file with a tab or a character PyYAML's reader refuses, an empty plain value, or a plain
+scalar in a flow collection holding one of ``,:?[]{}`` (LibYAML reads ``a?b`` as one scalar,
+PyYAML does not). ``tests/test_loader_fuzz.py`` proves the two paths equal on its corpus.
 
 Imports only :mod:`fsm_engine.errors`, :mod:`fsm_engine.codes` and the source reader.
 """
@@ -56,9 +57,11 @@ _MAX_DIAGNOSTICS = 100
 DataPath = tuple[str | int, ...]
 """Keys and indices from the document root to a value: ``("transitions", 3, "guard")``."""
 
-# What PyYAML's reader refuses (yaml.reader.Reader.NON_PRINTABLE); LibYAML's check differs.
-_NON_PRINTABLE = re.compile("[^\x09\x0a\x0d\x20-\x7e\x85\xa0-\ud7ff\ue000-\ufffd"
-                            "\U00010000-\U0010ffff]")
+# Texts the C parser does not see: characters PyYAML's reader refuses (its NON_PRINTABLE; LibYAML
+# checks differently), and tabs, which LibYAML accepts in places PyYAML refuses (a plain scalar
+# like "f<TAB>ormat" at the start of a line). Both are rare in real files, so this costs nothing.
+_PURE_ONLY = re.compile("[^\x0a\x0d\x20-\x7e\x85\xa0-\ud7ff\ue000-\ufffd"
+                        "\U00010000-\U0010ffff]")
 _INT_DEC = re.compile(r"[-+]?[0-9]+")
 _INT_OCT = re.compile(r"0o[0-7]+")
 _INT_HEX = re.compile(r"0x[0-9a-fA-F]+")
@@ -196,14 +199,15 @@ def read_yaml_source(source: Source, *, fast: bool | None = None) -> YamlDocumen
         DocumentError: with every problem found, in file order.
     """
     use_c = HAVE_LIBYAML if fast is None else fast and HAVE_LIBYAML
-    if use_c and _NON_PRINTABLE.search(source.text) is None:
+    if use_c and _PURE_ONLY.search(source.text) is None:
         builder = _Builder(source)
         try:
-            _feed(builder, yaml.CSafeLoader(source.text))
-        except yaml.YAMLError:
+            _feed(builder, yaml.CSafeLoader(source.text), fast=True)
+        except (yaml.YAMLError, _DivergesError):
             pass  # read it again below, for the pure-Python parser's positions and words
         else:
-            return _finish(builder)
+            if not builder.diagnostics:
+                return _finish(builder)
     builder = _Builder(source)
     try:
         _feed(builder, yaml.SafeLoader(source.text))
@@ -216,10 +220,29 @@ def read_yaml_source(source: Source, *, fast: bool | None = None) -> YamlDocumen
     return _finish(builder)
 
 
-def _feed(builder: _Builder, loader: Any) -> None:
+class _DivergesError(Exception):
+    """LibYAML accepted what PyYAML would read otherwise: use the pure-Python parser."""
+
+
+# In a flow collection PyYAML ends a plain scalar at any of these; LibYAML reads on ("a?b").
+_FLOW_STOPS = frozenset(",:?[]{}")
+
+
+def _feed(builder: _Builder, loader: Any, *, fast: bool = False) -> None:
+    flows: list[bool] = []  # for the fast parser: is each open collection a flow one?
     try:
         while loader.check_event():
-            builder.feed(loader.get_event())
+            event = loader.get_event()
+            if fast:
+                if isinstance(event, yaml.CollectionStartEvent):
+                    flows.append(bool(event.flow_style) or bool(flows and flows[-1]))
+                elif isinstance(event, yaml.CollectionEndEvent):
+                    flows.pop()
+                elif isinstance(event, yaml.ScalarEvent) and not event.style and (
+                        not event.value  # an empty value: the two place it differently
+                        or (flows and flows[-1] and not _FLOW_STOPS.isdisjoint(event.value))):
+                    raise _DivergesError
+            builder.feed(event)
             if builder.fatal:
                 break
     finally:
