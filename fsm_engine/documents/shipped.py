@@ -21,19 +21,18 @@ __all__ = ["Traversable", "shipped_file", "shipped_names"]
 
 _CHECKOUT_ROOT = Path(__file__).resolve().parents[2]
 
-# Top folder → where it lives in the installed package, and below the checkout root.
+# Folders that are package data of a subpackage: where they are in the installed package, and
+# below the checkout root. Anything else is force-included under ``fsm_engine/_data/``.
 _PLACES: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
-    "schemas": (("_data", "schemas"), ("schemas",)),
-    "machines": (("_data", "machines"), ("machines",)),
     "arenas": (("sim", "arenas"), ("fsm_engine", "sim", "arenas")),
     "robots": (("sim", "robots"), ("fsm_engine", "sim", "robots")),
 }
 
 
 def _folders(top: str) -> list[Traversable | Path]:
-    if top not in _PLACES:
-        raise FileNotFoundError(f"fsm-engine ships no folder {top!r}")
-    packaged_parts, checkout_parts = _PLACES[top]
+    """Where the shipped folder ``top`` may be (``""``: the data root itself)."""
+    parts = (top,) if top else ()
+    packaged_parts, checkout_parts = _PLACES.get(top, (("_data", *parts), parts))
     found: list[Traversable | Path] = []
     try:
         packaged: Traversable = importlib.resources.files("fsm_engine")
@@ -54,13 +53,15 @@ def shipped_file(relative: str) -> Traversable | Path:
     or ``shipped_file("arenas/clutter.yaml")``.
 
     Args:
-        relative: path below the data root, with ``/`` separators; the first part is one of
-            ``schemas``, ``machines``, ``arenas``, ``robots``.
+        relative: path below the data root, with ``/`` separators: ``schemas/...``,
+            ``machines/...``, ``arenas/...``, ``robots/...``, or a file at the top.
 
     Raises:
         FileNotFoundError: fsm-engine ships no such file.
     """
     top, _, rest = relative.partition("/")
+    if not rest:  # a file at the top, like ".pre-commit-hooks.yaml"
+        top, rest = "", relative
     for folder in _folders(top):
         candidate = folder
         for part in rest.split("/"):
