@@ -17,7 +17,7 @@ from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
 from ..codes import E101, E102, E103, E104, E105, E106
-from ..errors import Diagnostic, Location, did_you_mean
+from ..errors import Diagnostic, Location, clip, did_you_mean
 from ..expr.parser import duration_hint
 from .shipped import shipped_file
 from .strict_yaml import DataPath, YamlDocument
@@ -40,15 +40,28 @@ def load_schema(name: str = "machine") -> dict[str, Any]:
     return loaded
 
 
+def _is_integer(checker: object, instance: object) -> bool:
+    # JSON Schema counts 5.0 as an integer; a YAML file that writes 5.0 means a float, and
+    # `rays: 5.0` or `raw: 0.0` must not pass as 5 or 0. Booleans are not integers either.
+    return isinstance(instance, int) and not isinstance(instance, bool)
+
+
 @functools.cache
 def schema_validator(name: str = "machine") -> Draft202012Validator:
     """A validator for the shipped schema ``name`` (see :func:`load_schema`), built and its
-    schema checked once."""
-    from jsonschema import Draft202012Validator  # here: importing jsonschema costs ~50 ms
+    schema checked once.
 
+    Its ``integer`` is a whole number written without a decimal point: ``5.0`` is refused."""
+    from jsonschema import Draft202012Validator, validators  # here: importing costs ~50 ms
+
+    strict = validators.extend(  # type: ignore[no-untyped-call]  # jsonschema's stubs
+        Draft202012Validator,
+        type_checker=Draft202012Validator.TYPE_CHECKER.redefine("integer", _is_integer),
+    )
     schema = load_schema(name)
-    Draft202012Validator.check_schema(schema)
-    return Draft202012Validator(schema)
+    strict.check_schema(schema)
+    validator: Draft202012Validator = strict(schema)
+    return validator
 
 
 # What to write for a missing required property, as a hint.
@@ -181,16 +194,12 @@ def _other_message(error: ValidationError, path: DataPath) -> str:
             if item in seen:
                 return f"{where} lists {_short(item)} more than once"
             seen.append(item)
-    return f"{where}: {_clip(error.message, 120)}"
-
-
-def _clip(text: str, limit: int) -> str:
-    return text if len(text) <= limit else text[: limit - 3] + "..."
+    return f"{where}: {clip(error.message, 120)}"
 
 
 def _short(value: object) -> str:
     """``repr`` of a value, cut short: the data can be as large as the file."""
-    return _clip(repr(value), 40)
+    return clip(repr(value), 40)
 
 
 def _as_dict(value: object) -> dict[str, Any]:

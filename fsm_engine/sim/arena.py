@@ -9,11 +9,10 @@ from __future__ import annotations
 
 import math
 import os
-from pathlib import Path
 
 from ..codes import E603, E612
 from ..documents import YamlDocument, shipped_names
-from ..errors import Diagnostic, Location, ScriptError, did_you_mean
+from ..errors import Diagnostic, Location, ScriptError, clip, did_you_mean
 from ._files import problem, read_checked, read_shipped, read_user_file
 from .world import Arena, Box, Circle, Obstacle, Pose, clearance
 
@@ -37,8 +36,9 @@ def load_arena(name_or_path: str | os.PathLike[str]) -> Arena:
     text = os.fspath(name_or_path)
     if text in shipped_arenas():
         return _build(read_shipped(f"arenas/{text}.yaml", f"arena {text}", "arena"))
-    if not Path(text).exists() and os.sep not in text and not text.endswith((".yaml", ".yml")):
-        raise ScriptError([Diagnostic(E612, f"no shipped arena called {text!r}",
+    # os.path.exists, not Path.exists: it is False (not OSError) for a name too long to exist.
+    if not os.path.exists(text) and os.sep not in text and not text.endswith((".yaml", ".yml")):
+        raise ScriptError([Diagnostic(E612, f"no shipped arena called {clip(text)!r}",
                                       Location("--arena"),
                                       hint=did_you_mean(text, shipped_arenas())
                                       or f"shipped: {', '.join(shipped_arenas())}; "
