@@ -306,7 +306,7 @@ def test_an_arena_name_too_long_for_the_file_system_is_a_clear_error(name: str) 
     status, _, err = cli("simulate", "--seconds", "1", "--arena", name, str(MACHINE))
     assert status == 2
     assert "Traceback" not in err
-    assert re.search(r"E60[12] |E612 ", err), err
+    assert re.search(r"E001 |E612 ", err), err  # a path that cannot be opened, or a name
     if "/" not in name and not name.endswith(".yaml"):  # a name, not a path: cut short
         assert len(err.splitlines()[0]) < 200
 
