@@ -13,7 +13,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
-from .codes import E201, E202, E203, E204, E205, E206, E207, E208, E209, E210
+from .codes import E201, E202, E203, E204, E205, E206, E207, E208, E209, E210, E211
 from .errors import Diagnostic, Location, did_you_mean
 from .expr.ast import Guard, referenced_names
 from .expr.check import Symbol, check_guard
@@ -111,6 +111,7 @@ class _Checker:
         self.names()
         self.tick()
         self.state_references()
+        self.final_states()
         self.outputs("states")
         self.outputs("safe_outputs")
         self.duplicate_transitions()
@@ -181,6 +182,20 @@ class _Checker:
         for path, name in refs:
             if isinstance(name, str) and name not in states:
                 self.at_value(E201, path, f"unknown state '{name}'", did_you_mean(name, states))
+
+    def final_states(self) -> None:
+        finals = {name for name, entry in _mapping(self.data.get("states")).items()
+                  if _mapping(entry).get("final") is True}
+        for i, item in enumerate(_items(self.data.get("transitions"))):
+            source = _mapping(item).get("from")
+            if isinstance(source, str) and source in finals:
+                self.at_value(
+                    E211,
+                    ("transitions", i, "from"),
+                    f"state '{source}' is final, so this transition could never fire",
+                    "entering a final state ends the run; remove the transition, or drop "
+                    "'final: true' to keep the machine running",
+                )
 
     def outputs(self, section: str) -> None:
         declared = _mapping(self.data.get("outputs"))

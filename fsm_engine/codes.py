@@ -95,6 +95,7 @@ E207 = _code("E207", "a random source's values or disabled value are inconsisten
 E208 = _code("E208", "a name is both an input and a random source")
 E209 = _code("E209", "a name is not a valid identifier")
 E210 = _code("E210", "the tick is not a positive duration")
+E211 = _code("E211", "a final state has transitions")
 
 # -- E3xx: guards -----------------------------------------------------------------------------
 E301 = _code("E301", "guard syntax error")

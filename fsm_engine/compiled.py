@@ -53,6 +53,7 @@ class CompiledMachine:
         rules: per state index, its :data:`Rule`, or ``None`` for a state with no transitions.
         targets: per transition position, the index of its target state.
         outputs: per state index, its Moore outputs.
+        final: per state index, whether it is a final state (S16).
         input_names: input names in declared order (the order of ``values``).
         decoders: per input name, ``{(type(raw), raw): logical value}``.
         sources: the random sources in declared order (``j`` of :data:`Draw`).
@@ -67,6 +68,7 @@ class CompiledMachine:
     rules: tuple[Rule | None, ...]
     targets: tuple[int, ...]
     outputs: tuple[Mapping[str, str], ...]
+    final: tuple[bool, ...]
     input_names: tuple[str, ...]
     decoders: Mapping[str, Mapping[tuple[type, RawValue], Value]]
     sources: tuple[RandomSource, ...]
@@ -184,6 +186,7 @@ def _build(machine: Machine) -> CompiledMachine:
         rules=rules,
         targets=tuple(state_index[t.target] for t in machine.transitions),
         outputs=tuple(state.outputs for state in machine.states),
+        final=tuple(state.final for state in machine.states),
         input_names=tuple(item.name for item in machine.inputs),
         decoders=MappingProxyType(decoders),
         sources=machine.random_sources,

@@ -14,7 +14,7 @@ from operator import is_
 from types import MappingProxyType
 
 from .compiled import CompiledMachine, compile_machine
-from .errors import ProviderError
+from .errors import ProviderError, RunError
 from .model import Machine, RandomSource, RawValue, Transition, Value
 from .providers.base import (
     Clock,
@@ -40,9 +40,13 @@ _Decoded = tuple[Mapping[str, RawValue], tuple[Value, ...], object, dict[str, Ra
 def initial_snapshot(machine: Machine) -> Snapshot:
     """Tick 0: the initial state, time in state 0, its outputs, inputs at their defaults."""
     compiled = compile_machine(machine)
-    return Snapshot(0, 0, machine.initial, 0,
-                    compiled.outputs[compiled.state_index[machine.initial]],
-                    compiled.default_raw, _EMPTY, None)
+    index = compiled.state_index[machine.initial]
+    return Snapshot(0, 0, machine.initial, 0, compiled.outputs[index],
+                    compiled.default_raw, _EMPTY, None, compiled.final[index])
+
+
+def _ended(compiled: CompiledMachine, state: int) -> RunError:
+    return RunError(f"the run has ended: state {compiled.state_names[state]!r} is final")
 
 
 class _TickDraws:
@@ -84,12 +88,15 @@ def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snaps
     Raises:
         ProviderError: ``tick_inputs`` holds an unknown input or a raw value outside its domain,
             or drawing a random value failed.
+        RunError: ``snapshot`` is in a final state: the run has ended (S16).
     """
     compiled = compile_machine(machine)
+    state = compiled.state_index[snapshot.state]
+    if compiled.final[state]:
+        raise _ended(compiled, state)
     tick = snapshot.tick + 1
     raw, values = compiled.decode(snapshot.raw_inputs, tick_inputs.raw, tick)
     draws = _TickDraws(compiled, tick_inputs.draw, tick)
-    state = compiled.state_index[snapshot.state]
     time_in_state = snapshot.time_in_state_ms + machine.tick_ms
     rule = compiled.rules[state]
     position = None if rule is None else rule(time_in_state, values, draws)
@@ -99,7 +106,8 @@ def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snaps
         state, time_in_state = compiled.targets[position], 0
     return Snapshot(tick, tick * machine.tick_ms, compiled.state_names[state], time_in_state,
                     compiled.outputs[state], raw,
-                    MappingProxyType(draws.drawn) if draws.drawn else _EMPTY, fired)
+                    MappingProxyType(draws.drawn) if draws.drawn else _EMPTY, fired,
+                    compiled.final[state])
 
 
 class Interpreter:
@@ -137,6 +145,7 @@ class Interpreter:
         self._rules = compiled.rules
         self._targets = compiled.targets
         self._state_outputs = compiled.outputs
+        self._final = compiled.final
         self._transitions = machine.transitions
         self._sources = compiled.sources
         self._domains = compiled.domains
@@ -170,6 +179,11 @@ class Interpreter:
     def state(self) -> str:
         """The current state."""
         return self._compiled.state_names[self._state]
+
+    @property
+    def finished(self) -> bool:
+        """The current state is final: the run has ended and stepping raises (S16)."""
+        return self._final[self._state]
 
     @property
     def outputs(self) -> Mapping[str, str]:
@@ -211,7 +225,8 @@ class Interpreter:
         """The current tick as a :class:`Snapshot`."""
         return Snapshot(self._tick, self._tick * self._period, self.state,
                         (self._tick - self._entry) * self._period,
-                        self._state_outputs[self._state], self._raw, self.draws, self._fired)
+                        self._state_outputs[self._state], self._raw, self.draws, self._fired,
+                        self._final[self._state])
 
     def step(self) -> Transition | None:
         """Compute the next tick, reading the input provider; return the transition that fired.
@@ -219,6 +234,7 @@ class Interpreter:
         Raises:
             ProviderError: a provider raised or returned a value outside its domain. The
                 interpreter is left at the previous tick.
+            RunError: the current state is final: the run has ended (S16).
         """
         tick = self._tick + 1
         if tick < self._next_read:
@@ -226,8 +242,12 @@ class Interpreter:
             # rather than shared with _finish because it runs on nearly every tick.
             self._pending = None
             rule = self._rules[self._state]
-            position = (None if rule is None
-                        else rule((tick - self._entry) * self._period, self._values, self._draw))
+            if rule is None:
+                if self._final[self._state]:  # only states without transitions pay for this
+                    raise _ended(self._compiled, self._state)
+                position = None
+            else:
+                position = rule((tick - self._entry) * self._period, self._values, self._draw)
             self._tick = tick
             pending = self._pending
             self._draws = _EMPTY if pending is None else pending
@@ -238,6 +258,8 @@ class Interpreter:
             self._entry = tick
             fired = self._fired = self._transitions[position]
             return fired
+        if self._rules[self._state] is None and self._final[self._state]:
+            raise _ended(self._compiled, self._state)  # before reading: nothing is read
         time_ms = tick * self._period
         try:
             if self._read_held is None:
@@ -264,7 +286,10 @@ class Interpreter:
 
         Raises:
             ProviderError: as :meth:`step`; the interpreter is left at the previous tick.
+            RunError: the current state is final: the run has ended (S16).
         """
+        if self._final[self._state]:
+            raise _ended(self._compiled, self._state)
         tick = self._tick + 1
         decoded = self._decoded(raw, tick, False)
         values = self._values if decoded is None else decoded[1]
@@ -341,11 +366,11 @@ class Interpreter:
         """Yield the current tick's snapshot, then step and yield, pacing by the clock.
 
         Runs ``ticks`` more ticks, or until the tick time passes ``until_ms``, or forever if both
-        are ``None``.
+        are ``None``; ends early at the tick that enters a final state (S16).
         """
         yield self.snapshot
         done = 0
-        while ticks is None or done < ticks:
+        while (ticks is None or done < ticks) and not self._final[self._state]:
             next_ms = (self._tick + 1) * self._period
             if until_ms is not None and next_ms > until_ms:
                 return

@@ -287,6 +287,7 @@ def _build(doc: YamlDocument, guards: dict[int, Guard]) -> Machine:
             frozen_mapping({o: entry.get("outputs", {})[o] for o in order}),
             entry.get("description", ""),
             doc.key_location(("states", name)),
+            final=entry.get("final", False) is True,
         )
         for name, entry in data["states"].items()
     )

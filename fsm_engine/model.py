@@ -103,16 +103,21 @@ class Output:
 
 @dataclass(frozen=True, slots=True)
 class State:
-    """A state and its Moore outputs: one value for every output signal, in declared order."""
+    """A state and its Moore outputs: one value for every output signal, in declared order.
+
+    Attributes:
+        final: entering the state ends the run (docs/semantics.md S16); it has no transitions.
+    """
 
     name: str
     outputs: Mapping[str, str]
     description: str = ""
     location: Location | None = field(default=None, compare=False)
+    final: bool = False
 
     def __hash__(self) -> int:
         # Consistent with the generated ``__eq__``: the outputs mapping hashed as its items.
-        return hash((self.name, tuple(self.outputs.items()), self.description))
+        return hash((self.name, tuple(self.outputs.items()), self.description, self.final))
 
 
 @dataclass(frozen=True, slots=True)
@@ -224,6 +229,11 @@ class Machine:
     def transitions_from(self, state: str) -> tuple[Transition, ...]:
         """Transitions leaving ``state``, in priority order."""
         return self._transitions_by_source.get(state, ())
+
+    @property
+    def final_states(self) -> tuple[str, ...]:
+        """Names of the final states, in declared order."""
+        return tuple(s.name for s in self.states if s.final)
 
     @property
     def state_names(self) -> tuple[str, ...]:

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from types import MappingProxyType
 
-from .errors import ProviderError
+from .errors import ProviderError, RunError
 from .expr.evaluate import evaluate
 from .model import Machine, RandomSource, RawValue, Value
 from .snapshot import Snapshot, TickInputs
@@ -22,8 +22,9 @@ __all__ = ["reference_initial_snapshot", "reference_step"]
 def reference_initial_snapshot(machine: Machine) -> Snapshot:
     """Tick 0 (S2): the initial state, time in state 0, its outputs, inputs at their defaults."""
     defaults = {item.name: item.default for item in machine.inputs}
-    return Snapshot(0, 0, machine.initial, 0, machine.state(machine.initial).outputs,
-                    MappingProxyType(defaults), MappingProxyType({}), None)
+    initial = machine.state(machine.initial)
+    return Snapshot(0, 0, machine.initial, 0, initial.outputs,
+                    MappingProxyType(defaults), MappingProxyType({}), None, initial.final)
 
 
 def _in_domain(value: object, domain: tuple[RawValue, ...]) -> bool:
@@ -65,7 +66,10 @@ def reference_step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs
     Raises:
         ProviderError: the inputs are not a mapping, name an unknown input or hold a value
             outside its raw domain (S4), or a draw failed (S11).
+        RunError: ``snapshot`` is in a final state: the run has ended (S16).
     """
+    if machine.state(snapshot.state).final:
+        raise RunError(f"the run has ended: state {snapshot.state!r} is final")
     tick = snapshot.tick + 1
     time_in_state = snapshot.time_in_state_ms + machine.tick_ms  # S3
     raw = dict(snapshot.raw_inputs)  # S4: an input left out keeps its raw value
@@ -95,4 +99,5 @@ def reference_step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs
         state, time_in_state = fired.target, 0
     return Snapshot(tick, tick * machine.tick_ms, state, time_in_state,
                     machine.state(state).outputs,  # S7: Moore outputs of the current state
-                    MappingProxyType(raw), MappingProxyType(view.draws), fired)
+                    MappingProxyType(raw), MappingProxyType(view.draws), fired,
+                    machine.state(state).final)  # S16

@@ -27,6 +27,7 @@ class Snapshot:
         raw_inputs: the raw input values read at this tick (the defaults at tick 0).
         draws: random values drawn during this tick, in draw order.
         fired: the transition that fired at this tick, or ``None``.
+        final: ``state`` is a final state: this is the run's last tick (S16).
     """
 
     tick: int
@@ -37,6 +38,7 @@ class Snapshot:
     raw_inputs: Mapping[str, RawValue]
     draws: Mapping[str, RawValue]
     fired: Transition | None = None
+    final: bool = False
 
 
 @dataclass(frozen=True, slots=True)

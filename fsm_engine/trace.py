@@ -52,8 +52,12 @@ def transition_record(transition: Transition | None) -> dict[str, Any] | None:
 
 
 def snapshot_record(snapshot: Snapshot) -> dict[str, Any]:
-    """The JSON object of one tick: tick, t (seconds), state, outputs, inputs, draws, fired."""
-    return {
+    """The JSON object of one tick: tick, t (seconds), state, outputs, inputs, draws, fired.
+
+    The tick that enters a final state also has ``"final": true`` (only then, so traces of
+    machines without final states keep their exact layout).
+    """
+    record = {
         "tick": snapshot.tick,
         "t": snapshot.time_ms / 1000,
         "state": snapshot.state,
@@ -63,6 +67,9 @@ def snapshot_record(snapshot: Snapshot) -> dict[str, Any]:
         "draws": dict(snapshot.draws),
         "fired": transition_record(snapshot.fired),
     }
+    if snapshot.final:
+        record["final"] = True
+    return record
 
 
 def record_line(record: dict[str, Any]) -> str:

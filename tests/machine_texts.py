@@ -31,12 +31,15 @@ def small_machine(
     tick: str = "100ms",
     lamp: dict[str, str] | None = None,
     name: str = "small",
+    final: tuple[str, ...] = (),
 ) -> Machine:
     """A machine with inputs Button (bool, active high) and Mode (enum), random Coin (0/1),
     output Lamp (Off/On: On in every state but the first unless ``lamp`` says otherwise) and
-    the given ``(from, to, guard)`` transitions in order."""
+    the given ``(from, to, guard)`` transitions in order; the ``final`` states are final."""
     lamp = lamp or {s: ("Off" if i == 0 else "On") for i, s in enumerate(states)}
-    state_lines = "\n".join(f"  {s}: {{outputs: {{Lamp: {lamp[s]}}}}}" for s in states)
+    state_lines = "\n".join(
+        f"  {s}: {{{'final: true, ' if s in final else ''}outputs: {{Lamp: {lamp[s]}}}}}"
+        for s in states)
     transition_lines = (
         "\n".join(f"  - {{from: {a}, to: {b}, guard: '{g}'}}" for a, b, g in transitions) or "  []"
     )

@@ -101,6 +101,8 @@ def _brute_force(machine: Machine, mode: Mode, depth: int) -> tuple[set[object],
     for _ in range(depth):
         following = []
         for snapshot in frontier:
+            if snapshot.final:
+                continue  # S16: the run ends there
             for raw, values in itertools.product(raw_rows, draws):
                 after = step(machine, snapshot, TickInputs(raw, lambda s, v=values: v[s.name]))
                 fired |= {after.fired.index} if after.fired else set()

@@ -23,6 +23,7 @@ from fsm_engine import (
     Interpreter,
     Machine,
     ProviderError,
+    RunError,
     Snapshot,
     TickInputs,
     initial_snapshot,
@@ -58,7 +59,15 @@ class Draws:
 
 
 Outcome = tuple[list[Snapshot], tuple[int, str] | None]
-"""The snapshots of ticks 0..n (up to the failing one), and (tick, provider) of a failure."""
+"""The snapshots of ticks 0..n (up to the failing one), and (tick, provider) of a failure
+(``"ended"`` for a step from a final state, S16)."""
+
+
+def _failure(exc: RunError, snapshots: list[Snapshot]) -> tuple[int, str]:
+    if isinstance(exc, ProviderError):
+        return exc.tick, exc.provider
+    assert snapshots[-1].final, exc  # the only other RunError of a tick: the run has ended
+    return snapshots[-1].tick + 1, "ended"
 
 
 def reference_run(machine: Machine, answers: Sequence[object], draws: Sequence[object]) -> Outcome:
@@ -68,8 +77,8 @@ def reference_run(machine: Machine, answers: Sequence[object], draws: Sequence[o
         try:
             snapshots.append(reference_step(machine, snapshots[-1],
                                             TickInputs(answer, rng)))  # type: ignore[arg-type]
-        except ProviderError as exc:
-            return snapshots, (exc.tick, exc.provider)
+        except RunError as exc:
+            return snapshots, _failure(exc, snapshots)
     return snapshots, None
 
 
@@ -79,10 +88,10 @@ def interpreter_run(interpreter: Interpreter, ticks: int,
     for k in range(1, ticks + 1):
         try:
             advance(interpreter, k)
-        except ProviderError as exc:
-            # S12: a refused tick leaves the interpreter exactly at the tick before.
+        except RunError as exc:
+            # S12, S16: a refused tick leaves the interpreter exactly at the tick before.
             assert interpreter.snapshot == snapshots[-1]
-            return snapshots, (exc.tick, exc.provider)
+            return snapshots, _failure(exc, snapshots)
         snapshots.append(interpreter.snapshot)
     return snapshots, None
 
@@ -93,8 +102,8 @@ def pure_run(machine: Machine, answers: Sequence[object], draws: Sequence[object
     for answer in answers:
         try:
             snapshots.append(step(machine, snapshots[-1], TickInputs(answer, rng)))  # type: ignore[arg-type]
-        except ProviderError as exc:
-            return snapshots, (exc.tick, exc.provider)
+        except RunError as exc:
+            return snapshots, _failure(exc, snapshots)
     return snapshots, None
 
 

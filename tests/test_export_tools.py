@@ -23,6 +23,7 @@ from tests.export_tools import (
     require_mermaid,
     svg_texts,
 )
+from tests.machine_texts import small_machine
 
 
 @pytest.fixture(scope="module")
@@ -152,3 +153,22 @@ def test_strategy_draws_the_special_characters() -> None:
 
     draw()
     assert set('"<>&|#:') <= seen
+
+
+def test_a_final_state_is_drawn_as_an_end_by_every_tool(mermaid: MermaidParser) -> None:
+    machine = small_machine([("A", "B", "Button")], states=("A", "B"), final=("B",))
+    graph = from_machine(machine)
+    assert [node.final for node in graph.nodes] == [False, True]
+    dot = render_dot(graph)
+    assert "peripheries=2" in dot
+    svg = render_dot_svg(dot)
+    final_node = svg.split(b"<title>s1</title>")[1].split(b"</g>")[0]
+    assert final_node.count(b"<path") == 2  # B's double border
+    result = mermaid.parse(render_mermaid(graph))
+    assert result["ok"], result.get("error")
+    transitions = result["transitions"]
+    assert isinstance(transitions, list)
+    assert transitions[-1] == ["s1", "root_end", ""]
+    plantuml = render_plantuml(graph)
+    assert "s1 --> [*]" in plantuml
+    assert render_plantuml_svgs([plantuml])

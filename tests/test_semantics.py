@@ -2,12 +2,29 @@
 
 from __future__ import annotations
 
-import pytest
-from machine_texts import small_machine
+import io
+import json
+from collections.abc import Mapping
+from pathlib import Path
 
-from fsm_engine import Interpreter, ProviderError
+import pytest
+from machine_texts import TEMPLATE, small_machine
+
+from fsm_engine import (
+    Interpreter,
+    MachineError,
+    ProviderError,
+    RunError,
+    TickInputs,
+    initial_snapshot,
+    step,
+)
+from fsm_engine.analysis import analyse
+from fsm_engine.cli import main
 from fsm_engine.model import RandomSource
-from fsm_engine.providers import ScriptedInputs, SequenceRandom
+from fsm_engine.providers import ScriptedInputs, SequenceRandom, VirtualClock
+from fsm_engine.realtime import RealtimeRunner
+from fsm_engine.reference import reference_initial_snapshot, reference_step
 
 
 def test_s1_tick_k_is_at_k_times_the_period() -> None:
@@ -271,3 +288,93 @@ def test_s14_run_sleeps_the_clock_until_each_tick_time() -> None:
     clock = RecordingClock()
     list(Interpreter(small_machine([]), clock=clock).run(3))
     assert clock.slept == [100_000_000, 200_000_000, 300_000_000]
+
+
+# -- S16: final states ---------------------------------------------------------------------------
+
+_FINAL = [("A", "B", "Button"), ("B", "C", "after 200ms")]
+
+
+def test_s16_the_tick_that_enters_a_final_state_is_the_last_tick_of_run() -> None:
+    machine = small_machine(_FINAL, final=("C",))
+    snapshots = list(Interpreter(machine, inputs={"Button": 1}).run(10))
+    assert [(s.tick, s.state, s.final) for s in snapshots] == [
+        (0, "A", False), (1, "B", False), (2, "B", False), (3, "C", True)]
+
+
+def test_s16_stepping_a_final_state_is_a_run_error_and_changes_nothing() -> None:
+    machine = small_machine(_FINAL, final=("C",))
+    interpreter = Interpreter(machine, inputs={"Button": 1})
+    for _ in range(3):
+        interpreter.step()
+    assert interpreter.finished
+    before = interpreter.snapshot
+    for attempt in (interpreter.step, lambda: interpreter.step_with({})):
+        with pytest.raises(RunError, match="the run has ended: state 'C' is final"):
+            attempt()
+        assert interpreter.snapshot == before
+    with pytest.raises(RunError, match="final"):
+        step(machine, before, TickInputs({}, lambda source: 0))
+    with pytest.raises(RunError, match="final"):
+        reference_step(machine, before, TickInputs({}, lambda source: 0))
+
+
+def test_s16_an_initial_final_state_ends_the_run_at_tick_0() -> None:
+    machine = small_machine([], final=("A",))
+    assert [s.tick for s in Interpreter(machine).run(5)] == [0]
+    assert initial_snapshot(machine).final
+    assert reference_initial_snapshot(machine).final
+
+
+def test_s16_a_final_state_has_no_transitions_e211() -> None:
+    with pytest.raises(MachineError) as caught:
+        small_machine([("A", "B", "Button"), ("B", "A", "Button")], final=("B",))
+    (diagnostic,) = caught.value.diagnostics
+    assert diagnostic.code == "E211"
+    assert diagnostic.location.path == ("transitions", 1, "from")
+
+
+def test_s16_check_does_not_call_a_final_state_a_trap_but_a_dead_end_stays_e403() -> None:
+    machine = small_machine([("A", "B", "Button"), ("A", "C", "not Button")], final=("C",))
+    codes = [(f.code, f.message) for f in analyse(machine).findings if f.code == "E403"]
+    assert codes == [("E403", "state 'B' is a trap: once entered, no transition ever leaves it")]
+
+
+def test_s16_fsm_engine_run_exits_0_and_the_last_record_and_trace_end_say_final(
+        tmp_path: Path) -> None:
+    machine = tmp_path / "m.yaml"
+    machine.write_text(TEMPLATE.format(
+        name="m", tick="100ms", initial="A",
+        states="  A: {outputs: {Lamp: Off}}\n  B: {final: true, outputs: {Lamp: On}}",
+        transitions="  - {from: A, to: B, guard: 'after 200ms'}"))
+    trace = tmp_path / "t.jsonl"
+    out, err = io.StringIO(), io.StringIO()
+    code = main(["run", str(machine), "--ticks", "50", "--format", "jsonl",
+                 "--trace", str(trace)], stdout=out, stderr=err)
+    assert code == 0, err.getvalue()
+    records = [json.loads(line) for line in out.getvalue().splitlines()]
+    assert [r["tick"] for r in records] == [0, 1, 2]
+    assert records[-1]["final"] is True
+    assert "final" not in records[0]
+    lines = [json.loads(line) for line in trace.read_text().splitlines()]
+    assert lines[-1] == {"type": "end", "reason": "final"}
+    table = io.StringIO()
+    assert main(["run", str(machine), "--ticks", "50", "--format", "table"], stdout=table,
+                stderr=err) == 0
+    assert table.getvalue().rstrip().endswith("final state B: the run ends")
+
+
+def test_s16_the_realtime_runner_stops_with_reason_final() -> None:
+    machine = small_machine(_FINAL, final=("C",))
+    written: list[dict[str, str]] = []
+
+    class Lamp:
+        def write(self, outputs: Mapping[str, str]) -> None:
+            written.append(dict(outputs))
+
+    runner = RealtimeRunner(machine, inputs={"Button": 1}, outputs=[Lamp()],
+                            clock=VirtualClock(), threaded_providers=False,
+                            safe_outputs={"Lamp": "Off"})
+    report = runner.run(100)
+    assert (report.reason, report.ticks) == ("final", 3)
+    assert written[-2:] == [{"Lamp": "On"}, {"Lamp": "Off"}]  # C's outputs, then the safe ones

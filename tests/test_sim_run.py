@@ -109,3 +109,16 @@ def test_a_machine_with_more_states_than_colours_reuses_the_palette(machine: Mac
     colours = {entry.state: entry.colour for entry in scene.legend}
     assert colours["S0"] == colours["S10"] == colours["S40"] == PALETTE[0]
     assert colours["S44"] == PALETTE[4]
+
+
+def test_s16_a_final_state_ends_the_simulation(machine: Machine) -> None:
+    done = "  Done: {final: true, outputs: {Left_motor: Stop, Right_motor: Stop}}\n"
+    text = MACHINE.read_text().replace("  Move_forward: {", done + "  Move_forward: {", 1)
+    text = text.replace("transitions:\n", "transitions:\n  - {from: Move_forward, to: Done, "
+                        "guard: after 2s}\n", 1)
+    ending = load_machine_text(text, "<ending>")
+    assert ending.state("Done").final
+    run = simulate(ending, load_arena(DEFAULT_ARENA), robot_for(machine), seconds=60)
+    states = [sample.state for sample in run.samples]
+    assert states.index("Done") == len(states) - 1  # nothing after the final tick
+    assert run.samples[-1].tick < 600

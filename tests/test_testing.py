@@ -110,7 +110,9 @@ def test_run_script_equals_an_interpreter_on_the_same_providers(data: st.DataObj
     snapshots = run_script(machine, script, draws)
     robot = Interpreter(machine, inputs=ScriptedInputs(script.rows), rng=draws.provider())
     assert snapshots == list(robot.run(script.ticks))
-    assert [s.tick for s in snapshots] == list(range(script.ticks + 1))
+    # Every tick, or up to the tick that enters a final state (S16).
+    last = next((s.tick for s in snapshots if s.final), script.ticks)
+    assert [s.tick for s in snapshots] == list(range(last + 1))
     assert run_script(machine, script, draws) == snapshots  # draws start afresh on each call
 
 

@@ -169,6 +169,8 @@ def _traps(checked: Exploration, enabled: Exploration,
            disabled: Exploration) -> Iterator[Finding]:
     machine = checked.machine
     for state in machine.states:
+        if state.final:
+            continue  # S16: ending the run there is the design, not a trap
         name, where = state.name, _where(machine, state.location)
         if name in enabled.reachable_states and name not in enabled.leaving:
             yield Finding(ERROR, E403, f"state '{name}' is a trap: once entered, no "

@@ -61,15 +61,18 @@ def trace_plain_run(args: argparse.Namespace, machine: Machine, snapshots: Itera
     """Write ``snapshots`` to ``writer`` and, with ``--trace``, to the trace file."""
     trace = TraceWriter.open(args.trace, machine, _providers(args, inputs_label)) \
         if args.trace else None
+    reason = "done"
     try:
         for snapshot in snapshots:
             writer.write(snapshot)
             if trace is not None:
                 trace.tick(snapshot)
+            if snapshot.final:
+                reason = "final"
     finally:
         writer.close()
         if trace is not None:
-            trace.close(reason="done")
+            trace.close(reason=reason)
 
 
 def _safe_outputs(machine: Machine, wired: bool, console: Console) -> Mapping[str, str]:

@@ -106,6 +106,8 @@ class TableWriter:
         if snapshot.fired is not None:
             fired = snapshot.fired
             parts.append(f"{fired.source} -> {fired.target} [{fired.guard_text}]")
+        if snapshot.final:
+            parts.append(f"final state {snapshot.state}: the run ends")
         return "; ".join(parts)
 
     def _row(self, snapshot: Snapshot) -> None:

@@ -38,6 +38,8 @@ def _node_label(node: Node) -> str:
 
 def _node_line(node: Node) -> str:
     style = ' penwidth="2"' if node.initial else ""
+    if node.final:  # a double border, UML's "final" at a glance
+        style += " peripheries=2"
     return f"  {node.key} [label={_node_label(node)}{style}];"
 
 

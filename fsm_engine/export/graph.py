@@ -33,6 +33,7 @@ class Node:
         name: the state name.
         outputs: ``(output, value)`` pairs in declared output order.
         initial: whether this is the machine's initial state.
+        final: whether the state is final (entering it ends the run).
     """
 
     key: str
@@ -40,6 +41,7 @@ class Node:
     outputs: tuple[tuple[str, str], ...]
     description: str
     initial: bool
+    final: bool = False
 
     @property
     def output_lines(self) -> tuple[str, ...]:
@@ -95,6 +97,7 @@ def from_machine(machine: Machine) -> Graph:
                           if o.name in state.outputs),
             description=one_line(state.description),
             initial=state.name == machine.initial,
+            final=state.final,
         )
         for index, state in enumerate(machine.states)
     }

@@ -37,7 +37,8 @@ class Table:
 def state_table(machine: Machine) -> Table:
     """State → one column per output (→ description, when any state has one)."""
     header = ("State", *(o.name for o in machine.outputs))
-    rows = [(s.name, *(s.outputs.get(o.name, "") for o in machine.outputs),
+    rows = [(f"{s.name} (final)" if s.final else s.name,
+             *(s.outputs.get(o.name, "") for o in machine.outputs),
              one_line(s.description)) for s in machine.states]
     return drop_empty_last_column(Table((*header, "Description"), tuple(rows)))
 

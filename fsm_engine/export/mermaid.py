@@ -40,4 +40,5 @@ def render_mermaid(graph: Graph) -> str:
     lines.append(f"    [*] --> {graph.initial.key}")
     lines.extend(f"    {edge.source.key} --> {edge.target.key} : {escape_mermaid(edge.label)}"
                  for edge in graph.edges)
+    lines.extend(f"    {node.key} --> [*]" for node in graph.nodes if node.final)
     return "\n".join(lines) + "\n"

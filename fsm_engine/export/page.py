@@ -86,11 +86,14 @@ def _header(machine: Machine, source: str) -> str:
             f"{escape_markdown(one_line(machine.description))}\n\n{' · '.join(facts)}\n")
 
 
+_FINAL_NOTE = "; a final state, where the run ends, has a double border"
+
+
 def _diagram(machine: Machine, slug: str, mermaid: str) -> str:
     return (f"## Diagram\n\n![State diagram of {escape_markdown(machine.name)}]({slug}.svg)\n\n"
             "Each box is a state with its outputs; the arrow from the dot enters the initial "
-            "state (drawn bold). Where a state has several transitions, their rules are "
-            "numbered in the order they are tried.\n\n"
+            f"state (drawn bold){_FINAL_NOTE if machine.final_states else ''}. Where a state "
+            "has several transitions, their rules are numbered in the order they are tried.\n\n"
             "The same diagram as Mermaid (GitHub draws it):\n\n"
             f"```mermaid\n{mermaid}```\n")
 

@@ -49,5 +49,6 @@ def render_plantuml(graph: Graph) -> str:
     lines.append(f"[*] --> {graph.initial.key}")
     lines.extend(f"{edge.source.key} --> {edge.target.key} : {escape_plantuml(edge.label)}"
                  for edge in graph.edges)
+    lines.extend(f"{node.key} --> [*]" for node in graph.nodes if node.final)
     lines.append("@enduml")
     return "\n".join(lines) + "\n"

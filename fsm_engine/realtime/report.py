@@ -72,7 +72,8 @@ class RunReport:
         lateness: wake-up lateness figures.
         overruns: ticks whose outputs were ready after the next tick's deadline.
         faults: every fault, in order.
-        reason: why the run ended: ``"done"``, ``"fault"``, ``"SIGINT"``, ``"SIGTERM"`` ...
+        reason: why the run ended: ``"done"``, ``"final"`` (a final state was entered),
+            ``"fault"``, ``"SIGINT"``, ``"SIGTERM"`` ...
         final_outputs: what the actuators were left with (the safe outputs).
     """
 

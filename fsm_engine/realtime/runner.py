@@ -132,6 +132,8 @@ class RealtimeRunner:
         start = self._time.now_ns()
         try:
             self._apply(state, 0, (), 0, stepped=True)
+            if state.interpreter.finished:
+                self.stop("final")  # S16: the run ends at the tick that enters a final state
             k = 0
             while self._stop_reason is None and (ticks is None or k < ticks):
                 k += 1
@@ -143,6 +145,8 @@ class RealtimeRunner:
                     break  # stop asked while sleeping: no new tick
                 state.ticks = k  # counted before it runs: an actuator failing in it ends the run
                 self._tick(state, k, deadline)
+                if state.interpreter.finished:
+                    self.stop("final")
                 if state.faults and state.faults[-1].tick == k and self.policy is Policy.STOP:
                     self.stop("fault")
         except _ActuatorFailedError:

@@ -93,6 +93,8 @@ def simulate(machine: Machine, arena: Arena, robot: Robot, *, seconds: float,
     if on_tick is not None:
         on_tick(interpreter.snapshot if snapshots else None, 0, last)
     for tick in range(1, last + 1):
+        if interpreter.finished:
+            break  # S16: a final state ends the run; the summary covers the ticks run
         moved = world.advance(period_s)
         interpreter.step_with(sensors.read(tick * period_ms))
         motors.write(interpreter.outputs)

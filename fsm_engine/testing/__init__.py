@@ -166,6 +166,8 @@ def run_script(
 ) -> list[Snapshot]:
     """Run ``machine`` on ``script`` for ``script.ticks`` ticks; every snapshot, tick 0 first.
 
+    The run ends early at the tick that enters a final state (S16).
+
     Without ``draws`` the RNG is disabled: each random source takes its declared value. Each call
     starts the draws afresh, so the same arguments give the same run.
     """

@@ -3,8 +3,9 @@
 A generated machine has 1-4 states, one output, up to two bool inputs (active high or low),
 an optional enum input, an optional random source, and up to six transitions whose guards mix
 ``after`` (on and off the tick), inputs, random comparisons, ``and`` / ``or`` / ``not`` and
-``true`` / ``false``. Sizes are small on purpose: fsm-engine's own analysis tests compare
-against brute force. Import them from :mod:`fsm_engine.testing`.
+``true`` / ``false``; a state without transitions may be final. Sizes are small on purpose:
+fsm-engine's own analysis tests compare against brute force. Import them from
+:mod:`fsm_engine.testing`.
 
 Imports Hypothesis and the loader; nothing imports this module but :mod:`fsm_engine.testing`.
 """
@@ -33,6 +34,7 @@ class MachineSpec:
     random_disabled: int
     states: tuple[tuple[str, str], ...]  # (name, Motor value)
     transitions: tuple[tuple[str, str, str], ...]  # (from, to, guard)
+    finals: tuple[str, ...] = ()  # final states (each without transitions)
 
     def yaml(self) -> str:
         """The machine as a YAML document the loader accepts."""
@@ -51,7 +53,8 @@ class MachineSpec:
             values = ", ".join(str(v) for v in self.random_values)
             lines += ["random:", f"  r0: {{values: [{values}], disabled: {self.random_disabled}}}"]
         lines += ["outputs:", "  Motor: {values: [Stop, Go]}", "states:"]
-        lines += [f"  {name}: {{outputs: {{Motor: {value}}}}}" for name, value in self.states]
+        lines += [f"  {name}: {{{'final: true, ' if name in self.finals else ''}"
+                  f"outputs: {{Motor: {value}}}}}" for name, value in self.states]
         lines.append("transitions:" if self.transitions else "transitions: []")
         lines += [f"  - {{from: {a}, to: {b}, guard: {json.dumps(g)}}}"
                   for a, b, g in self.transitions]
@@ -103,8 +106,11 @@ def machine_specs(draw: st.DrawFn, max_states: int = 4) -> MachineSpec:
     transitions = tuple(draw(st.lists(
         st.tuples(st.sampled_from(names), st.sampled_from(names), guards), max_size=6,
         unique_by=lambda t: (t[0], t[2]))))
+    # A state without transitions may be final (S16); a final state may have none.
+    quiet = [name for name in names if all(t[0] != name for t in transitions)]
+    finals = tuple(name for name in quiet if draw(st.booleans()))
     return MachineSpec(tick_ms, bools, enum_values, random_values, random_disabled, states,
-                       transitions)
+                       transitions, finals)
 
 
 def machine_texts(max_states: int = 4) -> st.SearchStrategy[str]:
