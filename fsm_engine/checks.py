@@ -9,12 +9,13 @@ those), so one run reports every problem it can. Imports :mod:`fsm_engine.errors
 from __future__ import annotations
 
 import re
+import unicodedata
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
-from .codes import E201, E202, E203, E204, E205, E206, E207, E208, E209, E210, E211
-from .errors import Diagnostic, Location, did_you_mean
+from .codes import E201, E202, E203, E204, E205, E206, E207, E208, E209, E210, E212, E213
+from .errors import Diagnostic, Location, clip, did_you_mean
 from .expr.ast import Guard, referenced_names
 from .expr.check import Symbol, check_guard
 from .expr.parser import (
@@ -28,9 +29,12 @@ from .expr.parser import (
 from .yamlread import DataPath, YamlDocument
 
 # The schema's duration pattern; a tick that does not match it is the schema's to report.
+MAX_NAME_LENGTH = 64
+"""Longest name of a state, input, random source, output or value (E209)."""
+
 _DURATION = re.compile(r"[0-9]+(\.[0-9]+)?(ms|s)")
 
-__all__ = ["CheckResult", "check_document", "duration_hint", "is_name"]
+__all__ = ["MAX_NAME_LENGTH", "CheckResult", "check_document", "duration_hint", "is_name"]
 
 
 def duration_hint(value: object) -> str | None:
@@ -62,13 +66,12 @@ def _is_raw(value: object) -> bool:
     return isinstance(value, int | str) and not isinstance(value, bool)
 
 
-def _same(a: object, b: object) -> bool:
-    """Equality that keeps ``1``, ``"1"`` and ``True`` apart, as sensor readings must."""
-    return type(a) is type(b) and a == b
+def _raw_key(value: object) -> tuple[type, object]:
+    """A set key that keeps ``1``, ``"1"`` and ``True`` apart, as sensor readings must.
 
-
-def _contains(options: Iterable[object], value: object) -> bool:
-    return any(_same(option, value) for option in options)
+    Membership goes through a set, not a scan: a list of 100,000 values is checked in
+    linear time (a scan per value made ``validate`` quadratic)."""
+    return type(value), value
 
 
 def _show(value: object) -> str:
@@ -141,6 +144,7 @@ class _Checker:
                 for i, value in enumerate(_items(_mapping(entry).get("values"))):
                     if isinstance(value, str):
                         self.name((section, owner, "values", i), value, kind, key=False)
+        self.same_after_normalising()
         inputs = _mapping(self.data.get("inputs"))
         for name in _mapping(self.data.get("random")):
             if name in inputs:
@@ -151,14 +155,49 @@ class _Checker:
                     "rename one of them: a guard could not tell them apart",
                 )
 
+    def same_after_normalising(self) -> None:
+        """Refuse two names that differ only in Unicode normalisation ('Café' composed and
+        decomposed, or 'ﬁ' and 'fi'): they look alike, and other tools may fold them."""
+        spaces: list[list[tuple[DataPath, str, bool]]] = [
+            [(("states", n), n, True) for n in _mapping(self.data.get("states"))],
+            [((section, n), n, True) for section in ("inputs", "random")
+             for n in _mapping(self.data.get(section))],
+            [(("outputs", n), n, True) for n in _mapping(self.data.get("outputs"))],
+        ]
+        for section in ("outputs", "inputs"):
+            for owner, entry in _mapping(self.data.get(section)).items():
+                values = _items(_mapping(entry).get("values"))
+                spaces.append([((section, owner, "values", i), v, False)
+                               for i, v in enumerate(values) if isinstance(v, str)])
+        for names in spaces:
+            first: dict[str, tuple[DataPath, str, bool]] = {}
+            for path, name, key in names:
+                folded = unicodedata.normalize("NFKC", name)
+                if folded not in first:
+                    first[folded] = (path, name, key)
+                    continue
+                first_path, first_name, first_key = first[folded]
+                if first_name == name:
+                    continue  # the same spelling twice is the schema's or YAML's to report
+                where = self.doc.key_location(first_path) if first_key else \
+                    self.doc.value_location(first_path)
+                report = self.at_key if key else self.at_value
+                report(E212, path, f"{name!a} and {first_name!a} (line {where.line}) "
+                       "are the same name after Unicode normalisation (NFKC)",
+                       "spell them the same way, or choose different names")
+
     def name(self, path: DataPath, name: str, kind: str, *, key: bool) -> None:
+        report = self.at_key if key else self.at_value
+        if len(name) > MAX_NAME_LENGTH:
+            report(E209, path, f"{kind} name {clip(name)!r} is longer than {MAX_NAME_LENGTH} "
+                   "characters", "a name is shown in every table, diagram and trace; shorten it")
+            return
         if is_name(name):
             return
         if name in KEYWORDS:
             hint = f"'{name}' is a word of the guard language; choose another name"
         else:
             hint = "use letters, digits and _, not starting with a digit"
-        report = self.at_key if key else self.at_value
         report(E209, path, f"'{name}' is not a valid {kind} name", hint)
 
     def tick(self) -> None:
@@ -190,7 +229,7 @@ class _Checker:
             source = _mapping(item).get("from")
             if isinstance(source, str) and source in finals:
                 self.at_value(
-                    E211,
+                    E213,
                     ("transitions", i, "from"),
                     f"state '{source}' is final, so this transition could never fire",
                     "entering a final state ends the run; remove the transition, or drop "
@@ -279,9 +318,11 @@ class _Checker:
             and all(_is_raw(e.get("raw")) for e in table)
         )
         raws: list[object] = []
+        seen: set[tuple[type, object]] = set()
+        known_values = set(values)
         for i, row in enumerate(table):
             raw = row.get("raw")
-            if _is_raw(raw) and _contains(raws, raw):
+            if _is_raw(raw) and _raw_key(raw) in seen:
                 self.at_value(
                     E206,
                     (*base, "encoding", i, "raw"),
@@ -289,8 +330,10 @@ class _Checker:
                     "each raw value may mean only one thing",
                 )
             raws.append(raw)
+            if _is_raw(raw):
+                seen.add(_raw_key(raw))
             value = row.get("value")
-            if kind == "enum" and isinstance(value, str) and values and value not in values:
+            if kind == "enum" and isinstance(value, str) and values and value not in known_values:
                 self.at_value(
                     E206,
                     (*base, "encoding", i, "value"),
@@ -314,7 +357,7 @@ class _Checker:
         else:
             domain = [0, 1] if kind == "bool" else list(values)
         default = entry.get("default")
-        if _is_raw(default) and domain and not _contains(domain, default):
+        if _is_raw(default) and domain and _raw_key(default) not in {_raw_key(v) for v in domain}:
             shown = ", ".join(_show(v) for v in domain)
             self.at_value(
                 E206,
@@ -326,8 +369,9 @@ class _Checker:
     def random_source(self, name: str, entry: dict[str, Any]) -> None:
         base: DataPath = ("random", name)
         values: list[object] = []
+        seen: set[tuple[type, object]] = set()
         for i, value in enumerate(_items(entry.get("values"))):
-            if _is_raw(value) and _contains(values, value):
+            if _is_raw(value) and _raw_key(value) in seen:
                 self.at_value(
                     E207,
                     (*base, "values", i),
@@ -335,8 +379,10 @@ class _Checker:
                     "each value once; list weights are not supported",
                 )
             values.append(value)
+            if _is_raw(value):
+                seen.add(_raw_key(value))
         disabled = entry.get("disabled")
-        if values and _is_raw(disabled) and not _contains(values, disabled):
+        if values and _is_raw(disabled) and _raw_key(disabled) not in seen:
             self.at_value(
                 E207,
                 (*base, "disabled"),

@@ -75,6 +75,8 @@ E007 = _code("E007", "the YAML nesting is too deep")
 E008 = _code("E008", "a mapping key is not text")
 E009 = _code("E009", "explicit YAML tags are not supported")
 E010 = _code("E010", "the file is not one YAML mapping")
+E011 = _code("E011", "a number is not finite (.nan, .inf, or too large for a float)")
+E012 = _code("E012", "text holds a lone surrogate (a \\ud800 escape), which is not a character")
 
 # -- E1xx: the JSON Schema of the file kind ----------------------------------------------------
 E101 = _code("E101", "a required property is missing")
@@ -95,7 +97,8 @@ E207 = _code("E207", "a random source's values or disabled value are inconsisten
 E208 = _code("E208", "a name is both an input and a random source")
 E209 = _code("E209", "a name is not a valid identifier")
 E210 = _code("E210", "the tick is not a positive duration")
-E211 = _code("E211", "a final state has transitions")
+E212 = _code("E212", "two names are the same after Unicode normalisation (NFKC)")
+E213 = _code("E213", "a final state has transitions")
 
 # -- E3xx: guards -----------------------------------------------------------------------------
 E301 = _code("E301", "guard syntax error")
@@ -155,6 +158,8 @@ E609 = _code("E609", "the picture format of a simulate output cannot be told")
 E610 = _code("E610", "--wiring needs gpiozero, which is not installed")
 E611 = _code("E611", "the pins of a wiring file cannot be opened")
 E612 = _code("E612", "no shipped arena has this name")
+E613 = _code("E613", "a robot too small for its speed: a tick would need too many sub-steps")
+E614 = _code("E614", "a wiring pin is not a GPIO pin of the 40-pin header")
 E620 = _code("E620", "a machine without safe_outputs cannot drive hardware")
 
 # -- E7xx: traces and replay ---------------------------------------------------------------------

@@ -330,7 +330,7 @@ def test_s16_a_final_state_has_no_transitions_e211() -> None:
     with pytest.raises(MachineError) as caught:
         small_machine([("A", "B", "Button"), ("B", "A", "Button")], final=("B",))
     (diagnostic,) = caught.value.diagnostics
-    assert diagnostic.code == "E211"
+    assert diagnostic.code == "E213"
     assert diagnostic.location.path == ("transitions", 1, "from")
 
 
