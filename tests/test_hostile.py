@@ -141,7 +141,7 @@ def test_a_float_is_not_taken_for_an_integer(tmp_path: Path, kind: str, old: str
     refused(argv(path), code, path)
 
 
-@pytest.mark.parametrize("pin", ["banana", "BOARD1", "99999", "' 13 '", "gpio17", "WPI0",
+@pytest.mark.parametrize("pin", ["banana", "BOARD1", "99999", "' 13 '", "gpio17", "WPI99",
                                  "'" + "9" * 5000 + "'", "9" * 5000, "28", "BOARD2"])
 def test_a_pin_gpiozero_would_refuse_is_refused_at_its_line_and_column(tmp_path: Path,
                                                                         pin: str) -> None:
