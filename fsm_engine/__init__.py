@@ -6,6 +6,7 @@ inputs and random values are in :mod:`fsm_engine.providers`.
 
 from .errors import (
     Diagnostic,
+    DocumentError,
     FsmError,
     Location,
     MachineError,
@@ -23,6 +24,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "Diagnostic",
+    "DocumentError",
     "FsmError",
     "Input",
     "Interpreter",
