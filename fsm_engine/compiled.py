@@ -71,9 +71,13 @@ class CompiledMachine:
         domains: per random source, ``{(type(value), value)}`` of its declared values.
         default_raw: every input at its declared default.
         default_values: the decoded ``default_raw``.
+        same_answer: whether an answer is exactly the copy of a complete earlier one
+            (generated; ``False`` when it cannot tell quickly).
         thresholds: per state index, the distinct ``after`` thresholds (ms, ascending) of its
             guards, or ``None`` if a guard reads a random source. With the same inputs, the
             state's rule gives the same answer until time in state reaches the next one.
+        last_step: one slot for the pure ``step()``: the raw inputs it last returned in a
+            snapshot (a read-only view nothing else can change) and their values.
         threshold_ticks: ``thresholds`` in ticks in state: each the first whole number of
             ticks whose time reaches the threshold, distinct, ascending.
         decode_known: the common case of :meth:`decode`, generated: raises ``KeyError`` or
@@ -92,7 +96,9 @@ class CompiledMachine:
     domains: tuple[frozenset[tuple[type, RawValue]], ...]
     default_raw: Mapping[str, RawValue]
     default_values: tuple[Value, ...]
+    same_answer: Callable[[object, dict[str, RawValue]], bool]
     thresholds: tuple[tuple[int, ...] | None, ...]
+    last_step: list[tuple[Mapping[str, RawValue], tuple[Value, ...]] | None]
     threshold_ticks: tuple[tuple[int, ...] | None, ...]
     decode_known: Callable[[Mapping[str, RawValue], object],
                            tuple[dict[str, RawValue], tuple[Value, ...]]]
@@ -213,6 +219,7 @@ def _build(machine: Machine) -> CompiledMachine:
     )
     default_raw = MappingProxyType({item.name: item.default for item in machine.inputs})
     decode_known = generator.decoder(machine, decoders)
+    same_answer = generator.same_answer(machine)
     thresholds = tuple(_thresholds(machine.transitions_from(name), generator.random_names)
                        for name in state_names)
     return CompiledMachine(
@@ -231,8 +238,10 @@ def _build(machine: Machine) -> CompiledMachine:
         ),
         default_raw=default_raw,
         decode_known=decode_known,
+        same_answer=same_answer,
         default_values=decode_known(default_raw, {})[1],
         thresholds=thresholds,
+        last_step=[None],
         threshold_ticks=tuple(
             None if found is None
             else tuple(sorted({-(-ms // machine.tick_ms) for ms in found}))
@@ -294,6 +303,18 @@ class _Generator:
             values.append(f"{self.constant(decoders[item.name])}[(_type(r{i}), r{i})]")
         lines.append(f"    return raw, ({''.join(v + ', ' for v in values)})")
         return self.function(lines, "decoder")
+
+    def same_answer(self, machine: Machine) -> Callable[[object, dict[str, RawValue]], bool]:
+        """``same_answer(got, last)``: ``got`` is exactly ``last``, a copy of an answer that
+        named every input: equal, and each value the very same object (so ``True`` is never
+        taken for ``1``). ``False`` for anything else, a partial ``last`` included."""
+        self.constants = {"_len": len}
+        count = len(machine.inputs)
+        checks = "".join(f" and got[{self.constant(item.name)}] is last[{self.constant(item.name)}]"
+                         for item in machine.inputs)
+        lines = ["def same_answer(got, last):",
+                 f"    return _len(last) == {count} and got == last{checks}"]
+        return self.function(lines, "comparison")
 
     def function(self, lines: list[str], what: str) -> Callable[..., Any]:
         """Compile the generated ``lines`` (one function) over the constants collected."""

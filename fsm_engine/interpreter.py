@@ -91,19 +91,36 @@ def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snaps
     """
     compiled = compile_machine(machine)
     tick = snapshot.tick + 1
-    raw, values = compiled.decode(snapshot.raw_inputs, tick_inputs.raw, tick)
-    draws = _TickDraws(compiled, tick_inputs.draw, tick)
+    previous, got = snapshot.raw_inputs, tick_inputs.raw
+    last = compiled.last_step[0]  # one (raw inputs, values) this function made, or None
+    if last is not None and last[0] is previous and compiled.same_answer(got, previous):  # type: ignore[arg-type]
+        raw_inputs, values = previous, last[1]  # the very answer of the snapshot before
+    else:
+        raw, values = compiled.decode(previous, got, tick)
+        raw_inputs = MappingProxyType(raw)
+        compiled.last_step[0] = (raw_inputs, values)  # one slot, replaced whole: thread-safe
     state = compiled.state_index[snapshot.state]
     time_in_state = snapshot.time_in_state_ms + machine.tick_ms
     rule = compiled.rules[state]
-    position = None if rule is None else rule(time_in_state, values, draws)
+    draws = None
+    position = None
+    if rule is not None:
+        # A state whose guards read no random source needs no draws for the tick.
+        draws = None if compiled.thresholds[state] is not None else _TickDraws(
+            compiled, tick_inputs.draw, tick)
+        position = rule(time_in_state, values, _no_draw if draws is None else draws)
     fired = None
     if position is not None:
         fired = machine.transitions[position]
         state, time_in_state = compiled.targets[position], 0
     return Snapshot(tick, tick * machine.tick_ms, compiled.state_names[state], time_in_state,
-                    compiled.outputs[state], MappingProxyType(raw),
-                    MappingProxyType(draws.drawn) if draws.drawn else _EMPTY, fired)
+                    compiled.outputs[state], raw_inputs,
+                    MappingProxyType(draws.drawn) if draws is not None and draws.drawn
+                    else _EMPTY, fired)
+
+
+def _no_draw(j: int) -> RawValue:
+    raise AssertionError("unreachable: this state's guards read no random source")
 
 
 class Interpreter:
@@ -172,6 +189,7 @@ class Interpreter:
         self._incoming: _Incoming | None = None
         self._memo: dict[int, tuple[object, _Incoming]] = {}
         self._input_count = len(compiled.input_names)
+        self._same_answer = compiled.same_answer
 
     @property
     def tick(self) -> int:
@@ -258,8 +276,9 @@ class Interpreter:
                 try:
                     # Equal, and every value the very same object: exactly the answer decoded
                     # last time (an equal value of another type, 1 for True, is decoded and
-                    # refused).
-                    same = got == last and all(map(is_, got.values(), last.values()))
+                    # refused). The generated check first; it knows complete answers only.
+                    same = self._same_answer(got, last) or (  # type: ignore[arg-type]
+                        got == last and all(map(is_, got.values(), last.values())))
                 except Exception:  # not a mapping, or a strange one: the decode judges it
                     same = False
                 if not same:
@@ -306,6 +325,12 @@ class Interpreter:
         tick = self._tick + 1
         if not self._unchanged(raw, False):
             self._take(raw, tick, False)
+        elif tick < self._next_eval:
+            # The quiet tick of _evaluate, without the call; the provider is read at the
+            # next pull, as a push may have changed what holds.
+            self._tick = tick
+            self._next_read = self._quiet_until = tick + 1
+            return None
         if draw is None:
             # The provider is read at the next pull: a push may have changed what holds.
             return self._evaluate(tick, tick + 1)
@@ -368,7 +393,8 @@ class Interpreter:
         try:
             # Equal, and every value the very same object: exactly the same answer (an equal
             # value of another type, 1 for True, goes to the decode, which refuses it).
-            return bool(got == last and all(map(is_, got.values(), last.values())))  # type: ignore[attr-defined]
+            return self._same_answer(got, last) or bool(  # type: ignore[arg-type]
+                got == last and all(map(is_, got.values(), last.values())))  # type: ignore[attr-defined]
         except Exception:  # not a mapping, or a strange one: the decode judges it
             return False
 
