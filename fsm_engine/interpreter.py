@@ -15,7 +15,7 @@ from operator import is_
 from types import MappingProxyType
 
 from .compiled import CompiledMachine, compile_machine
-from .errors import ProviderError
+from .errors import ProviderError, RunError
 from .model import Machine, RandomSource, RawValue, Transition, Value
 from .providers.base import (
     Clock,
@@ -44,9 +44,13 @@ _Incoming = tuple[Mapping[str, RawValue], tuple[Value, ...], object]
 def initial_snapshot(machine: Machine) -> Snapshot:
     """Tick 0: the initial state, time in state 0, its outputs, inputs at their defaults."""
     compiled = compile_machine(machine)
-    return Snapshot(0, 0, machine.initial, 0,
-                    compiled.outputs[compiled.state_index[machine.initial]],
-                    compiled.default_raw, _EMPTY, None)
+    index = compiled.state_index[machine.initial]
+    return Snapshot(0, 0, machine.initial, 0, compiled.outputs[index],
+                    compiled.default_raw, _EMPTY, None, compiled.final[index])
+
+
+def _ended(compiled: CompiledMachine, state: int) -> RunError:
+    return RunError(f"the run has ended: state {compiled.state_names[state]!r} is final")
 
 
 class _TickDraws:
@@ -88,8 +92,12 @@ def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snaps
     Raises:
         ProviderError: ``tick_inputs`` holds an unknown input or a raw value outside its domain,
             or drawing a random value failed.
+        RunError: ``snapshot`` is in a final state: the run has ended (S16).
     """
     compiled = compile_machine(machine)
+    state = compiled.state_index[snapshot.state]
+    if compiled.final[state]:
+        raise _ended(compiled, state)
     tick = snapshot.tick + 1
     previous, got = snapshot.raw_inputs, tick_inputs.raw
     last = compiled.last_step[0]  # one (raw inputs, values) this function made, or None
@@ -99,7 +107,6 @@ def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snaps
         raw, values = compiled.decode(previous, got, tick)
         raw_inputs = MappingProxyType(raw)
         compiled.last_step[0] = (raw_inputs, values)  # one slot, replaced whole: thread-safe
-    state = compiled.state_index[snapshot.state]
     time_in_state = snapshot.time_in_state_ms + machine.tick_ms
     rule = compiled.rules[state]
     draws = None
@@ -116,7 +123,7 @@ def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snaps
     return Snapshot(tick, tick * machine.tick_ms, compiled.state_names[state], time_in_state,
                     compiled.outputs[state], raw_inputs,
                     MappingProxyType(draws.drawn) if draws is not None and draws.drawn
-                    else _EMPTY, fired)
+                    else _EMPTY, fired, compiled.final[state])
 
 
 def _no_draw(j: int) -> RawValue:
@@ -158,6 +165,7 @@ class Interpreter:
         self._rules = compiled.rules
         self._targets = compiled.targets
         self._state_outputs = compiled.outputs
+        self._final = compiled.final
         self._transitions = machine.transitions
         self._sources = compiled.sources
         self._domains = compiled.domains
@@ -207,6 +215,11 @@ class Interpreter:
         return self._compiled.state_names[self._state]
 
     @property
+    def finished(self) -> bool:
+        """The current state is final: the run has ended and stepping raises (S16)."""
+        return self._final[self._state]
+
+    @property
     def outputs(self) -> Mapping[str, str]:
         """The current state's Moore outputs."""
         return self._state_outputs[self._state]
@@ -249,7 +262,7 @@ class Interpreter:
         return Snapshot(self._tick, self._tick * self._period, self.state,
                         (self._tick - self._entry) * self._period,
                         self._state_outputs[self._state], MappingProxyType(self._raw), self.draws,
-                        self.fired)
+                        self.fired, self._final[self._state])
 
     def step(self) -> Transition | None:
         """Compute the next tick, reading the input provider; return the transition that fired.
@@ -257,6 +270,7 @@ class Interpreter:
         Raises:
             ProviderError: a provider raised or returned a value outside its domain. The
                 interpreter is left at the previous tick.
+            RunError: the current state is final: the run has ended (S16).
         """
         tick = self._tick + 1
         if tick < self._quiet_until:
@@ -264,6 +278,9 @@ class Interpreter:
             # of this state can change its result before then (see _evaluate).
             self._tick = tick
             return None
+        if self._final[self._state]:
+            # Never on the fast path: entering a state makes the next tick take this one.
+            raise _ended(self._compiled, self._state)
         if self._read_held is None:
             # A provider read on every tick: a plain callable, a sensor.
             try:
@@ -321,7 +338,10 @@ class Interpreter:
 
         Raises:
             ProviderError: as :meth:`step`; the interpreter is left at the previous tick.
+            RunError: the current state is final: the run has ended (S16).
         """
+        if self._final[self._state]:
+            raise _ended(self._compiled, self._state)
         tick = self._tick + 1
         if not self._unchanged(raw, False):
             self._take(raw, tick, False)
@@ -459,11 +479,11 @@ class Interpreter:
         """Yield the current tick's snapshot, then step and yield, pacing by the clock.
 
         Runs ``ticks`` more ticks, or until the tick time passes ``until_ms``, or forever if both
-        are ``None``.
+        are ``None``; ends early at the tick that enters a final state (S16).
         """
         yield self.snapshot
         done = 0
-        while ticks is None or done < ticks:
+        while (ticks is None or done < ticks) and not self._final[self._state]:
             next_ms = (self._tick + 1) * self._period
             if until_ms is not None and next_ms > until_ms:
                 return
