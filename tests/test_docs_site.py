@@ -104,3 +104,10 @@ def test_the_schemas_are_published_where_their_id_points(site: Path) -> None:
         assert published.read_bytes() == schema.read_bytes()
         schema_id = json.loads(schema.read_text("utf-8"))["$id"]
         assert schema_id.endswith(f"/en/stable/schemas/{schema.name}")
+
+
+def test_the_api_reference_shows_no_raw_sphinx_roles_and_links_them(site: Path) -> None:
+    page = (site / "reference/index.html").read_text("utf-8")
+    assert not re.search(r":(class|func|meth|mod|attr|exc|data|obj):<code>", page)
+    assert ('<a href="#fsm_engine.providers.InputProvider"><code>InputProvider</code></a>'
+            in page)
