@@ -123,7 +123,7 @@ class CompiledMachine:
             # also names the problem.
             try:
                 return self.decode_known(previous, got)
-            except (KeyError, TypeError):
+            except Exception:  # noqa: S110 - any surprise: the loop below names it
                 pass
         try:
             items = list(got.items())  # type: ignore[attr-defined]
@@ -139,7 +139,7 @@ class CompiledMachine:
             decoder = decoders.get(name) if isinstance(name, str) else None
             try:
                 known = decoder is not None and (type(value), value) in decoder
-            except TypeError as exc:  # an unhashable value ([1], a dict) is outside every domain
+            except Exception as exc:  # unhashable ([1], a dict), or an == that raises: no domain
                 raise decode_error(self, name, value, tick) from exc
             if not known:
                 raise decode_error(self, name, value, tick)
@@ -154,7 +154,7 @@ class CompiledMachine:
         source = self.sources[j]
         try:
             known = (type(value), value) in self.domains[j]
-        except TypeError:
+        except Exception:  # unhashable, or an == that raises: in no domain
             known = False
         if not known:
             raise ProviderError(

@@ -101,7 +101,7 @@ def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snaps
     tick = snapshot.tick + 1
     previous, got = snapshot.raw_inputs, tick_inputs.raw
     last = compiled.last_step[0]  # one (raw inputs, values) this function made, or None
-    if last is not None and last[0] is previous and compiled.same_answer(got, previous):  # type: ignore[arg-type]
+    if last is not None and last[0] is previous and _same(compiled, got, previous):
         raw_inputs, values = previous, last[1]  # the very answer of the snapshot before
     else:
         raw, values = compiled.decode(previous, got, tick)
@@ -124,6 +124,13 @@ def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snaps
                     compiled.outputs[state], raw_inputs,
                     MappingProxyType(draws.drawn) if draws is not None and draws.drawn
                     else _EMPTY, fired, compiled.final[state])
+
+
+def _same(compiled: CompiledMachine, got: object, previous: Mapping[str, RawValue]) -> bool:
+    try:
+        return compiled.same_answer(got, previous)  # type: ignore[arg-type]
+    except Exception:  # a value whose == raises (an array): the decode refuses it
+        return False
 
 
 def _no_draw(j: int) -> RawValue:
@@ -467,7 +474,7 @@ class Interpreter:
                                 tick=tick) from exc
         try:
             known = (type(value), value) in self._domains[j]
-        except TypeError:  # an unhashable value is in no domain
+        except Exception:  # unhashable, or an == that raises: in no domain
             known = False
         if not known:
             raise ProviderError(f"drew {value!r} for {source.name}, which is not one of "

@@ -201,7 +201,16 @@ def test_an_equal_row_of_another_type_is_still_refused() -> None:
         interpreter.step_with({"Button": True})
 
 
-@pytest.mark.parametrize("value", [[1], {"raw": 1}, {1}])
+class ArrayLike:
+    """Like a numpy array: unhashable, and == answers with something that has no truth."""
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __eq__(self, other: object) -> bool:
+        raise ValueError("the truth value of an array is ambiguous")
+
+
+@pytest.mark.parametrize("value", [[1], {"raw": 1}, {1}, ArrayLike()])
 def test_an_unhashable_input_value_is_a_provider_error(value: object) -> None:
     machine = small_machine([])
     with pytest.raises(ProviderError, match="outside its raw values"):
@@ -210,6 +219,15 @@ def test_an_unhashable_input_value_is_a_provider_error(value: object) -> None:
         Interpreter(machine).step_with({"Button": value})  # type: ignore[dict-item]
     with pytest.raises(ProviderError, match="outside its raw values"):
         step(machine, initial_snapshot(machine), TickInputs({"Button": value}, lambda s: 0))  # type: ignore[dict-item]
+    # Also after a tick whose answer the next one is compared with.
+    after = step(machine, initial_snapshot(machine), TickInputs({"Button": 0, "Mode": "Slow"},
+                                                                lambda s: 0))
+    with pytest.raises(ProviderError, match="outside its raw values"):
+        step(machine, after, TickInputs({"Button": value, "Mode": "Slow"}, lambda s: 0))  # type: ignore[dict-item]
+    interpreter = Interpreter(machine, inputs=lambda t: {"Button": 0, "Mode": "Slow"})
+    interpreter.step()
+    with pytest.raises(ProviderError, match="outside its raw values"):
+        interpreter.step_with({"Button": value, "Mode": "Slow"})  # type: ignore[dict-item]
 
 
 @pytest.mark.parametrize("value", [[1], {"raw": 1}])
@@ -357,3 +375,21 @@ def test_equal_scripted_rows_share_one_object_but_keep_their_times() -> None:
     assert script.read(100) == {"Button": 1}
     assert script.read_held(0) == ({"Button": 0}, 100)
     assert script.read_held(250) == ({"Button": 0}, None)
+
+
+class RaisingEquality:
+    """Hashable like a small int, but its == raises: an odd sensor value type."""
+
+    def __hash__(self) -> int:
+        return hash(1)
+
+    def __eq__(self, other: object) -> bool:
+        raise ValueError("cannot compare")
+
+
+def test_a_value_whose_equality_raises_is_a_provider_error_not_a_crash() -> None:
+    machine = small_machine([("A", "B", "Coin == 1")])
+    with pytest.raises(ProviderError, match="outside its raw values"):
+        Interpreter(machine, inputs=lambda t: {"Button": RaisingEquality()}).step()  # type: ignore[dict-item]
+    with pytest.raises(ProviderError, match="not one of"):
+        Interpreter(machine, rng=lambda s: RaisingEquality()).step()  # type: ignore[arg-type,return-value]
