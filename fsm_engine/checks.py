@@ -29,7 +29,12 @@ from .yamlread import DataPath, YamlDocument
 # The schema's duration pattern; a tick that does not match it is the schema's to report.
 _DURATION = re.compile(r"[0-9]+(\.[0-9]+)?(ms|s)")
 
-__all__ = ["CheckResult", "check_document", "duration_hint", "is_name"]
+__all__ = ["RESERVED_NAMES", "CheckResult", "check_document", "duration_hint", "is_name"]
+
+
+RESERVED_NAMES = ("tick", "t", "state", "fired")
+"""Names no input, output or random source may have: the columns of ``run --format csv``
+(``tick,t,state,...,fired``) and of input scripts (``t,...``)."""
 
 
 def duration_hint(value: object) -> str | None:
@@ -148,6 +153,18 @@ class _Checker:
                     f"'{name}' is both an input and a random source",
                     "rename one of them: a guard could not tell them apart",
                 )
+
+        for section, kind in (("inputs", "input"), ("outputs", "output"),
+                              ("random", "random source")):
+            for name in _mapping(self.data.get(section)):
+                if name in RESERVED_NAMES:
+                    self.at_key(
+                        "E211", (section, name),
+                        f"'{name}' cannot be the name of an {kind}" if kind != "random source"
+                        else f"'{name}' cannot be the name of a {kind}",
+                        f"rename it (e.g. {name}_{kind.split()[0]}): "
+                        f"{', '.join(RESERVED_NAMES)} are the columns fsm-engine adds to input "
+                        "scripts and run/witness CSV files, which could not tell them apart")
 
     def name(self, path: DataPath, name: str, kind: str, *, key: bool) -> None:
         if is_name(name):

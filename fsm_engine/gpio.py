@@ -23,8 +23,11 @@ from .wiring import DigitalOutputWiring, MotorWiring, Wiring
 __all__ = ["GpioInputs", "GpioOutputs", "import_gpiozero"]
 
 
-def import_gpiozero() -> ModuleType:
+def import_gpiozero(source: str = "gpiozero") -> ModuleType:
     """The ``gpiozero`` module.
+
+    Args:
+        source: the wiring file that needs it, named in the error.
 
     Raises:
         ScriptError: it is not installed, with the command that installs it.
@@ -32,8 +35,8 @@ def import_gpiozero() -> ModuleType:
     try:
         return importlib.import_module("gpiozero")
     except ImportError as exc:
-        raise ScriptError([Diagnostic("E610", "--wiring needs gpiozero, which is not installed",
-                                      Location("--wiring"),
+        raise ScriptError([Diagnostic("E610", "the GPIO pins of a wiring file need gpiozero, "
+                                      "which is not installed", Location(source),
                                       hint="pip install 'fsm-engine[gpio]'")]) from exc
 
 
@@ -57,7 +60,7 @@ class GpioInputs:
     """
 
     def __init__(self, wiring: Wiring, pin_factory: Any = None) -> None:
-        gpiozero = import_gpiozero()
+        gpiozero = import_gpiozero(wiring.source)
         self._devices: dict[str, Any] = {}
         try:
             for item in wiring.inputs:
@@ -94,7 +97,7 @@ class GpioOutputs:
     """
 
     def __init__(self, wiring: Wiring, pin_factory: Any = None) -> None:
-        gpiozero = import_gpiozero()
+        gpiozero = import_gpiozero(wiring.source)
         self._devices: list[Any] = []
         # Per output, value -> the device call: looked up once here, not at every tick.
         self._calls: dict[str, dict[str, Callable[[], object]]] = {}
@@ -127,8 +130,18 @@ class GpioOutputs:
             calls[outputs[name]]()
 
     def close(self) -> None:
-        """Release the pins (a Motor's pins go low)."""
+        """Drive every output low (a Motor stopped, a digital output off), then release the pins.
+
+        Low first, whether or not anything was written: releasing a pin only makes it an input,
+        which leaves a motor driver's input at whatever level it last had (or floating).
+        """
         for device in self._devices:
-            device.close()
+            try:
+                if hasattr(device, "stop"):
+                    device.stop()
+                else:
+                    device.off()
+            finally:
+                device.close()
         self._devices.clear()
         self._calls.clear()

@@ -116,7 +116,13 @@ class TraceWriter:
         except OSError as exc:
             raise ScriptError([Diagnostic("E701", f"cannot write the trace: {exc.strerror}",
                                           Location(os.fspath(path)))]) from exc
-        return cls(out, machine, providers)
+        try:
+            return cls(out, machine, providers)
+        except OSError as exc:  # the header did not fit (a full disk, /dev/full)
+            with contextlib.suppress(OSError):
+                out.close()
+            raise ScriptError([Diagnostic("E701", f"cannot write the trace: {exc.strerror}",
+                                          Location(os.fspath(path)))]) from exc
 
     def _write(self, record: dict[str, Any]) -> None:
         self._out.write(record_line(record) + "\n")
@@ -135,6 +141,19 @@ class TraceWriter:
         with contextlib.suppress(OSError, ValueError):
             os.fsync(self._out.fileno())
         self._out.close()
+
+    def close_quietly(self, **end: Any) -> bool:
+        """:meth:`close`, but a failing write (a full disk) is swallowed; ``False`` if it was.
+
+        For the end of a run that is already ending because the trace (or stdout) failed.
+        """
+        try:
+            self.close(**end)
+        except OSError:
+            with contextlib.suppress(OSError):
+                self._out.close()
+            return False
+        return True
 
 
 @dataclass(frozen=True, slots=True)

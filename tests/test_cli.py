@@ -145,9 +145,10 @@ def test_run_reports_a_bad_input_script_with_line_and_column(tmp_path: Path) -> 
     )
 
 
-def test_a_provider_failure_exits_3_with_the_tick(tmp_path: Path) -> None:
+def test_an_undeclared_rng_value_is_refused_before_tick_0(tmp_path: Path) -> None:
+    """Issue #9: it used to fail only at tick 50 (the first draw) with exit 3."""
     machine = write(tmp_path, "m.yaml", Path(ROBOT).read_text(encoding="utf-8"))
-    status, _, err = cli(
+    status, out, err = cli(
         "run",
         machine,
         "--rng",
@@ -155,8 +156,16 @@ def test_a_provider_failure_exits_3_with_the_tick(tmp_path: Path) -> None:
         "--inputs",
         write(tmp_path, "in.csv", "t,Obstacle_detector\n0,1\n4,0\n"),
     )
-    assert status == 3
-    assert err.startswith("fsm-engine: error: tick 50: random provider: drew 7")
+    assert (status, out) == (2, "")
+    assert err.startswith("--rng: E531 --rng fixed:7: 7 is not a value of random source "
+                          "'Rnd_num_generator' (values: 0, 1)")
+
+
+@pytest.mark.parametrize("spec", ["sequence:1,7", "sequence:7"])
+def test_a_sequence_value_no_random_source_has_is_refused(spec: str) -> None:
+    status, out, err = cli("run", ROBOT, "--rng", spec, "--ticks", "1")
+    assert (status, out) == (2, "")
+    assert "E531" in err and "7 is not a value of any random source" in err
 
 
 def test_no_command_prints_usage_and_exits_2() -> None:

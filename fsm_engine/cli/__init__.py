@@ -1,29 +1,44 @@
 """The ``fsm-engine`` command: the only part of fsm-engine that prints or exits.
 
-Each subcommand lives in its own module with ``register(subparsers)``; :func:`main` parses the
-arguments, runs the command and turns every error into a message and an exit status:
+Each subcommand lives in its own module with ``register(subparsers)`` and ``handle(args,
+console)``. Registering is cheap: a command module imports its implementation (the loader,
+jsonschema, the exporters, the simulation …) inside ``handle``, so ``fsm-engine --help`` and a
+command only pay for what they use. Command modules never import each other; what several
+share lives in the private ``_console``, ``_options``, ``_load`` and ``_files`` modules.
 
-- 0 success; 1 the command found what it checks for (e.g. ``check`` found an error);
-- 2 invalid input: a machine file, an input script, an option;
-- 3 the run failed (a provider raised or returned a value outside its domain);
-- 130 interrupted.
+:func:`main` parses the arguments, runs the command and turns every error into a message and
+an exit status (:data:`EXIT_CODES`).
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import os
 import sys
+import textwrap
 from collections.abc import Sequence
 from typing import Any, TextIO
 
 from .. import __version__
 from ..errors import FsmError, MachineError, RunError, ScriptError
-from . import check, diagram, docs, replay, run, simulate, table, validate
-from ._console import EXIT_INVALID, EXIT_RUN_FAILED, Console
+from . import check, completion, diagram, docs, replay, run, simulate, table, validate
+from ._console import EXIT_INVALID, EXIT_OK, EXIT_RUN_FAILED, Console
 
-__all__ = ["main"]
+__all__ = ["EXIT_CODES", "build_parser", "main"]
 
-COMMANDS = (validate, run, diagram, table, docs, check, simulate, replay)
+COMMANDS = (validate, run, diagram, table, docs, check, simulate, replay, completion)
+
+EXIT_CODES = (
+    (0, "success"),
+    (1, "the command found what it checks for (check: an error finding; docs --check: a "
+        "stale page; replay: a divergence)"),
+    (2, "invalid input: a machine or other user file, an option; also no command given"),
+    (3, "the run failed: a provider fault, or the trace or stdout could not be written"),
+    (130, "interrupted by Ctrl-C (SIGINT); 128+N for the other signals that end a run "
+          "(143 SIGTERM, 129 SIGHUP, 141 SIGPIPE)"),
+)
+"""Every exit status of ``fsm-engine`` with its meaning (shown in ``--help``)."""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -47,20 +62,46 @@ class _ParserExitError(Exception):
         self.status = status
 
 
+def _epilog() -> str:
+    lines = ["exit status:"] + [textwrap.fill(meaning, 79, initial_indent=f"  {code:<5}",
+                                              subsequent_indent=" " * 7)
+                                for code, meaning in EXIT_CODES]
+    return "\n".join(lines) + "\n\nfsm-engine COMMAND --help shows a command's options."
+
+
+def _add_quiet(parser: argparse.ArgumentParser, default: Any) -> None:
+    parser.add_argument("-q", "--quiet", action="store_true", default=default,
+                        help="print only problems and the output asked for, not the messages "
+                        "saying that all went well")
+
+
 def build_parser(console: Console) -> argparse.ArgumentParser:
     """The argument parser with every subcommand registered."""
     _Parser.console = console
     parser = _Parser(
         prog="fsm-engine",
         description="Run, check and draw robot state machines written as YAML tables.",
+        epilog=_epilog(), formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--version", action="version", version=f"fsm-engine {__version__}")
-    subparsers = parser.add_subparsers(
-        dest="command", metavar="COMMAND", required=True, parser_class=_Parser
-    )
+    _add_quiet(parser, False)
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for command in COMMANDS:
         command.register(subparsers)
+    for sub in subparsers.choices.values():
+        # Also after the command (fsm-engine validate -q x.yaml); SUPPRESS keeps a -q given
+        # before the command from being reset by the subcommand's default.
+        _add_quiet(sub, argparse.SUPPRESS)
     return parser
+
+
+def _silence_stdout(stdout: TextIO) -> None:
+    # stdout is gone (a closed pipe, a full disk): point its descriptor at /dev/null so that
+    # Python's own flush at exit does not print a second error (and exit 120).
+    if stdout is sys.stdout:
+        with contextlib.suppress(OSError, ValueError):
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, stdout.fileno())
 
 
 def main(
@@ -73,7 +114,12 @@ def main(
     parser = build_parser(console)
     try:
         args = parser.parse_args(argv)
+        if args.command is None:  # bare `fsm-engine`: the help, as for a usage error
+            parser.print_help(console.err)
+            return EXIT_INVALID
+        console.quiet = args.quiet
         status: int = args.handler(args, console)
+        console.out.flush()
     except _ParserExitError as exc:
         return exc.status
     except (MachineError, ScriptError) as exc:
@@ -90,5 +136,12 @@ def main(
         return 130
     except BrokenPipeError:
         # The reader went away (e.g. `| head`); nothing left to tell anyone.
-        return 0
+        _silence_stdout(console.out)
+        return EXIT_OK
+    except OSError as exc:
+        # Every file a command reads or writes reports its own errors; what is left is the
+        # standard output itself failing (`> /dev/full`).
+        _silence_stdout(console.out)
+        console.error(f"E504 cannot write to stdout: {exc.strerror or exc}")
+        return EXIT_INVALID
     return status

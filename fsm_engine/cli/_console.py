@@ -16,10 +16,17 @@ EXIT_RUN_FAILED = 3
 
 @dataclass
 class Console:
-    """The two streams a command writes to."""
+    """The two streams a command writes to; ``quiet`` drops the messages that only say all
+    went well (``ok``, ``wrote``, summaries), never data asked for or problems."""
 
     out: TextIO
     err: TextIO
+    quiet: bool = False
+
+    def info(self, message: str) -> None:
+        """``message`` on stdout, unless ``--quiet``."""
+        if not self.quiet:
+            self.out.write(message + "\n")
 
     def error(self, message: str) -> None:
         """``fsm-engine: error: message`` on stderr."""

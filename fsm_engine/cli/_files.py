@@ -1,27 +1,20 @@
-"""Writing command output to a file or stdout, with a clear error instead of a traceback."""
+"""Command output to a file (through :mod:`fsm_engine.output`) or to stdout."""
 
 from __future__ import annotations
 
-from pathlib import Path
+from collections.abc import Iterable
 
-from ..errors import Diagnostic, Location, ScriptError
 from ._console import Console
 
 
-def write_output(data: bytes, output: str | None, console: Console) -> None:
-    """Write ``data`` to the file ``output``, or as UTF-8 text to stdout when it is ``None``."""
+def write_output(data: bytes, output: str | None, console: Console,
+                 inputs: Iterable[str | None] = ()) -> None:
+    """Write ``data`` to the file ``output`` (never over one of ``inputs``), or as UTF-8 text
+    to stdout when ``output`` is ``None``."""
     if output is None:
         console.out.write(data.decode("utf-8"))
         return
-    write_file(Path(output), data)
+    from ..output import refuse_input, write_output_file
 
-
-def write_file(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path``; a :class:`ScriptError` naming the file when that fails."""
-    try:
-        path.write_bytes(data)
-    except OSError as exc:
-        raise ScriptError([Diagnostic("E504", f"cannot write {path}: {exc.strerror or exc}",
-                                      Location(str(path)),
-                                      hint="check that the directory exists and is writable")]
-                          ) from exc
+    refuse_input(output, inputs)
+    write_output_file(output, data)

@@ -1,8 +1,10 @@
-"""The real-time half of ``fsm-engine run``: ``--realtime``, ``--wiring``, ``--trace``.
+"""The real-time half of ``fsm-engine run``: ``--realtime``, with ``--wiring`` and ``--trace``.
 
 Without ``--wiring`` the run is paced by the wall clock and its outputs are printed (the printed
-stream stands in for the actuators); with it, inputs and outputs are gpiozero pins. Either way
-SIGINT/SIGTERM end the run with the safe outputs applied and printed last.
+stream stands in for the actuators); with it, inputs and outputs are gpiozero pins. Whatever
+ends the run — its length, a fault, SIGINT, SIGTERM, SIGHUP, SIGPIPE, stdout or the trace
+failing — the safe outputs are applied and printed last and the trace's end record says why.
+Imported only when ``run --realtime`` runs; never imports another command module.
 """
 
 from __future__ import annotations
@@ -18,57 +20,15 @@ from ..errors import Diagnostic, Location, ScriptError
 from ..interpreter import Snapshot
 from ..model import Machine
 from ..providers.base import InputProvider, OutputProvider, RandomProvider
-from ..realtime import Policy, RealtimeRunner, RunReport, TickRecord, handle_signals
+from ..realtime import RealtimeRunner, RunReport, TickRecord, handle_signals
 from ..trace import TraceWriter
 from ._console import EXIT_OK, EXIT_RUN_FAILED, Console
+from ._options import parse_seconds
 from ._tickwriters import TickWriter
 
-__all__ = ["add_options", "check_options", "run_realtime", "trace_plain_run"]
+__all__ = ["run_realtime"]
 
-
-def add_options(parser: argparse.ArgumentParser) -> None:
-    """Add ``--realtime``, ``--wiring``, ``--trace`` and the fail-safe options to ``run``."""
-    group = parser.add_argument_group("real time and traces")
-    group.add_argument("--realtime", action="store_true",
-                       help="tick by the wall clock at the machine's period; Ctrl-C or SIGTERM "
-                       "stops with the safe outputs")
-    group.add_argument("--wiring", metavar="YAML",
-                       help="with --realtime: read inputs from and drive outputs on the GPIO pins "
-                       "of this wiring file (needs fsm-engine[gpio])")
-    group.add_argument("--trace", metavar="FILE",
-                       help="also write a JSONL trace (header, one line per tick) to FILE")
-    group.add_argument("--policy", choices=[p.value for p in Policy], default="stop",
-                       help="after a fault: stop (default), or hold-safe until inputs are sane "
-                       "for --resume-after ticks")
-    group.add_argument("--resume-after", type=int, default=10, metavar="N",
-                       help="hold-safe: sane ticks in a row before resuming (default 10)")
-    group.add_argument("--input-deadline", metavar="SECONDS",
-                       help="a read slower than this is a fault (default: half a tick)")
-    group.add_argument("--overrun-limit", metavar="SECONDS",
-                       help="outputs ready later than this after the tick's deadline are a fault "
-                       "(default: one tick)")
-
-
-def _providers(args: argparse.Namespace, inputs_label: str) -> dict[str, Any]:
-    return {"inputs": inputs_label, "rng": args.rng,
-            "clock": "monotonic" if args.realtime else "virtual",
-            "policy": args.policy if args.realtime else None}
-
-
-def trace_plain_run(args: argparse.Namespace, machine: Machine, snapshots: Iterator[Snapshot],
-                    writer: TickWriter, inputs_label: str) -> None:
-    """Write ``snapshots`` to ``writer`` and, with ``--trace``, to the trace file."""
-    trace = TraceWriter.open(args.trace, machine, _providers(args, inputs_label)) \
-        if args.trace else None
-    try:
-        for snapshot in snapshots:
-            writer.write(snapshot)
-            if trace is not None:
-                trace.tick(snapshot)
-    finally:
-        writer.close()
-        if trace is not None:
-            trace.close(reason="done")
+DEFAULT_RESUME_AFTER = 10
 
 
 def _safe_outputs(machine: Machine, wired: bool, console: Console) -> Mapping[str, str]:
@@ -86,36 +46,69 @@ def _safe_outputs(machine: Machine, wired: bool, console: Console) -> Mapping[st
 
 
 def _seconds_ms(text: str | None, option: str) -> float | None:
-    from .run import parse_seconds
-
     return None if text is None else float(parse_seconds(text, option))
 
 
 class _Sink:
-    """Prints each tick (with the outputs actually applied) and writes the trace."""
+    """Prints each tick (with the outputs actually applied) and writes the trace.
+
+    A failing stdout (``| head`` closed it: SIGPIPE; a full disk) or trace never escapes into
+    the runner: it stops the run, which then drives the safe outputs and reports.
+    """
 
     def __init__(self, writer: TickWriter, trace: TraceWriter | None) -> None:
-        self.writer = writer
+        self.writer: TickWriter | None = writer
         self.trace = trace
         self.last: Snapshot | None = None
+        self.runner: RealtimeRunner | None = None
+        self.failure: str | None = None
+
+    def _stop(self, reason: str, failure: str | None = None) -> None:
+        if failure is not None and self.failure is None:
+            self.failure = failure
+        if self.runner is not None:
+            self.runner.stop(reason)
+
+    def _print(self, snapshot: Snapshot) -> None:
+        if self.writer is None:
+            return
+        try:
+            self.writer.write(snapshot)
+        except BrokenPipeError:
+            self.writer = None  # the reader went away; nothing more to print
+            self._stop("SIGPIPE")
+        except OSError as exc:
+            self.writer = None
+            self._stop("output-error", f"cannot write the ticks to stdout: "
+                       f"{exc.strerror or exc}")
 
     def __call__(self, record: TickRecord) -> None:
         shown = dataclasses.replace(record.snapshot, outputs=record.applied)
         self.last = shown
-        self.writer.write(shown)
+        self._print(shown)
         if self.trace is not None:
-            self.trace.tick(record.snapshot, [f.record() for f in record.faults],
-                            wall_tick=record.tick, late_ms=round(record.late_ms, 3),
-                            applied=dict(record.applied), stepped=record.stepped,
-                            holding=record.holding)
+            try:
+                self.trace.tick(record.snapshot, [f.record() for f in record.faults],
+                                wall_tick=record.tick, late_ms=round(record.late_ms, 3),
+                                applied=dict(record.applied), stepped=record.stepped,
+                                holding=record.holding)
+            except OSError as exc:
+                self.trace.close_quietly()
+                self.trace = None
+                self._stop("trace-error", f"cannot write the trace: {exc.strerror or exc}")
 
     def finish(self, report: RunReport) -> None:
         if self.last is not None:
-            self.writer.write(dataclasses.replace(self.last, outputs=report.final_outputs))
-        self.writer.close()
+            self._print(dataclasses.replace(self.last, outputs=report.final_outputs))
+        if self.writer is not None:
+            try:
+                self.writer.close()
+            except OSError:
+                self.writer = None
         if self.trace is not None:
-            self.trace.close(reason=report.reason, final_outputs=dict(report.final_outputs),
-                             report=_report_record(report))
+            self.trace.close_quietly(reason=report.reason,
+                                     final_outputs=dict(report.final_outputs),
+                                     report=_report_record(report))
 
 
 def _report_record(report: RunReport) -> dict[str, Any]:
@@ -139,46 +132,49 @@ def _gpio(args: argparse.Namespace, machine: Machine) -> Iterator[
         yield inputs, outputs
 
 
+def _check_options(args: argparse.Namespace) -> int:
+    resume_after = DEFAULT_RESUME_AFTER if args.resume_after is None else args.resume_after
+    if resume_after < 1:
+        raise ScriptError([Diagnostic("E503", "--resume-after must be at least 1",
+                                      Location("--resume-after"))])
+    if args.resume_after is not None and args.policy != "hold-safe":
+        raise ScriptError([Diagnostic("E503", "--resume-after needs --policy hold-safe",
+                                      Location("--resume-after"),
+                                      hint="fsm-engine run --realtime --policy hold-safe "
+                                      "--resume-after N ...")])
+    return resume_after
+
+
 def run_realtime(args: argparse.Namespace, console: Console, machine: Machine,
                  inputs: InputProvider | None, rng: RandomProvider, writer: TickWriter,
-                 until: tuple[int | None, int | None], inputs_label: str) -> int:
+                 until: tuple[int | None, int | None], providers: dict[str, Any]) -> int:
     """Run ``machine`` in real time; report lateness and faults on stderr; return the status."""
+    resume_after = _check_options(args)
     safe = _safe_outputs(machine, args.wiring is not None, console)
     with ExitStack() as stack:
         actuators: list[OutputProvider] = []
         if args.wiring is not None:
             inputs, gpio_outputs = stack.enter_context(_gpio(args, machine))
             actuators.append(gpio_outputs)
-            inputs_label = f"gpio:{args.wiring}"
-        trace = TraceWriter.open(args.trace, machine, _providers(args, inputs_label)) \
-            if args.trace else None
+            providers = {**providers, "inputs": f"gpio:{args.wiring}"}
+        trace = TraceWriter.open(args.trace, machine, providers) if args.trace else None
         sink = _Sink(writer, trace)
         runner = RealtimeRunner(
             machine, inputs=inputs, rng=rng, outputs=actuators, safe_outputs=safe,
-            policy=args.policy, resume_after=args.resume_after,
+            policy=args.policy or "stop", resume_after=resume_after,
             input_deadline_ms=_seconds_ms(args.input_deadline, "--input-deadline"),
             overrun_limit_ms=_seconds_ms(args.overrun_limit, "--overrun-limit"), on_tick=sink)
+        sink.runner = runner
         with handle_signals(runner):
             report = runner.run(until[0], until_ms=until[1])
         sink.finish(report)
     for line in report.lines():
         console.err.write(line + "\n")
+    if sink.failure is not None:
+        console.error(sink.failure)
+        return EXIT_RUN_FAILED
     if report.reason == "fault":
         return EXIT_RUN_FAILED
-    if report.reason in ("SIGINT", "SIGTERM"):
+    if report.reason.startswith("SIG"):
         return 128 + int(signal.Signals[report.reason])
     return EXIT_OK
-
-
-def check_options(args: argparse.Namespace) -> None:
-    """Refuse real-time options without ``--realtime``."""
-    if args.realtime:
-        if args.resume_after < 1:
-            raise ScriptError([Diagnostic("E503", "--resume-after must be at least 1",
-                                          Location("--resume-after"))])
-        return
-    for option in ("wiring", "input_deadline", "overrun_limit"):
-        if getattr(args, option) is not None:
-            name = "--" + option.replace("_", "-")
-            raise ScriptError([Diagnostic("E503", f"{name} needs --realtime", Location(name),
-                                          hint=f"fsm-engine run --realtime {name} ...")])

@@ -5,13 +5,15 @@ from __future__ import annotations
 import argparse
 import json
 import re
-from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from ..analysis import Finding, Report, analyse
-from ..errors import Diagnostic, Location, ScriptError
 from ._console import EXIT_FOUND, EXIT_INVALID, EXIT_OK, Console
-from .validate import load_reporting
+from ._load import invalid_file_json, load_reporting
+
+if TYPE_CHECKING:
+    from pathlib import Path
+
+    from ..analysis import Finding, Report
 
 
 def register(subparsers: Any) -> None:
@@ -35,12 +37,18 @@ def register(subparsers: Any) -> None:
 
 def handle(args: argparse.Namespace, console: Console) -> int:
     """Check every file given; report all of them, not only the first bad one."""
+    from pathlib import Path
+
+    from ..analysis import analyse
+
     status = EXIT_OK
-    documents = []
+    documents: list[dict[str, Any]] = []
     for path in args.files:
-        machine = load_reporting(path, console)
+        problems: list[Any] = []
+        machine = load_reporting(path, console, problems)
         if machine is None:
             status = EXIT_INVALID
+            documents.append(invalid_file_json(path, problems))
             continue
         report = analyse(machine, args.rng)
         paths = _write_witnesses(report, Path(args.witness_dir)) if args.witness_dir else {}
@@ -63,6 +71,9 @@ def handle(args: argparse.Namespace, console: Console) -> int:
 
 def _write_witnesses(report: Report, directory: Path) -> dict[int, str]:
     """Write each finding's witness CSV; return the file written per finding position."""
+    from ..errors import Diagnostic, Location, ScriptError
+    from ..output import refuse_input, write_output_file
+
     try:
         directory.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -74,11 +85,8 @@ def _write_witnesses(report: Report, directory: Path) -> dict[int, str]:
         if finding.witness is None:
             continue
         path = directory / f"{stem}-{position + 1:02d}-{finding.code}.csv"
-        try:
-            path.write_text(finding.witness.csv_text(), encoding="utf-8")
-        except OSError as exc:
-            raise ScriptError([Diagnostic("E520", f"cannot write witness: {exc.strerror}",
-                                          Location(str(path)))]) from exc
+        refuse_input(path, [report.machine.source], "witness")
+        write_output_file(path, finding.witness.csv_text().encode("utf-8"))
         written[position] = str(path)
     return written
 

@@ -3,12 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import json
 from typing import Any
 
-from ..errors import Diagnostic, Location, ScriptError
-from ..loader import load_machine
-from ..replay import replay
-from ..trace import read_trace
 from ._console import EXIT_FOUND, EXIT_OK, Console
 
 
@@ -25,11 +22,19 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--strict", action="store_true",
                         help="a machine file whose SHA-256 differs from the recorded one is an "
                         "error (exit 2), not a warning")
+    parser.add_argument("--format", choices=("text", "json"), default="text",
+                        help="text (default), or json: one object with the trace, the machine "
+                        "file, the ticks compared and the first divergence (or null)")
     parser.set_defaults(handler=handle)
 
 
 def handle(args: argparse.Namespace, console: Console) -> int:
     """Replay the trace and report the first divergence, or that the runs are identical."""
+    from ..errors import Diagnostic, Location, ScriptError
+    from ..loader import load_machine
+    from ..replay import replay
+    from ..trace import read_trace
+
     trace = read_trace(args.trace)
     console.diagnostics(trace.warnings)
     path = args.file if args.file is not None else trace.header.get("machine_file")
@@ -45,8 +50,18 @@ def handle(args: argparse.Namespace, console: Console) -> int:
             raise ScriptError([Diagnostic("E705", message, Location(path),
                                           hint="drop --strict to compare anyway")])
         console.err.write(f"fsm-engine: warning: {message}\n")
+    if args.format == "json":
+        divergence = result.divergence
+        console.out.write(json.dumps({
+            "trace": args.trace, "machine_file": path, "identical": divergence is None,
+            "ticks": result.ticks, "same_file": result.same_file,
+            "divergence": None if divergence is None else {
+                "tick": divergence.tick, "line": divergence.line, "what": divergence.what,
+                "expected": divergence.expected, "got": divergence.got},
+        }, indent=2, ensure_ascii=False, default=str) + "\n")
+        return EXIT_OK if divergence is None else EXIT_FOUND
     if result.divergence is not None:
         console.out.write(f"{args.trace}: diverges from {path} at {result.divergence}\n")
         return EXIT_FOUND
-    console.out.write(f"{args.trace}: identical to {path} ({result.ticks} ticks)\n")
+    console.info(f"{args.trace}: identical to {path} ({result.ticks} ticks)")
     return EXIT_OK

@@ -1,25 +1,31 @@
-"""``fsm-engine run``: run a machine on scripted inputs and print its ticks."""
+"""``fsm-engine run``: run a machine on scripted inputs and print its ticks.
+
+The plain (virtual-clock) run loop is here; ``--realtime`` hands over to :mod:`._realtime`.
+Heavy modules are imported in :func:`handle`, so registering the command costs nothing.
+"""
 
 from __future__ import annotations
 
 import argparse
-from typing import Any
+import signal
+from collections.abc import Iterator
+from typing import TYPE_CHECKING, Any
 
-from ..errors import Diagnostic, Location, ScriptError
-from ..interpreter import Interpreter
-from ..loader import load_machine
-from ..model import Machine
-from ..providers import ScriptedInputs, random_from_spec
-from ..providers.base import InputProvider
-from ..providers.inputs import seconds_to_ms
-from ..schema import shipped_file
-from ._console import EXIT_OK, Console
-from ._realtime import add_options, check_options, run_realtime, trace_plain_run
-from ._tickwriters import make_writer
+from ._console import EXIT_OK, EXIT_RUN_FAILED, Console
+from ._options import RNG_FORMS, default_machine_file, non_negative_int, parse_seconds
+from ._signals import SignalStop, stop_on_signals
 
-DEFAULT_MACHINE = "machines/obstacle_avoider.yaml"
+if TYPE_CHECKING:
+    from ..interpreter import Snapshot
+    from ..model import Machine
+    from ..providers.base import InputProvider
+    from ..trace import TraceWriter
+    from ._tickwriters import TickWriter
+
 DEFAULT_SCENARIO = "machines/scenarios/obstacle_avoider.csv"
 DEFAULT_UNTIL_MS = 10_000
+REALTIME_ONLY = ("wiring", "input_deadline", "overrun_limit", "policy", "resume_after")
+"""Options that mean something only with ``--realtime``: refused without it."""
 
 
 def register(subparsers: Any) -> None:
@@ -46,12 +52,12 @@ def register(subparsers: Any) -> None:
         "--rng",
         default="disabled",
         metavar="SPEC",
-        help="random values: disabled (declared values, the default), fixed:V, "
-        "sequence:a,b,... (cycled) or seed:N",
+        help=f"the RNG of the random sources: {RNG_FORMS} (disabled, the default: each "
+        "takes its declared disabled value; sequence is cycled)",
     )
     length = parser.add_mutually_exclusive_group()
     length.add_argument(
-        "--ticks", type=_non_negative_int, metavar="N", help="run N ticks after tick 0 (ticks 0..N)"
+        "--ticks", type=non_negative_int, metavar="N", help="run N ticks after tick 0 (ticks 0..N)"
     )
     length.add_argument(
         "--until", metavar="SECONDS", help="run the ticks at times <= SECONDS (default: 10)"
@@ -61,64 +67,138 @@ def register(subparsers: Any) -> None:
         choices=("table", "jsonl", "csv"),
         help="output: table (default on a terminal), jsonl (default otherwise), csv",
     )
-    add_options(parser)
+    group = parser.add_argument_group("real time and traces")
+    group.add_argument("--realtime", action="store_true",
+                       help="tick by the wall clock at the machine's period; Ctrl-C, SIGTERM, "
+                       "SIGHUP or SIGPIPE stops with the safe outputs")
+    group.add_argument("--wiring", metavar="YAML",
+                       help="with --realtime: read inputs from and drive outputs on the GPIO pins "
+                       "of this wiring file (needs fsm-engine[gpio])")
+    group.add_argument("--trace", metavar="FILE",
+                       help="also write a JSONL trace (header, one line per tick) to FILE")
+    group.add_argument("--policy", choices=("stop", "hold-safe"),
+                       help="with --realtime, after a fault: stop (default), or hold-safe until "
+                       "inputs are sane for --resume-after ticks")
+    group.add_argument("--resume-after", type=int, metavar="N",
+                       help="with --policy hold-safe: sane ticks in a row before resuming "
+                       "(default 10)")
+    group.add_argument("--input-deadline", metavar="SECONDS",
+                       help="with --realtime: a read slower than this is a fault (default: half "
+                       "a tick)")
+    group.add_argument("--overrun-limit", metavar="SECONDS",
+                       help="with --realtime: outputs ready later than this after the tick's "
+                       "deadline are a fault (default: one tick)")
     parser.set_defaults(handler=handle)
 
 
-def _non_negative_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be 0 or more: {value}")
-    return value
+def _refuse_realtime_options(args: argparse.Namespace) -> None:
+    from ..errors import Diagnostic, Location, ScriptError
 
-
-def parse_seconds(text: str, option: str) -> int:
-    """Seconds (``2.5``) as whole milliseconds; a :class:`ScriptError` for anything else."""
-    millis = seconds_to_ms(text)
-    if millis is not None:
-        return millis
-    raise ScriptError(
-        [
-            Diagnostic(
-                "E502",
-                f"{option} {text!r} is not a number of seconds >= 0 in whole milliseconds",
-                Location(option),
-                hint="e.g. 12.5",
-            )
-        ]
-    )
+    if args.realtime:
+        return
+    for option in REALTIME_ONLY:
+        if getattr(args, option) is not None:
+            name = "--" + option.replace("_", "-")
+            raise ScriptError([Diagnostic("E503", f"{name} needs --realtime", Location(name),
+                                          hint=f"fsm-engine run --realtime {name} ...")])
 
 
 def _machine_and_inputs(
     args: argparse.Namespace,
 ) -> tuple[Machine, InputProvider | None, str]:
-    if args.file is None:
-        machine = load_machine(str(shipped_file(DEFAULT_MACHINE)))
-        scenario = args.inputs if args.inputs is not None else str(shipped_file(DEFAULT_SCENARIO))
-    else:
-        machine = load_machine(args.file)
-        scenario = args.inputs
+    from ..loader import load_machine
+    from ..providers import ScriptedInputs
+    from ..schema import shipped_file
+
+    machine = load_machine(default_machine_file(args.file))
+    scenario = args.inputs
+    if args.file is None and scenario is None:
+        scenario = str(shipped_file(DEFAULT_SCENARIO))
     inputs = ScriptedInputs.from_csv(scenario, machine) if scenario is not None else None
     return machine, inputs, "defaults" if scenario is None else f"script:{scenario}"
 
 
+def trace_providers(args: argparse.Namespace, inputs_label: str) -> dict[str, Any]:
+    """The ``providers`` object of the trace header: inputs, rng, clock, policy."""
+    return {"inputs": inputs_label, "rng": args.rng,
+            "clock": "monotonic" if args.realtime else "virtual",
+            "policy": (args.policy or "stop") if args.realtime else None}
+
+
+def input_files(args: argparse.Namespace, machine: Machine) -> list[str | None]:
+    """The files ``run`` reads: an output must not be written over any of them."""
+    return [machine.source, args.inputs, args.wiring]
+
+
 def handle(args: argparse.Namespace, console: Console) -> int:
     """Run the machine and stream its ticks to stdout (and to ``--trace``)."""
-    check_options(args)
+    from ..interpreter import Interpreter
+    from ._options import rng_for
+    from ._tickwriters import make_writer
+
+    _refuse_realtime_options(args)
     machine, inputs, inputs_label = _machine_and_inputs(args)
-    rng = random_from_spec(args.rng)
+    rng = rng_for(args.rng, machine)
     until = parse_seconds(args.until, "--until") if args.until is not None else None
     if until is None and args.ticks is None and not (args.realtime and args.wiring):
         until = DEFAULT_UNTIL_MS  # on the robot (--wiring) the run goes on until stopped
+    if args.trace is not None:
+        from ..output import refuse_input
+
+        refuse_input(args.trace, input_files(args, machine), "trace")
     kind = args.format or ("table" if console.out.isatty() else "jsonl")
     writer = make_writer(kind, console.out, machine)
+    providers = trace_providers(args, inputs_label)
     if args.realtime:
+        from ._realtime import run_realtime
+
         return run_realtime(args, console, machine, inputs, rng, writer, (args.ticks, until),
-                            inputs_label)
-    interpreter = Interpreter(machine, inputs=inputs, rng=rng)
-    snapshots = interpreter.run(args.ticks, until_ms=until)
-    trace_plain_run(args, machine, snapshots, writer, inputs_label)
+                            providers)
+    with stop_on_signals():
+        interpreter = Interpreter(machine, inputs=inputs, rng=rng)
+        return _plain_run(args, console, machine, interpreter.run(args.ticks, until_ms=until),
+                          writer, providers)
+
+
+def _plain_run(args: argparse.Namespace, console: Console, machine: Machine,
+               snapshots: Iterator[Snapshot], writer: TickWriter,
+               providers: dict[str, Any]) -> int:
+    """Write ``snapshots`` to ``writer`` and to ``--trace``; the trace's end record says why the
+    run ended: ``done``, the signal that stopped it, or the output that could not be written."""
+    from ..trace import TraceWriter
+
+    trace: TraceWriter | None = (TraceWriter.open(args.trace, machine, providers)
+                                 if args.trace else None)
+    reason = "done"
+    failure: str | None = None
+    try:
+        for snapshot in snapshots:
+            try:
+                writer.write(snapshot)
+            except OSError as exc:
+                failure = f"cannot write the ticks to stdout: {exc.strerror or exc}"
+                reason = "output-error"
+                break
+            if trace is not None:
+                try:
+                    trace.tick(snapshot)
+                except OSError as exc:
+                    failure = f"cannot write the trace {args.trace}: {exc.strerror or exc}"
+                    reason, trace = "trace-error", None
+                    break
+        if failure is None:
+            writer.close()
+    except KeyboardInterrupt:
+        reason = "SIGINT"
+    except SignalStop as stop:
+        reason = stop.name
+    finally:
+        if trace is not None:
+            trace.close_quietly(reason=reason)
+    if failure is not None:
+        console.error(failure)
+        return EXIT_RUN_FAILED
+    if reason != "done":
+        console.error(f"interrupted by {reason}")
+        return 128 + int(signal.Signals[reason])
     return EXIT_OK

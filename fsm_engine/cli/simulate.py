@@ -3,35 +3,23 @@
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import time
-from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from ..errors import Diagnostic, Location, ScriptError
-from ..interpreter import Snapshot
-from ..loader import load_machine
-from ..providers import SeededRandom, random_from_spec
-from ..providers.base import RandomProvider
-from ..schema import shipped_file
-from ..sim import (
-    DEFAULT_ARENA,
-    format_summary,
-    load_arena,
-    load_robot,
-    robot_for,
-    shipped_arenas,
-    simulate,
-    summarize,
-)
-from ..sim.png import write_png
-from ..sim.scene import build_scene
-from ..sim.svg import render_svg
-from ..trace import TraceWriter
-from ._console import EXIT_OK, Console
-from ._files import write_file
-from .run import parse_seconds
+from ._console import EXIT_OK, EXIT_RUN_FAILED, Console
+from ._options import RNG_FORMS, default_machine_file, parse_seconds
 
-DEFAULT_MACHINE = "machines/obstacle_avoider.yaml"
+if TYPE_CHECKING:
+    from ..interpreter import Snapshot
+    from ..model import Machine
+    from ..providers.base import RandomProvider
+    from ..sim import Run, Summary
+
+DEFAULT_ARENA = "clutter"  # sim.DEFAULT_ARENA; a test keeps the two equal
+_ARENAS = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "sim",
+                       "arenas")
 DEFAULT_OUTPUT = "simulation.svg"
 DEFAULT_SECONDS = "120"
 _PROGRESS_AFTER_S = 1.0  # wall seconds before a progress bar is worth showing
@@ -43,11 +31,12 @@ def register(subparsers: Any) -> None:
         "simulate", help="drive the machine's robot in a 2D arena and draw its path",
         description="Run the machine on a simulated two-wheeled robot in an arena, write a "
         "picture of its path coloured by state, and print a summary. Without FILE, runs the "
-        "shipped obstacle-avoider.")
+        "shipped obstacle-avoider. On a terminal, a run that takes more than a second shows "
+        "a progress line on stderr.")
     parser.add_argument("file", nargs="?", metavar="FILE",
                         help="machine YAML file (default: the shipped obstacle_avoider)")
     parser.add_argument("--arena", default=DEFAULT_ARENA, metavar="NAME|PATH",
-                        help=f"a shipped arena ({', '.join(shipped_arenas())}) or an arena "
+                        help=f"a shipped arena ({', '.join(shipped_arena_names())}) or an arena "
                         f"file (default: {DEFAULT_ARENA})")
     parser.add_argument("--robot", metavar="FILE",
                         help="robot file binding the machine's outputs to wheels and inputs to "
@@ -55,14 +44,23 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--seconds", default=DEFAULT_SECONDS, metavar="S",
                         help=f"simulated time (default: {DEFAULT_SECONDS})")
     parser.add_argument("--seed", type=int, default=1, metavar="N",
-                        help="seed of the machine's random sources (default: 1)")
+                        help="seed of the machine's random sources (default: 1; the same as "
+                        "--rng seed:N)")
     parser.add_argument("--rng", metavar="SPEC",
-                        help="random values instead of --seed: disabled, fixed:V, "
-                        "sequence:a,b,... or seed:N")
+                        help=f"the RNG of the random sources instead of --seed: {RNG_FORMS}")
     parser.add_argument("-o", "--output", default=DEFAULT_OUTPUT, metavar="OUT",
                         help=f"picture to write, .svg or .png (default: {DEFAULT_OUTPUT})")
     parser.add_argument("--trace", metavar="FILE", help="also write a JSON Lines trace")
+    parser.add_argument("--format", choices=("text", "json"), default="text",
+                        help="the summary on stdout: text (default) or json")
     parser.set_defaults(handler=handle)
+
+
+def shipped_arena_names() -> list[str]:
+    """The shipped arenas, for ``--help`` without importing the simulation (a test keeps this
+    equal to :func:`fsm_engine.sim.shipped_arenas`)."""
+    return sorted(name.removesuffix(".yaml") for name in os.listdir(_ARENAS)
+                  if name.endswith(".yaml"))
 
 
 class _Progress:
@@ -70,7 +68,7 @@ class _Progress:
 
     def __init__(self, console: Console) -> None:
         self.err = console.err
-        self.enabled = console.err.isatty()
+        self.enabled = console.err.isatty() and not console.quiet
         self.started = time.monotonic()
         self.drawn = 0.0
 
@@ -92,35 +90,65 @@ class _Progress:
 
 
 def _output_kind(output: str) -> str:
-    suffix = Path(output).suffix.lower()
+    from ..errors import Diagnostic, Location, ScriptError
+
+    suffix = os.path.splitext(output)[1].lower()
     if suffix in (".svg", ".png"):
         return suffix[1:]
     raise ScriptError([Diagnostic("E609", f"cannot tell the picture format of {output!r}",
                                   Location("--output"), hint="end the name in .svg or .png")])
 
 
-def _rng(args: argparse.Namespace) -> tuple[RandomProvider, str]:
+def _rng(args: argparse.Namespace, machine: Machine) -> tuple[RandomProvider, str, str]:
+    """The RNG, its title label (``seed 1``) and its spec for the trace header (``seed:1``)."""
+    from ..providers import SeededRandom
+    from ._options import rng_for
+
     if args.rng is not None:
-        return random_from_spec(args.rng), f"rng {args.rng}"
-    return SeededRandom(args.seed), f"seed {args.seed}"
+        return rng_for(args.rng, machine), f"rng {args.rng}", args.rng
+    return SeededRandom(args.seed), f"seed {args.seed}", f"seed:{args.seed}"
+
+
+def _inputs(args: argparse.Namespace, machine: Machine) -> list[str | None]:
+    arena = args.arena if os.path.isfile(args.arena) else None
+    return [machine.source, arena, args.robot]
 
 
 def handle(args: argparse.Namespace, console: Console) -> int:
     """Simulate, write the picture (and trace), print the summary."""
+    from ..loader import load_machine
+    from ..output import refuse_input, write_output_file
+    from ..sim import format_summary, load_arena, load_robot, robot_for, simulate, summarize
+    from ..sim.scene import build_scene
+    from ..sim.svg import render_svg
+    from ..trace import TraceWriter
+
     kind = _output_kind(args.output)
     seconds_ms = parse_seconds(args.seconds, "--seconds")
-    machine = load_machine(args.file or str(shipped_file(DEFAULT_MACHINE)))
+    machine = load_machine(default_machine_file(args.file))
     arena = load_arena(args.arena)
     robot = load_robot(args.robot) if args.robot else robot_for(machine)
-    rng, label = _rng(args)
+    rng, label, spec = _rng(args, machine)
+    inputs = _inputs(args, machine)
+    refuse_input(args.output, inputs, "picture")
+    if args.trace is not None:
+        refuse_input(args.trace, inputs, "trace")
     trace = (TraceWriter.open(args.trace, machine, {"inputs": f"simulation in {arena.name}",
-                                                    "random": label, "clock": "virtual"})
+                                                    "rng": spec, "clock": "virtual"})
              if args.trace else None)
     progress = _Progress(console)
 
+    failure: list[str] = []
+
     def on_tick(snapshot: Snapshot | None, tick: int, last: int) -> None:
+        nonlocal trace
         if trace is not None and snapshot is not None:
-            trace.tick(snapshot)
+            try:
+                trace.tick(snapshot)
+            except OSError as exc:  # a full disk: the picture and summary still follow
+                trace.close_quietly()
+                trace = None
+                failure.append(f"cannot write the trace {args.trace}: {exc.strerror or exc}")
         progress.update(tick, last)
 
     try:
@@ -129,13 +157,31 @@ def handle(args: argparse.Namespace, console: Console) -> int:
     finally:
         progress.close()
         if trace is not None:
-            trace.close()
+            trace.close_quietly()
     summary = summarize(run)
     scene = build_scene(run, summary)
     if kind == "png":
-        write_png(scene, args.output)
+        from ..sim.png import render_png
+
+        write_output_file(args.output, render_png(scene))
     else:
-        write_file(Path(args.output), render_svg(scene).encode("utf-8"))
-    console.out.write(format_summary(run, summary))
-    console.out.write(f"  picture              {args.output}\n")
+        write_output_file(args.output, render_svg(scene).encode("utf-8"))
+    if args.format == "json":
+        console.out.write(json.dumps(_summary_json(run, summary, args.output), indent=2,
+                                     ensure_ascii=False) + "\n")
+    elif not console.quiet:
+        console.out.write(format_summary(run, summary))
+        console.out.write(f"  picture              {args.output}\n")
+    if failure:
+        console.error(failure[0])
+        return EXIT_RUN_FAILED
     return EXIT_OK
+
+
+def _summary_json(run: Run, summary: Summary, picture: str) -> dict[str, Any]:
+    return {"machine": run.machine.name, "arena": run.arena.name, "seconds": summary.seconds,
+            "rng": run.seed_label, "distance_m": summary.distance,
+            "time_in_state_s": dict(summary.time_in_state),
+            "collisions": summary.collisions, "contact_s": summary.contact_seconds,
+            "stuck_s": summary.stuck_seconds, "encounters": summary.encounters,
+            "picture": picture}

@@ -5,8 +5,6 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from ..export.markdown import render_csv, render_markdown, state_table, transition_table
-from ..loader import load_machine
 from ._console import EXIT_OK, Console
 
 TABLES = ("all", "states", "transitions")
@@ -29,6 +27,9 @@ def register(subparsers: Any) -> None:
 
 def handle(args: argparse.Namespace, console: Console) -> int:
     """Print the chosen tables to stdout."""
+    from ..export.markdown import render_csv, render_markdown, state_table, transition_table
+    from ..loader import load_machine
+
     machine = load_machine(args.file)
     render = render_csv if args.format == "csv" else render_markdown
     tables = []

@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import json
 from typing import Any
 
-from ..errors import MachineError
-from ..loader import load_machine
-from ..model import Machine
 from ._console import EXIT_INVALID, EXIT_OK, Console
+from ._load import invalid_file_json, load_reporting
 
 
 def register(subparsers: Any) -> None:
@@ -20,29 +19,29 @@ def register(subparsers: Any) -> None:
         "problem as file:line:col: CODE message and exit 2.",
     )
     parser.add_argument("files", nargs="+", metavar="FILE", help="machine YAML files")
+    parser.add_argument("--format", choices=("text", "json"), default="text",
+                        help="text (default), or json: one object per file, in a list, on "
+                        "stdout (problems still go to stderr too)")
     parser.set_defaults(handler=handle)
-
-
-def load_reporting(path: str, console: Console) -> Machine | None:
-    """The machine in ``path``, or ``None`` after printing every problem it has, so that a
-    command given several files goes on to the next one."""
-    try:
-        return load_machine(path)
-    except MachineError as exc:
-        console.diagnostics(exc.diagnostics)
-        return None
 
 
 def handle(args: argparse.Namespace, console: Console) -> int:
     """Validate every file given; report all of them, not only the first bad one."""
     status = EXIT_OK
+    documents: list[dict[str, Any]] = []
     for path in args.files:
-        machine = load_reporting(path, console)
+        problems: list[Any] = []
+        machine = load_reporting(path, console, problems)
         if machine is None:
             status = EXIT_INVALID
+            documents.append(invalid_file_json(path, problems))
             continue
-        console.out.write(
-            f"{path}: ok ({machine.name}: {len(machine.states)} states, "
-            f"{len(machine.transitions)} transitions)\n"
-        )
+        documents.append({"file": path, "valid": True, "machine": machine.name,
+                          "states": len(machine.states),
+                          "transitions": len(machine.transitions), "diagnostics": []})
+        if args.format == "text":
+            console.info(f"{path}: ok ({machine.name}: {len(machine.states)} states, "
+                         f"{len(machine.transitions)} transitions)")
+    if args.format == "json":
+        console.out.write(json.dumps(documents, indent=2, ensure_ascii=False) + "\n")
     return status

@@ -6,9 +6,16 @@ import random
 from collections.abc import Sequence
 
 from ..errors import Diagnostic, Location, ScriptError
-from ..model import RandomSource, RawValue
+from ..model import Machine, RandomSource, RawValue
 
-__all__ = ["DisabledRandom", "FixedRandom", "SeededRandom", "SequenceRandom", "random_from_spec"]
+__all__ = [
+    "DisabledRandom",
+    "FixedRandom",
+    "SeededRandom",
+    "SequenceRandom",
+    "random_from_spec",
+    "undeclared_values",
+]
 
 
 class DisabledRandom:
@@ -82,8 +89,10 @@ def _parse_raw(text: str) -> RawValue:
 RandomSpecProvider = DisabledRandom | FixedRandom | SequenceRandom | SeededRandom
 
 
-def random_from_spec(spec: str, *, source: str = "--rng") -> RandomSpecProvider:
+def random_from_spec(spec: str, *, source: str = "<rng>") -> RandomSpecProvider:
     """Parse ``disabled``, ``fixed:V``, ``sequence:a,b,…`` or ``seed:N`` into a provider.
+
+    ``source`` names where the text came from in an error (the CLI passes its option name).
 
     Raises:
         ScriptError: the text is none of those forms.
@@ -113,3 +122,34 @@ def random_from_spec(spec: str, *, source: str = "--rng") -> RandomSpecProvider:
             )
         ]
     )
+
+
+_SHOWN_VALUES = 10  # a long domain is cut in messages; the file lists them all
+
+
+def _values_text(source: RandomSource) -> str:
+    shown = ", ".join(str(v) for v in source.values[:_SHOWN_VALUES])
+    more = len(source.values) - _SHOWN_VALUES
+    return shown + (f", ... ({more} more)" if more > 0 else "")
+
+
+def undeclared_values(rng: object, machine: Machine) -> str | None:
+    """Why ``rng`` would draw a value ``machine`` does not declare, or ``None`` if it cannot.
+
+    Checked before tick 0 so that a bad ``fixed:V`` or ``sequence:…`` fails at once, not at the
+    first draw. A fixed value must be a value of every random source (each draws it); a
+    sequence value must be a value of at least one (which source draws it depends on the run).
+    Other providers choose from the declared values and always pass.
+    """
+    sources = machine.random_sources
+    if isinstance(rng, FixedRandom):
+        for source in sources:
+            if rng.value not in source.values:
+                return (f"{rng.value!r} is not a value of random source {source.name!r} "
+                        f"(values: {_values_text(source)})")
+    if isinstance(rng, SequenceRandom) and sources:
+        for value in rng.values:
+            if not any(value in source.values for source in sources):
+                names = "; ".join(f"{s.name!r}: {_values_text(s)}" for s in sources)
+                return f"{value!r} is not a value of any random source ({names})"
+    return None

@@ -303,9 +303,19 @@ def _checked_safe_outputs(machine: Machine,
     return MappingProxyType({item.name: safe[item.name] for item in machine.outputs})
 
 
+STOP_SIGNALS = ("SIGINT", "SIGTERM", "SIGHUP", "SIGPIPE")
+"""The signals :func:`handle_signals` turns into a clean stop (those the platform has)."""
+
+
 @contextmanager
 def handle_signals(runner: RealtimeRunner) -> Iterator[None]:
-    """While inside, SIGINT and SIGTERM stop ``runner`` cleanly (main thread only)."""
+    """While inside, SIGINT, SIGTERM, SIGHUP and SIGPIPE stop ``runner`` cleanly (main thread
+    only): the run ends before its next tick on the safe outputs, its reason the signal's name.
+
+    SIGHUP is what a robot's run gets when the ssh session closes; SIGPIPE when the program
+    reading its output (``| head``) exits. Left to their defaults they would kill the process
+    with the motors as they were.
+    """
     if threading.current_thread() is not threading.main_thread():
         yield
         return
@@ -313,7 +323,8 @@ def handle_signals(runner: RealtimeRunner) -> Iterator[None]:
     def on_signal(signum: int, frame: FrameType | None) -> None:
         runner.stop(signal.Signals(signum).name)
 
-    previous = {sig: signal.signal(sig, on_signal) for sig in (signal.SIGINT, signal.SIGTERM)}
+    signals = [getattr(signal, name) for name in STOP_SIGNALS if hasattr(signal, name)]
+    previous = {sig: signal.signal(sig, on_signal) for sig in signals}
     try:
         yield
     finally:

@@ -44,7 +44,7 @@ def load_arena(name_or_path: str | os.PathLike[str]) -> Arena:
         return _build(read_checked(data, f"arena {text}", "arena"))
     if not Path(text).exists() and os.sep not in text and not text.endswith((".yaml", ".yml")):
         raise ScriptError([Diagnostic("E602", f"no shipped arena called {text!r}",
-                                      Location("--arena"),
+                                      Location(text),
                                       hint=did_you_mean(text, shipped_arenas())
                                       or f"shipped: {', '.join(shipped_arenas())}; "
                                       "or give the path of an arena file")])

@@ -7,14 +7,16 @@ install. Writes one file; never imports the cli.
 
 from __future__ import annotations
 
+import io
 import os
 from typing import Any
 
 from ..errors import FsmError
+from ..output import write_output_file
 from .scene import Scene
 from .world import Box
 
-__all__ = ["MISSING_MATPLOTLIB", "PngUnavailableError", "write_png"]
+__all__ = ["MISSING_MATPLOTLIB", "PngUnavailableError", "render_png", "write_png"]
 
 MISSING_MATPLOTLIB = ("PNG output needs matplotlib: pip install 'fsm-engine[png]' "
                       "(or write an .svg, which needs nothing)")
@@ -36,7 +38,17 @@ def _pyplot() -> Any:
 
 
 def write_png(scene: Scene, path: str | os.PathLike[str]) -> None:
-    """Render ``scene`` to a PNG file at ``path``.
+    """Render ``scene`` to a PNG file at ``path`` (whole or not at all).
+
+    Raises:
+        PngUnavailableError: matplotlib is not installed.
+        OutputError: the file cannot be written (E504).
+    """
+    write_output_file(path, render_png(scene))
+
+
+def render_png(scene: Scene) -> bytes:
+    """The PNG bytes of ``scene``.
 
     Raises:
         PngUnavailableError: matplotlib is not installed.
@@ -73,5 +85,7 @@ def write_png(scene: Scene, path: str | os.PathLike[str]) -> None:
     ax.set_ylim(-0.05, scene.height + 0.05)
     ax.set_aspect("equal")
     ax.set_title(f"{scene.title}\n{scene.subtitle}", loc="left")
-    fig.savefig(os.fspath(path), bbox_inches="tight")
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", bbox_inches="tight")
     plt.close(fig)
+    return buffer.getvalue()

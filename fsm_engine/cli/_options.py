@@ -1,0 +1,70 @@
+"""Option values shared by several commands: seconds, counts, ``--rng``, the default machine.
+
+Kept free of heavy imports (no loader, no YAML, no jsonschema): every command module imports
+this at start-up, before argparse knows which command runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import TYPE_CHECKING
+
+from ..errors import Diagnostic, Location, ScriptError
+
+if TYPE_CHECKING:
+    from ..model import Machine
+    from ..providers.random import RandomSpecProvider
+
+DEFAULT_MACHINE = "machines/obstacle_avoider.yaml"
+"""The shipped machine ``run`` and ``simulate`` use without FILE."""
+
+RNG_FORMS = "disabled, fixed:V, sequence:a,b,... or seed:N"
+
+
+def non_negative_int(text: str) -> int:
+    """argparse type: a whole number >= 0."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be 0 or more: {value}")
+    return value
+
+
+def parse_seconds(text: str, option: str) -> int:
+    """Seconds (``2.5``) as whole milliseconds; a :class:`ScriptError` for anything else."""
+    from ..providers.inputs import seconds_to_ms
+
+    millis = seconds_to_ms(text)
+    if millis is not None:
+        return millis
+    raise ScriptError([Diagnostic(
+        "E502", f"{option} {text!r} is not a number of seconds >= 0 in whole milliseconds",
+        Location(option), hint="e.g. 12.5")])
+
+
+def default_machine_file(file: str | None) -> str:
+    """``file``, or the shipped obstacle-avoider's path when it is ``None``."""
+    if file is not None:
+        return file
+    from ..schema import shipped_file
+
+    return str(shipped_file(DEFAULT_MACHINE))
+
+
+def rng_for(spec: str, machine: Machine, option: str = "--rng") -> RandomSpecProvider:
+    """The RNG ``spec`` names, checked against ``machine``'s random sources before tick 0.
+
+    Raises:
+        ScriptError: E501 for a spec of none of the forms; E531 for a ``fixed``/``sequence``
+            value that no random source of ``machine`` can take.
+    """
+    from ..providers.random import random_from_spec, undeclared_values
+
+    rng = random_from_spec(spec, source=option)
+    problem = undeclared_values(rng, machine)
+    if problem is not None:
+        raise ScriptError([Diagnostic("E531", f"{option} {spec}: {problem}", Location(option),
+                                      hint=f"use {RNG_FORMS} with declared values")])
+    return rng

@@ -1,0 +1,43 @@
+"""``fsm-engine completion SHELL``: print a shell completion script (needs shtab).
+
+shtab is the optional extra ``fsm-engine[completion]``, imported only here; without it the
+command says what to install and exits 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from ._console import EXIT_OK, Console
+
+SHELLS = ("bash", "zsh", "tcsh")
+
+
+def register(subparsers: Any) -> None:
+    """Add the ``completion`` subcommand."""
+    parser = subparsers.add_parser(
+        "completion", help="print a shell completion script",
+        description="Print the completion script for SHELL on stdout (needs the optional "
+        "extra: pip install 'fsm-engine[completion]'). E.g. bash: "
+        "fsm-engine completion bash > ~/.local/share/bash-completion/completions/fsm-engine")
+    parser.add_argument("shell", choices=SHELLS, metavar="SHELL",
+                        help=f"one of: {', '.join(SHELLS)}")
+    parser.set_defaults(handler=handle)
+
+
+def handle(args: argparse.Namespace, console: Console) -> int:
+    """Print the script for ``args.shell``."""
+    from ..errors import Diagnostic, Location, ScriptError
+
+    try:
+        import shtab
+    except ImportError as exc:
+        raise ScriptError([Diagnostic(
+            "E532", "shell completion needs shtab, which is not installed", Location("shtab"),
+            hint="pip install 'fsm-engine[completion]'")]) from exc
+    from . import build_parser
+
+    parser = build_parser(Console(console.out, console.err))
+    console.out.write(shtab.complete(parser, shell=args.shell))
+    return EXIT_OK
