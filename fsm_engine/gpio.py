@@ -1,6 +1,6 @@
 """gpiozero adapter: input and output providers for the pins a wiring file names.
 
-gpiozero (the optional extra ``fsm-engine[gpio]``) is imported only when devices are opened,
+gpiozero (the optional extra ``robot-fsm-engine[gpio]``) is imported only when devices are opened,
 so the rest of fsm-engine works without it. Inputs read the raw pin level (0 low, 1 high) of a
 ``DigitalInputDevice``; the machine's ``encoding`` says what a level means (an FC-51 IR module
 reads 0 when it sees something). Outputs call ``forward()`` / ``backward()`` / ``stop()`` on a
@@ -16,6 +16,7 @@ from collections.abc import Callable, Mapping
 from types import ModuleType
 from typing import Any
 
+from .codes import E610, E611
 from .errors import Diagnostic, Location, ScriptError
 from .model import RawValue
 from .wiring import DigitalOutputWiring, MotorWiring, Wiring
@@ -35,16 +36,16 @@ def import_gpiozero(source: str = "gpiozero") -> ModuleType:
     try:
         return importlib.import_module("gpiozero")
     except ImportError as exc:
-        raise ScriptError([Diagnostic("E610", "the GPIO pins of a wiring file need gpiozero, "
+        raise ScriptError([Diagnostic(E610, "the GPIO pins of a wiring file need gpiozero, "
                                       "which is not installed", Location(source),
-                                      hint="pip install 'fsm-engine[gpio]'")]) from exc
+                                      hint="pip install 'robot-fsm-engine[gpio]'")]) from exc
 
 
 def _opened(wiring: Wiring, name: str, make: Callable[[], Any]) -> Any:
     try:
         return make()
     except Exception as exc:  # gpiozero raises its own tree, plus ValueError/OSError
-        raise ScriptError([Diagnostic("E611", f"cannot open the pins of {name}: {exc}",
+        raise ScriptError([Diagnostic(E611, f"cannot open the pins of {name}: {exc}",
                                       Location(wiring.source),
                                       hint="check the pin numbers and that no other program "
                                       "uses them")]) from exc

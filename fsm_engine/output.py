@@ -19,6 +19,7 @@ import tempfile
 from collections.abc import Iterable
 from pathlib import Path
 
+from .codes import E504, E540
 from .errors import Diagnostic, Location, ScriptError
 
 __all__ = ["OutputError", "refuse_input", "write_output_file"]
@@ -53,7 +54,7 @@ def refuse_input(target: PathLike, inputs: Iterable[PathLike | None],
     for source in inputs:
         if source is not None and _same_file(path, Path(source)):
             raise OutputError([Diagnostic(
-                "E530", f"refusing to write the {what} over the input file {os.fspath(source)}",
+                E540, f"refusing to write the {what} over the input file {os.fspath(source)}",
                 Location(os.fspath(target)), hint="choose another file name for the output")])
 
 
@@ -84,7 +85,7 @@ def write_output_file(path: PathLike, data: bytes) -> None:
         _replace(target, data)
     except OSError as exc:
         raise OutputError([Diagnostic(
-            "E504", f"cannot write {os.fspath(path)}: {exc.strerror or exc}",
+            E504, f"cannot write {os.fspath(path)}: {exc.strerror or exc}",
             Location(os.fspath(path)),
             hint="check that the directory exists and is writable, and the disk is not full")]
         ) from exc

@@ -157,7 +157,7 @@ def test_an_undeclared_rng_value_is_refused_before_tick_0(tmp_path: Path) -> Non
         write(tmp_path, "in.csv", "t,Obstacle_detector\n0,1\n4,0\n"),
     )
     assert (status, out) == (2, "")
-    assert err.startswith("--rng: E531 --rng fixed:7: 7 is not a value of random source "
+    assert err.startswith("--rng: E541 --rng fixed:7: 7 is not a value of random source "
                           "'Rnd_num_generator' (values: 0, 1)")
 
 
@@ -165,7 +165,8 @@ def test_an_undeclared_rng_value_is_refused_before_tick_0(tmp_path: Path) -> Non
 def test_a_sequence_value_no_random_source_has_is_refused(spec: str) -> None:
     status, out, err = cli("run", ROBOT, "--rng", spec, "--ticks", "1")
     assert (status, out) == (2, "")
-    assert "E531" in err and "7 is not a value of any random source" in err
+    assert "E541" in err
+    assert "7 is not a value of any random source" in err
 
 
 def test_no_command_prints_usage_and_exits_2() -> None:

@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from ..codes import E504, E505
 from ._console import EXIT_FOUND, EXIT_OK, Console
 
 if TYPE_CHECKING:
@@ -27,7 +28,7 @@ def regenerate_command(files: Sequence[str], out: Path) -> str | None:
     """The ``fsm-engine docs`` command (without ``--check``) that writes these pages, with the
     paths as given relative to the working directory; ``None`` if one is outside it (pages
     carry no absolute paths, so they then say only to regenerate them)."""
-    shown = [_relative(Path(f)) for f in [*files, out]]
+    shown = [_relative(Path(f)) for f in files] + [_relative(out)]
     if None in shown:
         return None
     *pages, directory = (shlex.quote(p) for p in shown if p is not None)
@@ -72,7 +73,7 @@ def _make_directory(out: Path) -> None:
     except OSError as exc:  # a file of that name (FileExistsError), no permission, ...
         reason = "it is a file, not a directory" if out.exists() else exc.strerror or str(exc)
         raise ScriptError([Diagnostic(
-            "E504", f"cannot write the pages to {out.as_posix()}: {reason}",
+            E504, f"cannot write the pages to {out.as_posix()}: {reason}",
             Location(out.as_posix()), hint="-o names the directory for the pages")]) from exc
 
 
@@ -87,7 +88,7 @@ def _pages(files: Sequence[str], command: str | None) -> list[MachinePage]:
         slug = path.stem
         if slug in pages or slug == Path(INDEX).stem:
             raise ScriptError([Diagnostic(
-                "E505", f"two machines would share the page {slug}.md", Location(file),
+                E505, f"two machines would share the page {slug}.md", Location(file),
                 hint="give each machine file a different name")])
         machine = load_machine(file)
         pages[slug] = build_page(machine, slug, _display_path(path), findings_for(machine),

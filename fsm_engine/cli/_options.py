@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING
 
+from ..codes import E502, E541
 from ..errors import Diagnostic, Location, ScriptError
 
 if TYPE_CHECKING:
@@ -40,7 +41,7 @@ def parse_seconds(text: str, option: str) -> int:
     if millis is not None:
         return millis
     raise ScriptError([Diagnostic(
-        "E502", f"{option} {text!r} is not a number of seconds >= 0 in whole milliseconds",
+        E502, f"{option} {text!r} is not a number of seconds >= 0 in whole milliseconds",
         Location(option), hint="e.g. 12.5")])
 
 
@@ -65,6 +66,6 @@ def rng_for(spec: str, machine: Machine, option: str = "--rng") -> RandomSpecPro
     rng = random_from_spec(spec, source=option)
     problem = undeclared_values(rng, machine)
     if problem is not None:
-        raise ScriptError([Diagnostic("E531", f"{option} {spec}: {problem}", Location(option),
+        raise ScriptError([Diagnostic(E541, f"{option} {spec}: {problem}", Location(option),
                                       hint=f"use {RNG_FORMS} with declared values")])
     return rng

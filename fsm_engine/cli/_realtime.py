@@ -16,6 +16,7 @@ from collections.abc import Iterator, Mapping
 from contextlib import ExitStack, contextmanager
 from typing import Any
 
+from ..codes import E503, E620
 from ..errors import Diagnostic, Location, ScriptError
 from ..interpreter import Snapshot
 from ..model import Machine
@@ -36,7 +37,7 @@ def _safe_outputs(machine: Machine, wired: bool, console: Console) -> Mapping[st
         return machine.safe_outputs
     if wired:
         raise ScriptError([Diagnostic(
-            "E620", f"machine {machine.name!r} declares no safe_outputs; refusing to drive "
+            E620, f"machine {machine.name!r} declares no safe_outputs; refusing to drive "
             "hardware without them", Location(machine.source),
             hint="add e.g. safe_outputs: {Left_motor: Stop, Right_motor: Stop}")])
     initial = machine.state(machine.initial).outputs
@@ -135,10 +136,10 @@ def _gpio(args: argparse.Namespace, machine: Machine) -> Iterator[
 def _check_options(args: argparse.Namespace) -> int:
     resume_after = DEFAULT_RESUME_AFTER if args.resume_after is None else args.resume_after
     if resume_after < 1:
-        raise ScriptError([Diagnostic("E503", "--resume-after must be at least 1",
+        raise ScriptError([Diagnostic(E503, "--resume-after must be at least 1",
                                       Location("--resume-after"))])
     if args.resume_after is not None and args.policy != "hold-safe":
-        raise ScriptError([Diagnostic("E503", "--resume-after needs --policy hold-safe",
+        raise ScriptError([Diagnostic(E503, "--resume-after needs --policy hold-safe",
                                       Location("--resume-after"),
                                       hint="fsm-engine run --realtime --policy hold-safe "
                                       "--resume-after N ...")])

@@ -1,4 +1,10 @@
-"""``fsm-engine check FILE...``: exact analysis of each machine, with witness scripts."""
+"""``fsm-engine check FILE...``: exact analysis of each machine, with witness scripts.
+
+Exit status: 0 no error finding, 1 an error finding, 2 an invalid file (or a machine past the
+analysis limits), 4 ``check`` itself failed: an unexpected exception is a bug in fsm-engine,
+reported as ``internal error while checking FILE: ...`` and never as exit 1, so CI can tell
+a crash from a finding. Every file is checked either way.
+"""
 
 from __future__ import annotations
 
@@ -7,13 +13,15 @@ import json
 import re
 from typing import TYPE_CHECKING, Any
 
-from ._console import EXIT_FOUND, EXIT_INVALID, EXIT_OK, Console
+from ..codes import E520
+from ._console import EXIT_FOUND, EXIT_INTERNAL, EXIT_INVALID, EXIT_OK, Console
 from ._load import invalid_file_json, load_reporting
 
 if TYPE_CHECKING:
     from pathlib import Path
 
     from ..analysis import Finding, Report
+    from ..model import Machine
 
 
 def register(subparsers: Any) -> None:
@@ -23,7 +31,7 @@ def register(subparsers: Any) -> None:
         description="Explore every configuration each machine can reach over all input "
         "sequences and report unreachable states, dead transitions, traps, nondeterminism and "
         "more, each with a witness input script. Exit 0 without errors, 1 with an error "
-        "finding, 2 for an invalid file.")
+        "finding, 2 for an invalid file, 4 if check itself failed (a bug).")
     parser.add_argument("files", nargs="+", metavar="FILE", help="machine YAML files")
     parser.add_argument("--rng", choices=("enabled", "disabled"), default="enabled",
                         help="enabled (default): every random value is possible; disabled: each "
@@ -37,9 +45,7 @@ def register(subparsers: Any) -> None:
 
 def handle(args: argparse.Namespace, console: Console) -> int:
     """Check every file given; report all of them, not only the first bad one."""
-    from pathlib import Path
-
-    from ..analysis import analyse
+    from ..errors import FsmError
 
     status = EXIT_OK
     documents: list[dict[str, Any]] = []
@@ -50,23 +56,42 @@ def handle(args: argparse.Namespace, console: Console) -> int:
             status = EXIT_INVALID
             documents.append(invalid_file_json(path, problems))
             continue
-        report = analyse(machine, args.rng)
-        paths = _write_witnesses(report, Path(args.witness_dir)) if args.witness_dir else {}
-        if args.format == "json":
-            document = report.to_json()
-            for finding_json, key in zip(document["findings"], range(len(report.findings)),
-                                         strict=True):
-                if key in paths:
-                    finding_json["witness"]["file"] = paths[key]
-            documents.append(document)
-        else:
-            _print_text(report, paths, console)
-        if report.has_errors and status == EXIT_OK:
+        try:
+            found = _check_one(machine, args, console, documents)
+        except FsmError:
+            raise
+        except Exception as exc:
+            console.error(f"internal error while checking {path}: {type(exc).__name__}: {exc} "
+                          "(a bug in fsm-engine: please report it with the machine file)")
+            status = EXIT_INTERNAL
+            continue
+        if found and status == EXIT_OK:
             status = EXIT_FOUND
     if args.format == "json" and documents:
         shown = documents[0] if len(args.files) == 1 else documents
         console.out.write(json.dumps(shown, indent=2) + "\n")
     return status
+
+
+def _check_one(machine: Machine, args: argparse.Namespace, console: Console,
+               documents: list[dict[str, Any]]) -> bool:
+    """Analyse one machine and print (or collect) its report; whether it has an error."""
+    from pathlib import Path
+
+    from ..analysis import analyse
+
+    report = analyse(machine, args.rng)
+    paths = _write_witnesses(report, Path(args.witness_dir)) if args.witness_dir else {}
+    if args.format == "json":
+        document = report.to_json()
+        for finding_json, key in zip(document["findings"], range(len(report.findings)),
+                                     strict=True):
+            if key in paths:
+                finding_json["witness"]["file"] = paths[key]
+        documents.append(document)
+    else:
+        _print_text(report, paths, console)
+    return report.has_errors
 
 
 def _write_witnesses(report: Report, directory: Path) -> dict[int, str]:
@@ -77,7 +102,7 @@ def _write_witnesses(report: Report, directory: Path) -> dict[int, str]:
     try:
         directory.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise ScriptError([Diagnostic("E520", f"cannot create witness directory: {exc.strerror}",
+        raise ScriptError([Diagnostic(E520, f"cannot create witness directory: {exc.strerror}",
                                       Location(str(directory)))]) from exc
     stem = re.sub(r"[^A-Za-z0-9_.-]", "_", report.machine.name)
     written: dict[int, str] = {}

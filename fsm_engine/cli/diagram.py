@@ -6,6 +6,7 @@ import argparse
 import os
 from typing import Any
 
+from ..codes import E503
 from ._console import EXIT_OK, Console
 from ._files import write_output
 
@@ -51,7 +52,7 @@ def handle(args: argparse.Namespace, console: Console) -> int:
     renderers = {"mermaid": render_mermaid, "dot": render_dot, "plantuml": render_plantuml}
     fmt = _format(args)
     if fmt == "png" and args.output is None:
-        raise ScriptError([Diagnostic("E503", "--format png writes binary data and needs -o OUT",
+        raise ScriptError([Diagnostic(E503, "--format png writes binary data and needs -o OUT",
                                       Location("--format"), hint="e.g. -o diagram.png")])
     graph = from_machine(load_machine(args.file))
     if fmt in renderers:

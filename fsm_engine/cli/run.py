@@ -11,6 +11,7 @@ import signal
 from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
+from ..codes import E503
 from ._console import EXIT_OK, EXIT_RUN_FAILED, Console
 from ._options import RNG_FORMS, default_machine_file, non_negative_int, parse_seconds
 from ._signals import SignalStop, stop_on_signals
@@ -73,7 +74,7 @@ def register(subparsers: Any) -> None:
                        "SIGHUP or SIGPIPE stops with the safe outputs")
     group.add_argument("--wiring", metavar="YAML",
                        help="with --realtime: read inputs from and drive outputs on the GPIO pins "
-                       "of this wiring file (needs fsm-engine[gpio])")
+                       "of this wiring file (needs robot-fsm-engine[gpio])")
     group.add_argument("--trace", metavar="FILE",
                        help="also write a JSONL trace (header, one line per tick) to FILE")
     group.add_argument("--policy", choices=("stop", "hold-safe"),
@@ -99,7 +100,7 @@ def _refuse_realtime_options(args: argparse.Namespace) -> None:
     for option in REALTIME_ONLY:
         if getattr(args, option) is not None:
             name = "--" + option.replace("_", "-")
-            raise ScriptError([Diagnostic("E503", f"{name} needs --realtime", Location(name),
+            raise ScriptError([Diagnostic(E503, f"{name} needs --realtime", Location(name),
                                           hint=f"fsm-engine run --realtime {name} ...")])
 
 
@@ -184,7 +185,7 @@ def _plain_run(args: argparse.Namespace, console: Console, machine: Machine,
                     trace.tick(snapshot)
                 except OSError as exc:
                     failure = f"cannot write the trace {args.trace}: {exc.strerror or exc}"
-                    reason, trace = "trace-error", None
+                    reason = "trace-error"  # the end record is still tried: it may fit
                     break
         if failure is None:
             writer.close()

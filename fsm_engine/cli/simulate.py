@@ -8,6 +8,7 @@ import os
 import time
 from typing import TYPE_CHECKING, Any
 
+from ..codes import E609
 from ._console import EXIT_OK, EXIT_RUN_FAILED, Console
 from ._options import RNG_FORMS, default_machine_file, parse_seconds
 
@@ -95,7 +96,7 @@ def _output_kind(output: str) -> str:
     suffix = os.path.splitext(output)[1].lower()
     if suffix in (".svg", ".png"):
         return suffix[1:]
-    raise ScriptError([Diagnostic("E609", f"cannot tell the picture format of {output!r}",
+    raise ScriptError([Diagnostic(E609, f"cannot tell the picture format of {output!r}",
                                   Location("--output"), hint="end the name in .svg or .png")])
 
 

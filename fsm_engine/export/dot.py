@@ -8,20 +8,26 @@ to SVG/PNG is :mod:`.render`'s job.
 from __future__ import annotations
 
 import re
-from xml.sax.saxutils import escape
 
 from .graph import Edge, Graph, Node
 
 __all__ = ["escape_html_label", "render_dot"]
 
 _FONT = 'fontname="Helvetica"'
+# '&' first, so the entities written by the others are not escaped again. Written out rather
+# than xml.sax.saxutils.escape, which imports urllib, http, email and ssl (~40 ms at start-up).
+_ESCAPES = (("&", "&amp;"), ("<", "&lt;"), (">", "&gt;"), ('"', "&quot;"), ("'", "&#39;"),
+            ("]", "&#93;"))
 
 
 def escape_html_label(text: str) -> str:
     """``text`` for a Graphviz HTML-like label: XML-escaped, quotes too."""
     # ']' as well: Graphviz 2.43 rejects a label ending in ']' (it reads ']>' as a token).
     # Graphviz still reads '\\' as an escaped backslash inside HTML labels, so double each one.
-    return escape(text.replace("\\", "\\\\"), {'"': "&quot;", "'": "&#39;", "]": "&#93;"})
+    text = text.replace("\\", "\\\\")
+    for char, entity in _ESCAPES:
+        text = text.replace(char, entity)
+    return text
 
 
 def _graph_id(name: str) -> str:
