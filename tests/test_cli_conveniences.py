@@ -207,7 +207,7 @@ def test_generated_pages_name_the_command_that_made_them(
     monkeypatch.chdir(tmp_path)
     Path("robots").mkdir()
     Path("robots/bot.yaml").write_bytes(Path(ROBOT).read_bytes())
-    status, out, _ = cli("docs", "robots/bot.yaml", "-o", "site/pages/")
+    status, _, _ = cli("docs", "robots/bot.yaml", "-o", "site/pages/")
     assert status == 0
     command = "fsm-engine docs robots/bot.yaml -o site/pages"
     page = Path("site/pages/bot.md").read_text()

@@ -9,8 +9,6 @@ a crash from a finding. Every file is checked either way.
 from __future__ import annotations
 
 import argparse
-import json
-import re
 from typing import TYPE_CHECKING, Any
 
 from ..codes import E520
@@ -45,6 +43,8 @@ def register(subparsers: Any) -> None:
 
 def handle(args: argparse.Namespace, console: Console) -> int:
     """Check every file given; report all of them, not only the first bad one."""
+    import json
+
     from ..errors import FsmError
 
     status = EXIT_OK
@@ -96,6 +96,8 @@ def _check_one(machine: Machine, args: argparse.Namespace, console: Console,
 
 def _write_witnesses(report: Report, directory: Path) -> dict[int, str]:
     """Write each finding's witness CSV; return the file written per finding position."""
+    import re
+
     from ..errors import Diagnostic, Location, ScriptError
     from ..output import refuse_input, write_output_file
 

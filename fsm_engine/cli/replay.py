@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 from typing import Any
 
 from ..codes import E704, E705
@@ -31,6 +30,8 @@ def register(subparsers: Any) -> None:
 
 def handle(args: argparse.Namespace, console: Console) -> int:
     """Replay the trace and report the first divergence, or that the runs are identical."""
+    import json
+
     from ..errors import Diagnostic, Location, ScriptError
     from ..loader import load_machine
     from ..replay import replay

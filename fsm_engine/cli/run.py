@@ -7,14 +7,12 @@ Heavy modules are imported in :func:`handle`, so registering the command costs n
 from __future__ import annotations
 
 import argparse
-import signal
 from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
 from ..codes import E503
 from ._console import EXIT_OK, EXIT_RUN_FAILED, Console
 from ._options import RNG_FORMS, default_machine_file, non_negative_int, parse_seconds
-from ._signals import SignalStop, stop_on_signals
 
 if TYPE_CHECKING:
     from ..interpreter import Snapshot
@@ -135,6 +133,7 @@ def handle(args: argparse.Namespace, console: Console) -> int:
     """Run the machine and stream its ticks to stdout (and to ``--trace``)."""
     from ..interpreter import Interpreter
     from ._options import rng_for
+    from ._signals import stop_on_signals
     from ._tickwriters import make_writer
 
     _refuse_realtime_options(args)
@@ -166,7 +165,10 @@ def _plain_run(args: argparse.Namespace, console: Console, machine: Machine,
                providers: dict[str, Any]) -> int:
     """Write ``snapshots`` to ``writer`` and to ``--trace``; the trace's end record says why the
     run ended: ``done``, the signal that stopped it, or the output that could not be written."""
+    import signal
+
     from ..trace import TraceWriter
+    from ._signals import SignalStop
 
     trace: TraceWriter | None = (TraceWriter.open(args.trace, machine, providers)
                                  if args.trace else None)

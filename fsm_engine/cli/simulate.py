@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import time
 from typing import TYPE_CHECKING, Any
@@ -168,6 +167,8 @@ def handle(args: argparse.Namespace, console: Console) -> int:
     else:
         write_output_file(args.output, render_svg(scene).encode("utf-8"))
     if args.format == "json":
+        import json
+
         console.out.write(json.dumps(_summary_json(run, summary, args.output), indent=2,
                                      ensure_ascii=False) + "\n")
     elif not console.quiet:

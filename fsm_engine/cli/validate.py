@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 from typing import Any
 
 from ._console import EXIT_INVALID, EXIT_OK, Console
@@ -43,5 +42,7 @@ def handle(args: argparse.Namespace, console: Console) -> int:
             console.info(f"{path}: ok ({machine.name}: {len(machine.states)} states, "
                          f"{len(machine.transitions)} transitions)")
     if args.format == "json":
+        import json
+
         console.out.write(json.dumps(documents, indent=2, ensure_ascii=False) + "\n")
     return status

@@ -43,7 +43,7 @@ def _once(argv: list[str]) -> tuple[float, float]:
 
 
 def main() -> None:
-    """Print one line per command: median wall ms, median CPU ms, × the bare interpreter."""
+    """Print one line per command: median wall ms, median CPU ms, ratio to the bare interpreter."""
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--runs", type=int, default=20)
     runs = parser.parse_args().runs
@@ -59,13 +59,16 @@ def main() -> None:
     for _, argv in cases:  # warm the file cache and .pyc files once
         _once(argv)
     baseline = None
-    print(f"{runs} runs each, medians; CPU = the child's user + system time")
+    print(f"{runs} runs each, medians (and the fastest wall time); CPU = the child's user + "
+          "system time; x = median wall / the baseline's")
     for name, argv in cases:
         samples = [_once(argv) for _ in range(runs)]
         wall = statistics.median(s[0] for s in samples)
         cpu = statistics.median(s[1] for s in samples)
+        fastest = min(s[0] for s in samples)  # the least disturbed run, on a busy machine
         baseline = baseline or wall
-        print(f"{name:<58} wall {wall:7.1f} ms  cpu {cpu:7.1f} ms  {wall / baseline:5.1f}x")
+        print(f"{name:<58} wall {wall:7.1f} ms (min {fastest:6.1f})  cpu {cpu:7.1f} ms  "
+              f"{wall / baseline:5.1f}x")
 
 
 if __name__ == "__main__":
