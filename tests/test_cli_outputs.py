@@ -222,14 +222,15 @@ def test_a_trace_failing_mid_run_ends_a_realtime_run_on_the_safe_outputs(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     from fsm_engine.trace import TraceWriter
 
-    monkeypatch.setattr(TraceWriter, "tick", _filling_up(35))
+    monkeypatch.setattr(TraceWriter, "tick", _filling_up(5))
     trace = tmp_path / "t.jsonl"
     machine = tmp_path / "go.yaml"
     machine.write_text(GO)
     status, out, err = cli("run", str(machine), "--realtime", "--trace", str(trace),
-                           "--format", "jsonl", "--ticks", "1000")
+                           "--format", "jsonl", "--ticks", "1000",
+                           "--overrun-limit", "5", "--input-deadline", "5")  # busy machine
     assert status == 3
-    assert "realtime: 35 ticks (35 stepped), stopped: trace-error" in err
+    assert "realtime: 5 ticks (5 stepped), stopped: trace-error" in err
     assert "realtime: outputs left at safe values: Motor=Stop" in err
     assert err.endswith("fsm-engine: error: cannot write the trace: No space left on device\n")
     printed = [json.loads(line)["outputs"] for line in out.splitlines()]

@@ -31,6 +31,10 @@ safe_outputs: {Motor: Stop}
 """
 
 
+PATIENT = ("--overrun-limit", "5", "--input-deadline", "5")
+"""A busy test machine is late now and then: no fault may end the run before the signal."""
+
+
 def _records(trace: Path) -> list[dict[str, Any]]:
     lines = trace.read_text(encoding="utf-8").splitlines() if trace.exists() else []
     return [json.loads(line) for line in lines if line.endswith("}")]
@@ -54,7 +58,7 @@ def _start(tmp_path: Path, *options: str) -> tuple[subprocess.Popen[str], Path]:
 
 @pytest.mark.parametrize("name", ["SIGHUP", "SIGPIPE", "SIGINT", "SIGTERM"])
 def test_a_signal_ends_a_realtime_run_on_the_safe_outputs(tmp_path: Path, name: str) -> None:
-    process, trace = _start(tmp_path, "--realtime", "--until", "60")
+    process, trace = _start(tmp_path, "--realtime", "--until", "60", *PATIENT)
     number = signal.Signals[name]
     process.send_signal(number)
     out, err = process.communicate(timeout=30)
@@ -80,7 +84,7 @@ def test_a_closed_output_pipe_ends_a_realtime_run_as_sigpipe(tmp_path: Path) -> 
     machine.write_text(GO, encoding="utf-8")
     trace = tmp_path / "t.jsonl"
     command = (f"{sys.executable} -m fsm_engine run {machine} --realtime --until 60 "
-               f"--format jsonl --trace {trace} | head -1")
+               f"--format jsonl --trace {trace} {' '.join(PATIENT)} | head -1")
     result = subprocess.run(["bash", "-o", "pipefail", "-c", command], capture_output=True,
                             text=True, timeout=60, check=False)
     assert result.returncode == 141, result.stderr

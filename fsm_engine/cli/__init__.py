@@ -22,12 +22,25 @@ from typing import Any, TextIO
 
 from .. import __version__
 from ..errors import FsmError, MachineError, RunError, ScriptError
-from . import check, completion, diagram, docs, replay, run, simulate, table, validate
+from . import (
+    check,
+    completion,
+    diagram,
+    docs,
+    init,
+    replay,
+    run,
+    schema,
+    simulate,
+    table,
+    validate,
+)
 from ._console import EXIT_INVALID, EXIT_OK, EXIT_RUN_FAILED, Console
 
 __all__ = ["EXIT_CODES", "build_parser", "main"]
 
-COMMANDS = (validate, run, diagram, table, docs, check, simulate, replay, completion)
+COMMANDS = (validate, run, diagram, table, docs, check, simulate, replay, schema, init,
+            completion)
 
 EXIT_CODES = (
     (0, "success"),
@@ -35,6 +48,7 @@ EXIT_CODES = (
         "stale page; replay: a divergence)"),
     (2, "invalid input: a machine or other user file, an option; also no command given"),
     (3, "the run failed: a provider fault, or the trace or stdout could not be written"),
+    (4, "check failed inside fsm-engine (a bug, reported with a message, never a finding)"),
     (130, "interrupted by Ctrl-C (SIGINT); 128+N for the other signals that end a run "
           "(143 SIGTERM, 129 SIGHUP, 141 SIGPIPE)"),
 )

@@ -18,3 +18,10 @@ def write_output(data: bytes, output: str | None, console: Console,
 
     refuse_input(output, inputs)
     write_output_file(output, data)
+
+
+def schema_bytes(kind: str) -> bytes:
+    """The packaged ``schemas/<kind>.schema.json``, exactly as shipped (``schema``, ``init``)."""
+    from ..schema import shipped_file
+
+    return shipped_file(f"schemas/{kind}.schema.json").read_bytes()

@@ -34,8 +34,9 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--rng", choices=("enabled", "disabled"), default="enabled",
                         help="enabled (default): every random value is possible; disabled: each "
                         "random source takes its disabled value")
-    parser.add_argument("--format", choices=("text", "json"), default="text",
-                        help="text (default) or json")
+    parser.add_argument("--format", choices=("text", "json", "github"), default="text",
+                        help="text (default), json, or github: each finding as a GitHub "
+                        "Actions ::error/::warning/::notice annotation")
     parser.add_argument("--witness-dir", metavar="DIR",
                         help="write each witness input script to DIR")
     parser.set_defaults(handler=handle)
@@ -47,6 +48,7 @@ def handle(args: argparse.Namespace, console: Console) -> int:
 
     from ..errors import FsmError
 
+    console.github = args.format == "github"
     status = EXIT_OK
     documents: list[dict[str, Any]] = []
     for path in args.files:
@@ -89,6 +91,8 @@ def _check_one(machine: Machine, args: argparse.Namespace, console: Console,
             if key in paths:
                 finding_json["witness"]["file"] = paths[key]
         documents.append(document)
+    elif args.format == "github":
+        _print_github(report, paths, console)
     else:
         _print_text(report, paths, console)
     return report.has_errors
@@ -148,3 +152,16 @@ def _print_finding(finding: Finding, source: str, path: str | None, console: Con
 
 def _yes(flag: bool) -> str:
     return "yes" if flag else "no"
+
+
+def _print_github(report: Report, paths: dict[int, str], console: Console) -> None:
+    from ._github import github_annotation
+
+    source = report.machine.source
+    for position, finding in enumerate(report.findings):
+        message = finding.message
+        if finding.witness is not None and position in paths:  # a command the reader can run
+            message += f"; witness: {finding.witness.command(source, paths[position])}"
+        console.out.write(github_annotation(finding.severity, finding.location, finding.code,
+                                            message) + "\n")
+    console.out.write(f"{source}: {len(report.findings)} findings\n")

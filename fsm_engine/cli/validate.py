@@ -18,14 +18,16 @@ def register(subparsers: Any) -> None:
         "problem as file:line:col: CODE message and exit 2.",
     )
     parser.add_argument("files", nargs="+", metavar="FILE", help="machine YAML files")
-    parser.add_argument("--format", choices=("text", "json"), default="text",
-                        help="text (default), or json: one object per file, in a list, on "
-                        "stdout (problems still go to stderr too)")
+    parser.add_argument("--format", choices=("text", "json", "github"), default="text",
+                        help="text (default); json: one object per file, in a list, on stdout "
+                        "(problems still go to stderr too); github: each problem as a GitHub "
+                        "Actions ::error file=...,line=...,col=...:: annotation on stdout")
     parser.set_defaults(handler=handle)
 
 
 def handle(args: argparse.Namespace, console: Console) -> int:
     """Validate every file given; report all of them, not only the first bad one."""
+    console.github = args.format == "github"
     status = EXIT_OK
     documents: list[dict[str, Any]] = []
     for path in args.files:
