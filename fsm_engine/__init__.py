@@ -27,6 +27,7 @@ if TYPE_CHECKING:
     from .model import Input, Machine, Output, RandomSource, State, Transition
 
 __version__ = "0.1.0"
+"""The version of fsm-engine (of the ``robot-fsm-engine`` distribution)."""
 
 _LAZY = {
     **dict.fromkeys(("Interpreter", "Snapshot", "TickInputs", "initial_snapshot", "step"),

@@ -33,16 +33,20 @@ def non_negative_int(text: str) -> int:
     return value
 
 
-def parse_seconds(text: str, option: str) -> int:
-    """Seconds (``2.5``) as whole milliseconds; a :class:`ScriptError` for anything else."""
-    from ..providers.inputs import seconds_to_ms
+def parse_seconds(text: str, option: str, most_s: int | None = None) -> int:
+    """Seconds (``2.5``) as whole milliseconds, from 0 to ``most_s`` seconds (default
+    :data:`fsm_engine.providers.inputs.MAX_SECONDS`); a :class:`ScriptError` (E502) for anything
+    else. Every seconds option goes through here."""
+    from ..errors import clip
+    from ..providers.inputs import MAX_SECONDS, seconds_to_ms
 
-    millis = seconds_to_ms(text)
+    most = MAX_SECONDS if most_s is None else most_s
+    millis = seconds_to_ms(text, most)
     if millis is not None:
         return millis
     raise ScriptError([Diagnostic(
-        E502, f"{option} {text!r} is not a number of seconds >= 0 in whole milliseconds",
-        Location(option), hint="e.g. 12.5")])
+        E502, f"{option} {clip(text)!r} is not a number of seconds from 0 to {most} in whole "
+        "milliseconds", Location(option), hint="e.g. 12.5")])
 
 
 def default_machine_file(file: str | None) -> str:

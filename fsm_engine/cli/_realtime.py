@@ -27,7 +27,11 @@ from ._console import EXIT_OK, EXIT_RUN_FAILED, Console
 from ._options import parse_seconds
 from ._tickwriters import TickWriter
 
-__all__ = ["run_realtime"]
+__all__ = ["MAX_DEADLINE_S", "run_realtime"]
+
+MAX_DEADLINE_S = 60
+"""Most seconds ``--input-deadline`` and ``--overrun-limit`` accept (E502): a read allowed to
+hang longer leaves the motors on their last command for that long."""
 
 DEFAULT_RESUME_AFTER = 10
 
@@ -46,8 +50,13 @@ def _safe_outputs(machine: Machine, wired: bool, console: Console) -> Mapping[st
     return initial
 
 
+MAX_DEADLINE_S = 60
+"""Most seconds ``--input-deadline`` and ``--overrun-limit`` accept (E502): a read allowed to
+hang longer leaves the motors on their last command for that long."""
+
+
 def _seconds_ms(text: str | None, option: str) -> float | None:
-    return None if text is None else float(parse_seconds(text, option))
+    return None if text is None else float(parse_seconds(text, option, MAX_DEADLINE_S))
 
 
 class _Sink:
@@ -134,6 +143,9 @@ def _gpio(args: argparse.Namespace, machine: Machine) -> Iterator[
 
 
 def _check_options(args: argparse.Namespace) -> int:
+    # Refused here, before any file is opened or tick 0 runs; run_realtime reads them again.
+    _seconds_ms(args.input_deadline, "--input-deadline")
+    _seconds_ms(args.overrun_limit, "--overrun-limit")
     resume_after = DEFAULT_RESUME_AFTER if args.resume_after is None else args.resume_after
     if resume_after < 1:
         raise ScriptError([Diagnostic(E503, "--resume-after must be at least 1",

@@ -124,7 +124,9 @@ def handle(args: argparse.Namespace, console: Console) -> int:
     from ..trace import TraceWriter
 
     kind = _output_kind(args.output)
-    seconds_ms = parse_seconds(args.seconds, "--seconds")
+    from ..sim import MAX_SIMULATED_SECONDS
+
+    seconds_ms = parse_seconds(args.seconds, "--seconds", MAX_SIMULATED_SECONDS)
     machine = load_machine(default_machine_file(args.file))
     arena = load_arena(args.arena)
     robot = load_robot(args.robot) if args.robot else robot_for(machine)
