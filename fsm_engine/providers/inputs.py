@@ -71,9 +71,11 @@ class ScriptedInputs:
         self.source = source
         self._times: list[int] = []
         self._values: list[Mapping[str, RawValue]] = []
-        # Rows that merge to the same values share one mapping: a long script of a few
-        # readings costs a pointer per row, not a dict per row (1M rows: ~600 MB before).
-        shared: dict[tuple[tuple[str, RawValue], ...], Mapping[str, RawValue]] = {}
+        # Rows that merge to the same values (exactly: names, values and value types) share one
+        # mapping: a long script of a few readings costs a pointer per row, not a dict per row
+        # (1M rows: ~600 MB before), and a reader that decodes each object once decodes each
+        # distinct row once.
+        shared: dict[tuple[tuple[str, type, RawValue], ...], Mapping[str, RawValue]] = {}
         merged: dict[str, RawValue] = {}
         for time_ms, values in rows:
             if self._times and time_ms <= self._times[-1]:
@@ -81,10 +83,13 @@ class ScriptedInputs:
                     f"row times must increase: {time_ms} ms after {self._times[-1]} ms"
                 )
             merged.update(values)
-            key = tuple(sorted(merged.items(), key=_by_name))
-            row = shared.get(key)
-            if row is None:
-                row = shared[key] = MappingProxyType(dict(merged))
+            try:
+                key = tuple(sorted(((n, type(v), v) for n, v in merged.items()), key=_by_name))
+                row = shared.get(key)
+                if row is None:
+                    row = shared[key] = MappingProxyType(dict(merged))
+            except TypeError:  # an unhashable value: not shared; the interpreter refuses it
+                row = MappingProxyType(dict(merged))
             self._times.append(time_ms)
             self._values.append(row)
         self._empty: Mapping[str, RawValue] = MappingProxyType({})
@@ -104,7 +109,7 @@ class ScriptedInputs:
         times = self._times
         index = bisect.bisect_right(times, time_ms)
         until = times[index] if index < len(times) else None
-        return (self._values[index - 1] if index > 0 else self._empty), until
+        return (self._values[index - 1] if index else self._empty), until
 
     @classmethod
     def from_csv(cls, path: str | os.PathLike[str], machine: Machine) -> ScriptedInputs:
@@ -158,7 +163,7 @@ class ScriptedInputs:
         return script
 
 
-def _by_name(item: tuple[str, RawValue]) -> str:
+def _by_name(item: tuple[str, type, RawValue]) -> str:
     return item[0]
 
 
