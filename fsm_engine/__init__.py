@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 from .errors import (
     Diagnostic,
+    DocumentError,
     FsmError,
     Location,
     MachineError,
@@ -50,6 +51,7 @@ def __getattr__(name: str) -> Any:
 
 __all__ = [
     "Diagnostic",
+    "DocumentError",
     "FsmError",
     "Input",
     "Interpreter",

@@ -15,13 +15,14 @@ from __future__ import annotations
 import argparse
 import contextlib
 import os
+import re
 import sys
 import textwrap
 from collections.abc import Sequence
 from typing import Any, TextIO
 
 from .. import __version__
-from ..errors import FsmError, MachineError, RunError, ScriptError
+from ..errors import DocumentError, FsmError, RunError
 from . import (
     check,
     completion,
@@ -103,10 +104,23 @@ def build_parser(console: Console) -> argparse.ArgumentParser:
     for command in COMMANDS:
         command.register(subparsers)
     for sub in subparsers.choices.values():
+        sub.add_argument(
+            "--max-file-size", type=_byte_count, metavar="BYTES", default=None,
+            help="refuse user files larger than this, e.g. 20000000 or 20M (default: per kind, "
+            "8M for a machine file; see docs/errors.md#e002)")
         # Also after the command (fsm-engine validate -q x.yaml); SUPPRESS keeps a -q given
         # before the command from being reset by the subcommand's default.
         _add_quiet(sub, argparse.SUPPRESS)
     return parser
+
+
+def _byte_count(text: str) -> int:
+    """``--max-file-size``: a whole number of bytes, optionally with a K, M or G suffix."""
+    scale = {"K": 1024, "M": 1024**2, "G": 1024**3}.get(text[-1:].upper(), 1)
+    digits = text[:-1] if scale > 1 else text
+    if re.fullmatch(r"[0-9]{1,15}", digits) is None or int(digits) == 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of bytes like 20000000 or 20M")
+    return int(digits) * scale
 
 
 def _silence_stdout(stdout: TextIO) -> None:
@@ -132,11 +146,15 @@ def main(
             parser.print_help(console.err)
             return EXIT_INVALID
         console.quiet = args.quiet
-        status: int = args.handler(args, console)
+        # Imported here, not at start-up: the documents package brings YAML and jsonschema.
+        from ..documents.source import size_limit
+
+        with size_limit(args.max_file_size):
+            status: int = args.handler(args, console)
         console.out.flush()
     except _ParserExitError as exc:
         return exc.status
-    except (MachineError, ScriptError) as exc:
+    except DocumentError as exc:
         console.diagnostics(exc.diagnostics)
         return EXIT_INVALID
     except RunError as exc:

@@ -22,6 +22,6 @@ def write_output(data: bytes, output: str | None, console: Console,
 
 def schema_bytes(kind: str) -> bytes:
     """The packaged ``schemas/<kind>.schema.json``, exactly as shipped (``schema``, ``init``)."""
-    from ..schema import shipped_file
+    from ..documents import shipped_file
 
     return shipped_file(f"schemas/{kind}.schema.json").read_bytes()

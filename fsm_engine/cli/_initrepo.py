@@ -15,9 +15,9 @@ from pathlib import Path
 import yaml
 
 from ..codes import E504, E506
+from ..documents import shipped_file
 from ..errors import Diagnostic, Location, ScriptError
 from ..output import write_output_file
-from ..schema import shipped_file
 from ._console import EXIT_OK, Console
 from ._files import schema_bytes
 

@@ -53,7 +53,7 @@ def default_machine_file(file: str | None) -> str:
     """``file``, or the shipped obstacle-avoider's path when it is ``None``."""
     if file is not None:
         return file
-    from ..schema import shipped_file
+    from ..documents import shipped_file
 
     return str(shipped_file(DEFAULT_MACHINE))
 

@@ -105,9 +105,9 @@ def _refuse_realtime_options(args: argparse.Namespace) -> None:
 def _machine_and_inputs(
     args: argparse.Namespace,
 ) -> tuple[Machine, InputProvider | None, str]:
+    from ..documents import shipped_file
     from ..loader import load_machine
     from ..providers import ScriptedInputs
-    from ..schema import shipped_file
 
     machine = load_machine(default_machine_file(args.file))
     scenario = args.inputs

@@ -15,15 +15,17 @@ import re
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from decimal import Decimal
 from types import MappingProxyType
+from typing import Any
 
-from ..codes import E510, E511, E512, E513, E514, E515, E516, E517, E518
+from ..codes import E512, E513, E514, E515, E516, E517, E518
+from ..documents.source import MAX_BYTES, read_source
 from ..errors import Diagnostic, Location, ScriptError, clip, did_you_mean
 from ..model import Machine, RawValue
 
 __all__ = ["MAX_SCRIPT_BYTES", "MAX_SECONDS", "ConstantInputs", "ScriptedInputs", "seconds_to_ms"]
 
-MAX_SCRIPT_BYTES = 16 * 1024 * 1024
-"""Input scripts larger than this are refused: a bigger file is not a hand-written scenario."""
+MAX_SCRIPT_BYTES = MAX_BYTES["script"]
+"""Input scripts larger than this are refused (E002): a bigger file is not a scenario."""
 
 
 MAX_SECONDS = 10_000_000
@@ -118,40 +120,8 @@ class ScriptedInputs:
         Raises:
             ScriptError: with every problem found, each at its line and column.
         """
-        name = os.fspath(path)
-        try:
-            with open(path, "rb") as handle:
-                data = handle.read(MAX_SCRIPT_BYTES + 1)
-        except OSError as exc:
-            raise ScriptError(
-                [Diagnostic(E510, f"cannot read input script: {exc.strerror}", Location(name))]
-            ) from exc
-        if len(data) > MAX_SCRIPT_BYTES:
-            raise ScriptError(
-                [
-                    Diagnostic(
-                        E510,
-                        f"input script is larger than {MAX_SCRIPT_BYTES} bytes",
-                        Location(name),
-                    )
-                ]
-            )
-        try:
-            text = data.decode("utf-8-sig")
-        except UnicodeDecodeError as exc:
-            line = data.count(b"\n", 0, exc.start) + 1
-            col = exc.start - (data.rfind(b"\n", 0, exc.start) + 1) + 1
-            raise ScriptError(
-                [
-                    Diagnostic(
-                        E511,
-                        "input script is not UTF-8 text",
-                        Location(name, line, col),
-                        hint="save the file as UTF-8",
-                    )
-                ]
-            ) from exc
-        return cls.from_csv_text(text, machine, source=name)
+        source = read_source(path, "script")
+        return cls.from_csv_text(source.text, machine, source=source.name)
 
     @classmethod
     def from_csv_text(cls, text: str, machine: Machine, source: str = "<string>") -> ScriptedInputs:
@@ -159,7 +129,7 @@ class ScriptedInputs:
         parser = _CsvScript(machine, source)
         script = cls(parser.parse(text), source=source)
         if parser.problems:
-            raise ScriptError(parser.problems)
+            raise ScriptError(parser.problems, "script")
         return script
 
 
@@ -198,6 +168,18 @@ def seconds_to_ms(text: str, most_s: int = MAX_SECONDS) -> int | None:
     return int(millis.scaleb(3))
 
 
+def _numbered(records: Any) -> Iterator[tuple[int, list[str]]]:
+    """Each record of a ``csv.reader`` with the line it starts on.
+
+    Lines end at ``\n``, ``\r\n`` or ``\r`` (as editors count them, never at U+2028); a
+    quoted cell spanning lines does not shift the numbers of the records after it.
+    """
+    line = 1
+    for record in records:
+        yield line, record
+        line = records.line_num + 1
+
+
 class _CsvScript:
     def __init__(self, machine: Machine, source: str) -> None:
         self.inputs = {item.name: item for item in machine.inputs}
@@ -220,7 +202,7 @@ class _CsvScript:
         columns: list[str] | None = None
         previous_ms: int | None = None
         try:
-            for line, record in enumerate(records, start=1):
+            for line, record in _numbered(records):
                 if not any(cell.strip() for cell in record):
                     continue
                 if columns is None:
