@@ -15,7 +15,7 @@ from operator import is_
 from types import MappingProxyType
 
 from .compiled import CompiledMachine, compile_machine
-from .errors import ProviderError
+from .errors import ProviderError, RunError
 from .model import Machine, RandomSource, RawValue, Transition, Value
 from .providers.base import (
     Clock,
@@ -44,9 +44,13 @@ _Incoming = tuple[Mapping[str, RawValue], tuple[Value, ...], object]
 def initial_snapshot(machine: Machine) -> Snapshot:
     """Tick 0: the initial state, time in state 0, its outputs, inputs at their defaults."""
     compiled = compile_machine(machine)
-    return Snapshot(0, 0, machine.initial, 0,
-                    compiled.outputs[compiled.state_index[machine.initial]],
-                    compiled.default_raw, _EMPTY, None)
+    index = compiled.state_index[machine.initial]
+    return Snapshot(0, 0, machine.initial, 0, compiled.outputs[index],
+                    compiled.default_raw, _EMPTY, None, compiled.final[index])
+
+
+def _ended(compiled: CompiledMachine, state: int) -> RunError:
+    return RunError(f"the run has ended: state {compiled.state_names[state]!r} is final")
 
 
 class _TickDraws:
@@ -88,22 +92,42 @@ def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snaps
     Raises:
         ProviderError: ``tick_inputs`` holds an unknown input or a raw value outside its domain,
             or drawing a random value failed.
+        RunError: ``snapshot`` is in a final state: the run has ended (S16).
     """
     compiled = compile_machine(machine)
-    tick = snapshot.tick + 1
-    raw, values = compiled.decode(snapshot.raw_inputs, tick_inputs.raw, tick)
-    draws = _TickDraws(compiled, tick_inputs.draw, tick)
     state = compiled.state_index[snapshot.state]
+    if compiled.final[state]:
+        raise _ended(compiled, state)
+    tick = snapshot.tick + 1
+    previous, got = snapshot.raw_inputs, tick_inputs.raw
+    last = compiled.last_step[0]  # one (raw inputs, values) this function made, or None
+    if last is not None and last[0] is previous and compiled.same_answer(got, previous):  # type: ignore[arg-type]
+        raw_inputs, values = previous, last[1]  # the very answer of the snapshot before
+    else:
+        raw, values = compiled.decode(previous, got, tick)
+        raw_inputs = MappingProxyType(raw)
+        compiled.last_step[0] = (raw_inputs, values)  # one slot, replaced whole: thread-safe
     time_in_state = snapshot.time_in_state_ms + machine.tick_ms
     rule = compiled.rules[state]
-    position = None if rule is None else rule(time_in_state, values, draws)
+    draws = None
+    position = None
+    if rule is not None:
+        # A state whose guards read no random source needs no draws for the tick.
+        draws = None if compiled.thresholds[state] is not None else _TickDraws(
+            compiled, tick_inputs.draw, tick)
+        position = rule(time_in_state, values, _no_draw if draws is None else draws)
     fired = None
     if position is not None:
         fired = machine.transitions[position]
         state, time_in_state = compiled.targets[position], 0
     return Snapshot(tick, tick * machine.tick_ms, compiled.state_names[state], time_in_state,
-                    compiled.outputs[state], MappingProxyType(raw),
-                    MappingProxyType(draws.drawn) if draws.drawn else _EMPTY, fired)
+                    compiled.outputs[state], raw_inputs,
+                    MappingProxyType(draws.drawn) if draws is not None and draws.drawn
+                    else _EMPTY, fired, compiled.final[state])
+
+
+def _no_draw(j: int) -> RawValue:
+    raise AssertionError("unreachable: this state's guards read no random source")
 
 
 class Interpreter:
@@ -141,6 +165,7 @@ class Interpreter:
         self._rules = compiled.rules
         self._targets = compiled.targets
         self._state_outputs = compiled.outputs
+        self._final = compiled.final
         self._transitions = machine.transitions
         self._sources = compiled.sources
         self._domains = compiled.domains
@@ -172,6 +197,7 @@ class Interpreter:
         self._incoming: _Incoming | None = None
         self._memo: dict[int, tuple[object, _Incoming]] = {}
         self._input_count = len(compiled.input_names)
+        self._same_answer = compiled.same_answer
 
     @property
     def tick(self) -> int:
@@ -187,6 +213,11 @@ class Interpreter:
     def state(self) -> str:
         """The current state."""
         return self._compiled.state_names[self._state]
+
+    @property
+    def finished(self) -> bool:
+        """The current state is final: the run has ended and stepping raises (S16)."""
+        return self._final[self._state]
 
     @property
     def outputs(self) -> Mapping[str, str]:
@@ -231,7 +262,7 @@ class Interpreter:
         return Snapshot(self._tick, self._tick * self._period, self.state,
                         (self._tick - self._entry) * self._period,
                         self._state_outputs[self._state], MappingProxyType(self._raw), self.draws,
-                        self.fired)
+                        self.fired, self._final[self._state])
 
     def step(self) -> Transition | None:
         """Compute the next tick, reading the input provider; return the transition that fired.
@@ -239,6 +270,7 @@ class Interpreter:
         Raises:
             ProviderError: a provider raised or returned a value outside its domain. The
                 interpreter is left at the previous tick.
+            RunError: the current state is final: the run has ended (S16).
         """
         tick = self._tick + 1
         if tick < self._quiet_until:
@@ -246,6 +278,9 @@ class Interpreter:
             # of this state can change its result before then (see _evaluate).
             self._tick = tick
             return None
+        if self._final[self._state]:
+            # Never on the fast path: entering a state makes the next tick take this one.
+            raise _ended(self._compiled, self._state)
         if self._read_held is None:
             # A provider read on every tick: a plain callable, a sensor.
             try:
@@ -258,8 +293,9 @@ class Interpreter:
                 try:
                     # Equal, and every value the very same object: exactly the answer decoded
                     # last time (an equal value of another type, 1 for True, is decoded and
-                    # refused).
-                    same = got == last and all(map(is_, got.values(), last.values()))
+                    # refused). The generated check first; it knows complete answers only.
+                    same = self._same_answer(got, last) or (  # type: ignore[arg-type]
+                        got == last and all(map(is_, got.values(), last.values())))
                 except Exception:  # not a mapping, or a strange one: the decode judges it
                     same = False
                 if not same:
@@ -302,10 +338,19 @@ class Interpreter:
 
         Raises:
             ProviderError: as :meth:`step`; the interpreter is left at the previous tick.
+            RunError: the current state is final: the run has ended (S16).
         """
+        if self._final[self._state]:
+            raise _ended(self._compiled, self._state)
         tick = self._tick + 1
         if not self._unchanged(raw, False):
             self._take(raw, tick, False)
+        elif tick < self._next_eval:
+            # The quiet tick of _evaluate, without the call; the provider is read at the
+            # next pull, as a push may have changed what holds.
+            self._tick = tick
+            self._next_read = self._quiet_until = tick + 1
+            return None
         if draw is None:
             # The provider is read at the next pull: a push may have changed what holds.
             return self._evaluate(tick, tick + 1)
@@ -368,7 +413,8 @@ class Interpreter:
         try:
             # Equal, and every value the very same object: exactly the same answer (an equal
             # value of another type, 1 for True, goes to the decode, which refuses it).
-            return bool(got == last and all(map(is_, got.values(), last.values())))  # type: ignore[attr-defined]
+            return self._same_answer(got, last) or bool(  # type: ignore[arg-type]
+                got == last and all(map(is_, got.values(), last.values())))  # type: ignore[attr-defined]
         except Exception:  # not a mapping, or a strange one: the decode judges it
             return False
 
@@ -433,11 +479,11 @@ class Interpreter:
         """Yield the current tick's snapshot, then step and yield, pacing by the clock.
 
         Runs ``ticks`` more ticks, or until the tick time passes ``until_ms``, or forever if both
-        are ``None``.
+        are ``None``; ends early at the tick that enters a final state (S16).
         """
         yield self.snapshot
         done = 0
-        while ticks is None or done < ticks:
+        while (ticks is None or done < ticks) and not self._final[self._state]:
             next_ms = (self._tick + 1) * self._period
             if until_ms is not None and next_ms > until_ms:
                 return

@@ -164,7 +164,8 @@ def _plain_run(args: argparse.Namespace, console: Console, machine: Machine,
                snapshots: Iterator[Snapshot], writer: TickWriter,
                providers: dict[str, Any]) -> int:
     """Write ``snapshots`` to ``writer`` and to ``--trace``; the trace's end record says why the
-    run ended: ``done``, the signal that stopped it, or the output that could not be written."""
+    run ended: ``done``, ``final`` (a final state), the signal that stopped it, or the output
+    that could not be written."""
     import signal
 
     from ..trace import TraceWriter
@@ -189,6 +190,8 @@ def _plain_run(args: argparse.Namespace, console: Console, machine: Machine,
                     failure = f"cannot write the trace {args.trace}: {exc.strerror or exc}"
                     reason = "trace-error"  # the end record is still tried: it may fit
                     break
+            if snapshot.final:
+                reason = "final"  # S16: the run ends at the tick that enters a final state
         if failure is None:
             writer.close()
     except KeyboardInterrupt:
@@ -201,7 +204,7 @@ def _plain_run(args: argparse.Namespace, console: Console, machine: Machine,
     if failure is not None:
         console.error(failure)
         return EXIT_RUN_FAILED
-    if reason != "done":
+    if reason not in ("done", "final"):
         console.error(f"interrupted by {reason}")
         return 128 + int(signal.Signals[reason])
     return EXIT_OK

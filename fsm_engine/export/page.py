@@ -92,14 +92,17 @@ def _header(machine: Machine, source: str, command: str | None) -> str:
             f"{escape_markdown(one_line(machine.description))}\n\n{' · '.join(facts)}\n")
 
 
+_FINAL_NOTE = "; a final state, where the run ends, has a double border"
+
+
 def _diagram(machine: Machine, slug: str, mermaid: str) -> str:
     # The image links to itself: a large machine shrinks to the column, the link shows it whole.
     image = f"![State diagram of {escape_markdown(machine.name)}]({slug}.svg)"
     return (f"## Diagram\n\n[{image}]({slug}.svg)\n\n"
             "Each box is a state with its outputs; the arrow from the dot enters the initial "
-            "state (drawn bold). Where a state has several transitions, their rules are "
-            "numbered in the order they are tried. Select the diagram to open it full "
-            "size.\n\n"
+            f"state (drawn bold){_FINAL_NOTE if machine.final_states else ''}. Where a state "
+            "has several transitions, their rules are numbered in the order they are tried. "
+            "Select the diagram to open it full size.\n\n"
             "The same diagram as Mermaid (GitHub draws it):\n\n"
             f"```mermaid\n{mermaid}```\n")
 
