@@ -138,7 +138,7 @@ def test_init_inside_a_repository_leaves_its_index_alone(tmp_path: Path) -> None
 
 def test_init_without_git_writes_the_files_and_says_so(tmp_path: Path,
                                                        monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr("fsm_engine.cli.init.shutil.which", lambda name: None)
+    monkeypatch.setattr("fsm_engine.cli._initrepo.shutil.which", lambda name: None)
     status, out, _ = cli("init", str(tmp_path / "demo"))
     assert status == 0
     assert "git not found: no repository made (pre-commit needs one)" in out
