@@ -2,7 +2,13 @@
 
 Load a machine with :func:`load_machine`, run it with :class:`Interpreter`; providers for time,
 inputs and random values are in :mod:`fsm_engine.providers`.
+
+Only :mod:`fsm_engine.errors` is imported with the package; the interpreter, the model and the
+loader (and with it YAML and jsonschema) on first use of one of their names here, so that
+``import fsm_engine.cli`` and ``fsm-engine --help`` stay fast.
 """
+
+from typing import TYPE_CHECKING, Any
 
 from .errors import (
     Diagnostic,
@@ -15,12 +21,33 @@ from .errors import (
     ScriptError,
     Severity,
 )
-from .interpreter import Interpreter, Snapshot, TickInputs, initial_snapshot, step
-from .loader import load_machine, load_machine_text
-from .model import Input, Machine, Output, RandomSource, State, Transition
+
+if TYPE_CHECKING:
+    from .interpreter import Interpreter, Snapshot, TickInputs, initial_snapshot, step
+    from .loader import load_machine, load_machine_text
+    from .model import Input, Machine, Output, RandomSource, State, Transition
 
 __version__ = "0.1.0"
 """The version of fsm-engine (of the ``robot-fsm-engine`` distribution)."""
+
+_LAZY = {
+    **dict.fromkeys(("Interpreter", "Snapshot", "TickInputs", "initial_snapshot", "step"),
+                    "interpreter"),
+    **dict.fromkeys(("load_machine", "load_machine_text"), "loader"),
+    **dict.fromkeys(("Input", "Machine", "Output", "RandomSource", "State", "Transition"),
+                    "model"),
+}
+
+
+def __getattr__(name: str) -> Any:
+    # PEP 562: these names resolve on first use (see the module docstring).
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 __all__ = [
     "Diagnostic",

@@ -198,3 +198,25 @@ def test_a_wiring_for_another_machine_or_a_non_digital_input_is_refused(tmp_path
     assert len(shown) == 2
     assert "this wiring is for machine 'other', not 'obstacle_avoider'" in shown[0]
     assert "input Obstacle_detector has raw values [1, 2]; a digital pin reads 0 or 1" in shown[1]
+
+
+def test_close_without_a_write_drives_the_motor_pins_low(robot: Machine,
+                                                         factory: MockFactory) -> None:
+    """Issue #9: close() only released the pins, leaving a pin that was high (left so by a
+    program before, or by the driver's wiring) high, against its docstring."""
+    from fsm_engine.gpio import GpioOutputs
+
+    outputs = GpioOutputs(load_wiring(WIRING, robot), factory)
+    at_close: list[tuple[int, bool]] = []
+    for number in (5, 6, 13, 19):
+        pin = factory.pin(number)
+        pin.state = True  # high before any write
+        original = pin.close
+
+        def close(pin: object = pin, number: int = number, original: object = original) -> None:
+            at_close.append((number, bool(pin.state)))  # type: ignore[attr-defined]
+            original()  # type: ignore[operator]
+
+        pin.close = close  # type: ignore[method-assign]
+    outputs.close()
+    assert sorted(at_close) == [(5, False), (6, False), (13, False), (19, False)]
