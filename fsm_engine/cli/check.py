@@ -9,19 +9,18 @@ a crash from a finding. Every file is checked either way.
 from __future__ import annotations
 
 import argparse
-import json
-import re
 import time
-from pathlib import Path
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
-from ..analysis import Finding, Report, TooLargeError, analyse
 from ..codes import E520
-from ..errors import Diagnostic, FsmError, Location, ScriptError
-from ..model import Machine
 from ._console import EXIT_FOUND, EXIT_INTERNAL, EXIT_INVALID, EXIT_OK, Console
-from ._github import github_annotation
-from .validate import load_reporting
+from ._load import invalid_file_json, load_reporting
+
+if TYPE_CHECKING:
+    from pathlib import Path
+
+    from ..analysis import Finding, Report
+    from ..model import Machine
 
 DEFAULT_LIMIT = 10
 """Findings of one code shown in text; the rest are counted (thousands of similar findings)."""
@@ -65,13 +64,20 @@ def _count(text: str) -> int:
 
 def handle(args: argparse.Namespace, console: Console) -> int:
     """Check every file given; report all of them, not only the first bad one."""
+    import json
+
+    from ..analysis import TooLargeError
+    from ..errors import FsmError
+
     console.github = args.format == "github"
     status = EXIT_OK
     documents: list[dict[str, Any]] = []
     for path in args.files:
-        machine = load_reporting(path, console)
+        problems: list[Any] = []
+        machine = load_reporting(path, console, problems)
         if machine is None:
             status = max(status, EXIT_INVALID)
+            documents.append(invalid_file_json(path, problems))
             continue
         progress = _Progress(path, console.err)
         try:
@@ -126,6 +132,10 @@ class _Progress:
 def _check_one(machine: Machine, args: argparse.Namespace, console: Console,
                documents: list[dict[str, Any]], progress: _Progress) -> bool:
     """Analyse one machine and print (or collect) its report; whether it has an error."""
+    from pathlib import Path
+
+    from ..analysis import analyse
+
     report = analyse(machine, args.rng, progress=progress)
     if args.witness_dir:
         progress("writing witnesses")
@@ -150,6 +160,11 @@ def _check_one(machine: Machine, args: argparse.Namespace, console: Console,
 
 def _write_witnesses(report: Report, directory: Path) -> dict[int, str]:
     """Write each finding's witness CSV; return the file written per finding position."""
+    import re
+
+    from ..errors import Diagnostic, Location, ScriptError
+    from ..output import refuse_input, write_output_file
+
     try:
         directory.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -161,11 +176,8 @@ def _write_witnesses(report: Report, directory: Path) -> dict[int, str]:
         if finding.witness is None:
             continue
         path = directory / f"{stem}-{position + 1:02d}-{finding.code}.csv"
-        try:
-            path.write_text(finding.witness.csv_text(), encoding="utf-8")
-        except OSError as exc:
-            raise ScriptError([Diagnostic(E520, f"cannot write witness: {exc.strerror}",
-                                          Location(str(path)))]) from exc
+        refuse_input(path, [report.machine.source], "witness")
+        write_output_file(path, finding.witness.csv_text().encode("utf-8"))
         written[position] = str(path)
     return written
 
@@ -209,6 +221,8 @@ def _print_finding(finding: Finding, source: str, path: str | None, console: Con
 
 
 def _print_github(report: Report, paths: dict[int, str], console: Console) -> None:
+    from ._github import github_annotation
+
     source = report.machine.source
     for position, finding in enumerate(report.findings):
         message = finding.message
