@@ -73,7 +73,8 @@ class CompiledMachine:
         default_raw: every input at its declared default.
         default_values: the decoded ``default_raw``.
         same_answer: whether an answer is exactly the copy of a complete earlier one
-            (generated; ``False`` when it cannot tell quickly).
+            (generated; ``False``, or an exception, when it cannot tell quickly: callers take
+            an exception for ``False``).
         thresholds: per state index, the distinct ``after`` thresholds (ms, ascending) of its
             guards, or ``None`` if a guard reads a random source. With the same inputs, the
             state's rule gives the same answer until time in state reaches the next one.
@@ -185,6 +186,7 @@ def decode_error(
 
 _lock = threading.Lock()
 _cache: dict[Machine, CompiledMachine] = {}
+_last: list[tuple[Machine, CompiledMachine] | None] = [None]
 
 
 def compile_machine(machine: Machine) -> CompiledMachine:
@@ -193,6 +195,10 @@ def compile_machine(machine: Machine) -> CompiledMachine:
     Equal machines share one entry: compiled code depends only on what ``==`` compares. The
     cache holds the last 64 machines compiled.
     """
+    last = _last[0]
+    if last is not None and last[0] is machine:
+        # The machine of the call before (the pure step() calls this every tick): no hash.
+        return last[1]
     entry = _cache.get(machine)  # one dict lookup: atomic, so safe beside a writer
     if entry is None:
         with _lock:  # every change to the cache, and each compilation, under the lock
@@ -202,6 +208,7 @@ def compile_machine(machine: Machine) -> CompiledMachine:
                 if len(_cache) >= _CACHE_SIZE:
                     del _cache[next(iter(_cache))]
                 _cache[machine] = entry
+    _last[0] = (machine, entry)  # one slot, replaced whole: thread-safe
     return entry
 
 
@@ -310,13 +317,18 @@ class _Generator:
     def same_answer(self, machine: Machine) -> Callable[[object, dict[str, RawValue]], bool]:
         """``same_answer(got, last)``: ``got`` is exactly ``last``, a copy of an answer that
         named every input: equal, and each value the very same object (so ``True`` is never
-        taken for ``1``). ``False`` for anything else, a partial ``last`` included."""
+        taken for ``1``). ``False`` or an exception for anything else, a partial ``last``
+        included."""
         self.constants = {"_len": len}
         count = len(machine.inputs)
+        # ``got`` names exactly the inputs (as many keys, and every input found; a missing one
+        # raises KeyError, which the caller takes for "not the same"), and each value is the
+        # very object ``last`` holds: so they are equal, without a dict comparison. A partial
+        # ``last`` lacks an input: KeyError again.
         checks = "".join(f" and got[{self.constant(item.name)}] is last[{self.constant(item.name)}]"
                          for item in machine.inputs)
         lines = ["def same_answer(got, last):",
-                 f"    return _len(last) == {count} and got == last{checks}"]
+                 f"    return _len(got) == {count}{checks}"]
         return self.function(lines, "comparison")
 
     def function(self, lines: list[str], what: str) -> Callable[..., Any]:

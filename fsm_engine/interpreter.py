@@ -25,7 +25,7 @@ from .providers.base import (
     as_input_provider,
     as_random_provider,
 )
-from .snapshot import Snapshot, TickInputs
+from .snapshot import Snapshot, TickInputs, make_snapshot
 
 __all__ = ["Interpreter", "Snapshot", "TickInputs", "initial_snapshot", "step"]
 
@@ -101,8 +101,13 @@ def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snaps
     tick = snapshot.tick + 1
     previous, got = snapshot.raw_inputs, tick_inputs.raw
     last = compiled.last_step[0]  # one (raw inputs, values) this function made, or None
-    if last is not None and last[0] is previous and _same(compiled, got, previous):
-        raw_inputs, values = previous, last[1]  # the very answer of the snapshot before
+    try:
+        same = last is not None and last[0] is previous and compiled.same_answer(
+            got, previous)  # type: ignore[arg-type]
+    except Exception:  # an unknown name, or not a mapping: the decode names the problem
+        same = False
+    if same:
+        raw_inputs, values = previous, last[1]  # type: ignore[index]  # the snapshot before's
     else:
         raw, values = compiled.decode(previous, got, tick)
         raw_inputs = MappingProxyType(raw)
@@ -120,17 +125,10 @@ def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snaps
     if position is not None:
         fired = machine.transitions[position]
         state, time_in_state = compiled.targets[position], 0
-    return Snapshot(tick, tick * machine.tick_ms, compiled.state_names[state], time_in_state,
-                    compiled.outputs[state], raw_inputs,
-                    MappingProxyType(draws.drawn) if draws is not None and draws.drawn
-                    else _EMPTY, fired, compiled.final[state])
-
-
-def _same(compiled: CompiledMachine, got: object, previous: Mapping[str, RawValue]) -> bool:
-    try:
-        return compiled.same_answer(got, previous)  # type: ignore[arg-type]
-    except Exception:  # a value whose == raises (an array): the decode refuses it
-        return False
+    return make_snapshot(tick, tick * machine.tick_ms, compiled.state_names[state],
+                         time_in_state, compiled.outputs[state], raw_inputs,
+                         MappingProxyType(draws.drawn) if draws is not None and draws.drawn
+                         else _EMPTY, fired, compiled.final[state])
 
 
 def _no_draw(j: int) -> RawValue:
@@ -170,6 +168,7 @@ class Interpreter:
         self.clock: Clock = as_clock(clock)
         compiled = self._compiled = compile_machine(machine)
         self._rules = compiled.rules
+        self._state_names = compiled.state_names
         self._targets = compiled.targets
         self._state_outputs = compiled.outputs
         self._final = compiled.final
@@ -205,6 +204,11 @@ class Interpreter:
         self._memo: dict[int, tuple[object, _Incoming]] = {}
         self._input_count = len(compiled.input_names)
         self._same_answer = compiled.same_answer
+        if self._read_held is None and type(self).step is Interpreter.step:
+            # A provider read on every tick skips step()'s first checks, which never pass for
+            # it: one Python call less per tick. (A subclass's own step() is left alone.)
+            self.step = self._step_pulled  # type: ignore[method-assign]
+        self._decode_known = compiled.decode_known
 
     @property
     def tick(self) -> int:
@@ -244,7 +248,7 @@ class Interpreter:
     @property
     def raw_inputs(self) -> Mapping[str, RawValue]:
         """The raw input values read at the current tick."""
-        return MappingProxyType(self._raw)
+        return self._raw  # a read-only view
 
     @property
     def inputs(self) -> Mapping[str, Value]:
@@ -266,10 +270,13 @@ class Interpreter:
     @property
     def snapshot(self) -> Snapshot:
         """The current tick as a :class:`Snapshot`."""
-        return Snapshot(self._tick, self._tick * self._period, self.state,
-                        (self._tick - self._entry) * self._period,
-                        self._state_outputs[self._state], MappingProxyType(self._raw), self.draws,
-                        self.fired, self._final[self._state])
+        tick, state = self._tick, self._state
+        return make_snapshot(tick, tick * self._period, self._state_names[state],
+                             (tick - self._entry) * self._period, self._state_outputs[state],
+                             self._raw, self.draws if self._drawing_tick == tick
+                             or self._drawn_tick == tick else _EMPTY,
+                             self._fired if self._fired_tick == tick else None,
+                             self._final[state])
 
     def step(self) -> Transition | None:
         """Compute the next tick, reading the input provider; return the transition that fired.
@@ -289,30 +296,7 @@ class Interpreter:
             # Never on the fast path: entering a state makes the next tick take this one.
             raise _ended(self._compiled, self._state)
         if self._read_held is None:
-            # A provider read on every tick: a plain callable, a sensor.
-            try:
-                got = self._read(tick * self._period)
-            except Exception as exc:
-                raise ProviderError(f"reading inputs raised {exc!r}", provider="inputs",
-                                    tick=tick) from exc
-            last = self._last
-            if got is not last or not self._trust_identity:
-                try:
-                    # Equal, and every value the very same object: exactly the answer decoded
-                    # last time (an equal value of another type, 1 for True, is decoded and
-                    # refused). The generated check first; it knows complete answers only.
-                    same = self._same_answer(got, last) or (  # type: ignore[arg-type]
-                        got == last and all(map(is_, got.values(), last.values())))
-                except Exception:  # not a mapping, or a strange one: the decode judges it
-                    same = False
-                if not same:
-                    self._take(got, tick)
-            if self._incoming is None and tick < self._next_eval:
-                # The quiet tick of _evaluate, without the call. _next_read and _quiet_until
-                # may stay behind: this provider is read on every tick anyway.
-                self._tick = tick
-                return None
-            return self._evaluate(tick, tick + 1)
+            return self._step_pulled()
         next_read = self._next_read
         if tick >= next_read:
             try:
@@ -333,6 +317,40 @@ class Interpreter:
             elif not self._trust_identity:
                 self._take(got, tick)  # the same object, but perhaps changed since
         return self._evaluate(tick, next_read)
+
+    def _step_pulled(self) -> Transition | None:
+        """:meth:`step` for a provider read on every tick (a plain callable, a sensor).
+
+        Such an interpreter's ``step`` is this method itself (see ``__init__``): the checks
+        :meth:`step` makes first never pass for it.
+        """
+        tick = self._tick + 1
+        if self._final[self._state]:
+            raise _ended(self._compiled, self._state)
+        try:
+            got = self._read(tick * self._period)
+        except Exception as exc:
+            raise ProviderError(f"reading inputs raised {exc!r}", provider="inputs",
+                                tick=tick) from exc
+        last = self._last
+        if got is not last or not self._trust_identity:
+            try:
+                # Equal, and every value the very same object: exactly the answer decoded last
+                # time (an equal value of another type, 1 for True, is decoded and refused).
+                # The generated check first; it knows complete answers only.
+                same = self._same_answer(got, last) or (  # type: ignore[arg-type]
+                    got == last and all(map(is_, got.values(), last.values())))
+            except Exception:  # not a mapping, or a strange one: the decode judges it
+                same = False
+            if not same:
+                self._take(got, tick)
+                return self._evaluate(tick, tick + 1)
+        if tick < self._next_eval:
+            # The quiet tick of _evaluate, without the call. _next_read and _quiet_until may
+            # stay behind: this provider is read on every tick anyway.
+            self._tick = tick
+            return None
+        return self._evaluate(tick, tick + 1)
 
     def step_with(self, raw: Mapping[str, RawValue],
                   draw: Callable[[RandomSource], RawValue] | None = None) -> Transition | None:
@@ -406,9 +424,25 @@ class Interpreter:
             self._next_eval = next_eval
             self._quiet_until = next_read if next_read < next_eval else next_eval
             return None
-        self._state = self._targets[position]
+        state = self._state = self._targets[position]
         self._entry = self._fired_tick = tick
-        self._next_eval = self._quiet_until = tick + 1  # a new state: its rule runs next tick
+        # A new state: its rule runs next tick, unless that can be decided now. With these
+        # inputs, a rule that reads no random source says at time in state one tick what it
+        # says until the state's next `after` threshold past it: one call of the rule here
+        # instead of a tick through this method.
+        next_eval = tick + 1
+        thresholds = self._thresholds[state]
+        if thresholds is not None and not self._final[state]:  # a final state's tick raises
+            rule = self._rules[state]
+            try:
+                says = None if rule is None else rule(self._period, self._values, _no_draw)
+            except Exception:  # noqa: S110 - the tick through this method decides it, and raises
+                says = -1
+            if says is None:
+                index = bisect_right(thresholds, 1)
+                next_eval = _NEVER if index == len(thresholds) else tick + thresholds[index]
+        self._next_eval = next_eval
+        self._quiet_until = next_read if next_read < next_eval else next_eval
         fired = self._fired = self._transitions[position]
         return fired
 
@@ -441,11 +475,20 @@ class Interpreter:
             raw, values = self._compiled.decode(previous, got, tick)
             if len(memo) >= _MEMO_SIZE:
                 memo.clear()
-            incoming = self._incoming = (raw, values, got)
+            incoming = self._incoming = (MappingProxyType(raw), values, got)
             memo[id(got)] = (got, incoming)  # holding the row keeps its id unique
             return
-        raw, values = self._compiled.decode(previous, got, tick)
-        self._incoming = (raw, values, dict(got.items()))  # type: ignore[attr-defined]
+        if type(got) is dict:
+            try:
+                raw, values = self._decode_known(previous, got)
+            except Exception:  # anything unusual: the full decode names the problem
+                raw, values = self._compiled.decode(previous, got, tick)
+        else:
+            raw, values = self._compiled.decode(previous, got, tick)
+        # What to compare the next answer with: a copy of this one, which the provider cannot
+        # change. The merged row is that copy when the answer named every input.
+        self._incoming = (MappingProxyType(raw), values, raw if len(raw) == len(got)  # type: ignore[arg-type]
+                          else dict(got.items()))  # type: ignore[attr-defined]
 
     def _refused(self) -> None:
         """The tick being computed is refused: forget what it decoded and drew."""

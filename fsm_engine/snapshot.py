@@ -7,7 +7,7 @@ tick (:mod:`fsm_engine.reference`). Imports only the model.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 from .model import RandomSource, RawValue, Transition
 
@@ -39,6 +39,35 @@ class Snapshot:
     draws: Mapping[str, RawValue]
     fired: Transition | None = None
     final: bool = False
+
+
+# The slot setters of Snapshot's fields, in field order: a frozen dataclass's __init__ sets each
+# field through object.__setattr__, found by name, which costs about twice these.
+(_set_tick, _set_time_ms, _set_state, _set_time_in_state_ms, _set_outputs, _set_raw_inputs,
+ _set_draws, _set_fired, _set_final) = (getattr(Snapshot, field.name).__set__
+                                        for field in fields(Snapshot))
+_new = object.__new__
+
+
+def make_snapshot(tick: int, time_ms: int, state: str, time_in_state_ms: int,
+                  outputs: Mapping[str, str], raw_inputs: Mapping[str, RawValue],
+                  draws: Mapping[str, RawValue], fired: Transition | None,
+                  final: bool) -> Snapshot:
+    """``Snapshot(...)`` with every field given, in about half its time (the tick's hot path).
+
+    The very object ``Snapshot(...)`` would build: same fields, equality, hash and repr.
+    """
+    snapshot: Snapshot = _new(Snapshot)
+    _set_tick(snapshot, tick)
+    _set_time_ms(snapshot, time_ms)
+    _set_state(snapshot, state)
+    _set_time_in_state_ms(snapshot, time_in_state_ms)
+    _set_outputs(snapshot, outputs)
+    _set_raw_inputs(snapshot, raw_inputs)
+    _set_draws(snapshot, draws)
+    _set_fired(snapshot, fired)
+    _set_final(snapshot, final)
+    return snapshot
 
 
 @dataclass(frozen=True, slots=True)

@@ -31,7 +31,7 @@ from fsm_engine import (
     step,
 )
 from fsm_engine.compiled import compile_machine
-from fsm_engine.model import RandomSource, RawValue
+from fsm_engine.model import RandomSource, RawValue, Transition
 from fsm_engine.providers import ConstantInputs, ScriptedInputs
 from fsm_engine.reference import reference_initial_snapshot, reference_step
 
@@ -393,3 +393,37 @@ def test_a_value_whose_equality_raises_is_a_provider_error_not_a_crash() -> None
         Interpreter(machine, inputs=lambda t: {"Button": RaisingEquality()}).step()  # type: ignore[dict-item]
     with pytest.raises(ProviderError, match="not one of"):
         Interpreter(machine, rng=lambda s: RaisingEquality()).step()  # type: ignore[arg-type,return-value]
+
+
+def test_the_fast_snapshot_builder_builds_what_snapshot_builds() -> None:
+    machine = small_machine([("A", "B", "Button")])
+    built = step(machine, initial_snapshot(machine), TickInputs({"Button": 1}, lambda s: 0))
+    made = Snapshot(built.tick, built.time_ms, built.state, built.time_in_state_ms,
+                    built.outputs, built.raw_inputs, built.draws, built.fired, built.final)
+    assert type(built) is Snapshot
+    assert built == made and repr(built) == repr(made)
+    assert (built.tick, built.state, built.fired is not None) == (1, "B", True)
+    with pytest.raises(AttributeError):
+        built.state = "A"  # type: ignore[misc]
+
+
+def test_a_callable_answer_equal_but_of_another_type_is_still_refused() -> None:
+    # The plain-callable path compares answers by identity of each value: True is not 1.
+    answers = iter([{"Button": 1, "Mode": "Slow"}, {"Button": True, "Mode": "Slow"}])
+    interpreter = Interpreter(small_machine([]), inputs=lambda t: next(answers))
+    interpreter.step()
+    with pytest.raises(ProviderError, match="True"):
+        interpreter.step()
+
+
+def test_a_subclass_step_is_not_replaced_by_the_plain_callable_path() -> None:
+    class Counting(Interpreter):
+        calls = 0
+
+        def step(self) -> Transition | None:
+            self.calls += 1
+            return super().step()
+
+    interpreter = Counting(small_machine([("A", "B", "Button")]), inputs=lambda t: {"Button": 1})
+    assert interpreter.step() is not None
+    assert (interpreter.calls, interpreter.state) == (1, "B")
