@@ -114,7 +114,10 @@ class TraceWriter:
             ScriptError: the file cannot be created.
         """
         try:
-            out = open(path, "w", encoding="utf-8")  # noqa: SIM115 - closed by close()
+            # backslashreplace: a file name Python could only decode with surrogate escapes
+            # (bytes that are not UTF-8) is written as a JSON \udcXX escape, not refused.
+            out = open(path, "w", encoding="utf-8",  # noqa: SIM115 - closed by close()
+                       errors="backslashreplace")
         except OSError as exc:
             raise ScriptError([Diagnostic(E701, f"cannot write the trace: {exc.strerror}",
                                           Location(os.fspath(path)))]) from exc
@@ -302,7 +305,8 @@ class _TraceParser:
         if not isinstance(record, dict):
             self.problem(number, "not a trace record (a JSON object)")
             return None
-        if "\\u" in text and _has_surrogate(record):
+        # Only file names in a header may hold surrogate escapes (undecodable bytes of a path).
+        if "\\u" in text and record.get("type") != "header" and _has_surrogate(record):
             self.problem(number, "the line holds a lone surrogate (a \\udXXX escape), which is "
                          "not a character")
             return None

@@ -13,6 +13,7 @@ arguments, runs the command and turns every error into a message and an exit sta
 from __future__ import annotations
 
 import argparse
+import io
 import sys
 from collections.abc import Sequence
 from typing import Any, TextIO
@@ -64,12 +65,21 @@ def build_parser(console: Console) -> argparse.ArgumentParser:
     return parser
 
 
+def _lenient(stream: TextIO) -> TextIO:
+    """``stream``, printing what it cannot encode as backslash escapes instead of raising: a
+    file name given on the command line may hold undecodable bytes (surrogate escapes)."""
+    if isinstance(stream, io.TextIOWrapper) and stream.errors == "strict":
+        stream.reconfigure(errors="backslashreplace")
+    return stream
+
+
 def main(
     argv: Sequence[str] | None = None, stdout: TextIO | None = None, stderr: TextIO | None = None
 ) -> int:
     """Run the ``fsm-engine`` command line; return the exit status."""
     console = Console(
-        stdout if stdout is not None else sys.stdout, stderr if stderr is not None else sys.stderr
+        stdout if stdout is not None else _lenient(sys.stdout),
+        stderr if stderr is not None else _lenient(sys.stderr),
     )
     parser = build_parser(console)
     try:
