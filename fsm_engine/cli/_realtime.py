@@ -27,6 +27,11 @@ from ._tickwriters import TickWriter
 __all__ = ["MAX_DEADLINE_S", "add_options", "check_options", "run_realtime", "trace_plain_run"]
 
 
+MAX_DEADLINE_S = 60
+"""Most seconds ``--input-deadline`` and ``--overrun-limit`` accept (E502): a read allowed to
+hang longer leaves the motors on their last command for that long."""
+
+
 def add_options(parser: argparse.ArgumentParser) -> None:
     """Add ``--realtime``, ``--wiring``, ``--trace`` and the fail-safe options to ``run``."""
     group = parser.add_argument_group("real time and traces")
@@ -44,10 +49,11 @@ def add_options(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--resume-after", type=int, default=10, metavar="N",
                        help="hold-safe: sane ticks in a row before resuming (default 10)")
     group.add_argument("--input-deadline", metavar="SECONDS",
-                       help="a read slower than this is a fault (default: half a tick)")
+                       help="a read slower than this is a fault (default: half a tick; at most "
+                       f"{MAX_DEADLINE_S})")
     group.add_argument("--overrun-limit", metavar="SECONDS",
                        help="outputs ready later than this after the tick's deadline are a fault "
-                       "(default: one tick)")
+                       f"(default: one tick; at most {MAX_DEADLINE_S})")
 
 
 def _providers(args: argparse.Namespace, inputs_label: str) -> dict[str, Any]:
@@ -84,11 +90,6 @@ def _safe_outputs(machine: Machine, wired: bool, console: Console) -> Mapping[st
     console.err.write(f"fsm-engine: warning: {machine.name} declares no safe_outputs; using the "
                       f"initial state's outputs ({', '.join(initial.values())}) as safe\n")
     return initial
-
-
-MAX_DEADLINE_S = 60
-"""Most seconds ``--input-deadline`` and ``--overrun-limit`` accept (E502): a read allowed to
-hang longer leaves the motors on their last command for that long."""
 
 
 def _seconds_ms(text: str | None, option: str) -> float | None:

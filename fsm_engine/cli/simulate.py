@@ -55,7 +55,8 @@ def register(subparsers: Any) -> None:
                         help="robot file binding the machine's outputs to wheels and inputs to "
                         "sensors (default: the one shipped for the machine's name)")
     parser.add_argument("--seconds", default=DEFAULT_SECONDS, metavar="S",
-                        help=f"simulated time (default: {DEFAULT_SECONDS})")
+                        help=f"simulated time, at most {MAX_SIMULATED_SECONDS} "
+                        f"(default: {DEFAULT_SECONDS})")
     parser.add_argument("--seed", type=int, default=1, metavar="N",
                         help="seed of the machine's random sources (default: 1)")
     parser.add_argument("--rng", metavar="SPEC",
