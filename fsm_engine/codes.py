@@ -97,6 +97,7 @@ E207 = _code("E207", "a random source's values or disabled value are inconsisten
 E208 = _code("E208", "a name is both an input and a random source")
 E209 = _code("E209", "a name is not a valid identifier")
 E210 = _code("E210", "the tick is not a positive duration")
+E211 = _code("E211", "an input, output or random source has a name CSV files reserve")
 E212 = _code("E212", "two names are the same after Unicode normalisation (NFKC)")
 E213 = _code("E213", "a final state has transitions")
 
@@ -142,7 +143,10 @@ E515 = _code("E515", "an input script row has the wrong number of cells")
 E516 = _code("E516", "an input script time is not a number of seconds")
 E517 = _code("E517", "an input script's times do not increase")
 E518 = _code("E518", "an input script cell is not a raw value of its input")
-E520 = _code("E520", "a witness file cannot be written")
+E520 = _code("E520", "the witness directory cannot be created")
+E540 = _code("E540", "an output would be written over one of the command's input files")
+E541 = _code("E541", "a --rng value is not a value of the machine's random sources")
+E542 = _code("E542", "shell completion needs shtab, which is not installed")
 
 # -- E6xx: simulation (arena, robot) and wiring ------------------------------------------------
 E602 = _code("E602", "a wiring file does not fit the machine")
@@ -153,7 +157,7 @@ E606 = _code("E606", "a robot file's wheel speeds do not match the output values
 E607 = _code("E607", "a robot file names an input the machine does not have")
 E608 = _code("E608", "a robot file's sensor value is not a raw value of its input")
 E609 = _code("E609", "the picture format of a simulate output cannot be told")
-E610 = _code("E610", "--wiring needs gpiozero, which is not installed")
+E610 = _code("E610", "the GPIO pins of a wiring file need gpiozero, which is not installed")
 E611 = _code("E611", "the pins of a wiring file cannot be opened")
 E612 = _code("E612", "no shipped arena has this name")
 E613 = _code("E613", "a robot too small for its speed: a tick would need too many sub-steps")
