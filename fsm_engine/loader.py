@@ -11,7 +11,13 @@ import os
 from typing import Any
 
 from .checks import check_document
-from .documents import YamlDocument, read_yaml_file, read_yaml_text, schema_diagnostics
+from .documents import (
+    YamlDocument,
+    paused_gc,
+    read_yaml_file,
+    read_yaml_text,
+    schema_diagnostics,
+)
 from .errors import MachineError, file_order
 from .expr.ast import Guard
 from .expr.parser import parse_duration_ms
@@ -55,6 +61,11 @@ def load_document(doc: YamlDocument) -> Machine:
 
 
 def _load(doc: YamlDocument) -> Machine:
+    with paused_gc():  # see paused_gc: the checks and the model are many small objects too
+        return _checked(doc)
+
+
+def _checked(doc: YamlDocument) -> Machine:
     diagnostics = schema_diagnostics(doc)
     checked = check_document(doc)
     diagnostics.extend(checked.diagnostics)

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import bisect
 import contextlib
+import gc
 import os
 import re
 import stat
@@ -25,7 +26,7 @@ from types import MappingProxyType
 from ..codes import E001, E002, E003
 from ..errors import Diagnostic, DocumentError, Location, document_error
 
-__all__ = ["KINDS", "MAX_BYTES", "LineIndex", "Source", "decode_source", "limit_for",
+__all__ = ["KINDS", "MAX_BYTES", "LineIndex", "Source", "decode_source", "limit_for", "paused_gc",
            "read_source", "size_limit", "text_source"]
 
 _MIB = 1024 * 1024
@@ -69,6 +70,24 @@ def limit_for(kind: str, max_bytes: int | None = None) -> int:
         return max_bytes
     override = _LIMIT.get()
     return override if override is not None else MAX_BYTES[kind]
+
+
+@contextlib.contextmanager
+def paused_gc() -> Iterator[None]:
+    """Pause Python's cyclic garbage collector within the block.
+
+    Reading a large file builds hundreds of thousands of small containers, none of them in a
+    cycle; each would otherwise trigger collections that walk all the others (for a
+    10,000-state machine, 60 % of the YAML reading time). Nests, and restores the collector
+    only if it was on.
+    """
+    was_on = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_on:
+            gc.enable()
 
 
 class LineIndex:

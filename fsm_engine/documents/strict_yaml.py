@@ -31,7 +31,15 @@ import yaml
 
 from ..codes import E004, E005, E006, E007, E008, E009, E010, E011, E012
 from ..errors import Diagnostic, Location, clip, document_error, file_order, lone_surrogate
-from .source import KINDS, LineIndex, Source, decode_source, read_source, text_source
+from .source import (
+    KINDS,
+    LineIndex,
+    Source,
+    decode_source,
+    paused_gc,
+    read_source,
+    text_source,
+)
 
 __all__ = [
     "HAVE_LIBYAML",
@@ -198,7 +206,11 @@ def read_yaml_source(source: Source, *, fast: bool | None = None) -> YamlDocumen
     Raises:
         DocumentError: with every problem found, in file order.
     """
-    use_c = HAVE_LIBYAML if fast is None else fast and HAVE_LIBYAML
+    with paused_gc():
+        return _read(source, HAVE_LIBYAML if fast is None else fast and HAVE_LIBYAML)
+
+
+def _read(source: Source, use_c: bool) -> YamlDocument:
     if use_c and _PURE_ONLY.search(source.text) is None:
         builder = _Builder(source)
         try:
@@ -421,7 +433,9 @@ class _Builder:
         frame.key, frame.have_key, frame.skip_value = None, False, False
 
     def take_key(self, frame: _Frame, value: Any, event: yaml.NodeEvent) -> None:
-        location = self.at(event.start_mark)
+        good = isinstance(value, str) and value not in frame.seen and frame.path is not None
+        path = (*frame.path, value) if good and frame.path is not None else ()
+        location = self.at(event.start_mark, path)
         frame.have_key = True
         if not isinstance(value, str):
             shown = "nothing (null)" if value is None else repr(value)
@@ -445,9 +459,8 @@ class _Builder:
             return
         frame.seen[value] = location.line or 0
         frame.key = value
-        if frame.path is not None:
-            path = (*frame.path, value)
-            self.keys[path] = self.at(event.start_mark, path)
+        if good:
+            self.keys[path] = location
 
     def place_scalar(self, value: Any, event: yaml.NodeEvent, info: ScalarInfo | None) -> None:
         frame = self.stack[-1]  # the root is always a mapping, so a scalar always has a parent
