@@ -76,7 +76,7 @@ def report(label: str, path: Path, repeat: int) -> None:
     source = read_source(path, "machine")
     text = source.text
     rows: list[tuple[str, Callable[[], object]]] = [
-        ("yaml.load (C)", lambda: yaml.load(text, Loader=yaml.CSafeLoader)),  # noqa: S506
+        ("yaml.load (C)", lambda: yaml.load(text, Loader=yaml.CSafeLoader)),
         ("strict read (C)", lambda: read_yaml_source(source, fast=True)),
         ("strict read (pure)", lambda: read_yaml_source(source, fast=False)),
         ("load_machine", lambda: load_machine(path)),
