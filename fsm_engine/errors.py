@@ -42,6 +42,7 @@ __all__ = [
     "did_you_mean",
     "document_error",
     "file_order",
+    "listed",
     "lone_surrogate",
 ]
 
@@ -110,6 +111,15 @@ class _Placed(Protocol):
 def file_order(item: _Placed) -> tuple[int, int, str]:
     """Sort key for diagnostics and findings: by line, then column, then code."""
     return (item.location.line or 0, item.location.col or 0, item.code)
+
+
+def listed(items: Iterable[object], most: int = 8) -> str:
+    """``"0, 1, 2, ..., 400 (401 values)"``: items for a message, the middle left out when
+    there are more than ``most``, so a domain of hundreds of values stays one short line."""
+    shown = [str(item) for item in items]
+    if len(shown) <= most:
+        return ", ".join(shown)
+    return ", ".join([*shown[: most - 1], "...", shown[-1]]) + f" ({len(shown)} values)"
 
 
 def clip(text: str, limit: int = 40) -> str:

@@ -7,6 +7,7 @@ file content. Reads files (the only I/O); never imports the interpreter, the cli
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from typing import Any
 
@@ -66,6 +67,7 @@ def _load(doc: YamlDocument) -> Machine:
 
 
 def _checked(doc: YamlDocument) -> Machine:
+    doc = _boolean_guards_as_text(doc)
     diagnostics = schema_diagnostics(doc)
     checked = check_document(doc)
     diagnostics.extend(checked.diagnostics)
@@ -73,6 +75,19 @@ def _checked(doc: YamlDocument) -> Machine:
         unique = dict.fromkeys(diagnostics)
         raise MachineError(sorted(unique, key=file_order))
     return _build(doc, checked.guards)
+
+
+def _boolean_guards_as_text(doc: YamlDocument) -> YamlDocument:
+    """``guard: true`` (a YAML boolean) is the guard ``true``, and ``false`` the guard ``false``:
+    writing a guard that always holds should not need quotes."""
+    transitions = doc.data.get("transitions")
+    if not isinstance(transitions, list) or not any(
+            isinstance(t, dict) and isinstance(t.get("guard"), bool) for t in transitions):
+        return doc
+    changed = [{**t, "guard": "true" if t["guard"] else "false"}
+               if isinstance(t, dict) and isinstance(t.get("guard"), bool) else t
+               for t in transitions]
+    return dataclasses.replace(doc, data={**doc.data, "transitions": changed})
 
 
 def _raw(value: Any) -> int | str:

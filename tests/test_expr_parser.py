@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pickle
+import re
 import time
 from pathlib import Path
 
@@ -378,7 +379,7 @@ def test_keywords_are_case_sensitive_so_capitalised_ones_are_names() -> None:
         ("after 3", "write 3s or 3ms"),
         ("after -3s", "write 3s"),
         ("after .5s", "write 0.5s"),
-        ("after 3x", "use s or ms, e.g. 3s"),
+        ("after 3x", "the units are s and ms: write 3s or 3ms"),
         ("after 0.0005s", "durations count whole milliseconds; write e.g. 1ms"),
         ("after 2.5ms", "durations count whole milliseconds; write e.g. 2ms"),
     ],
@@ -582,3 +583,23 @@ def test_any_token_soup_parses_or_raises_guard_syntax_error(text: str) -> None:
 def test_non_text_is_a_type_error() -> None:
     with pytest.raises(TypeError, match="must be str"):
         parse_guard(True)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(("guard", "written", "hint"), [
+    ("after 0.5 s", "'0.5 s': no space is allowed inside a duration", "write 0.5s"),
+    ("after 3 s", "'3 s': no space is allowed inside a duration", "write 3s"),
+    ("after 0.5 ms", "'0.5 ms': not a whole number of milliseconds",
+     "durations count whole milliseconds; write e.g. 1ms"),
+    ("after 0.5 parsecs", "'0.5 parsecs': unknown unit 'parsecs'",
+     "the units are s and ms: write 0.5s or 500ms"),
+    ("after 0.5", "'0.5': the duration needs a unit", "write 0.5s or 500ms"),
+])
+def test_every_malformed_duration_names_what_was_written_and_a_valid_spelling(
+        guard: str, written: str, hint: str) -> None:
+    """Issue #9: each message quotes the duration as written; each hint parses."""
+    with pytest.raises(GuardSyntaxError) as caught:
+        parse_guard(guard)
+    assert caught.value.problem.message == f"bad duration {written}"
+    assert caught.value.problem.hint == hint
+    for spelling in re.findall(r"[0-9.]+m?s\b", hint):
+        parse_guard(f"after {spelling}")  # every suggestion is itself valid

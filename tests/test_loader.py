@@ -8,6 +8,7 @@ import pytest
 
 from fsm_engine.errors import Diagnostic, MachineError
 from fsm_engine.expr.ast import After, BoolOp
+from fsm_engine.expr.parser import parse_guard
 from fsm_engine.loader import load_machine, load_machine_text
 
 # Small valid machine; tests break one thing at a time with `replace`.
@@ -169,7 +170,7 @@ def test_misspelled_machine_reports_every_problem_with_line_and_column() -> None
         " (did you mean 'Forward'?)",
         "machines/x.yaml:11:23: E201 unknown state 'Turn_Left' (did you mean 'Turn_left'?)",
         "machines/x.yaml:12:5: E101 transitions[1] is missing the required property 'guard'"
-        " (add guard: true for a transition that always fires)",
+        " (add guard: 'true' for a transition that always fires)",
         "machines/x.yaml:12:34: E102 unknown property 'gaurd' in transitions[1]"
         " (did you mean 'guard'?)",
     ]
@@ -222,8 +223,9 @@ def test_e103_wrong_type_with_duration_hint() -> None:
     assert found.hint == "write 100s or 100ms"
 
 
-def test_e103_boolean_guard_suggests_quoting() -> None:
-    found = one(BASE.replace("guard: not Switch or Coin == 1", "guard: true"))
+def test_e103_boolean_text_suggests_quoting() -> None:
+    """A boolean where text belongs (not a guard: a bare true there is the guard true)."""
+    found = one(BASE.replace("name: lamp", "name: true"))
     assert found.code == "E103"
     assert "quote" in (found.hint or "")
 
@@ -420,3 +422,28 @@ def test_guard_problem_in_block_scalar_points_at_the_scalar() -> None:
 def test_guard_on_malformed_input_is_not_second_guessed() -> None:
     found = one(BASE.replace(ENUM_INPUT, "{type: enum, default: auto}"))
     assert found.code == "E101"
+
+
+ROBOT_TEXT = (Path(__file__).resolve().parents[1] / "machines" / "obstacle_avoider.yaml"
+              ).read_text(encoding="utf-8")
+
+
+def test_the_missing_guard_hint_is_valid_yaml_for_the_schema() -> None:
+    """Issue #9: E101's hint for a missing guard, written exactly, loads."""
+    text = ROBOT_TEXT.replace(", guard: after 3s}", "}")
+    with pytest.raises(MachineError) as caught:
+        load_machine_text(text)
+    (problem,) = caught.value.diagnostics
+    assert problem.code == "E101"
+    assert problem.hint == "add guard: 'true' for a transition that always fires"
+    written = problem.hint.removeprefix("add ").split(" for ")[0]
+    machine = load_machine_text(ROBOT_TEXT.replace(", guard: after 3s}", f", {written}}}"))
+    assert machine.transitions[0].guard_text == "true"
+
+
+@pytest.mark.parametrize(("written", "guard"), [("true", "true"), ("True", "true"),
+                                                ("false", "false")])
+def test_a_bare_yaml_boolean_guard_is_that_guard(written: str, guard: str) -> None:
+    machine = load_machine_text(ROBOT_TEXT.replace("guard: after 3s}", f"guard: {written}}}"))
+    assert machine.transitions[0].guard_text == guard
+    assert machine.transitions[0].guard == parse_guard(guard)

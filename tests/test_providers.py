@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 from machine_texts import small_machine
 
-from fsm_engine import ScriptError
+from fsm_engine import ScriptError, load_machine_text
 from fsm_engine.model import RandomSource
 from fsm_engine.providers import (
     ConstantInputs,
@@ -209,3 +209,27 @@ def test_output_adapter_accepts_callables_and_providers() -> None:
     assert as_output_provider(lamp) is lamp
     with pytest.raises(TypeError, match="an output must be"):
         as_output_provider("Lamp")  # type: ignore[arg-type]
+
+
+def test_e518_caps_the_raw_values_it_lists() -> None:
+    """Issue #9: a 0-400 cm encoding must not print 401 values in one hint."""
+    encoding = ", ".join(f"{{raw: {r}, value: {'Near' if r < 20 else 'Far'}}}" for r in range(401))
+    machine = load_machine_text(f"""\
+format: 1
+name: ranger
+tick: 100ms
+initial: A
+inputs:
+  Distance: {{type: enum, values: [Near, Far], encoding: [{encoding}], default: 0}}
+outputs:
+  Lamp: {{values: [Off]}}
+states:
+  A: {{outputs: {{Lamp: Off}}}}
+transitions:
+  - {{from: A, to: A, guard: Distance == Near}}
+""")
+    with pytest.raises(ScriptError) as caught:
+        ScriptedInputs.from_csv_text("t,Distance\n0,401\n", machine, source="in.csv")
+    (problem,) = caught.value.diagnostics
+    assert problem.code == "E518"
+    assert problem.hint == "raw values: 0, 1, 2, 3, 4, 5, 6, ..., 400 (401 values)"

@@ -68,7 +68,7 @@ def schema_validator(name: str = "machine") -> Draft202012Validator:
 _REQUIRED_HINTS = {
     "format": "add format: 1",
     "tick": "add e.g. tick: 100ms",
-    "guard": "add guard: true for a transition that always fires",
+    "guard": "add guard: 'true' for a transition that always fires",
     "default": "add the raw value the input holds before its first reading, e.g. default: 0",
     "disabled": "add the value used when the random generator is disabled",
 }

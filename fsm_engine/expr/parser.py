@@ -206,8 +206,8 @@ def _read_duration(text: str) -> int | tuple[str, str]:
     if compact != text:
         # Report the deeper problem first: "-3 s" is wrong for its sign, not its space.
         inner = _read_duration(compact)
-        if isinstance(inner, tuple):
-            return inner
+        if isinstance(inner, tuple):  # say it about what was written, spaces and all
+            return inner[0].replace(_show_text(compact), shown, 1), inner[1]
         return f"bad duration {shown}: no space is allowed inside a duration", f"write {compact}"
     match = _NUMBER.fullmatch(text)
     assert match is not None  # the pattern matches any string
@@ -225,14 +225,11 @@ def _read_duration(text: str) -> int | tuple[str, str]:
     if not whole or (dot and not frac):
         return f"bad duration {shown}: write the number in full", suggestion
     if not unit:
-        number_text = _format_number(number)
-        return (
-            f"bad duration {shown}: the duration needs a unit",
-            f"write {number_text}s or {number_text}ms",
-        )
+        return f"bad duration {shown}: the duration needs a unit", _spellings(number)
     if unit not in _UNIT_MS:
         if alias is None:
-            return f"bad duration {shown}: unknown unit {_show_text(unit)}", "use s or ms, e.g. 3s"
+            return (f"bad duration {shown}: unknown unit {_show_text(unit)}",
+                    f"the units are s and ms: {_spellings(number)}")
         return f"bad duration {shown}: unknown unit {_show_text(unit)}", suggestion
     ms = number * _UNIT_MS[unit]
     if ms.denominator != 1:
@@ -242,6 +239,19 @@ def _read_duration(text: str) -> int | tuple[str, str]:
             f"durations count whole milliseconds; write e.g. {nearest}ms",
         )
     return ms.numerator
+
+
+def _spellings(number: Fraction) -> str:
+    """``write 0.5s or 500ms``: the valid ways to write ``number`` seconds — or milliseconds,
+    when the writer meant those — each a whole number of milliseconds."""
+    options = []
+    if (number * 1000).denominator == 1:
+        options.append(f"{_format_number(number)}s")
+        if number.denominator != 1:
+            options.append(f"{_format_number(number * 1000)}ms")
+    if number.denominator == 1:
+        options.append(f"{_format_number(number)}ms")
+    return "write " + " or ".join(dict.fromkeys(options)) if options else _DURATION_EXAMPLE
 
 
 def _show_char(char: str) -> str:
@@ -526,12 +536,13 @@ class _Parser:
         self.advance()
         lexeme, end = token.text, token.end
         following = self.peek()
-        if (
-            token.kind == "int"
-            and following.kind == "word"
-            and following.text.lower() in _UNIT_ALIASES
+        if following.kind == "word" and following.start == token.end + 1 and (
+            following.text.lower() in _UNIT_ALIASES
+            or (following.text.isalpha() and following.text.islower()
+                and following.text not in KEYWORDS)
         ):
-            # 'after 3 s': read the unit too, so the hint can say 'write 3s'.
+            # 'after 3 s', 'after 0.5 parsecs': read the unit too, so the message names what
+            # was written and the hint can say 'write 3s'.
             self.advance()
             lexeme, end = self.text[token.start : following.end], following.end
         result = _read_duration(lexeme)

@@ -19,7 +19,7 @@ from typing import Any
 
 from ..codes import E512, E513, E514, E515, E516, E517, E518
 from ..documents.source import MAX_BYTES, read_source
-from ..errors import Diagnostic, Location, ScriptError, clip, did_you_mean
+from ..errors import Diagnostic, Location, ScriptError, clip, did_you_mean, listed
 from ..model import Machine, RawValue
 
 __all__ = ["MAX_SCRIPT_BYTES", "MAX_SECONDS", "ConstantInputs", "ScriptedInputs", "seconds_to_ms"]
@@ -290,7 +290,7 @@ class _CsvScript:
                 continue  # an empty cell keeps the value from the row before
             raw = self.raw_by_text[name].get(cell.strip())
             if raw is None:
-                domain = ", ".join(str(r) for r in self.inputs[name].raw_values)
+                domain = listed(self.inputs[name].raw_values)
                 self.problem(
                     E518,
                     f"{cell.strip()!r} is not a raw value of {name}",

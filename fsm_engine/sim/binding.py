@@ -17,7 +17,7 @@ from types import MappingProxyType
 
 from ..codes import E604, E605, E606, E607, E608, E613
 from ..documents import YamlDocument, shipped_names
-from ..errors import Diagnostic, Location, ScriptError, did_you_mean
+from ..errors import Diagnostic, Location, ScriptError, did_you_mean, listed
 from ..model import Machine, RawValue
 from ._files import read_checked, read_shipped, read_user_file
 from .sensor import Cone
@@ -148,7 +148,7 @@ def _sensor_problems(robot: Robot, sensor: SensorBinding, machine: Machine) -> l
         if not any(raw == r and type(raw) is type(r) for r in domain):
             found.append(Diagnostic(
                 E608, f"{key}: {raw!r} is not a raw value of {sensor.input}", where,
-                hint=f"raw values: {', '.join(repr(r) for r in domain)}"))
+                hint=f"raw values: {listed(repr(r) for r in domain)}"))
     return found
 
 
