@@ -450,3 +450,13 @@ def test_the_longest_name_allowed_is_accepted(tmp_path: Path) -> None:
                 "{Left_motor: Stop, Right_motor: Stop}}\n  Start:        {")
     status, _, err = cli("validate", str(path))
     assert (status, err) == (0, "")
+
+
+def test_simulate_help_states_the_simulators_own_bound() -> None:
+    from fsm_engine.cli._options import SIMULATED_SECONDS_HELP
+    from fsm_engine.sim import MAX_SIMULATED_SECONDS
+
+    assert f"at most {MAX_SIMULATED_SECONDS}" == SIMULATED_SECONDS_HELP
+    status, out, _ = cli("simulate", "--help")
+    assert status == 0
+    assert SIMULATED_SECONDS_HELP in " ".join(out.split())

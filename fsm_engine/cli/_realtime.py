@@ -24,14 +24,10 @@ from ..providers.base import InputProvider, OutputProvider, RandomProvider
 from ..realtime import RealtimeRunner, RunReport, TickRecord, handle_signals
 from ..trace import TraceWriter
 from ._console import EXIT_OK, EXIT_RUN_FAILED, Console
-from ._options import parse_seconds
+from ._options import MAX_DEADLINE_S, parse_seconds
 from ._tickwriters import TickWriter
 
-__all__ = ["MAX_DEADLINE_S", "run_realtime"]
-
-MAX_DEADLINE_S = 60
-"""Most seconds ``--input-deadline`` and ``--overrun-limit`` accept (E502): a read allowed to
-hang longer leaves the motors on their last command for that long."""
+__all__ = ["run_realtime"]
 
 DEFAULT_RESUME_AFTER = 10
 
@@ -48,11 +44,6 @@ def _safe_outputs(machine: Machine, wired: bool, console: Console) -> Mapping[st
     console.err.write(f"fsm-engine: warning: {machine.name} declares no safe_outputs; using the "
                       f"initial state's outputs ({', '.join(initial.values())}) as safe\n")
     return initial
-
-
-MAX_DEADLINE_S = 60
-"""Most seconds ``--input-deadline`` and ``--overrun-limit`` accept (E502): a read allowed to
-hang longer leaves the motors on their last command for that long."""
 
 
 def _seconds_ms(text: str | None, option: str) -> float | None:
