@@ -436,7 +436,7 @@ class Interpreter:
             rule = self._rules[state]
             try:
                 says = None if rule is None else rule(self._period, self._values, _no_draw)
-            except Exception:  # noqa: S110 - the tick through this method decides it, and raises
+            except Exception:  # the tick through this method decides it, and raises
                 says = -1
             if says is None:
                 index = bisect_right(thresholds, 1)

@@ -401,7 +401,8 @@ def test_the_fast_snapshot_builder_builds_what_snapshot_builds() -> None:
     made = Snapshot(built.tick, built.time_ms, built.state, built.time_in_state_ms,
                     built.outputs, built.raw_inputs, built.draws, built.fired, built.final)
     assert type(built) is Snapshot
-    assert built == made and repr(built) == repr(made)
+    assert built == made
+    assert repr(built) == repr(made)
     assert (built.tick, built.state, built.fired is not None) == (1, "B", True)
     with pytest.raises(AttributeError):
         built.state = "A"  # type: ignore[misc]
