@@ -312,6 +312,12 @@ def main() -> int:
               f"{wall / base_wall:>7.2f}")
     big_cpu = statistics.median(c for c, _ in results[big_row])
     print(f"{len(big.states)}-state tick / robot tick (CPU): {big_cpu / robot_cpu:.2f}")
+    # The pure step() is handed its inputs and returns a Snapshot: like for like, that is
+    # step_with() plus the .snapshot it builds; beside it, against the bare pulled step().
+    pure_cpu = statistics.median(c for c, _ in results["pure step()"])
+    for row in ("step_with+.snapshot", "Interpreter+callable", "Interpreter+ScriptedInputs"):
+        row_cpu = statistics.median(c for c, _ in results[row])
+        print(f"pure step() / {row} (CPU): {pure_cpu / row_cpu:.2f}")
     missing = peers.missing()
     if missing:
         print("not installed (skipped): " + ", ".join(missing))
