@@ -19,8 +19,8 @@ from __future__ import annotations
 import bisect
 from collections import deque
 from collections.abc import Callable, Iterator, Mapping
-from dataclasses import dataclass
-from typing import Literal, NamedTuple
+from dataclasses import dataclass, field
+from typing import Any, Literal, NamedTuple
 
 from ..codes import E405
 from ..errors import Diagnostic, Location, MachineError
@@ -418,6 +418,7 @@ class Exploration:
         depth: per reachable configuration, the number of ticks of a shortest run to it.
         entries: per reachable state, its shallowest configuration.
         leaving: states from which some transition to another state fires.
+        witness_cache: what :mod:`.witness` memoises along the tree.
     """
 
     machine: Machine
@@ -429,6 +430,7 @@ class Exploration:
     depth: dict[Configuration, int]
     entries: dict[str, Configuration]
     leaving: set[str]
+    witness_cache: dict[Configuration, Any] = field(default_factory=dict, repr=False)
 
     @property
     def reachable_states(self) -> Mapping[str, Configuration]:

@@ -11,9 +11,9 @@ import csv
 import io
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
-from ..model import RawValue, Value
+from ..model import Machine, RawValue, Value
 from .explore import Assignment, Configuration, Exploration, raw_for
 
 __all__ = ["Witness", "build_witness", "seconds_text"]
@@ -28,7 +28,8 @@ class Witness:
             witness with ``final``).
         ticks: how many ticks to run after tick 0.
         inputs: the input names, in the CSV's column order.
-        rows: raw input values read at ticks 1..``ticks``, one tuple per tick.
+        changes: ``(tick, row)`` for tick 1 and each later tick whose raw input values differ
+            from the tick before; a row holds until the next change (see :attr:`rows`).
         rng: random values in draw order; empty when the run draws nothing.
         disabled: the run was found with the RNG disabled (replay with ``--rng disabled``).
         final: the logical input and random values of the last tick, for findings about that
@@ -41,7 +42,7 @@ class Witness:
     ticks: int
     tick_ms: int
     inputs: tuple[str, ...]
-    rows: tuple[tuple[RawValue, ...], ...]
+    changes: tuple[tuple[int, tuple[RawValue, ...]], ...]
     defaults: tuple[RawValue, ...]
     rng: tuple[RawValue, ...]
     disabled: bool
@@ -55,19 +56,25 @@ class Witness:
             return "disabled"
         return "sequence:" + ",".join(str(value) for value in self.rng)
 
+    @property
+    def rows(self) -> tuple[tuple[RawValue, ...], ...]:
+        """Raw input values read at ticks 1..``ticks``, one tuple per tick."""
+        rows: list[tuple[RawValue, ...]] = []
+        for position, (tick, row) in enumerate(self.changes):
+            until = (self.changes[position + 1][0] if position + 1 < len(self.changes)
+                     else self.ticks + 1)
+            rows.extend([row] * (until - tick))
+        return tuple(rows)
+
     def csv_text(self) -> str:
         """The input script: a row at time 0, then a row at each tick where a value changes."""
         out = io.StringIO()
         writer = csv.writer(out, lineterminator="\n")
         writer.writerow(["t", *self.inputs])
-        previous: tuple[RawValue, ...] | None = None
-        for tick, row in enumerate(self.rows, start=1):
-            if row != previous:
-                # Row times are the read times; the first row is at 0 so it holds from tick 1.
-                when = 0 if previous is None else tick * self.tick_ms
-                writer.writerow([seconds_text(when), *row])
-                previous = row
-        if previous is None:
+        for tick, row in self.changes:
+            # Row times are the read times; the first row is at 0 so it holds from tick 1.
+            writer.writerow([seconds_text(0 if tick == 1 else tick * self.tick_ms), *row])
+        if not self.changes:
             writer.writerow(["0", *self.defaults])
         return out.getvalue()
 
@@ -106,12 +113,111 @@ def build_witness(exploration: Exploration, config: Configuration,
             back to it; the witness runs them once and they repeat for ever.
     """
     machine = exploration.machine
-    path: list[tuple[Configuration, Assignment]] = exploration.path(config)
     tail = list(cycle) if cycle else ([] if last is None else [(config, last)])
-    count, rows, rng, final = _script(exploration, path, tail)
-    return Witness(config, count, machine.tick_ms, tuple(i.name for i in machine.inputs),
-                   rows, tuple(i.default for i in machine.inputs), tuple(rng),
+    prefix = _prefix(exploration, config)
+    logical = dict(zip(_names(machine), prefix.logical, strict=True))
+    raw = dict(zip(_names(machine), prefix.raw, strict=True))
+    changes = _unlink(prefix.changes)
+    rng = [value for chunk in _unlink(prefix.draws) for value in chunk]
+    final = None
+    previous, ticks = prefix.raw, prefix.ticks
+    for before, step in tail:
+        _apply(machine, step, logical, raw)
+        drawn = _draws(exploration, before, step, logical)
+        rng.extend(drawn.values())
+        ticks += 1
+        row = tuple(raw.values())
+        if ticks == 1 or row != previous:
+            changes.append((ticks, row))
+        previous = row
+        final = (*step.inputs, *{**dict(step.randoms), **drawn}.items())
+    return Witness(config, ticks, machine.tick_ms, _names(machine), tuple(changes),
+                   tuple(i.default for i in machine.inputs), tuple(rng),
                    exploration.mode == "disabled", final, len(cycle))
+
+
+class _Link(NamedTuple):
+    """A persistent list, newest first: witnesses that share a path share its links."""
+
+    item: Any
+    previous: _Link | None
+
+
+@dataclass(frozen=True, slots=True)
+class _Prefix:
+    """The script of the shortest run to one configuration, shared with its descendants."""
+
+    ticks: int
+    logical: tuple[Value, ...]
+    raw: tuple[RawValue, ...]
+    changes: _Link | None  # (tick, raw row) at tick 1 and at each change
+    draws: _Link | None  # the values drawn at a tick, per tick that draws
+
+
+def _prefix(exploration: Exploration, config: Configuration) -> _Prefix:
+    """The run's script up to ``config``, computed once per configuration of the tree.
+
+    Inputs keep their value unless a tick needs another one: a case fixes only what the
+    guards read, and an equivalent case (same transition) that keeps the current values is
+    taken. That makes the CSV short and easy to read. Memoised along the breadth-first tree,
+    so every witness of a report together cost the size of the tree, not of each path.
+    """
+    cache: dict[Configuration, _Prefix] = exploration.witness_cache
+    machine = exploration.machine
+    chain = []
+    node = config
+    while node not in cache:
+        link = exploration.parents[node]
+        if link is None:
+            defaults = tuple(i.default for i in machine.inputs)
+            cache[node] = _Prefix(0, tuple(i.decode(i.default) for i in machine.inputs),
+                                  defaults, None, None)
+            break
+        chain.append((node, link))
+        node = link[0]
+    names = _names(machine)
+    for node, (before, step) in reversed(chain):
+        known = cache[before]
+        logical = dict(zip(names, known.logical, strict=True))
+        raw = dict(zip(names, known.raw, strict=True))
+
+        # Plain == is exact here: all logical values of one input have the same type.
+        def changes(case: Assignment, logical: dict[str, Value] = logical) -> int:
+            return sum(logical[name] != value for name, value in case.inputs)
+
+        if changes(step):
+            step = min(exploration.equivalents(before, step), key=changes)
+        _apply(machine, step, logical, raw)
+        row = tuple(raw.values())
+        ticks = known.ticks + 1
+        cache[node] = _Prefix(
+            ticks, tuple(logical.values()), row,
+            _Link((ticks, row), known.changes) if ticks == 1 or row != known.raw
+            else known.changes,
+            _Link(tuple(v for _, v in step.randoms), known.draws) if step.randoms
+            else known.draws)
+    return cache[config]
+
+
+def _names(machine: Machine) -> tuple[str, ...]:
+    return tuple(i.name for i in machine.inputs)
+
+
+def _unlink(link: _Link | None) -> list[Any]:
+    items = []
+    while link is not None:
+        items.append(link.item)
+        link = link.previous
+    items.reverse()
+    return items
+
+
+def _apply(machine: Machine, step: Assignment, logical: dict[str, Value],
+           raw: dict[str, RawValue]) -> None:
+    """Set the inputs ``step`` fixes (raw: the first raw value that decodes to each)."""
+    for name, value in step.inputs:
+        if logical[name] != value:
+            logical[name], raw[name] = value, raw_for(machine, name, value)
 
 
 class _ConcreteView:
@@ -130,50 +236,6 @@ class _ConcreteView:
         value = self.randoms[name]
         self.draws.setdefault(name, value)
         return value
-
-
-def _script(
-    exploration: Exploration, path: Sequence[tuple[Configuration, Assignment]],
-    tail: Sequence[tuple[Configuration, Assignment]],
-) -> tuple[int, tuple[tuple[RawValue, ...], ...], list[RawValue],
-           tuple[tuple[str, Value | RawValue], ...] | None]:
-    """The run's raw input rows (one per tick), its draws in order and its last tick's values.
-
-    Inputs keep their value unless a tick needs another one: a case fixes only what the
-    guards read, and on the path to the target an equivalent case (same transition) that
-    keeps the current values is taken. That makes the CSV short and easy to read. The
-    ``tail`` ticks are taken exactly as given, and decided on the concrete values, so their
-    draws are what the interpreter draws.
-    """
-    machine = exploration.machine
-    raw = {i.name: i.default for i in machine.inputs}
-    logical: dict[str, Value] = {i.name: i.decode(i.default) for i in machine.inputs}
-
-    # Plain == is exact here: all logical values of one input have the same type.
-    def changes(step: Assignment) -> int:
-        return sum(logical[name] != value for name, value in step.inputs)
-
-    def apply(step: Assignment) -> None:
-        for name, value in step.inputs:
-            if logical[name] != value:
-                logical[name], raw[name] = value, raw_for(machine, name, value)
-
-    rows: list[tuple[RawValue, ...]] = []
-    rng: list[RawValue] = []
-    for before, step in path:
-        if changes(step):
-            step = min(exploration.equivalents(before, step), key=changes)
-        apply(step)
-        rng.extend(value for _, value in step.randoms)
-        rows.append(tuple(raw.values()))
-    final = None
-    for before, step in tail:
-        apply(step)
-        drawn = _draws(exploration, before, step, logical)
-        rng.extend(drawn.values())
-        rows.append(tuple(raw.values()))
-        final = (*step.inputs, *{**dict(step.randoms), **drawn}.items())
-    return len(rows), tuple(rows), rng, final
 
 
 def _draws(exploration: Exploration, before: Configuration, step: Assignment,
