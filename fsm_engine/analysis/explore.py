@@ -419,6 +419,7 @@ class Exploration:
         entries: per reachable state, its shallowest configuration.
         leaving: states from which some transition to another state fires.
         witness_cache: what :mod:`.witness` memoises along the tree.
+        memo: results of the checks computed once per graph (see :mod:`.findings`).
     """
 
     machine: Machine
@@ -431,6 +432,7 @@ class Exploration:
     entries: dict[str, Configuration]
     leaving: set[str]
     witness_cache: dict[Configuration, Any] = field(default_factory=dict, repr=False)
+    memo: dict[str, Any] = field(default_factory=dict, repr=False)
 
     @property
     def reachable_states(self) -> Mapping[str, Configuration]:

@@ -129,13 +129,15 @@ def _reachability(checked: Exploration, enabled: Exploration,
 
 def fired_indexes(exploration: Exploration) -> set[int]:
     """Indexes of every transition that fires at some reachable configuration."""
-    fired: set[int] = set()
-    for state, classes in exploration.tried.items():
-        table = exploration.tables[state]
-        for time_class in classes:
-            fired.update(table.transitions[p].index
-                         for p in table.outcomes(time_class) if p is not None)
-    return fired
+    found: set[int] | None = exploration.memo.get("fired")
+    if found is None:
+        found = exploration.memo["fired"] = set()
+        for state, classes in exploration.tried.items():
+            table = exploration.tables[state]
+            for time_class in classes:
+                found.update(table.transitions[p].index
+                             for p in table.outcomes(time_class) if p is not None)
+    return found
 
 
 def dead_transitions(exploration: Exploration) -> list[Transition]:
@@ -203,6 +205,10 @@ def overlaps(exploration: Exploration) -> list[tuple[Transition, Transition, Con
                                                      Assignment]]:
     """Each pair of transitions that can hold at once, with the shallowest configuration and
     a case of the tick where both do, in file order."""
+    memo: list[tuple[Transition, Transition, Configuration, Assignment]] | None = (
+        exploration.memo.get("overlaps"))
+    if memo is not None:
+        return memo
     found: list[tuple[Transition, Transition, Configuration, Assignment]] = []
     for state, classes in exploration.tried.items():
         table = exploration.tables[state]
@@ -218,6 +224,7 @@ def overlaps(exploration: Exploration) -> list[tuple[Transition, Transition, Con
         found.extend((table.transitions[a], table.transitions[b], where[a, b], case)
                      for (a, b), case in pairs.items())
     found.sort(key=lambda item: (item[0].index, item[1].index))
+    exploration.memo["overlaps"] = found
     return found
 
 
@@ -305,18 +312,30 @@ def _may_stall(checked: Exploration) -> Iterator[Finding]:
 
 def _always_true(checked: Exploration) -> Iterator[Finding]:
     machine = checked.machine
+    # Depends only on the state's guards and the time classes tried: shared by similar states.
+    done: dict[tuple[int, tuple[int, ...]], list[int]] = {}
     for state, classes in checked.tried.items():
         table = checked.tables[state]
-        cases = [case for c in classes for case in table.cases(c)]
-        for position, transition in enumerate(table.transitions):
-            evaluated = [case.fired == position for case in cases
-                         if case.fired is None or case.fired >= position]
-            if (evaluated and all(evaluated)
-                    and transition.guard != Const(True, transition.guard.span)):
+        key = (id(table.shared), tuple(sorted(classes)))
+        positions = done.get(key)
+        if positions is None:
+            cases = [case for c in classes for case in table.cases(c)]
+            positions = done[key] = [
+                p for p in range(len(table.transitions))
+                if _holds_where_evaluated(cases, p)]
+        for position in positions:
+            transition = table.transitions[position]
+            if transition.guard != Const(True, transition.guard.span):
                 yield Finding(WARNING, W407, f"the guard of {transition.label} "
                               f"[{transition.guard_text}] holds wherever it is evaluated "
                               f"{_mode_note(checked)}: it could be written 'true'",
                               _where(machine, transition.guard_location or transition.location))
+
+
+def _holds_where_evaluated(cases: list[Assignment], position: int) -> bool:
+    evaluated = [case.fired == position for case in cases
+                 if case.fired is None or case.fired >= position]
+    return bool(evaluated) and all(evaluated)
 
 
 def _declarations(checked: Exploration) -> Iterator[Finding]:

@@ -4,8 +4,11 @@ Run: ``python tests/benchmarks/bench_analysis.py [--sizes 1000,2500,5000,10000] 
 
 Each machine has N states, 4 transitions per state (4N in all) and 3 bool inputs; every state
 has `after` guards on and off its first tick, and a ring of transitions makes every state
-reachable. Prints, per size, the reachable configurations and the best of ``--repeat`` times
-for one mode and for ``analyse`` (which explores both modes and runs every check).
+reachable. Prints, per size, the reachable configurations and the best of ``--repeat`` wall
+and CPU (``time.thread_time_ns``) times for one mode and for ``analyse`` (which explores both
+modes and runs every check; witnesses are built when read, so none here), then for building
+every finding's witness (what ``--format json`` needs). Load time is not included: the
+machines are built from the model (see bench_scale.py for load, tick and the CLI).
 """
 
 from __future__ import annotations
@@ -60,13 +63,13 @@ def generated_machine(states: int, seed: int = 1, overlapping: bool = False) -> 
         transitions=tuple(transitions))
 
 
-def best_of(repeat: int, function: object) -> float:
-    """The fastest of ``repeat`` runs, in seconds."""
+def best_of(repeat: int, function: object) -> tuple[float, float]:
+    """The fastest of ``repeat`` runs: wall and CPU seconds (the CPU of the fastest wall)."""
     times = []
     for _ in range(repeat):
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.thread_time_ns()
         function()  # type: ignore[operator]
-        times.append(time.perf_counter() - start)
+        times.append((time.perf_counter() - start, (time.thread_time_ns() - cpu) / 1e9))
     return min(times)
 
 
@@ -78,14 +81,19 @@ def main() -> None:
     parser.add_argument("--overlapping", action="store_true",
                         help="overlapping guards: a nondeterministic machine (worst case)")
     args = parser.parse_args()
-    print(f"{'states':>7} {'transitions':>11} {'configs':>8} {'explore (s)':>11} "
-          f"{'analyse (s)':>11}")
+    print("wall/CPU seconds")
+    print(f"{'states':>7} {'transitions':>11} {'configs':>8} {'findings':>8} {'explore':>11} "
+          f"{'analyse':>11} {'witnesses':>11}")
     for size in (int(s) for s in args.sizes.split(",")):
         machine = generated_machine(size, overlapping=args.overlapping)
         configs = len(explore(machine, "enabled").parents)
         one = best_of(args.repeat, lambda m=machine: explore(m, "enabled"))
         full = best_of(args.repeat, lambda m=machine: analyse(m))
-        print(f"{size:>7} {len(machine.transitions):>11} {configs:>8} {one:>11.2f} {full:>11.2f}")
+        report = analyse(machine)
+        every = best_of(1, lambda r=report: [f.witness for f in r.findings])
+        print(f"{size:>7} {len(machine.transitions):>11} {configs:>8} {len(report.findings):>8} "
+              f"{one[0]:>5.2f}/{one[1]:<5.2f} {full[0]:>5.2f}/{full[1]:<5.2f} "
+              f"{every[0]:>5.2f}/{every[1]:<5.2f}")
 
 
 if __name__ == "__main__":
