@@ -63,6 +63,9 @@ def test_each_provider_satisfies_its_protocol_at_run_time(provider: object, prot
 
 def test_the_error_tree_extends_builtins() -> None:
     assert issubclass(fsm_engine.MachineError, fsm_engine.FsmError)
+    assert issubclass(fsm_engine.MachineError, fsm_engine.DocumentError)
+    assert issubclass(fsm_engine.ScriptError, fsm_engine.DocumentError)
+    assert issubclass(fsm_engine.DocumentError, ValueError)
     assert issubclass(fsm_engine.MachineError, ValueError)
     assert issubclass(fsm_engine.ScriptError, ValueError)
     assert issubclass(fsm_engine.ProviderError, fsm_engine.RunError)
@@ -80,7 +83,8 @@ _clocks: list[Clock] = [VirtualClock(), MonotonicClock()]
 DOCUMENTED_MODULES = ["fsm_engine", "fsm_engine.providers", "fsm_engine.analysis",
                       "fsm_engine.export", "fsm_engine.realtime", "fsm_engine.trace",
                       "fsm_engine.replay", "fsm_engine.sim", "fsm_engine.wiring",
-                      "fsm_engine.gpio", "fsm_engine.testing", "fsm_engine.codes"]
+                      "fsm_engine.gpio", "fsm_engine.testing", "fsm_engine.codes",
+                      "fsm_engine.documents"]
 
 
 @pytest.mark.parametrize("module_name", DOCUMENTED_MODULES)

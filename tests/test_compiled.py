@@ -23,6 +23,7 @@ from fsm_engine import (
     Interpreter,
     Machine,
     ProviderError,
+    RunError,
     Snapshot,
     TickInputs,
     initial_snapshot,
@@ -58,7 +59,15 @@ class Draws:
 
 
 Outcome = tuple[list[Snapshot], tuple[int, str] | None]
-"""The snapshots of ticks 0..n (up to the failing one), and (tick, provider) of a failure."""
+"""The snapshots of ticks 0..n (up to the failing one), and (tick, provider) of a failure
+(``"ended"`` for a step from a final state, S16)."""
+
+
+def _failure(exc: RunError, snapshots: list[Snapshot]) -> tuple[int, str]:
+    if isinstance(exc, ProviderError):
+        return exc.tick, exc.provider
+    assert snapshots[-1].final, exc  # the only other RunError of a tick: the run has ended
+    return snapshots[-1].tick + 1, "ended"
 
 
 def reference_run(machine: Machine, answers: Sequence[object], draws: Sequence[object]) -> Outcome:
@@ -68,8 +77,8 @@ def reference_run(machine: Machine, answers: Sequence[object], draws: Sequence[o
         try:
             snapshots.append(reference_step(machine, snapshots[-1],
                                             TickInputs(answer, rng)))  # type: ignore[arg-type]
-        except ProviderError as exc:
-            return snapshots, (exc.tick, exc.provider)
+        except RunError as exc:
+            return snapshots, _failure(exc, snapshots)
     return snapshots, None
 
 
@@ -79,10 +88,10 @@ def interpreter_run(interpreter: Interpreter, ticks: int,
     for k in range(1, ticks + 1):
         try:
             advance(interpreter, k)
-        except ProviderError as exc:
-            # S12: a refused tick leaves the interpreter exactly at the tick before.
+        except RunError as exc:
+            # S12, S16: a refused tick leaves the interpreter exactly at the tick before.
             assert interpreter.snapshot == snapshots[-1]
-            return snapshots, (exc.tick, exc.provider)
+            return snapshots, _failure(exc, snapshots)
         snapshots.append(interpreter.snapshot)
     return snapshots, None
 
@@ -93,8 +102,8 @@ def pure_run(machine: Machine, answers: Sequence[object], draws: Sequence[object
     for answer in answers:
         try:
             snapshots.append(step(machine, snapshots[-1], TickInputs(answer, rng)))  # type: ignore[arg-type]
-        except ProviderError as exc:
-            return snapshots, (exc.tick, exc.provider)
+        except RunError as exc:
+            return snapshots, _failure(exc, snapshots)
     return snapshots, None
 
 
@@ -327,3 +336,24 @@ def test_a_provider_that_says_its_answer_holds_is_not_called_until_then() -> Non
     snapshots = list(interpreter.run(40))
     assert calls == [100, 1000, 2600]
     assert [s.raw_inputs["Button"] for s in snapshots[1:]] == [0] * 9 + [1] * 16 + [0] * 15
+
+
+@pytest.mark.parametrize(("pressed_ms", "fires_at"), [(200, 2), (300, None), (0, 1)])
+def test_a_guard_that_stops_holding_with_time_is_not_skipped_past(
+        pressed_ms: int, fires_at: int | None) -> None:
+    # `not after 250ms` holds at 100 and 200 ms in state and never after: the quiet ticks
+    # between thresholds must neither miss the press nor fire after 250 ms.
+    machine = small_machine([("A", "B", "Button and not after 250ms")])
+    script = ScriptedInputs([(pressed_ms, {"Button": 1})]) if pressed_ms else ConstantInputs(
+        {"Button": 1})
+    states = [s.state for s in Interpreter(machine, inputs=script).run(6)]
+    expected = ["A"] * 7 if fires_at is None else ["A"] * fires_at + ["B"] * (7 - fires_at)
+    assert states == expected
+
+
+def test_equal_scripted_rows_share_one_object_but_keep_their_times() -> None:
+    script = ScriptedInputs([(0, {"Button": 0}), (100, {"Button": 1}), (200, {"Button": 0})])
+    assert script.read(0) is script.read(200)
+    assert script.read(100) == {"Button": 1}
+    assert script.read_held(0) == ({"Button": 0}, 100)
+    assert script.read_held(250) == ({"Button": 0}, None)

@@ -141,7 +141,7 @@ def test_a_float_is_not_taken_for_an_integer(tmp_path: Path, kind: str, old: str
     refused(argv(path), code, path)
 
 
-@pytest.mark.parametrize("pin", ["banana", "BOARD1", "99999", "' 13 '", "gpio17", "WPI0",
+@pytest.mark.parametrize("pin", ["banana", "BOARD1", "99999", "' 13 '", "gpio17", "WPI99",
                                  "'" + "9" * 5000 + "'", "9" * 5000, "28", "BOARD2"])
 def test_a_pin_gpiozero_would_refuse_is_refused_at_its_line_and_column(tmp_path: Path,
                                                                         pin: str) -> None:
@@ -306,7 +306,7 @@ def test_an_arena_name_too_long_for_the_file_system_is_a_clear_error(name: str) 
     status, _, err = cli("simulate", "--seconds", "1", "--arena", name, str(MACHINE))
     assert status == 2
     assert "Traceback" not in err
-    assert re.search(r"E60[12] |E612 ", err), err
+    assert re.search(r"E001 |E612 ", err), err  # a path that cannot be opened, or a name
     if "/" not in name and not name.endswith(".yaml"):  # a name, not a path: cut short
         assert len(err.splitlines()[0]) < 200
 
