@@ -21,7 +21,6 @@ Exception tree (every class fsm-engine raises on purpose; each defined where it 
 
 from __future__ import annotations
 
-import difflib
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -147,6 +146,8 @@ def did_you_mean(word: object, options: Iterable[object]) -> str | None:
     folded: dict[str, str] = {}
     for text in texts:
         folded.setdefault(text.casefold(), text)
+    import difflib  # here, not at start-up: only a misspelling needs it
+
     close = difflib.get_close_matches(word.casefold(), list(folded), n=1, cutoff=0.6)
     return f"did you mean '{folded[close[0]]}'?" if close else None
 

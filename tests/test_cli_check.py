@@ -107,15 +107,16 @@ def test_several_files_give_a_json_list(obstacle_avoider_path: Path) -> None:
 def test_internal_failure_is_exit_4_with_a_message_not_1(
         tmp_path: Path, obstacle_avoider_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """A bug inside check (here: analyse raising KeyError) is exit 4; other files still run."""
+    from fsm_engine import analysis
     from fsm_engine.analysis import analyse
-    from fsm_engine.cli import check
 
     def broken(machine: Machine, rng: str = "enabled", **options: Any) -> Report:
         if machine.name == "overlap":
             raise KeyError("mode has no raw value for 'Y'")
         return analyse(machine, rng, **options)  # type: ignore[arg-type]
 
-    monkeypatch.setattr(check, "analyse", broken)
+    # check imports analyse when it runs (not at start-up), so patch it where it is defined.
+    monkeypatch.setattr(analysis, "analyse", broken)
     path = tmp_path / "overlap.yaml"
     path.write_text(OVERLAP)
     status, out, err = run("check", str(path), str(obstacle_avoider_path))

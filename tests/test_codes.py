@@ -26,7 +26,7 @@ PAGE = ROOT / "docs" / "errors.md"
 PACKAGE = ROOT / "fsm_engine"
 CODE = re.compile(r"[EWI][0-9]{3}")
 _FILE = re.compile(r"^File `([^`]+)`:$")
-_WITHOUT_GPIOZERO = "<!-- example: without gpiozero -->"
+_WITHOUT = re.compile(r"<!-- example: without (\w+) -->")  # an optional module hidden
 
 
 @dataclass
@@ -37,7 +37,7 @@ class Example:
     files: dict[str, str] = field(default_factory=dict)
     commands: list[str] = field(default_factory=list)
     expected: list[str] = field(default_factory=list)
-    without_gpiozero: bool = False
+    without: list[str] = field(default_factory=list)
 
 
 def _blocks(lines: list[str]) -> list[tuple[str | None, str, str]]:
@@ -71,7 +71,7 @@ def parse_page(text: str) -> tuple[dict[str, str], dict[str, Example]]:
         heading, _, rest = section.partition("\n")
         if not CODE.fullmatch(heading.strip()):
             continue
-        example = Example(heading.strip(), without_gpiozero=_WITHOUT_GPIOZERO in rest)
+        example = Example(heading.strip(), without=_WITHOUT.findall(rest))
         for block_name, language, body in _blocks(rest.splitlines()):
             if block_name is not None:
                 example.files[block_name] = body
@@ -174,8 +174,8 @@ def test_the_documented_example_reports_its_code(code: str, tmp_path: Path,
     example = EXAMPLES[code]
     monkeypatch.chdir(tmp_path)
     monkeypatch.setenv("GPIOZERO_PIN_FACTORY", "mock")
-    if example.without_gpiozero:
-        monkeypatch.setitem(__import__("sys").modules, "gpiozero", None)
+    for module in example.without:
+        monkeypatch.setitem(__import__("sys").modules, module, None)
     printed = run_example(example, tmp_path)
     assert re.search(rf"\b{code}\b", printed), printed
     lines = [line.rstrip() for line in printed.splitlines()]
