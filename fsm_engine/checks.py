@@ -14,7 +14,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
-from .codes import E201, E202, E203, E204, E205, E206, E207, E208, E209, E210, E212, E213
+from .codes import E201, E202, E203, E204, E205, E206, E207, E208, E209, E210, E212, E213, E214
 from .documents.strict_yaml import DataPath, YamlDocument
 from .errors import Diagnostic, Location, clip, did_you_mean
 from .expr.ast import Guard, referenced_names
@@ -35,7 +35,8 @@ MAX_NAME_LENGTH = 64
 
 _DURATION = re.compile(r"[0-9]+(\.[0-9]+)?(ms|s)")
 
-__all__ = ["MAX_NAME_LENGTH", "CheckResult", "check_document", "duration_hint", "is_name"]
+__all__ = ["MAX_NAME_LENGTH", "CheckResult", "check_document", "duration_hint", "is_name",
+           "number_range"]
 
 
 def is_name(value: object) -> bool:
@@ -61,6 +62,18 @@ def _raw_key(value: object) -> tuple[type, object]:
     Membership goes through a set, not a scan: a list of 100,000 values is checked in
     linear time (a scan per value made ``validate`` quadratic)."""
     return type(value), value
+
+
+def _is_number(value: object) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def number_range(entry: dict[str, Any]) -> tuple[int | float, int | float] | None:
+    """A number input's ``range`` as ``(low, high)``, or ``None`` if it is not two numbers."""
+    bounds = entry.get("range")
+    if isinstance(bounds, list) and len(bounds) == 2 and all(_is_number(b) for b in bounds):
+        return bounds[0], bounds[1]
+    return None
 
 
 def _show(value: object) -> str:
@@ -109,6 +122,7 @@ class _Checker:
         self.duplicate_transitions()
         for name, entry in _mapping(self.data.get("inputs")).items():
             self.encoding(name, _mapping(entry))
+            self.number_input(name, _mapping(entry))
         for name, entry in _mapping(self.data.get("random")).items():
             self.random_source(name, _mapping(entry))
         self.guards()
@@ -355,6 +369,34 @@ class _Checker:
                 _type_hint(default, domain),
             )
 
+    def number_input(self, name: str, entry: dict[str, Any]) -> None:
+        if entry.get("type") != "number":
+            return
+        bounds = number_range(entry)
+        if bounds is None:
+            return  # missing or malformed: the schema reports it
+        low, high = bounds
+        base: DataPath = ("inputs", name)
+        if not low < high:
+            self.at_value(
+                E214,
+                (*base, "range"),
+                f"the range of '{name}' is [{_show(low)}, {_show(high)}]; the low end must be "
+                "below the high end",
+                f"write range: [{_show(high)}, {_show(low)}]" if low != high
+                else "give the readings the sensor can report, e.g. [0, 400]",
+            )
+            return
+        default = entry.get("default")
+        if isinstance(default, int | float) and _is_number(default) and not low <= default <= high:
+            self.at_value(
+                E214,
+                (*base, "default"),
+                f"default {_show(default)} of input '{name}' is outside its range "
+                f"[{_show(low)}, {_show(high)}]",
+                "the default is a reading the sensor could give, e.g. its far end",
+            )
+
     def random_source(self, name: str, entry: dict[str, Any]) -> None:
         base: DataPath = ("random", name)
         values: list[object] = []
@@ -390,6 +432,11 @@ class _Checker:
             values = _items(_mapping(entry).get("values"))
             if kind == "bool":
                 table[name] = Symbol("input", "bool", (False, True))
+            elif kind == "number":
+                bounds, unit = number_range(_mapping(entry)), _mapping(entry).get("unit")
+                if bounds is not None and bounds[0] < bounds[1]:  # else reported as E214
+                    table[name] = Symbol("input", "number", (), bounds,
+                                         unit if isinstance(unit, str) else "")
             elif kind == "enum" and values and all(isinstance(v, str) for v in values):
                 table[name] = Symbol("input", "enum", tuple(values))
         return table

@@ -99,6 +99,7 @@ E209 = _code("E209", "a name is not a valid identifier")
 E210 = _code("E210", "the tick is not a positive duration")
 E212 = _code("E212", "two names are the same after Unicode normalisation (NFKC)")
 E213 = _code("E213", "a final state has transitions")
+E214 = _code("E214", "a number input's range or default is inconsistent")
 
 # -- E3xx: guards -----------------------------------------------------------------------------
 E301 = _code("E301", "guard syntax error")
@@ -108,6 +109,8 @@ E304 = _code("E304", "a guard uses a value as a condition, or a bool input as a 
 E305 = _code("E305", "a guard is too long")
 E306 = _code("E306", "a guard is nested too deeply")
 E307 = _code("E307", "a malformed 'after' duration")
+E308 = _code("E308", "a guard compares a number input with a constant outside its range")
+E309 = _code("E309", "a number comparison that is always true or always false over the range")
 
 # -- E4xx/W4xx/I4xx: analysis (fsm-engine check) ----------------------------------------------
 E401 = _code("E401", "a state is unreachable")

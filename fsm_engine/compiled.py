@@ -17,7 +17,7 @@ the CLI.
 from __future__ import annotations
 
 import threading
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Any
@@ -31,12 +31,13 @@ from .expr.ast import (
     Guard,
     Name,
     Not,
+    Order,
     after_thresholds,
     children,
     referenced_names,
 )
 from .expr.evaluate import evaluate
-from .model import Machine, RandomSource, RawValue, Transition, Value
+from .model import Machine, RandomSource, RawValue, Transition, Value, is_number_in
 
 __all__ = ["CompiledMachine", "Draw", "Rule", "compile_machine", "decode_error"]
 
@@ -169,6 +170,15 @@ def decode_error(
         return ProviderError(
             f"returned unknown input {name!r}; inputs: {known}", provider="inputs", tick=tick
         )
+    if isinstance(decoder, NumberDomain):
+        item = compiled.machine.input(name)  # type: ignore[arg-type]
+        unit = f" {item.unit}" if item.unit else ""
+        return ProviderError(
+            f"returned {value!r} for {name}, which is not a number in its range "
+            f"[{decoder.low!r}, {decoder.high!r}]{unit} (S17)",
+            provider="inputs",
+            tick=tick,
+        )
     domain = ", ".join(repr(r[1]) for r in decoder)
     return ProviderError(
         f"returned {value!r} for {name}, outside its raw values ({domain})",
@@ -176,6 +186,39 @@ def decode_error(
         tick=tick,
     )
 
+
+class NumberDomain(Mapping[tuple[type, RawValue], Value]):
+    """A number input's decoder: ``(type(raw), raw)`` is in it when ``raw`` is an int or a
+    float (not a bool) within ``[low, high]``, and decodes to ``raw`` itself (S17).
+
+    A mapping like the other inputs' ``{(type, raw): value}`` dicts, so one decode path serves
+    every input type; it cannot be iterated (the domain is not finite).
+    """
+
+    __slots__ = ("high", "low")
+
+    def __init__(self, low: int | float, high: int | float) -> None:
+        self.low, self.high = low, high
+
+    def __contains__(self, key: object) -> bool:
+        return (type(key) is tuple and len(key) == 2
+                and is_number_in(key[1], self.low, self.high))
+
+    def __getitem__(self, key: tuple[type, RawValue]) -> Value:
+        if key in self:
+            return key[1]
+        raise KeyError(key)
+
+    def __iter__(self) -> Iterator[tuple[type, RawValue]]:
+        return iter(())
+
+    def __len__(self) -> int:
+        return 0
+
+
+_Decoder = Mapping[tuple[type, RawValue], Value]
+
+_ORDER_SOURCE = {"<": "<", "<=": "<=", ">": ">", ">=": ">="}
 
 _lock = threading.Lock()
 _cache: dict[Machine, CompiledMachine] = {}
@@ -204,8 +247,9 @@ def _build(machine: Machine) -> CompiledMachine:
     state_index = {name: i for i, name in enumerate(state_names)}
     position = {id(t): i for i, t in enumerate(machine.transitions)}
     # Plain dicts: they are read on every change of the inputs, and nothing hands them out.
-    decoders = {
-        item.name: {(type(raw), raw): value for raw, value in item.encoding}
+    decoders: dict[str, Mapping[tuple[type, RawValue], Value]] = {
+        item.name: (NumberDomain(*item.range) if item.range is not None
+                    else {(type(raw), raw): value for raw, value in item.encoding})
         for item in machine.inputs
     }
     generator = _Generator(machine)
@@ -285,7 +329,7 @@ class _Generator:
         return self.function(lines, f"state #{state}")
 
     def decoder(self, machine: Machine,
-                decoders: Mapping[str, dict[tuple[type, RawValue], Value]]) -> Callable[..., Any]:
+                decoders: Mapping[str, _Decoder]) -> Callable[..., Any]:
         """``decode_known(previous, got)``: merge, check every input is there, decode each."""
         self.constants = {"_dict": dict, "_len": len, "_type": type, "_KeyError": KeyError}
         lines = ["def decode_known(previous, got):", "    raw = _dict(previous)",
@@ -334,6 +378,10 @@ class _Generator:
             return f"{self.read(node.name)} is True"
         if isinstance(node, Compare):
             return self.compare(node)
+        if isinstance(node, Order):  # a number input: always an int or a finite float (S17)
+            # The operator through a fixed table: a hand-built node's text never reaches source.
+            operator = _ORDER_SOURCE[node.op]
+            return f"{self.read(node.name)} {operator} {self.constant(node.value)}"
         if isinstance(node, Not):
             return f"not ({self.expression(node.operand)})"
         if isinstance(node, BoolOp):

@@ -10,7 +10,7 @@ from __future__ import annotations
 import os
 from typing import Any
 
-from .checks import check_document
+from .checks import check_document, number_range
 from .documents import YamlDocument, read_yaml_file, read_yaml_text, schema_diagnostics
 from .errors import MachineError, file_order
 from .expr.ast import Guard
@@ -75,6 +75,11 @@ def _build(doc: YamlDocument, guards: dict[int, Guard]) -> Machine:
     inputs = []
     for name, entry in data.get("inputs", {}).items():
         values: tuple[Value, ...]
+        if entry["type"] == "number":
+            inputs.append(Input(name, "number", (), (), entry["default"],
+                                entry.get("description", ""), doc.key_location(("inputs", name)),
+                                range=number_range(entry), unit=entry.get("unit", "")))
+            continue
         if entry["type"] == "bool":
             values = (False, True)
             default_encoding: list[tuple[int | str, Value]] = [(0, False), (1, True)]

@@ -19,6 +19,7 @@ __all__ = [
     "Input",
     "InputType",
     "Machine",
+    "Number",
     "Output",
     "RandomSource",
     "RawValue",
@@ -26,15 +27,29 @@ __all__ = [
     "Transition",
     "Value",
     "frozen_mapping",
+    "is_number_in",
 ]
 
-RawValue = int | str
-"""A value as a sensor (or a CSV cell) reports it, before decoding: ``0``, ``1``, ``"HIGH"``."""
+RawValue = int | float | str
+"""A value as a sensor (or a CSV cell) reports it, before decoding: ``0``, ``1``, ``"HIGH"``,
+``23.5`` (a number input)."""
 
-Value = bool | int | str
-"""A logical value a guard compares: ``True`` for a bool input, ``"Left"`` for an enum."""
+Value = bool | int | float | str
+"""A logical value a guard compares: ``True`` for a bool input, ``"Left"`` for an enum, the
+number itself for a number input."""
 
-InputType = Literal["bool", "enum"]
+InputType = Literal["bool", "enum", "number"]
+
+Number = int | float
+"""A number input's value: an int or a finite float, never a bool."""
+
+
+def is_number_in(value: object, low: Number, high: Number) -> bool:
+    """Whether ``value`` is a number (an int or a float, not a bool) with ``low <= value <= high``.
+
+    NaN fails every comparison, and ±inf lies outside every declared (finite) range.
+    """
+    return type(value) in (int, float) and low <= value <= high  # type: ignore[operator]
 
 
 def frozen_mapping(items: Mapping[str, str]) -> Mapping[str, str]:
@@ -48,10 +63,14 @@ class Input:
 
     Attributes:
         name: identifier used in guards and input scripts.
-        type: ``"bool"`` or ``"enum"``.
-        values: the logical domain: ``(False, True)`` for bool, the declared names for enum.
-        encoding: ``(raw, logical)`` pairs in declared order; each raw value appears once.
+        type: ``"bool"``, ``"enum"`` or ``"number"``.
+        values: the logical domain: ``(False, True)`` for bool, the declared names for enum;
+            empty for a number input (its domain is ``range``).
+        encoding: ``(raw, logical)`` pairs in declared order; each raw value appears once;
+            empty for a number input (its raw value is its logical value).
         default: the raw value the input holds before its first reading.
+        range: a number input's closed range ``(low, high)``; ``None`` for bool and enum.
+        unit: a number input's unit, as text (``"cm"``); only for messages and documents.
     """
 
     name: str
@@ -61,6 +80,8 @@ class Input:
     default: RawValue
     description: str = ""
     location: Location | None = field(default=None, compare=False)
+    range: tuple[Number, Number] | None = None
+    unit: str = ""
 
     @property
     def raw_values(self) -> tuple[RawValue, ...]:
@@ -69,6 +90,10 @@ class Input:
 
     def decode(self, raw: RawValue) -> Value:
         """The logical value of ``raw``. Raises ``KeyError`` when ``raw`` is outside the domain."""
+        if self.range is not None:
+            if is_number_in(raw, *self.range):
+                return raw
+            raise KeyError(raw)
         for candidate, value in self.encoding:
             if candidate == raw and type(candidate) is type(raw):
                 return value

@@ -82,7 +82,12 @@ def reference_step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs
     for name, value in items:
         if name not in names:
             raise ProviderError(f"returned unknown input {name!r}", provider="inputs", tick=tick)
-        if not _in_domain(value, machine.input(name).raw_values):
+        try:
+            machine.input(name).decode(value)  # S4; a number input: S17
+            known = True
+        except (KeyError, TypeError):
+            known = False
+        if not known:
             raise ProviderError(f"returned {value!r} for {name}, outside its raw values",
                                 provider="inputs", tick=tick)
         raw[name] = value

@@ -338,7 +338,8 @@ class _TraceParser:
                 self.problem(number, f"tick record has no valid {name!r} "
                              f"(got {clip(repr(value))})")
                 return None
-        for name, allowed in (("outputs", (str,)), ("inputs", (int, str)), ("draws", (int, str))):
+        for name, allowed in (("outputs", (str,)), ("inputs", (int, float, str)),
+                              ("draws", (int, str))):
             for key, value in record[name].items():
                 if not isinstance(value, allowed) or isinstance(value, bool):
                     kind = "an output value" if name == "outputs" else "a raw value"

@@ -83,7 +83,7 @@ ATTACKS = [
     "x == 1e9",
     "x == 0x10",
     "x == 1_000",
-    "x == 1.0",
+    "x == 1.0e3",
     "x == None.__class__",
     "after 1s; rm -rf /",
     "after __import__('time').sleep(10)",

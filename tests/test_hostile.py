@@ -332,7 +332,7 @@ BAD_TICK_LINES: dict[str, Callable[[str], str]] = {
     "5000-digit-tick": lambda line: line.replace('"tick":2', '"tick":' + "9" * 5000),
     "list-input": lambda line: line.replace('"Obstacle_detector":1', '"Obstacle_detector":[1]'),
     "dict-input": lambda line: line.replace('"Obstacle_detector":1', '"Obstacle_detector":{}'),
-    "float-input": lambda line: line.replace('"Obstacle_detector":1', '"Obstacle_detector":1.0'),
+    # A float input is a raw value (of a number input, S17); replay refuses it for this bool.
     "bool-input": lambda line: line.replace('"Obstacle_detector":1', '"Obstacle_detector":true'),
     "nan-input": lambda line: line.replace('"Obstacle_detector":1', '"Obstacle_detector":NaN'),
     "list-output": lambda line: line.replace('"Left_motor":"Stop"', '"Left_motor":["Stop"]'),

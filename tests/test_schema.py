@@ -29,6 +29,7 @@ inputs:
            default: 1}
   Mode: {type: enum, description: m, values: [Slow, Fast],
          encoding: [{raw: S, value: Slow}, {raw: F, value: Fast}], default: S}
+  Distance: {type: number, description: d, unit: cm, range: [0, 400], default: 400}
 random:
   Coin: {description: c, values: [0, 1], disabled: 0}
 outputs:
@@ -39,7 +40,7 @@ states:
   Busy: {outputs: {Lamp: Lit}}
 transitions:
   - {from: Idle, to: Busy, guard: Button and Mode == Fast and Coin == 1, description: go}
-  - {from: Busy, to: Idle, guard: after 1s}
+  - {from: Busy, to: Idle, guard: after 1s or Distance < 20}
 """
 
 

@@ -17,6 +17,7 @@ CLI.
 from __future__ import annotations
 
 import bisect
+import itertools
 from collections import deque
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
@@ -24,7 +25,7 @@ from typing import Literal, NamedTuple
 
 from ..codes import E405
 from ..errors import Diagnostic, Location, MachineError
-from ..expr.ast import after_thresholds, referenced_names
+from ..expr.ast import after_thresholds, number_constants, referenced_names
 from ..expr.evaluate import CompiledGuard, compile_guard, same_value
 from ..model import Input, Machine, RawValue, Transition, Value
 
@@ -44,6 +45,7 @@ __all__ = [
     "TooLargeError",
     "configuration_of",
     "explore",
+    "input_domain",
     "raw_for",
     "readable_values",
     "ticks_until",
@@ -349,7 +351,7 @@ class Guards:
         self._random_names = frozenset(r.name for r in machine.random_sources)
         self._info: dict[str, GuardInfo] = {}
         self._cases: dict[tuple[Mode, tuple[str, ...]], Cases] = {}
-        inputs = {i.name: readable_values(i) for i in machine.inputs}
+        inputs = {i.name: input_domain(machine, i) for i in machine.inputs}
         self._domains: dict[Mode, dict[str, tuple[Value, ...]]] = {
             mode: {**inputs, **{r.name: r.values if mode == "enabled" else (r.disabled,)
                                 for r in machine.random_sources}}
@@ -554,8 +556,44 @@ def readable_values(item: Input) -> tuple[Value, ...]:
     return tuple(v for v in item.values if any(same_value(e, v) for e in encoded))
 
 
+def input_domain(machine: Machine, item: Input) -> tuple[Value, ...]:
+    """The values the analysis tries for ``item``: :func:`readable_values`, or for a number
+    input one value per piece of its range cut at the constants its guards use (S17).
+
+    A guard compares a number input only with constants, so every value strictly between two
+    neighbouring cut points gives every guard the same result: the cut points and one value
+    between each pair cover the whole range exactly. Between two points the default is taken
+    if it lies there (so a witness changes fewer cells), else a short number near the middle.
+    """
+    if item.range is None:
+        return readable_values(item)
+    low, high = item.range
+    constants = {c for t in machine.transitions for c in number_constants(t.guard, item.name)}
+    points = sorted({low, high, *(c for c in constants if low <= c <= high)})
+    values: list[Value] = []
+    for below, above in itertools.pairwise(points):
+        values += [below, _between(below, above, item.default)]
+    values.append(high)
+    return tuple(values)
+
+
+def _between(below: int | float, above: int | float, default: RawValue) -> int | float:
+    """A number strictly between ``below`` and ``above``: ``default`` if it is, else the
+    shortest decimal near the middle."""
+    if type(default) in (int, float) and below < default < above:  # type: ignore[operator]
+        return default  # type: ignore[return-value]
+    middle = (below + above) / 2
+    for digits in range(16):
+        candidate = round(middle, digits)
+        if below < candidate < above:
+            return int(candidate) if digits == 0 else candidate
+    return middle
+
+
 def raw_for(machine: Machine, name: str, value: Value) -> RawValue:
     """The first raw value of input ``name`` that decodes to ``value``."""
+    if machine.input(name).range is not None:
+        return value  # a number input's raw value is its value
     for raw, logical in machine.input(name).encoding:
         if same_value(logical, value):
             return raw

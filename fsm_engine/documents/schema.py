@@ -115,6 +115,17 @@ def _got(value: object) -> str:
     return "a mapping" if isinstance(value, dict) else "a list"
 
 
+# Why a key of one input type is refused on another (a `false` subschema of the input).
+_INPUT_KEY_HINTS = {
+    "values": "only an enum input lists values; a bool input is true or false, a number "
+              "input has a range",
+    "encoding": "a number input has no encoding: its raw value is the number itself, compared "
+                "in guards (e.g. Distance < 20)",
+    "unit": "only a number input has a unit",
+    "range": "only a number input has a range",
+}
+
+
 def _translate(error: ValidationError, doc: YamlDocument) -> Iterator[Diagnostic]:
     path: DataPath = tuple(error.absolute_path)
     instance = error.instance
@@ -145,8 +156,8 @@ def _translate(error: ValidationError, doc: YamlDocument) -> Iterator[Diagnostic
         for key in keys or [None]:
             where = doc.key_location((*path, key)) if key is not None else value_at
             hint = None
-            if key == "values" and path[:1] == ("inputs",):
-                hint = "only an enum input lists values; a bool input is true or false"
+            if path[:1] == ("inputs",):
+                hint = _INPUT_KEY_HINTS.get(str(key))
             yield Diagnostic(E102, f"property '{key}' is not allowed here", where, hint=hint)
     elif rule == "type":
         expected = error.validator_value

@@ -19,15 +19,18 @@ __all__ = [
     "LiteralValue",
     "Name",
     "Not",
+    "Order",
     "Span",
     "after_thresholds",
     "children",
+    "number_constants",
     "referenced_names",
     "walk",
 ]
 
-LiteralValue = bool | int | str
-"""A value written in a guard: ``true``/``false``, an integer, or an identifier such as ``Stop``."""
+LiteralValue = bool | int | float | str
+"""A value written in a guard: ``true``/``false``, an integer, a decimal (``20.5``, only for
+number inputs), or an identifier such as ``Stop``."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -67,6 +70,22 @@ class Compare:
 
 
 @dataclass(frozen=True, slots=True)
+class Order:
+    """``name < value`` (or ``<=``, ``>``, ``>=``) for a number input and a number constant.
+
+    A node of its own, not a :class:`Compare`: a consumer that knows only ``==`` / ``!=``
+    meets a type it does not handle instead of misreading ``<``.
+    """
+
+    name: str
+    op: Literal["<", "<=", ">", ">="]
+    value: int | float
+    span: Span
+    name_span: Span
+    value_span: Span
+
+
+@dataclass(frozen=True, slots=True)
 class Const:
     """The literal ``true`` or ``false``."""
 
@@ -91,7 +110,7 @@ class BoolOp:
     span: Span
 
 
-Guard = After | Name | Compare | Const | Not | BoolOp
+Guard = After | Name | Compare | Order | Const | Not | BoolOp
 """Any guard node."""
 
 
@@ -117,9 +136,19 @@ def referenced_names(node: Guard) -> tuple[str, ...]:
     """Input and random-source names the guard reads, in first-use order, without repeats."""
     seen: dict[str, None] = {}
     for sub in walk(node):
-        if isinstance(sub, Name | Compare):
+        if isinstance(sub, Name | Compare | Order):
             seen.setdefault(sub.name, None)
     return tuple(seen)
+
+
+def number_constants(node: Guard, name: str) -> tuple[int | float, ...]:
+    """The distinct numbers the guard compares ``name`` with (``<``, ``==`` …), ascending."""
+    found: set[int | float] = set()
+    for sub in walk(node):
+        if (isinstance(sub, Compare | Order) and sub.name == name
+                and isinstance(sub.value, int | float) and not isinstance(sub.value, bool)):
+            found.add(sub.value)
+    return tuple(sorted(found))
 
 
 def after_thresholds(node: Guard) -> tuple[int, ...]:

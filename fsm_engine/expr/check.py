@@ -14,12 +14,12 @@ from dataclasses import dataclass
 from typing import Literal
 
 from fsm_engine.errors import did_you_mean
-from fsm_engine.expr.ast import Compare, Guard, Name, walk
+from fsm_engine.expr.ast import Compare, Guard, Name, Order, walk
 from fsm_engine.expr.evaluate import same_value
 from fsm_engine.expr.parser import KEYWORDS, GuardProblem
 from fsm_engine.expr.render import value_text
 
-from ..codes import E302, E303, E304
+from ..codes import E302, E303, E304, E308, E309
 
 __all__ = ["Symbol", "check_guard"]
 
@@ -30,14 +30,19 @@ class Symbol:
 
     Attributes:
         kind: ``"input"`` or ``"random"`` (a random source).
-        type: ``"bool"`` for a bool input, ``"enum"`` for an enum input or a random source.
+        type: ``"bool"`` for a bool input, ``"enum"`` for an enum input or a random source,
+            ``"number"`` for a number input.
         values: the logical values: ``(False, True)`` for a bool input, the value names of an
-            enum input, the values (ints or names) of a random source.
+            enum input, the values (ints or names) of a random source; empty for a number.
+        range: a number input's closed range ``(low, high)``.
+        unit: a number input's unit, for messages.
     """
 
     kind: Literal["input", "random"]
-    type: Literal["bool", "enum"]
+    type: Literal["bool", "enum", "number"]
     values: tuple[bool | int | str, ...]
+    range: tuple[int | float, int | float] | None = None
+    unit: str = ""
 
 
 def check_guard(guard: Guard, symbols: Mapping[str, Symbol]) -> list[GuardProblem]:
@@ -58,9 +63,66 @@ def check_guard(guard: Guard, symbols: Mapping[str, Symbol]) -> list[GuardProble
     for node in walk(guard):
         if isinstance(node, Name):
             problems.extend(_check_name(node, symbols))
-        elif isinstance(node, Compare):
+        elif isinstance(node, Compare | Order):
             problems.extend(_check_compare(node, symbols))
     return problems
+
+
+def _kind_text(symbol: Symbol) -> str:
+    if symbol.kind == "random":
+        return "a random source"
+    return {"bool": "a bool input", "enum": "an enum input"}.get(symbol.type, "a number input")
+
+
+def _range_text(symbol: Symbol) -> str:
+    assert symbol.range is not None
+    low, high = (value_text(v) for v in symbol.range)
+    return f"{low} to {high}{' ' + symbol.unit if symbol.unit else ''}"
+
+
+def _always(op: str, value: int | float, low: int | float, high: int | float) -> bool | None:
+    """``True``/``False`` when ``x op value`` has that result for every ``x`` in [low, high]."""
+    holds = {"<": (value > high, value <= low), "<=": (value >= high, value < low),
+             ">": (value < low, value >= high), ">=": (value <= low, value > high),
+             "==": (low == high == value, not low <= value <= high),
+             "!=": (not low <= value <= high, low == high == value)}
+    always_true, always_false = holds[op]
+    return True if always_true else False if always_false else None
+
+
+def _check_number(node: Compare | Order, symbol: Symbol) -> Iterable[GuardProblem]:
+    written = value_text(node.value)
+    offset = node.value_span.start
+    if isinstance(node.value, bool) or not isinstance(node.value, int | float):
+        yield GuardProblem(
+            E304,
+            f"'{node.name}' is a number input; it cannot equal {written}",
+            offset,
+            f"compare it with a number, e.g. '{node.name} < 20'",
+        )
+        return
+    assert symbol.range is not None
+    low, high = symbol.range
+    always = _always(node.op, node.value, low, high)
+    if always is None:
+        return
+    result = "true" if always else "false"
+    if not low <= node.value <= high:
+        yield GuardProblem(
+            E308,
+            f"{written} is outside the range of '{node.name}' ({_range_text(symbol)}): "
+            f"'{node.name} {node.op} {written}' is always {result}",
+            offset,
+            "use a constant inside the range, or widen the range if the sensor reads further",
+        )
+    else:
+        yield GuardProblem(
+            E309,
+            f"'{node.name} {node.op} {written}' is always {result} over the range of "
+            f"'{node.name}' ({_range_text(symbol)})",
+            offset,
+            "remove the comparison, or change its constant or operator",
+        )
 
 
 def _check_name(node: Name, symbols: Mapping[str, Symbol]) -> Iterable[GuardProblem]:
@@ -68,7 +130,14 @@ def _check_name(node: Name, symbols: Mapping[str, Symbol]) -> Iterable[GuardProb
     if symbol is None:
         yield _unknown(node.name, node.span.start, symbols)
         return
-    if symbol.type != "bool":
+    if symbol.type == "number":
+        yield GuardProblem(
+            E304,
+            f"'{node.name}' is a number input, not true or false on its own",
+            node.span.start,
+            f"compare it, e.g. '{node.name} < 20'",
+        )
+    elif symbol.type != "bool":
         what = "a random source" if symbol.kind == "random" else "an enum input"
         example = value_text(symbol.values[0]) if symbol.values else "…"
         yield GuardProblem(
@@ -79,10 +148,22 @@ def _check_name(node: Name, symbols: Mapping[str, Symbol]) -> Iterable[GuardProb
         )
 
 
-def _check_compare(node: Compare, symbols: Mapping[str, Symbol]) -> Iterable[GuardProblem]:
+def _check_compare(node: Compare | Order,
+                   symbols: Mapping[str, Symbol]) -> Iterable[GuardProblem]:
     symbol = symbols.get(node.name)
     if symbol is None:
         yield _unknown(node.name, node.name_span.start, symbols)
+        return
+    if symbol.type == "number":
+        yield from _check_number(node, symbol)
+        return
+    if isinstance(node, Order):
+        yield GuardProblem(
+            E304,
+            f"'{node.op}' compares numbers, and '{node.name}' is {_kind_text(symbol)}",
+            node.name_span.start,
+            "'<', '<=', '>' and '>=' are for number inputs; compare this one with == or !=",
+        )
         return
     written = value_text(node.value)
     offset = node.value_span.start

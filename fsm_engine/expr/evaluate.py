@@ -25,10 +25,11 @@ from fsm_engine.expr.ast import (
     LiteralValue,
     Name,
     Not,
+    Order,
     children,
 )
 
-__all__ = ["CompiledGuard", "TickView", "compile_guard", "evaluate", "same_value"]
+__all__ = ["CompiledGuard", "TickView", "compile_guard", "evaluate", "ordered", "same_value"]
 
 CompiledGuard = Callable[["TickView"], bool]
 """A guard compiled by :func:`compile_guard`: call it with a tick's view."""
@@ -47,11 +48,11 @@ class TickView(Protocol):
         ...
 
     @property
-    def inputs(self) -> Mapping[str, bool | int | str]:
+    def inputs(self) -> Mapping[str, bool | int | float | str]:
         """Logical value of every input for this tick."""
         ...
 
-    def draw(self, name: str) -> bool | int | str:
+    def draw(self, name: str) -> bool | int | float | str:
         """The random source ``name``'s value for this tick (the caller caches it)."""
         ...
 
@@ -59,6 +60,18 @@ class TickView(Protocol):
 def same_value(actual: object, expected: LiteralValue) -> bool:
     """Type-safe equality: like ``==``, except a bool never equals a non-bool (``1`` ≠ ``true``)."""
     return isinstance(actual, bool) is isinstance(expected, bool) and bool(actual == expected)
+
+
+def ordered(actual: object, op: str, constant: int | float) -> bool:
+    """``actual op constant`` for ``<``, ``<=``, ``>``, ``>=``; a number input's value is always
+    an int or a finite float (S17), so this is plain arithmetic order."""
+    if op == "<":
+        return actual < constant  # type: ignore[operator]
+    if op == "<=":
+        return actual <= constant  # type: ignore[operator]
+    if op == ">":
+        return actual > constant  # type: ignore[operator]
+    return actual >= constant  # type: ignore[operator]
 
 
 def _read(name: str, view: TickView, random_names: AbstractSet[str]) -> object:
@@ -75,6 +88,8 @@ def _leaf(node: Guard, view: TickView, random_names: AbstractSet[str]) -> bool:
     if isinstance(node, Compare):
         equal = same_value(_read(node.name, view, random_names), node.value)
         return equal if node.op == "==" else not equal
+    if isinstance(node, Order):
+        return ordered(_read(node.name, view, random_names), node.op, node.value)
     if isinstance(node, BoolOp):
         # Only an empty BoolOp reaches here (the parser never builds one): the identity.
         return node.op == "and"
@@ -158,6 +173,8 @@ def _compile(node: Guard, random_names: frozenset[str]) -> CompiledGuard:
         return _compile_test(node.name, True, "==", random_names)
     if isinstance(node, Compare):
         return _compile_test(node.name, node.value, node.op, random_names)
+    if isinstance(node, Order):
+        return _compile_order(node)
     if isinstance(node, Not):
         operand = node.operand
         if isinstance(operand, Name):
@@ -171,6 +188,18 @@ def _compile(node: Guard, random_names: frozenset[str]) -> CompiledGuard:
         parts = [_compile(operand, random_names) for operand in node.operands]
         return _compile_boolop(node.op == "and", parts)
     raise TypeError(f"not a guard node: {node!r}")
+
+
+def _compile_order(node: Order) -> CompiledGuard:
+    """``name < value`` and friends; only number inputs are ordered (never random sources)."""
+    name, value = node.name, node.value
+    if node.op == "<":
+        return lambda v: v.inputs[name] < value  # type: ignore[operator]
+    if node.op == "<=":
+        return lambda v: v.inputs[name] <= value  # type: ignore[operator]
+    if node.op == ">":
+        return lambda v: v.inputs[name] > value  # type: ignore[operator]
+    return lambda v: v.inputs[name] >= value  # type: ignore[operator]
 
 
 def _compile_boolop(is_and: bool, parts: Sequence[CompiledGuard]) -> CompiledGuard:

@@ -8,7 +8,9 @@ The grammar (see ``docs/guards.md``)::
     not_expr := 'not' not_expr | atom
     atom     := '(' guard ')' | 'after' DURATION | 'true' | 'false'
               | NAME [ ('==' | '!=') VALUE ]
-    VALUE    := 'true' | 'false' | INTEGER | NAME
+              | NAME ('<' | '<=' | '>' | '>=') NUMBER
+    VALUE    := 'true' | 'false' | NUMBER | NAME
+    NUMBER   := INTEGER | DECIMAL            (e.g. 20, -3, 20.5)
 
 User text is never handed to ``eval``, ``exec``, ``compile`` or ``ast``: only the characters
 above are understood, and everything else is a :class:`GuardSyntaxError`. Length and nesting
@@ -35,6 +37,7 @@ from fsm_engine.expr.ast import (
     LiteralValue,
     Name,
     Not,
+    Order,
     Span,
 )
 
@@ -76,13 +79,15 @@ _DURATION_EXAMPLE = "write e.g. 100ms or 0.5s"
 _MAX_DURATION_DIGITS = 600
 _NUMBER = re.compile(r"(-?)([0-9]*)(?:(\.)([0-9]*))?(.*)", re.ASCII | re.DOTALL)
 _INTEGER = re.compile(r"-?[0-9]+", re.ASCII)
+_DECIMAL = re.compile(r"-?[0-9]+\.[0-9]+", re.ASCII)
+# A decimal constant longer than this is refused: no sensor needs it, and float() of a
+# thousand digits is time spent on nothing.
+_MAX_NUMBER_CHARS = 40
 
 # Characters that are never part of a guard, with the hint that usually fixes them.
 _CHAR_HINTS = {
     "'": "values are written without quotes, e.g. Mode == Idle",
     '"': "values are written without quotes, e.g. Mode == Idle",
-    "<": "guards compare only with '==' and '!='",
-    ">": "guards compare only with '==' and '!='",
     ".": "a name cannot contain '.'; guards have no attributes",
     "[": "guards have no subscripts",
 }
@@ -258,7 +263,10 @@ def _show_text(text: str) -> str:
     return "'" + "".join(c if c.isprintable() else f"\\u{ord(c):04x}" for c in text) + "'"
 
 
-TokenKind = Literal["(", ")", "==", "!=", "word", "int", "number", "bad", "end"]
+TokenKind = Literal["(", ")", "==", "!=", "<", "<=", ">", ">=", "word", "int", "number", "bad",
+                    "end"]
+_ORDER_KINDS: dict[str, Literal["<", "<=", ">", ">="]] = {
+    "<": "<", "<=": "<=", ">": ">", ">=": ">="}
 
 
 @dataclass(frozen=True, slots=True)
@@ -297,6 +305,10 @@ def _tokenize(text: str) -> list[_Token]:
         elif char in "=!" and nxt == "=":
             tokens.append(_Token("==" if char == "=" else "!=", char + "=", i, i + 2))
             i += 2
+        elif char in "<>" and nxt != (">" if char == "<" else "<"):
+            lexeme = char + "=" if nxt == "=" else char
+            tokens.append(_Token(_ORDER_KINDS[lexeme], lexeme, i, i + len(lexeme)))
+            i += len(lexeme)
         elif (char.isascii() and char.isdigit()) or (
             char in "-." and nxt.isascii() and nxt.isdigit()
         ):
@@ -323,9 +335,9 @@ def _tokenize(text: str) -> list[_Token]:
 def _bad_token(text: str, i: int) -> _Token:
     char = text[i]
     pair = text[i : i + 2]
-    if pair in ("&&", "||", "<>", "<=", ">="):
-        meant = {"&&": "and", "||": "or", "<>": "!="}.get(pair)
-        pair_hint = f"did you mean '{meant}'?" if meant else _CHAR_HINTS["<"]
+    if pair in ("&&", "||", "<>", "><"):
+        meant = {"&&": "and", "||": "or", "<>": "!=", "><": "!="}[pair]
+        pair_hint = f"did you mean '{meant}'?"
         problem = GuardProblem(E301, f"unexpected '{pair}'", i, pair_hint)
         return _Token("bad", pair, i, i + 2, problem)
     hint: str | None
@@ -507,10 +519,19 @@ class _Parser:
             self.advance()
             if self.peek().kind in ("==", "!="):
                 return self.compare(token)
+            if self.peek().kind in _ORDER_KINDS:
+                return self.order(token)
             return _Parsed(
                 Name(token.text, Span(token.start, token.end)), token.start, token.end, 0
             )
-        if token.kind in ("==", "!="):
+        if token.kind in ("int", "number") and self.tokens[self.pos + 1].kind in _ORDER_KINDS:
+            raise self.fail(
+                E301,
+                f"unexpected {_show_text(token.text)}",
+                token.start,
+                "write the input first, e.g. 'Distance > 20' for '20 < Distance'",
+            )
+        if token.kind in ("==", "!=", *_ORDER_KINDS):
             raise self.fail(
                 E301,
                 f"unexpected '{token.text}'",
@@ -553,16 +574,46 @@ class _Parser:
         elif token.kind == "word" and token.text not in KEYWORDS:
             value = token.text
         elif token.kind == "number":
-            raise self.fail(
-                E301,
-                f"unexpected {_show_text(token.text)}",
-                token.start,
-                "a value is true, false, a whole number or a name",
-            )
+            value = self.decimal(token)
         else:
             raise self.unexpected(token, f"expected a value after '{op}'")
         self.advance()
         node = Compare(
+            name.text,
+            op,
+            value,
+            Span(name.start, token.end),
+            Span(name.start, name.end),
+            Span(token.start, token.end),
+        )
+        return _Parsed(node, name.start, token.end, 0)
+
+
+    def decimal(self, token: _Token) -> float:
+        """A decimal constant (``20.5``); anything else in a ``number`` token is refused."""
+        if len(token.text) > _MAX_NUMBER_CHARS or not _DECIMAL.fullmatch(token.text):
+            raise self.fail(
+                E301,
+                f"unexpected {_show_text(token.text)}",
+                token.start,
+                "a value is true, false, a number (20, -3, 20.5) or a name",
+            )
+        return float(token.text)
+
+    def order(self, name: _Token) -> _Parsed:
+        op = _ORDER_KINDS[self.advance().kind]
+        token = self.peek()
+        value: int | float
+        if token.kind == "int":
+            if len(token.text) > _MAX_NUMBER_CHARS:
+                self.decimal(token)  # raises: too long
+            value = int(token.text)
+        elif token.kind == "number":
+            value = self.decimal(token)
+        else:
+            raise self.unexpected(token, f"expected a number after '{op}', e.g. '{op} 20'")
+        self.advance()
+        node = Order(
             name.text,
             op,
             value,

@@ -9,7 +9,19 @@ Imports only :mod:`fsm_engine.expr.ast`; never the model, the loader or the inte
 
 from __future__ import annotations
 
-from fsm_engine.expr.ast import After, BoolOp, Compare, Const, Guard, LiteralValue, Name, Not
+from decimal import Decimal
+
+from fsm_engine.expr.ast import (
+    After,
+    BoolOp,
+    Compare,
+    Const,
+    Guard,
+    LiteralValue,
+    Name,
+    Not,
+    Order,
+)
 
 __all__ = ["duration_text", "to_text", "value_text"]
 
@@ -28,6 +40,11 @@ def value_text(value: LiteralValue) -> str:
     """A value as written in a guard: ``true``, ``-1``, ``Stop``."""
     if isinstance(value, bool):
         return "true" if value else "false"
+    if isinstance(value, float):
+        # The shortest text that reads back as the same float, never in exponent form
+        # (the guard language has no '1e-05').
+        text = format(Decimal(repr(value)), "f")
+        return text if "." in text else f"{text}.0"
     return str(value)
 
 
@@ -43,7 +60,7 @@ def to_text(guard: Guard) -> str:
         return value_text(guard.value)
     if isinstance(guard, Name):
         return guard.name
-    if isinstance(guard, Compare):
+    if isinstance(guard, Compare | Order):
         return f"{guard.name} {guard.op} {value_text(guard.value)}"
     if isinstance(guard, Not):
         return f"not {_operand(guard.operand, None)}"

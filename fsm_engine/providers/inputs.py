@@ -180,6 +180,20 @@ def _numbered(records: Any) -> Iterator[tuple[int, list[str]]]:
         line = records.line_num + 1
 
 
+_NUMBER_CELL = re.compile(r"-?[0-9]{1,20}(\.[0-9]{1,20})?", re.ASCII)
+
+
+def number_cell(text: str, low: int | float, high: int | float) -> int | float | None:
+    """A number input's CSV cell (``25``, ``12.5``, ``-3``) within ``[low, high]``, or ``None``.
+
+    Whole numbers stay ints; NaN, infinities, exponents and anything else are refused (S17).
+    """
+    if not _NUMBER_CELL.fullmatch(text):
+        return None
+    value: int | float = float(text) if "." in text else int(text)
+    return value if low <= value <= high else None
+
+
 class _CsvScript:
     def __init__(self, machine: Machine, source: str) -> None:
         self.inputs = {item.name: item for item in machine.inputs}
@@ -288,6 +302,22 @@ class _CsvScript:
         for index, (name, cell) in enumerate(zip(columns, record, strict=True)):
             if index == 0 or not cell.strip():
                 continue  # an empty cell keeps the value from the row before
+            item = self.inputs[name]
+            if item.range is not None:
+                number = number_cell(cell.strip(), *item.range)
+                if number is None:
+                    unit = f" {item.unit}" if item.unit else ""
+                    self.problem(
+                        E518,
+                        f"{clip(cell.strip())!r} is not a number in the range of {name}",
+                        line,
+                        _cell_columns(record)[index],
+                        hint=f"a number from {item.range[0]} to {item.range[1]}{unit}, "
+                             "e.g. 25 or 12.5",
+                    )
+                    continue
+                values[name] = number
+                continue
             raw = self.raw_by_text[name].get(cell.strip())
             if raw is None:
                 domain = ", ".join(str(r) for r in self.inputs[name].raw_values)
