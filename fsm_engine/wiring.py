@@ -120,7 +120,12 @@ def _machine_problems(doc: YamlDocument, machine: Machine) -> Iterator[Diagnosti
     yield from _wired_names(doc, "inputs", list(inputs))
     yield from _wired_names(doc, "outputs", list(outputs))
     for name in data["inputs"]:
-        if name in inputs:
+        if name in inputs and inputs[name].range is not None:
+            yield _problem(doc, ("inputs", name), f"input {name} is a number input; wiring a "
+                           "number sensor (a DistanceSensor, an analog channel) is not supported "
+                           "yet", hint="read it in Python and hand the readings to "
+                           "Interpreter.step_with, or run with --inputs from a CSV script")
+        elif name in inputs:
             raw = set(inputs[name].raw_values)
             if raw != {0, 1} or not all(isinstance(r, int) for r in raw):
                 yield _problem(doc, ("inputs", name), f"input {name} has raw values "

@@ -6,7 +6,7 @@ from collections.abc import Sequence
 
 from fsm_engine import Interpreter, Machine, RandomSource
 from fsm_engine.analysis import Witness
-from fsm_engine.model import RawValue
+from fsm_engine.model import Input, RawValue
 from fsm_engine.providers import ScriptedInputs, random_from_spec
 
 HEAD = """format: 1
@@ -31,13 +31,24 @@ def replay(machine: Machine, witness: Witness, ticks: int | None = None) -> Inte
     return interpreter
 
 
+def brute_raws(item: Input) -> tuple[RawValue, ...]:
+    """Raw values to try for ``item``: its raw domain, or for a number input a grid of quarter
+    steps over its range, independent of the constants its guards use (so every piece of the
+    range between two constants of the generated machines, which are whole or halves, is hit)."""
+    if item.range is None:
+        return item.raw_values
+    low, high = item.range
+    steps = int((high - low) * 4)
+    return tuple(low + k / 4 if k % 4 else low + k // 4 for k in range(steps + 1))
+
+
 def scripted(machine: Machine, rolls: Sequence[int]) -> ScriptedInputs:
     """One row per tick; each input's raw value picked from its domain by ``rolls``."""
     rows = []
     for tick, roll in enumerate(rolls, start=1):
         values: dict[str, RawValue] = {}
         for offset, item in enumerate(machine.inputs):
-            raws = item.raw_values
+            raws = brute_raws(item)
             values[item.name] = raws[(roll >> (2 * offset)) % len(raws)]
         rows.append((tick * machine.tick_ms, values))
     return ScriptedInputs(rows)

@@ -28,7 +28,7 @@ from fsm_engine.cli import main
 from fsm_engine.expr.evaluate import evaluate
 from fsm_engine.model import RawValue
 from fsm_engine.providers import ScriptedInputs, SeededRandom
-from tests.analysis_helpers import RolledRandom, replay, scripted
+from tests.analysis_helpers import RolledRandom, brute_raws, replay, scripted
 from tests.strategies import machine_texts, machines
 
 ROLLS = st.lists(st.integers(0, 255), min_size=1, max_size=30)
@@ -104,7 +104,7 @@ def test_determinism_rng_disabled_and_seeded_runs_reproduce(
 def _brute_force(machine: Machine, mode: Mode, depth: int) -> tuple[set[object], set[int], bool]:
     """Explicit snapshots (state, ms in state) within ``depth`` ticks, every input and draw."""
     raw_rows = [dict(zip([i.name for i in machine.inputs], combo, strict=True))
-                for combo in itertools.product(*(i.raw_values for i in machine.inputs))]
+                for combo in itertools.product(*(brute_raws(i) for i in machine.inputs))]
     domains = [r.values if mode == "enabled" else (r.disabled,) for r in machine.random_sources]
     draws = [dict(zip([r.name for r in machine.random_sources], combo, strict=True))
              for combo in itertools.product(*domains)]

@@ -34,6 +34,7 @@ from fsm_engine.compiled import compile_machine
 from fsm_engine.model import RandomSource, RawValue
 from fsm_engine.providers import ConstantInputs, ScriptedInputs
 from fsm_engine.reference import reference_initial_snapshot, reference_step
+from fsm_engine.testing import raw_values
 
 Row = dict[str, object]
 
@@ -110,8 +111,9 @@ def pure_run(machine: Machine, answers: Sequence[object], draws: Sequence[object
 @st.composite
 def scripts(draw: st.DrawFn, machine: Machine, *, hostile: bool = True) -> Script:
     """Answers mixing omitted inputs, repeated identical rows and (rarely) refused values."""
-    raw_value = {item.name: st.sampled_from(item.raw_values) for item in machine.inputs}
-    bad: list[object] = [[1], {"x": 1}, 2.0, True, None, "nope"] if hostile else []
+    raw_value = {item.name: raw_values(machine, item) for item in machine.inputs}
+    bad: list[object] = ([[1], {"x": 1}, 2.0, True, None, "nope", float("nan"), float("inf"),
+                          -0.5, 6.25] if hostile else [])
     row = st.fixed_dictionaries({}, optional={
         name: (st.one_of(values, st.sampled_from(bad)) if bad and draw(st.integers(0, 9)) == 0
                else values) for name, values in raw_value.items()})

@@ -72,14 +72,15 @@ def test_input_scripts_use_raw_values_on_ticks_and_end_after_the_last_row(data: 
                                                                           ) -> None:
     machine = data.draw(machines())
     script = data.draw(input_scripts(machine, max_ticks=40))
-    raw = {i.name: set(i.raw_values) for i in machine.inputs}
+    raw = {i.name: i for i in machine.inputs}
     times = [t for t, _ in script.rows]
     assert times == sorted(set(times))
     for time_ms, values in script.rows:
         assert time_ms % machine.tick_ms == 0
         assert 0 < time_ms <= script.ticks * machine.tick_ms
         assert set(values) == set(raw)
-        assert all(values[name] in raw[name] for name in values)
+        for name, value in values.items():
+            raw[name].decode(value)  # a raw value of the input (in range, for a number)
     assert 1 <= script.ticks <= 40
 
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 from ..errors import Diagnostic
 from ..expr.render import duration_text, value_text
-from ..model import Machine
+from ..model import Input, Machine
 from .dot import render_dot
 from .graph import from_machine, one_line
 from .markdown import (
@@ -101,13 +101,20 @@ def _diagram(machine: Machine, slug: str, mermaid: str) -> str:
             f"```mermaid\n{mermaid}```\n")
 
 
+def _raw_column(item: Input) -> str:
+    if item.range is not None:  # S17: the raw value is the number itself
+        unit = f" {item.unit}" if item.unit else ""
+        return f"a number from {item.range[0]} to {item.range[1]}{unit}"
+    return ", ".join(f"{raw} → {value_text(v)}" for raw, v in item.encoding)
+
+
 def _interface(machine: Machine) -> str:
     parts = ["## Inputs, random sources and outputs\n"]
     if machine.inputs:
         parts.append(render_markdown(Table(
             ("Input", "Type", "Raw → value", "Default (raw)", "Description"),
-            tuple((i.name, i.type, ", ".join(f"{raw} → {value_text(v)}" for raw, v in i.encoding),
-                   str(i.default), one_line(i.description)) for i in machine.inputs))))
+            tuple((i.name, i.type, _raw_column(i), str(i.default), one_line(i.description))
+                  for i in machine.inputs))))
     if machine.random_sources:
         parts.append(render_markdown(Table(
             ("Random source", "Values", "When the RNG is disabled", "Description"),

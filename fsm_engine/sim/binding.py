@@ -141,6 +141,12 @@ def _sensor_problems(robot: Robot, sensor: SensorBinding, machine: Machine) -> l
         return [Diagnostic(E607, f"machine {machine.name!r} has no input {sensor.input!r}",
                            where, hint=did_you_mean(sensor.input, names)
                            or f"inputs: {', '.join(names) or 'none'}")]
+    if machine.input(sensor.input).range is not None:
+        return [Diagnostic(E608, f"input {sensor.input!r} is a number input; the simulated "
+                           "sensors report obstacle or clear, and a range sensor is not "
+                           "supported yet", where,
+                           hint="simulate the machine with a bool input, or run it on a CSV "
+                                "script of distances with fsm-engine run --inputs")]
     domain = machine.input(sensor.input).raw_values
     found = []
     for key in ("obstacle", "clear"):

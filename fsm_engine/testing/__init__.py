@@ -11,6 +11,7 @@ Hypothesis); ``import fsm_engine`` never imports this package. A typical test::
             ...
 
 - :func:`input_scripts`: scripts of raw input values the machine declares, changing on ticks;
+- :func:`raw_values`: raw readings of one input (any number in range, for a number input);
 - :func:`draw_sequences`: values for each random source, from its declared domain;
 - :func:`run_script`: every :class:`~fsm_engine.Snapshot` of a run on a script and draws;
 - :func:`machines`, :func:`machine_texts`, :func:`machine_specs`: small random valid machines.
@@ -23,6 +24,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
@@ -35,7 +37,8 @@ except ImportError as exc:  # the extra is missing: say which one
     ) from exc
 
 from ..interpreter import Interpreter, Snapshot
-from ..model import Machine, RandomSource, RawValue
+from ..analysis.explore import input_domain
+from ..model import Input, Machine, RandomSource, RawValue
 from ..providers import RandomProvider, ScriptedInputs
 from .machine_strategies import MachineSpec, machine_specs, machine_texts, machines
 
@@ -48,6 +51,7 @@ __all__ = [
     "machine_specs",
     "machine_texts",
     "machines",
+    "raw_values",
     "run_script",
 ]
 
@@ -141,9 +145,23 @@ def input_scripts(
     row_ticks = draw(st.lists(st.integers(1, ticks), max_size=max_rows, unique=True).map(sorted))
     rows = []
     for tick in row_ticks:
-        values = {i.name: draw(st.sampled_from(i.raw_values)) for i in machine.inputs}
+        values = {i.name: draw(raw_values(machine, i)) for i in machine.inputs}
         rows.append((tick * machine.tick_ms, MappingProxyType(values)))
     return InputScript(tuple(rows), ticks)
+
+
+def raw_values(machine: Machine, item: Input) -> st.SearchStrategy[RawValue]:
+    """Raw readings of ``machine``'s input ``item``: its declared raw values, or for a number
+    input any int or finite float in its range, often exactly a constant its guards use."""
+    if item.range is None:
+        return st.sampled_from(item.raw_values)
+    low, high = item.range
+    edges = st.sampled_from(input_domain(machine, item))
+    inside: list[st.SearchStrategy[RawValue]] = [
+        edges, st.floats(low, high, allow_nan=False, allow_infinity=False)]
+    if math.ceil(low) <= math.floor(high):
+        inside.append(st.integers(math.ceil(low), math.floor(high)))
+    return st.one_of(inside)
 
 
 def draw_sequences(machine: Machine, *, max_length: int = 10) -> st.SearchStrategy[DrawSequence]:

@@ -39,13 +39,17 @@ class MachineSpec:
     states: tuple[tuple[str, str], ...]  # (name, Motor value)
     transitions: tuple[tuple[str, str, str], ...]  # (from, to, guard)
     finals: tuple[str, ...] = ()  # final states (each without transitions)
+    number_default: int | float | None = None  # a number input n0 in [0, 6]; None: no n0
 
     def yaml(self) -> str:
         """The machine as a YAML document the loader accepts."""
         lines = ["format: 1", "name: generated", f"tick: {self.tick_ms}ms",
                  f"initial: {self.states[0][0]}"]
-        if self.bools or self.enum_values:
+        if self.bools or self.enum_values or self.number_default is not None:
             lines.append("inputs:")
+        if self.number_default is not None:
+            lines.append(f"  n0: {{type: number, unit: cm, range: [{NUMBER_RANGE[0]}, "
+                         f"{NUMBER_RANGE[1]}], default: {self.number_default}}}")
         for name, active_low in self.bools:
             encoding = (", encoding: [{raw: 0, value: true}, {raw: 1, value: false}]"
                         if active_low else "")
@@ -71,11 +75,16 @@ class MachineSpec:
 
 
 def _atoms(spec_bools: tuple[str, ...], enum_values: tuple[str, ...],
-           random_values: tuple[int, ...]) -> st.SearchStrategy[str]:
+           random_values: tuple[int, ...], number: bool = False) -> st.SearchStrategy[str]:
     options: list[st.SearchStrategy[str]] = [
         st.sampled_from(["after 100ms", "after 200ms", "after 250ms", "after 300ms", "true",
                          "false"]),
     ]
+    if number:
+        # Constants strictly inside the range: never a load-time E308 / E309.
+        options.append(st.builds(lambda op, c: f"n0 {op} {c}",
+                                 st.sampled_from(["<", "<=", ">", ">=", "==", "!="]),
+                                 st.sampled_from(NUMBER_CONSTANTS)))
     if spec_bools:
         options.append(st.sampled_from(spec_bools))
     if enum_values:
@@ -98,6 +107,9 @@ def _guards(atoms: st.SearchStrategy[str]) -> st.SearchStrategy[str]:
         max_leaves=3,
     )
 
+
+NUMBER_RANGE = (0, 6)
+NUMBER_CONSTANTS = ("1", "2", "2.5", "3", "4", "5")
 
 # Names a tokenizer or a YAML 1.1 reader could take for something else.
 BOOL_NAMES = ("b0", "b1", "notX", "AND", "On", "or_", "true_")
@@ -136,7 +148,9 @@ def machine_specs(draw: st.DrawFn, max_states: int = 4) -> MachineSpec:
     count = draw(st.integers(1, max_states))
     names = [f"S{i}" for i in range(count)]
     states = tuple((name, draw(st.sampled_from(["Stop", "Go"]))) for name in names)
-    guards = _guards(_atoms(tuple(n for n, _ in bools), enum_values, random_values))
+    number_default = draw(st.sampled_from([None, None, 0, 6, 2.5]))
+    guards = _guards(_atoms(tuple(n for n, _ in bools), enum_values, random_values,
+                            number_default is not None))
     # Self-loops are drawn on purpose, not only when the two names happen to match.
     edge = st.one_of(st.tuples(st.sampled_from(names), st.sampled_from(names)),
                      st.sampled_from(names).map(lambda n: (n, n)))
@@ -147,7 +161,7 @@ def machine_specs(draw: st.DrawFn, max_states: int = 4) -> MachineSpec:
     quiet = [name for name in names if all(t[0] != name for t in transitions)]
     finals = tuple(name for name in quiet if draw(st.booleans()))
     return MachineSpec(tick_ms, bools, enum_values, enum_encoding, random_values,
-                       random_disabled, states, transitions, finals)
+                       random_disabled, states, transitions, finals, number_default)
 
 
 def machine_texts(max_states: int = 4) -> st.SearchStrategy[str]:
