@@ -36,8 +36,8 @@ except ImportError as exc:  # the extra is missing: say which one
         "fsm_engine.testing needs Hypothesis: pip install 'robot-fsm-engine[testing]'"
     ) from exc
 
-from ..interpreter import Interpreter, Snapshot
 from ..analysis.explore import input_domain
+from ..interpreter import Interpreter, Snapshot
 from ..model import Input, Machine, RandomSource, RawValue
 from ..providers import RandomProvider, ScriptedInputs
 from .machine_strategies import MachineSpec, machine_specs, machine_texts, machines
