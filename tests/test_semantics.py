@@ -12,14 +12,18 @@ from machine_texts import TEMPLATE, small_machine
 
 from fsm_engine import (
     Interpreter,
+    Machine,
     MachineError,
     ProviderError,
     RunError,
+    ScriptError,
     TickInputs,
     initial_snapshot,
+    load_machine_text,
     step,
 )
 from fsm_engine.analysis import analyse
+from fsm_engine.analysis.explore import input_domain
 from fsm_engine.cli import main
 from fsm_engine.model import RandomSource
 from fsm_engine.providers import ScriptedInputs, SequenceRandom, VirtualClock
@@ -378,3 +382,131 @@ def test_s16_the_realtime_runner_stops_with_reason_final() -> None:
     report = runner.run(100)
     assert (report.reason, report.ticks) == ("final", 3)
     assert written[-2:] == [{"Lamp": "On"}, {"Lamp": "Off"}]  # C's outputs, then the safe ones
+
+
+# -- S17: number inputs --------------------------------------------------------------------------
+
+SONAR = """\
+format: 1
+name: sonar
+tick: 100ms
+initial: Go
+inputs:
+  Distance: {type: number, unit: cm, range: [0, 400], default: 400}
+outputs:
+  Motor: {values: [Stop, Slow, Run]}
+states:
+  Go: {outputs: {Motor: Run}}
+  Careful: {outputs: {Motor: Slow}}
+  Halt: {outputs: {Motor: Stop}}
+transitions:
+  - {from: Go, to: Halt, guard: Distance < 20}
+  - {from: Go, to: Careful, guard: Distance < 40.5}
+  - {from: Careful, to: Go, guard: Distance >= 40.5}
+  - {from: Careful, to: Halt, guard: Distance <= 20}
+  - {from: Halt, to: Careful, guard: Distance > 25 and Distance != 30}
+"""
+
+
+@pytest.fixture(scope="module")
+def sonar() -> Machine:
+    return load_machine_text(SONAR, "sonar.yaml")
+
+
+def test_s17_a_number_input_is_compared_with_constants_in_plain_arithmetic(
+        sonar: Machine) -> None:
+    readings = [40.5, 40.4999, 20.0, 20, 30, 30.0001, 399.9, 400]
+    interpreter = Interpreter(sonar, inputs=ScriptedInputs(
+        [(100 * (k + 1), {"Distance": d}) for k, d in enumerate(readings)]))
+    states = [s.state for s in interpreter.run(len(readings))]
+    assert states == ["Go", "Go", "Careful", "Halt", "Halt", "Halt", "Careful", "Go", "Go"]
+    assert interpreter.raw_inputs["Distance"] == 400
+
+
+@pytest.mark.parametrize("reading", [400.5, -1, float("nan"), float("inf"), -float("inf"),
+                                     True, False, "20", None, [20]])
+def test_s17_a_reading_outside_the_range_or_not_a_number_stops_the_run(
+        sonar: Machine, reading: object) -> None:
+    interpreter = Interpreter(sonar, inputs={"Distance": reading})  # type: ignore[dict-item]
+    with pytest.raises(ProviderError, match="not a number in its range"):
+        interpreter.step()
+    assert interpreter.tick == 0
+    with pytest.raises(ProviderError):
+        reference_step(sonar, reference_initial_snapshot(sonar),
+                       TickInputs({"Distance": reading}, lambda source: 0))  # type: ignore[dict-item]
+
+
+@pytest.mark.parametrize("reading", [0, 0.0, 400, 400.0, 123.456])
+def test_s17_the_range_is_closed_and_the_number_is_kept_as_read(
+        sonar: Machine, reading: float) -> None:
+    interpreter = Interpreter(sonar, inputs={"Distance": reading})
+    interpreter.step()
+    assert interpreter.raw_inputs["Distance"] == reading
+    assert type(interpreter.raw_inputs["Distance"]) is type(reading)
+    assert type(interpreter.inputs["Distance"]) is type(reading)
+
+
+@pytest.mark.parametrize(("cell", "ok"), [("25", 25), ("12.5", 12.5), ("-0", 0), ("400", 400),
+                                          ("400.5", None), ("nan", None), ("inf", None),
+                                          ("1e2", None), ("0x10", None), ("true", None)])
+def test_s17_csv_cells_are_decimal_numbers_in_range(sonar: Machine, cell: str,
+                                                    ok: float | None) -> None:
+    text = f"t,Distance\n0.1,{cell}\n"
+    if ok is None:
+        with pytest.raises(ScriptError) as caught:
+            ScriptedInputs.from_csv_text(text, sonar, "s.csv")
+        (diagnostic,) = caught.value.diagnostics
+        assert (diagnostic.code, diagnostic.location.line, diagnostic.location.col) == \
+            ("E518", 2, 5)
+        assert "a number from 0 to 400 cm" in (diagnostic.hint or "")
+    else:
+        value = ScriptedInputs.from_csv_text(text, sonar, "s.csv").read(100)["Distance"]
+        assert value == ok
+        assert type(value) is type(ok)
+
+
+@pytest.mark.parametrize(("guard", "code"), [
+    ("Distance < 500", "E308"), ("Distance == -1", "E308"), ("Distance != 401", "E308"),
+    ("Distance >= 0", "E309"), ("Distance < 0", "E309"), ("Distance <= 400", "E309"),
+    ("Distance > 400", "E309"), ("Distance", "E304"), ("Distance == Near", "E304"),
+])
+def test_s17_a_constant_outside_the_range_or_an_always_decided_comparison_is_refused(
+        guard: str, code: str) -> None:
+    with pytest.raises(MachineError) as caught:
+        load_machine_text(SONAR.replace("Distance < 20}", f"{guard}}}"), "sonar.yaml")
+    assert [(d.code, d.location.line) for d in caught.value.diagnostics] == [(code, 14)]
+
+
+def test_s17_traces_record_the_numbers_and_replay_reproduces_the_run(
+        tmp_path: Path) -> None:
+    machine = tmp_path / "sonar.yaml"
+    machine.write_text(SONAR)
+    script = tmp_path / "d.csv"
+    script.write_text("t,Distance\n0.1,35.25\n0.3,19\n0.6,27.5\n")
+    trace = tmp_path / "t.jsonl"
+    out, err = io.StringIO(), io.StringIO()
+    assert main(["run", str(machine), "--inputs", str(script), "--ticks", "8", "--format",
+                 "jsonl", "--trace", str(trace)], stdout=out, stderr=err) == 0, err.getvalue()
+    records = [json.loads(line) for line in out.getvalue().splitlines()]
+    assert [r["inputs"]["Distance"] for r in records] == [400, 35.25, 35.25, 19, 19, 19, 27.5,
+                                                          27.5, 27.5]
+    assert [r["state"] for r in records][-1] == "Careful"
+    assert main(["replay", str(trace), str(machine)], stdout=io.StringIO(), stderr=err) == 0
+
+
+def test_s17_check_cuts_the_range_at_the_constants_and_its_witnesses_replay(
+        sonar: Machine) -> None:
+    (distance,) = sonar.inputs
+    domain = input_domain(sonar, distance)
+    cuts = [0, 20, 25, 30, 40.5, 400]
+    assert list(domain[::2]) == cuts  # each cut point, then one number inside the next piece
+    assert all(a < b < c for a, b, c in zip(domain[::2], domain[1::2], domain[2::2],
+                                             strict=False))
+    assert domain[-2] == 400 or 40.5 < domain[-2] < 400  # the default when it lies there
+    report = analyse(sonar)
+    assert report.reachable == ("Go", "Careful", "Halt")
+    for state in report.reachable:
+        witness = report.witness(state)
+        script = ScriptedInputs.from_csv_text(witness.csv_text(), sonar, "w.csv")
+        interpreter = Interpreter(sonar, inputs=script)
+        assert [s.state for s in interpreter.run(witness.ticks)][-1] == state
