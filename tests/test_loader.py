@@ -420,3 +420,28 @@ def test_guard_problem_in_block_scalar_points_at_the_scalar() -> None:
 def test_guard_on_malformed_input_is_not_second_guessed() -> None:
     found = one(BASE.replace(ENUM_INPUT, "{type: enum, default: auto}"))
     assert found.code == "E101"
+
+
+@pytest.mark.parametrize(("where", "key", "says"), [
+    ("top", "events", "events by name are not supported"),
+    ("state", "entry", "entry and exit actions are not supported"),
+    ("state", "on_exit", "entry and exit actions are not supported"),
+    ("state", "states", "nested (hierarchical or parallel) states are not supported"),
+    ("transition", "event", "events by name are not supported"),
+    ("transition", "actions", "actions on transitions are not supported"),
+])
+def test_constructs_of_other_tools_are_refused_as_not_supported_with_how_to_model_them(
+        where: str, key: str, says: str) -> None:
+    text = BASE
+    if where == "top":
+        text = text.replace("tick:", f"{key}: [x]\ntick:", 1)
+    elif where == "state":
+        text = text.replace("outputs: {Lamp: Dark}", f"outputs: {{Lamp: Dark}}, {key}: x", 1)
+    else:
+        text = text.replace("guard: ", f"{key}: x, guard: ", 1)
+    with pytest.raises(MachineError) as caught:
+        load_machine_text(text, "m.yaml")
+    (diagnostic,) = caught.value.diagnostics
+    assert diagnostic.code == "E102"
+    assert f"'{key}'" in diagnostic.message
+    assert says in (diagnostic.hint or "")

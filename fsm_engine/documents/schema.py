@@ -93,7 +93,7 @@ def schema_diagnostics(doc: YamlDocument, kind: str = "machine") -> list[Diagnos
     """
     found: dict[Diagnostic, None] = {}
     for error in schema_validator(kind).iter_errors(doc.data):
-        found.update(dict.fromkeys(_translate(error, doc)))
+        found.update(dict.fromkeys(_translate(error, doc, kind)))
     return list(found)
 
 
@@ -126,7 +126,51 @@ _INPUT_KEY_HINTS = {
 }
 
 
-def _translate(error: ValidationError, doc: YamlDocument) -> Iterator[Diagnostic]:
+_ENTRY_ACTIONS = ("entry and exit actions are not supported: a state's outputs are driven "
+                  "for as long as it is active (Moore); put the values in its outputs, or add "
+                  "a short state (left on 'after 100ms') for a one-tick action")
+_NESTED = ("nested (hierarchical or parallel) states are not supported: flatten them into one "
+           "state per combination, with a transition for each way out")
+_EVENTS = ("events by name are not supported: an event is an input; declare a bool input and "
+           "write its name as the guard, e.g. guard: Button_pressed")
+# Keys people bring from other state-machine tools, by where they write them: each says it is
+# not supported and how to model it with what exists.
+_UNSUPPORTED: dict[tuple[str, int], dict[str, str]] = {
+    ("states", 2): {
+        **dict.fromkeys(("entry", "exit", "on_entry", "on_exit", "onEntry", "onExit", "enter",
+                         "do", "actions", "action"), _ENTRY_ACTIONS),
+        **dict.fromkeys(("states", "substates", "children", "initial", "parallel", "type",
+                         "regions"), _NESTED),
+        **dict.fromkeys(("on", "events", "transitions"),
+                        "transitions are listed under the top-level transitions, with from and "
+                        "to; " + _EVENTS),
+    },
+    ("transitions", 2): {
+        **dict.fromkeys(("event", "events", "on", "trigger", "when"), _EVENTS),
+        **dict.fromkeys(("action", "actions", "do", "effect", "output", "outputs"),
+                        "actions on transitions are not supported: outputs belong to states "
+                        "(Moore); enter a state that drives them"),
+        "priority": "the order of the transitions in the file is their priority: move it up",
+        "target": "write to: <state>",
+        "source": "write from: <state>",
+    },
+    ("", 0): {
+        **dict.fromkeys(("events", "on"), _EVENTS),
+        **dict.fromkeys(("variables", "context", "data"),
+                        "variables are not supported: the state is the machine's only memory; "
+                        "count with copies of a state"),
+    },
+}
+
+
+def unsupported_hint(path: DataPath, key: str) -> str | None:
+    """What to write instead of ``key``, a key of another tool's machines, at ``path``."""
+    where = (str(path[0]) if path else "", len(path))
+    return _UNSUPPORTED.get(where, {}).get(key)
+
+
+def _translate(error: ValidationError, doc: YamlDocument,
+               kind: str = "machine") -> Iterator[Diagnostic]:
     path: DataPath = tuple(error.absolute_path)
     instance = error.instance
     value_at = doc.value_location(path)
@@ -148,7 +192,8 @@ def _translate(error: ValidationError, doc: YamlDocument) -> Iterator[Diagnostic
                     E102,
                     f"unknown property '{key}' in {_describe(path)}",
                     doc.key_location((*path, key)),
-                    hint=did_you_mean(key, allowed) or f"allowed: {', '.join(allowed)}",
+                    hint=(unsupported_hint(path, key) if kind == "machine" else None)
+                    or did_you_mean(key, allowed) or f"allowed: {', '.join(allowed)}",
                 )
     elif rule is None:  # a `false` subschema; jsonschema reports it on the parent object
         parent = _value_at(doc.data, path)
