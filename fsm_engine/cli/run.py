@@ -12,7 +12,13 @@ from typing import TYPE_CHECKING, Any
 
 from ..codes import E503
 from ._console import EXIT_OK, EXIT_RUN_FAILED, Console
-from ._options import RNG_FORMS, default_machine_file, non_negative_int, parse_seconds
+from ._options import (
+    MAX_DEADLINE_S,
+    RNG_FORMS,
+    default_machine_file,
+    non_negative_int,
+    parse_seconds,
+)
 
 if TYPE_CHECKING:
     from ..interpreter import Snapshot
@@ -83,10 +89,10 @@ def register(subparsers: Any) -> None:
                        "(default 10)")
     group.add_argument("--input-deadline", metavar="SECONDS",
                        help="with --realtime: a read slower than this is a fault (default: half "
-                       "a tick)")
+                       f"a tick; at most {MAX_DEADLINE_S})")
     group.add_argument("--overrun-limit", metavar="SECONDS",
                        help="with --realtime: outputs ready later than this after the tick's "
-                       "deadline are a fault (default: one tick)")
+                       f"deadline are a fault (default: one tick; at most {MAX_DEADLINE_S})")
     parser.set_defaults(handler=handle)
 
 
