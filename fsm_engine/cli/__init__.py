@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import io
 import os
 import re
 import sys
@@ -114,6 +115,14 @@ def build_parser(console: Console) -> argparse.ArgumentParser:
     return parser
 
 
+def _lenient(stream: TextIO) -> TextIO:
+    """``stream``, printing what it cannot encode as backslash escapes instead of raising: a
+    file name given on the command line may hold undecodable bytes (surrogate escapes)."""
+    if isinstance(stream, io.TextIOWrapper) and stream.errors == "strict":
+        stream.reconfigure(errors="backslashreplace")
+    return stream
+
+
 def _byte_count(text: str) -> int:
     """``--max-file-size``: a whole number of bytes, optionally with a K, M or G suffix."""
     scale = {"K": 1024, "M": 1024**2, "G": 1024**3}.get(text[-1:].upper(), 1)
@@ -137,7 +146,8 @@ def main(
 ) -> int:
     """Run the ``fsm-engine`` command line; return the exit status."""
     console = Console(
-        stdout if stdout is not None else sys.stdout, stderr if stderr is not None else sys.stderr
+        stdout if stdout is not None else _lenient(sys.stdout),
+        stderr if stderr is not None else _lenient(sys.stderr),
     )
     parser = build_parser(console)
     try:
