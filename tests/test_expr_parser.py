@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import pickle
 import re
-import time
 from pathlib import Path
 
 import pytest
@@ -13,6 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fsm_engine.errors import FsmError
+from fsm_engine.expr import parser as parser_module
 from fsm_engine.expr.ast import After, BoolOp, Compare, Const, Guard, Name, Not, Span, walk
 from fsm_engine.expr.parser import (
     KEYWORDS,
@@ -475,10 +475,12 @@ def test_guard_at_the_length_limit_is_fine_one_over_is_e305() -> None:
     assert "1001 characters" in got.message
 
 
-def test_very_long_input_is_refused_before_tokenizing() -> None:
-    start = time.perf_counter()
+def test_very_long_input_is_refused_before_tokenizing(monkeypatch: pytest.MonkeyPatch) -> None:
+    def tokenize(text: str) -> object:
+        raise AssertionError("a guard over the length limit must not be tokenized")
+
+    monkeypatch.setattr(parser_module, "_tokenize", tokenize)
     assert problem("(" * 10_000_000).code == "E305"
-    assert time.perf_counter() - start < 0.5
 
 
 def _nested(kind: str, levels: int) -> str:
@@ -515,10 +517,12 @@ def test_too_deep_points_at_the_first_opening_past_the_limit() -> None:
     "text",
     ["(" * 999, "not " * 249 + "a", "(" * 500 + "a" + ")" * 499, "( not " * 166],
 )
-def test_deep_input_is_refused_quickly_without_recursion_error(text: str) -> None:
-    start = time.perf_counter()
-    assert problem(text).code == "E306"
-    assert time.perf_counter() - start < 0.1
+def test_deep_input_is_refused_at_the_limit_without_recursion_error(text: str) -> None:
+    # The parser stops at the first level past the limit: the problem points there, not at
+    # the end of the text, so the work done is bounded by the limit, not by the input.
+    got = problem(text)
+    assert got.code == "E306"
+    assert got.offset < len("( not ") * (MAX_GUARD_DEPTH + 1)
 
 
 # -- any text at all -----------------------------------------------------------------------
