@@ -146,7 +146,7 @@ def test_strategy_draws_the_special_characters() -> None:
     """Guard against a strategy that silently stopped producing what the tests are about."""
     seen: set[str] = set()
 
-    @settings(max_examples=200, database=None)
+    @settings(max_examples=200, database=None, derandomize=True)  # a fixed draw: never flaky
     @given(st.data())
     def draw(data: st.DataObject) -> None:
         seen.update(data.draw(graphs()).name)
