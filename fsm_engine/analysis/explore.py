@@ -10,8 +10,8 @@ once per analysis with the interpreter's own compiler (:func:`compile_guard`), s
 in the interpreter's lazy order (docs/semantics.md S10), and the cases of one list of guards
 are computed once, for every state that has the same guards.
 
-Imports the model, the errors and the guard compiler; never the loader, the interpreter or the
-CLI.
+Imports the model, the errors, the code registry and the guard compiler; never the loader,
+the interpreter or the CLI.
 """
 
 from __future__ import annotations

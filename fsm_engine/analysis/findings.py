@@ -3,7 +3,8 @@
 Codes are stable and documented in docs/analysis.md: E4xx errors, W4xx warnings, I4xx info.
 Reachability-type problems (E401-E403) are judged with the RNG enabled, where every random
 value is possible; with ``--rng disabled`` what is lost only because the RNG is disabled is
-info (I401-I403). Imports the model, :mod:`.explore` and :mod:`.witness`; never the CLI.
+info (I401-I403). Imports the model, the codes, :mod:`.explore`, :mod:`.stall`
+and :mod:`.witness`; never the CLI.
 """
 
 from __future__ import annotations

@@ -6,7 +6,7 @@ configurations of the state. The cycle named is, when there is one, a cycle that
 values held constant keeps repeating (its cases agree on every name they fix); only when no
 such cycle exists is it a cycle whose values change from tick to tick.
 
-Imports :mod:`.explore` only; never the CLI.
+Imports the model and :mod:`.explore`; never the CLI.
 """
 
 from __future__ import annotations
