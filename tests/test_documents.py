@@ -133,6 +133,8 @@ def test_cr_only_yaml_gets_the_lines_an_editor_shows() -> None:
      "this line is indented deeper than its siblings on line 2", "indent it by 2 spaces"),
     ("states:\n  A: 1\n  B: 2\n C: 3\nx: 1\n", 4,
      "this line is indented shallower than its siblings on line 3", "indent it by 2 spaces"),
+    ("states:\n  A: {x: 1}\n    B: {y: 2}\n", 3,
+     "this line is indented deeper than its siblings on line 2", "indent it by 2 spaces"),
     ("states:\n  A:\n    x: 1\n   # note\n   y: 2\n", 5,
      "this line is indented shallower than its siblings on line 3", "indent it by 4 spaces"),
 ])

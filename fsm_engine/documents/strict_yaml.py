@@ -570,14 +570,20 @@ def _plain_words(exc: yaml.MarkedYAMLError, text: str,
     indent = _indent(text, lines, line)
     before = _content_lines_before(text, lines, line)
     if problem.startswith("expected <block end>") and before:
-        sibling = next((n for n in before if _indent(text, lines, n) > indent), before[0])
+        previous = before[0]
+        if _indent(text, lines, previous) < indent:
+            return _deeper(text, lines, line, previous)
+        sibling = next((n for n in before if _indent(text, lines, n) > indent), previous)
         return (f"this line is indented shallower than its siblings on line {sibling}", line,
                 f"indent it by {_indent(text, lines, sibling)} spaces like line {sibling}, "
                 "or by as many as the key it belongs to")
     if problem == "mapping values are not allowed here" and before:
         previous = before[0]
         if _indent(text, lines, previous) < indent and col > indent + 1:
-            return (f"this line is indented deeper than its siblings on line {previous}",
-                    line, f"indent it by {_indent(text, lines, previous)} spaces like line "
-                    f"{previous}, or end line {previous} with ':' to give it a mapping")
+            return _deeper(text, lines, line, previous)
     return None
+
+
+def _deeper(text: str, lines: LineIndex, line: int, previous: int) -> tuple[str, int, str]:
+    return (f"this line is indented deeper than its siblings on line {previous}", line,
+            f"indent it by {_indent(text, lines, previous)} spaces like line {previous}")
