@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 import os
 import re
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -108,6 +108,32 @@ class ScalarInfo:
         if not self.verbatim:
             return None
         return 1 if self.style in ("'", '"') else 0
+
+
+class _Positions(Mapping[DataPath, Location]):
+    """Locations by data path, made on lookup from the character offsets the reader kept: a
+    large file has hundreds of thousands of them, and only a few are ever shown."""
+
+    __slots__ = ("_lines", "_offsets", "_source")
+
+    def __init__(self, offsets: dict[DataPath, int], source: str, lines: LineIndex) -> None:
+        self._offsets, self._source, self._lines = offsets, source, lines
+
+    def __getitem__(self, path: DataPath) -> Location:
+        offset = self._offsets[path]
+        if offset < 0:
+            return Location(self._source, path=path)
+        line, col = self._lines.position(offset)
+        return Location(self._source, line, col, path)
+
+    def __iter__(self) -> Iterator[DataPath]:
+        return iter(self._offsets)
+
+    def __len__(self) -> int:
+        return len(self._offsets)
+
+    def __contains__(self, path: object) -> bool:
+        return path in self._offsets
 
 
 @dataclass(frozen=True, slots=True)
@@ -264,8 +290,10 @@ def _feed(builder: _Builder, loader: Any, *, fast: bool = False) -> None:
 def _finish(builder: _Builder) -> YamlDocument:
     if builder.diagnostics:
         raise document_error(builder.kind, sorted(builder.diagnostics, key=file_order))
-    return YamlDocument(builder.root, builder.name, builder.values, builder.keys,
-                        builder.scalars)
+    positions = builder.lines
+    return YamlDocument(builder.root, builder.name,
+                        _Positions(builder.values, builder.name, positions),
+                        _Positions(builder.keys, builder.name, positions), builder.scalars)
 
 
 @dataclass(slots=True)
@@ -281,6 +309,10 @@ class _Frame:
     seen: dict[str, int] = field(default_factory=dict)
 
 
+def _offset(mark: _Mark | None) -> int:
+    return -1 if mark is None else mark.index
+
+
 class _Builder:
     """Turns the event stream into data with an explicit stack, so depth costs no recursion."""
 
@@ -291,8 +323,8 @@ class _Builder:
         self.kind = source.kind
         self.lines: LineIndex = source.lines
         self.root: dict[str, Any] = {}
-        self.values: dict[DataPath, Location] = {}
-        self.keys: dict[DataPath, Location] = {}
+        self.values: dict[DataPath, int] = {}  # character offsets; see _Positions
+        self.keys: dict[DataPath, int] = {}
         self.scalars: dict[DataPath, ScalarInfo] = {}
         self.diagnostics: list[Diagnostic] = []
         self.stack: list[_Frame] = []
@@ -433,10 +465,20 @@ class _Builder:
         frame.key, frame.have_key, frame.skip_value = None, False, False
 
     def take_key(self, frame: _Frame, value: Any, event: yaml.NodeEvent) -> None:
-        good = isinstance(value, str) and value not in frame.seen and frame.path is not None
-        path = (*frame.path, value) if good and frame.path is not None else ()
-        location = self.at(event.start_mark, path)
         frame.have_key = True
+        if not isinstance(value, str) or value in frame.seen:
+            self.refuse_key(frame, value, event)
+            return
+        offset = _offset(event.start_mark)
+        frame.seen[value] = offset
+        frame.key = value
+        if frame.path is not None:
+            path = (*frame.path, value)
+            self.keys[path] = offset
+
+    def refuse_key(self, frame: _Frame, value: Any, event: yaml.NodeEvent) -> None:
+        location = self.at(event.start_mark)
+        frame.skip_value = True
         if not isinstance(value, str):
             shown = "nothing (null)" if value is None else repr(value)
             kind = "a boolean" if isinstance(value, bool) else "not text"
@@ -446,21 +488,15 @@ class _Builder:
                 location,
                 hint=f"quote it: '{event.value}'" if isinstance(event, yaml.ScalarEvent) else None,
             )
-            frame.skip_value = True
             return
-        if value in frame.seen:
-            self.add(
-                E005,
-                f"duplicate key '{value}'",
-                location,
-                hint=f"first written at line {frame.seen[value]}; each key may appear once",
-            )
-            frame.skip_value = True
-            return
-        frame.seen[value] = location.line or 0
-        frame.key = value
-        if good:
-            self.keys[path] = location
+        first = frame.seen[value]
+        first_line = self.lines.position(first)[0] if first >= 0 else 0
+        self.add(
+            E005,
+            f"duplicate key '{value}'",
+            location,
+            hint=f"first written at line {first_line}; each key may appear once",
+        )
 
     def place_scalar(self, value: Any, event: yaml.NodeEvent, info: ScalarInfo | None) -> None:
         frame = self.stack[-1]  # the root is always a mapping, so a scalar always has a parent
@@ -469,7 +505,7 @@ class _Builder:
             return
         path = self.child_path(frame)
         if path is not None:
-            self.values[path] = self.at(event.start_mark, path)
+            self.values[path] = _offset(event.start_mark)
             if info is not None:
                 self.scalars[path] = info
         self.attach(frame, value)
@@ -488,7 +524,7 @@ class _Builder:
         if not self.stack:
             assert isinstance(value, dict)  # guaranteed by the root check in node()
             self.root = value
-            self.values[()] = self.at(event.start_mark)
+            self.values[()] = _offset(event.start_mark)
             self.stack.append(_Frame(value, ()))
             return
         parent = self.stack[-1]
@@ -499,7 +535,7 @@ class _Builder:
             return
         path = self.child_path(parent)
         if path is not None:
-            self.values[path] = self.at(event.start_mark, path)
+            self.values[path] = _offset(event.start_mark)
         self.attach(parent, value)
         self.stack.append(_Frame(value, path))
 
