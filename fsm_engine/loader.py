@@ -126,6 +126,7 @@ def _build(doc: YamlDocument, guards: dict[int, Guard]) -> Machine:
                 _raw(entry["default"]),
                 entry.get("description", ""),
                 doc.key_location(("inputs", name)),
+                latched=entry.get("latched", False) is True,
             )
         )
     randoms = tuple(

@@ -71,6 +71,8 @@ class Input:
         default: the raw value the input holds before its first reading.
         range: a number input's closed range ``(low, high)``; ``None`` for bool and enum.
         unit: a number input's unit, as text (``"cm"``); only for messages and documents.
+        latched: a bool input whose true reading at any time since the previous tick counts
+            for this tick (docs/semantics.md S18).
     """
 
     name: str
@@ -82,6 +84,7 @@ class Input:
     location: Location | None = field(default=None, compare=False)
     range: tuple[Number, Number] | None = None
     unit: str = ""
+    latched: bool = False
 
     @property
     def raw_values(self) -> tuple[RawValue, ...]:

@@ -125,6 +125,11 @@ def _machine_problems(doc: YamlDocument, machine: Machine) -> Iterator[Diagnosti
                            "number sensor (a DistanceSensor, an analog channel) is not supported "
                            "yet", hint="read it in Python and hand the readings to "
                            "Interpreter.step_with, or run with --inputs from a CSV script")
+        elif name in inputs and inputs[name].latched:
+            yield _problem(doc, ("inputs", name), f"input {name} is latched; the GPIO wiring "
+                           "does not latch presses between ticks yet (only CSV scripts do)",
+                           hint="drop 'latched: true' to run it on hardware, or use a tick "
+                                "shorter than the shortest press")
         elif name in inputs:
             raw = set(inputs[name].raw_values)
             if raw != {0, 1} or not all(isinstance(r, int) for r in raw):

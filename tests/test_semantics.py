@@ -510,3 +510,78 @@ def test_s17_check_cuts_the_range_at_the_constants_and_its_witnesses_replay(
         script = ScriptedInputs.from_csv_text(witness.csv_text(), sonar, "w.csv")
         interpreter = Interpreter(sonar, inputs=script)
         assert [s.state for s in interpreter.run(witness.ticks)][-1] == state
+
+
+# -- S18: latched inputs -------------------------------------------------------------------------
+
+LATCHED = """\
+format: 1
+name: crossing
+tick: 100ms
+initial: Green
+inputs:
+  Button: {type: bool, latched: LATCH, default: 0}
+  Plain: {type: bool, default: 0}
+outputs:
+  Lamp: {values: [Green, Red]}
+states:
+  Green: {outputs: {Lamp: Green}}
+  Red: {outputs: {Lamp: Red}}
+transitions:
+  - {from: Green, to: Red, guard: Button or Plain}
+  - {from: Red, to: Green, guard: after 200ms}
+"""
+
+# A press of Button from 0.23 s to 0.26 s, between the ticks at 0.2 s and 0.3 s; Plain the same
+# at 0.63-0.66 s.
+_PRESSES = "t,Button,Plain\n0.23,1,\n0.26,0,\n0.63,,1\n0.66,,0\n"
+
+
+@pytest.mark.parametrize("latched", [True, False])
+def test_s18_a_press_between_two_ticks_counts_for_the_next_tick_only_when_latched(
+        latched: bool) -> None:
+    machine = load_machine_text(LATCHED.replace("LATCH", str(latched).lower()), "x.yaml")
+    script = ScriptedInputs.from_csv_text(_PRESSES, machine, "p.csv")
+    snapshots = list(Interpreter(machine, inputs=script).run(9))
+    buttons = [s.raw_inputs["Button"] for s in snapshots]
+    states = [s.state for s in snapshots]
+    if latched:
+        assert buttons == [0, 0, 0, 1, 0, 0, 0, 0, 0, 0]  # tick 3 (0.3 s) reads the press
+        assert states[3:6] == ["Red", "Red", "Green"]
+    else:
+        assert buttons == [0] * 10
+        assert "Red" not in states
+    assert [s.raw_inputs["Plain"] for s in snapshots] == [0] * 10  # never latched
+
+
+def test_s18_a_press_before_the_first_tick_counts_for_tick_1_and_ticks_see_the_rest() -> None:
+    machine = load_machine_text(LATCHED.replace("LATCH", "true"), "x.yaml")
+    script = ScriptedInputs.from_csv_text("t,Button\n0,1\n0.05,0\n0.3,1\n0.4,1\n", machine)
+    assert [script.read(100 * k)["Button"] for k in range(1, 6)] == [1, 0, 1, 1, 1]
+
+
+@pytest.mark.parametrize("where", ["enum", "number"])
+def test_s18_only_a_bool_input_can_be_latched(where: str) -> None:
+    declaration = ("{type: enum, values: [A, B], latched: true, default: A}" if where == "enum"
+                   else "{type: number, range: [0, 9], latched: true, default: 0}")
+    text = LATCHED.replace("{type: bool, latched: LATCH, default: 0}", declaration).replace(
+        "guard: Button or Plain", "guard: Plain")
+    with pytest.raises(MachineError) as caught:
+        load_machine_text(text, "x.yaml")
+    (diagnostic,) = caught.value.diagnostics
+    assert diagnostic.code == "E102"
+    assert "only a bool input can be latched" in (diagnostic.hint or "")
+
+
+def test_s18_the_trace_records_what_the_tick_read_and_replays(tmp_path: Path) -> None:
+    machine = tmp_path / "x.yaml"
+    machine.write_text(LATCHED.replace("LATCH", "true"))
+    script = tmp_path / "p.csv"
+    script.write_text(_PRESSES)
+    trace = tmp_path / "t.jsonl"
+    err = io.StringIO()
+    assert main(["run", str(machine), "--inputs", str(script), "--ticks", "9", "--format",
+                 "jsonl", "--trace", str(trace)], stdout=io.StringIO(), stderr=err) == 0
+    ticks = [json.loads(line) for line in trace.read_text().splitlines()[1:-1]]
+    assert [t["inputs"]["Button"] for t in ticks][3] == 1
+    assert main(["replay", str(trace), str(machine)], stdout=io.StringIO(), stderr=err) == 0

@@ -123,6 +123,7 @@ _INPUT_KEY_HINTS = {
                 "in guards (e.g. Distance < 20)",
     "unit": "only a number input has a unit",
     "range": "only a number input has a range",
+    "latched": "only a bool input can be latched (a true reading between two ticks counts)",
 }
 
 

@@ -20,7 +20,7 @@ from typing import Any
 from ..codes import E512, E513, E514, E515, E516, E517, E518
 from ..documents.source import MAX_BYTES, read_source
 from ..errors import Diagnostic, Location, ScriptError, clip, did_you_mean, listed
-from ..model import Machine, RawValue
+from ..model import Input, Machine, RawValue
 
 __all__ = ["MAX_SCRIPT_BYTES", "MAX_SECONDS", "ConstantInputs", "ScriptedInputs", "seconds_to_ms"]
 
@@ -127,10 +127,59 @@ class ScriptedInputs:
     def from_csv_text(cls, text: str, machine: Machine, source: str = "<string>") -> ScriptedInputs:
         """Like :meth:`from_csv`, from text already read."""
         parser = _CsvScript(machine, source)
-        script = cls(parser.parse(text), source=source)
+        rows: Iterable[tuple[int, Mapping[str, RawValue]]] = parser.parse(text)
+        if any(item.latched for item in machine.inputs):
+            rows = latch_rows(list(rows), machine)
+        script = cls(rows, source=source)
         if parser.problems:
             raise ScriptError(parser.problems, "script")
         return script
+
+
+def latch_rows(rows: Sequence[tuple[int, Mapping[str, RawValue]]],
+               machine: Machine) -> list[tuple[int, Mapping[str, RawValue]]]:
+    """``rows`` with every true reading of a latched input held until the tick after it (S18).
+
+    A row between two ticks that makes a latched input true, overwritten by another row before
+    the next tick, would be lost: the tick at or after it reads the true raw value instead, and
+    from one millisecond later the input reads what the script says again (ticks fall on whole
+    periods, so no tick sees that instant but the next one).
+    """
+    latched = [item for item in machine.inputs if item.latched]
+    tick = machine.tick_ms
+    times = [time_ms for time_ms, _ in rows]
+    merged: list[dict[str, RawValue]] = []
+    current: dict[str, RawValue] = {}
+    for _, values in rows:
+        current = {**current, **values}
+        merged.append(current)
+
+    def plain(item: Input, time_ms: int) -> RawValue:
+        index = bisect.bisect_right(times, time_ms) - 1
+        return merged[index].get(item.name, item.default) if index >= 0 else item.default
+
+    def is_true(item: Input, raw: RawValue) -> bool:
+        try:
+            return item.decode(raw) is True
+        except (KeyError, TypeError):  # not a raw value: the interpreter refuses it
+            return False
+
+    extra: dict[int, dict[str, RawValue]] = {}
+    for time_ms, values in rows:
+        for item in latched:
+            raw = values.get(item.name)
+            if raw is None or not is_true(item, raw):
+                continue
+            seen_at = max(tick, -(-time_ms // tick) * tick)  # the tick that reads it
+            if is_true(item, plain(item, seen_at)):
+                continue  # the tick sees it anyway
+            extra.setdefault(seen_at, {})[item.name] = raw
+            extra.setdefault(seen_at + 1, {}).setdefault(item.name, plain(item, seen_at + 1))
+    if not extra:
+        return list(rows)
+    by_time = dict(rows)
+    return [(time_ms, {**by_time.get(time_ms, {}), **extra.get(time_ms, {})})
+            for time_ms in sorted(set(times) | set(extra))]
 
 
 def _by_name(item: tuple[str, type, RawValue]) -> str:
