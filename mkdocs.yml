@@ -69,4 +69,6 @@ nav:
   - Machines:
       - machines/index.md
       - Obstacle avoider: machines/obstacle_avoider.md
+      - Sonar avoider: machines/sonar_avoider.md
+      - Traffic light: machines/traffic_light.md
   - Performance: performance.md

@@ -1,0 +1,64 @@
+"""The shipped machines that use number inputs and latched inputs: they validate, check clean,
+run their scenarios as documented, and the wiring says clearly what it cannot do yet."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from fsm_engine import Interpreter, ScriptError, load_machine
+from fsm_engine.analysis import analyse
+from fsm_engine.errors import Severity
+from fsm_engine.providers import ScriptedInputs
+from fsm_engine.wiring import load_wiring
+
+MACHINES = Path(__file__).resolve().parents[1] / "machines"
+
+
+def _run(name: str, seconds: int) -> list[tuple[float, str]]:
+    machine = load_machine(MACHINES / f"{name}.yaml")
+    script = ScriptedInputs.from_csv(MACHINES / "scenarios" / f"{name}.csv", machine)
+    changes, last = [], None
+    for snapshot in Interpreter(machine, inputs=script).run(until_ms=seconds * 1000):
+        if snapshot.state != last:
+            changes.append((snapshot.time_ms / 1000, snapshot.state))
+            last = snapshot.state
+    return changes
+
+
+@pytest.mark.parametrize("name", ["sonar_avoider", "traffic_light"])
+def test_the_machine_checks_without_errors_and_is_deterministic(name: str) -> None:
+    report = analyse(load_machine(MACHINES / f"{name}.yaml"))
+    assert not [f for f in report.findings if f.severity is Severity.ERROR]
+    assert report.unreachable == ()
+    assert report.deterministic == {"enabled": True, "disabled": True}
+
+
+def test_the_sonar_avoider_slows_under_40_cm_and_turns_under_20_cm() -> None:
+    assert _run("sonar_avoider", 10) == [
+        (0.0, "Start"), (3.0, "Move_forward"), (4.5, "Slow_down"), (5.0, "Obstacle"),
+        (5.5, "Move_back"), (6.0, "Turn_right"), (6.5, "Move_forward")]
+
+
+def test_the_traffic_light_remembers_a_press_shorter_than_a_tick() -> None:
+    changes = _run("traffic_light", 30)
+    assert changes[:3] == [(0.0, "Green_min"), (2.1, "Green_asked"), (7.1, "Yellow")]
+    assert (10.1, "Walk") in changes
+    assert (20.0, "Fault") in changes
+    assert (23.0, "All_red") in changes
+
+
+def test_a_number_input_cannot_be_wired_yet(tmp_path: Path) -> None:
+    wiring = tmp_path / "w.yaml"
+    actions = ("pwm: false, actions: {Forward: forward, Slow: forward, Reverse: backward, "
+               "Stop: stop}")
+    wiring.write_text(
+        "format: 1\nmachine: sonar_avoider\ninputs:\n  Distance: {pin: 17}\noutputs:\n"
+        f"  Left_motor: {{motor: {{forward: 5, backward: 6}}, {actions}}}\n"
+        f"  Right_motor: {{motor: {{forward: 13, backward: 19}}, {actions}}}\n")
+    machine = load_machine(MACHINES / "sonar_avoider.yaml")
+    with pytest.raises(ScriptError) as caught:
+        load_wiring(wiring, machine)
+    (problem,) = caught.value.diagnostics
+    assert "is a number input; wiring a number sensor" in problem.message
