@@ -13,6 +13,7 @@ from fsm_engine.expr.ast import (
     LiteralValue,
     Name,
     Not,
+    Order,
     Span,
     children,
 )
@@ -47,6 +48,18 @@ def _leaves(
             st.just(NO_SPAN),
         ),
     )
+
+
+numbers: st.SearchStrategy[int | float] = st.one_of(
+    st.integers(-(10**12), 10**12),
+    st.decimals(min_value=-(10**6), max_value=10**6, places=3).map(float),
+)
+
+
+def orders(names: st.SearchStrategy[str] = identifiers) -> st.SearchStrategy[Guard]:
+    """``name < number`` and the other orderings, spans zeroed."""
+    return st.builds(Order, names, st.sampled_from(["<", "<=", ">", ">="]), numbers,
+                     st.just(NO_SPAN), st.just(NO_SPAN), st.just(NO_SPAN))
 
 
 def depth(node: Guard) -> int:
@@ -86,7 +99,7 @@ def shape(node: Guard) -> object:
         return ("const", node.value)
     if isinstance(node, Name):
         return ("name", node.name)
-    if isinstance(node, Compare):
+    if isinstance(node, Compare | Order):
         # type() keeps 1 and True apart, which plain tuple equality would not.
         return ("compare", node.name, node.op, type(node.value).__name__, node.value)
     if isinstance(node, Not):

@@ -25,7 +25,7 @@ from fsm_engine.expr.parser import (
     parse_guard,
 )
 from fsm_engine.expr.render import to_text
-from tests.expr_strategies import guards, shape
+from tests.expr_strategies import NO_SPAN, guards, orders, shape
 
 
 def problem(text: str) -> GuardProblem:
@@ -603,3 +603,11 @@ def test_every_malformed_duration_names_what_was_written_and_a_valid_spelling(
     assert caught.value.problem.hint == hint
     for spelling in re.findall(r"[0-9.]+m?s\b", hint):
         parse_guard(f"after {spelling}")  # every suggestion is itself valid
+
+
+@given(st.lists(orders(), min_size=1, max_size=4), st.sampled_from(["and", "or"]))
+def test_orderings_and_decimals_render_and_parse_back(parts: list[Guard], op: str) -> None:
+    """S17: 'Distance < 20', 'x >= -3.5' round-trip through the canonical text."""
+    guard: Guard = parts[0] if len(parts) == 1 else BoolOp(
+        op, tuple(parts), NO_SPAN)  # type: ignore[arg-type]
+    assert shape(parse_guard(to_text(guard))) == shape(guard)

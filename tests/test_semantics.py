@@ -8,6 +8,8 @@ from collections.abc import Mapping
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from machine_texts import TEMPLATE, small_machine
 
 from fsm_engine import (
@@ -585,3 +587,21 @@ def test_s18_the_trace_records_what_the_tick_read_and_replays(tmp_path: Path) ->
     ticks = [json.loads(line) for line in trace.read_text().splitlines()[1:-1]]
     assert [t["inputs"]["Button"] for t in ticks][3] == 1
     assert main(["replay", str(trace), str(machine)], stdout=io.StringIO(), stderr=err) == 0
+
+
+@settings(max_examples=60)
+@given(st.lists(st.tuples(st.integers(0, 1200), st.sampled_from([0, 1])), max_size=12,
+                unique_by=lambda row: row[0]))
+def test_s18_a_latched_tick_reads_true_when_any_row_since_the_tick_before_was_true(
+        rows: list[tuple[int, int]]) -> None:
+    """Against the obvious reading of S18: tick k (at k x 100 ms) reads 1 if some row in
+    (tick k-1, tick k] (from 0 for tick 1) sets Button to 1, else the script's value then."""
+    machine = load_machine_text(LATCHED.replace("LATCH", "true"), "x.yaml")
+    rows = sorted(rows)
+    text = "t,Button\n" + "".join(f"{t / 1000},{v}\n" for t, v in rows)
+    script = ScriptedInputs.from_csv_text(text, machine)
+    for k in range(1, 15):
+        start, end = (k - 1) * 100, k * 100
+        pressed = any(v == 1 and (start < t <= end or (k == 1 and t == 0)) for t, v in rows)
+        plain = next((v for t, v in reversed(rows) if t <= end), 0)
+        assert script.read(end).get("Button", 0) == (1 if pressed else plain), (k, rows)
