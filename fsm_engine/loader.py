@@ -11,7 +11,7 @@ import dataclasses
 import os
 from typing import Any
 
-from .checks import check_document
+from .checks import check_document, number_range
 from .documents import (
     YamlDocument,
     paused_gc,
@@ -101,6 +101,11 @@ def _build(doc: YamlDocument, guards: dict[int, Guard]) -> Machine:
     inputs = []
     for name, entry in data.get("inputs", {}).items():
         values: tuple[Value, ...]
+        if entry["type"] == "number":
+            inputs.append(Input(name, "number", (), (), entry["default"],
+                                entry.get("description", ""), doc.key_location(("inputs", name)),
+                                range=number_range(entry), unit=entry.get("unit", "")))
+            continue
         if entry["type"] == "bool":
             values = (False, True)
             default_encoding: list[tuple[int | str, Value]] = [(0, False), (1, True)]
