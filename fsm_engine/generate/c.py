@@ -1,0 +1,407 @@
+"""``--lang c``: a machine as C99 — ``NAME.h`` and ``NAME.c``, one ``switch`` on the state.
+
+No heap, no recursion, no floating point; fixed-width integers; ``after`` compared in integer
+milliseconds; each random source drawn through the caller's callback at most once per tick,
+the first time a guard being evaluated reads it (docs/semantics.md S10). Every identifier is
+``<prefix>_<tag>_<mangled name>``; the tags (``state_``, ``out_``, ``in_``, ``rnd_``,
+``decode_``) never start a fixed name, and mangled names never contain ``__``, so no two
+identifiers collide. Imports the model, the plan and the mangler; never the interpreter.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from ..expr.ast import after_thresholds
+from ..model import Input, Machine, RandomSource
+from .mangle import mangle_c, mangle_value
+from .plan import (
+    GeneratedFile,
+    Unsupported,
+    guard_code,
+    provenance,
+    random_reads,
+    refuse,
+    translate_guards,
+)
+
+__all__ = ["c_string", "generate_c"]
+
+_U32_MAX = 2**32 - 1
+_I32 = range(-(2**31), 2**31)
+
+
+def c_string(text: str) -> str:
+    """``text`` as a C string literal: printable ASCII as is, every other byte in octal."""
+    parts = []
+    for byte in text.encode("utf-8"):
+        char = chr(byte)
+        if char in '\\"?':  # '?' escaped so that no trigraph can form
+            parts.append("\\" + char)
+        elif 0x20 <= byte < 0x7F:
+            parts.append(char)
+        else:
+            parts.append(f"\\{byte:03o}")
+    return '"' + "".join(parts) + '"'
+
+
+def _comment(text: str) -> str:
+    # Text inside /* */: no comment end, no line break, no trigraph or non-ASCII surprises.
+    return "".join(c if c.isascii() and c.isprintable() else "?" for c in text).replace(
+        "*/", "* /").replace("??", "?-?")
+
+
+class _Guards:
+    """The C spelling of each guard construct (see :class:`plan.GuardTarget`)."""
+
+    def __init__(self, prefix: str, time: str) -> None:
+        self.p = prefix
+        self.time = time
+
+    def after(self, ms: int) -> str:
+        # t >= 0 is always true, and gcc -Wextra says so (-Wtype-limits).
+        return "true" if ms == 0 else f"t >= {self.time}_C({ms})"
+
+    def const(self, value: bool) -> str:
+        return "true" if value else "false"
+
+    def bool_input(self, item: Input, index: int, holds: bool) -> str:
+        return f"in->{mangle_c(item.name)}" if holds else f"!in->{mangle_c(item.name)}"
+
+    def enum_input(self, item: Input, index: int, value: int, equal: bool) -> str:
+        constant = f"{self.p}_in_{mangle_c(item.name)}__{mangle_c(str(item.values[value]))}"
+        return f"in->{mangle_c(item.name)} {'==' if equal else '!='} {constant}"
+
+    def random(self, source: RandomSource, index: int, value: int, equal: bool) -> str:
+        read = (f"{self.p}_read_random(drawn, {self.p}_rnd_{mangle_c(source.name)}, "
+                f"{len(source.values)}, draw, ctx, &failed)")
+        constant = f"{self.p}_rnd_{mangle_c(source.name)}__{mangle_value(source.values[value])}"
+        return f"{read} {'==' if equal else '!='} {constant}"
+
+    def negate(self, code: str) -> str:
+        return f"!({code})"
+
+    def join(self, op: str, codes: Sequence[str]) -> str:
+        return f" {'&&' if op == 'and' else '||'} ".join(f"({code})" for code in codes)
+
+
+def _enum(name: str, constants: Sequence[str], comment: str) -> list[str]:
+    lines = [f"/* {comment} */", "typedef enum {"]
+    lines += [f"    {constant} = {index}," for index, constant in enumerate(constants)]
+    return [*lines, f"}} {name};", ""]
+
+
+def _array(ctype: str, name: str, items: Sequence[str], size: str) -> list[str]:
+    # C99 has no empty arrays: an empty table holds one unused element.
+    body = items or ["0"]
+    return [f"const {ctype} {name}[{size if items else 1}] = {{",
+            *(f"    {item}," for item in body), "};"]
+
+
+def generate_c(
+    machine: Machine, *, name: str | None = None, machine_file: str = "<string>",
+    sha256: str | None = None,
+) -> tuple[GeneratedFile, GeneratedFile]:
+    """``NAME.h`` and ``NAME.c`` for ``machine``.
+
+    Args:
+        machine: the loaded machine.
+        name: file base name and identifier prefix (default: the machine's name, mangled).
+        machine_file: the machine file's name for the provenance header.
+        sha256: hex SHA-256 of the machine file, for the provenance header.
+
+    Raises:
+        MachineError: the machine holds a construct C generation does not support (E530).
+    """
+    p = mangle_c(name if name is not None else machine.name)
+    max_after = max((ms for t in machine.transitions for ms in after_thresholds(t.guard)),
+                    default=0)
+    time = "UINT32" if max_after <= _U32_MAX - machine.tick_ms else "UINT64"
+    ctime = time.lower() + "_t"
+    guards = _Guards(p, time)
+    codes = translate_guards(machine, "C", lambda t: guard_code(t.guard, machine, guards))
+    _check_raw_ints(machine)
+    head = provenance("c", machine_file, sha256).lines()
+    header = _header(machine, p, ctime, head)
+    source = _source(machine, p, time, ctime, codes, head)
+    return GeneratedFile(f"{p}.h", header), GeneratedFile(f"{p}.c", source)
+
+
+def _check_raw_ints(machine: Machine) -> None:
+    for item in machine.inputs:
+        for raw in item.raw_values:
+            if isinstance(raw, int) and raw not in _I32:
+                refuse(machine, "C", [(None, f"the raw value {raw} of input {item.name}, "
+                                              "which does not fit in 32 bits")])
+
+
+def _banner(p: str, kind: str, head: Sequence[str]) -> list[str]:
+    return ["/*", f" * {p}.{kind}: a state machine generated by fsm-engine.",
+            *(f" * {_comment(line)}" for line in head), " */"]
+
+
+def _header(machine: Machine, p: str, ctime: str, head: Sequence[str]) -> str:
+    lines = _banner(p, "h", head)
+    guard = f"{p}_H_INCLUDED"
+    lines += [f"#ifndef {guard}", f"#define {guard}", "", "#include <stdbool.h>",
+              "#include <stdint.h>", "", "#ifdef __cplusplus", 'extern "C" {', "#endif", ""]
+    lines += [f"/* The tick period: call {p}_step() every {machine.tick_ms} ms. */",
+              f"#define {p}_TICK_MS UINT32_C({machine.tick_ms})", ""]
+    lines += _enum(f"{p}_state", [f"{p}_state_{mangle_c(s.name)}" for s in machine.states],
+                   "States, in the order of the machine file.")
+    counts = {"STATE": len(machine.states), "INPUT": len(machine.inputs),
+              "OUTPUT": len(machine.outputs), "RANDOM": len(machine.random_sources),
+              "TRANSITION": len(machine.transitions)}
+    lines += ["enum {", *(f"    {p}_{k}_COUNT = {v}," for k, v in counts.items()), "};", ""]
+    for output in machine.outputs:
+        lines += _enum(f"{p}_out_{mangle_c(output.name)}",
+                       [f"{p}_out_{mangle_c(output.name)}__{mangle_c(v)}" for v in output.values],
+                       f"Values of output {_comment(output.name)}.")
+    for item in machine.inputs:
+        if item.type == "enum":
+            lines += _enum(f"{p}_in_{mangle_c(item.name)}",
+                           [f"{p}_in_{mangle_c(item.name)}__{mangle_c(str(v))}"
+                            for v in item.values],
+                           f"Logical values of enum input {_comment(item.name)}.")
+    if machine.random_sources:
+        lines += _enum(f"{p}_random", [f"{p}_rnd_{mangle_c(s.name)}"
+                                       for s in machine.random_sources],
+                       "Random sources: the `source` a draw callback is asked for.")
+        for source in machine.random_sources:
+            constants = [f"{p}_rnd_{mangle_c(source.name)}__{mangle_value(v)}"
+                         for v in source.values]
+            lines += [f"/* Values of random source {_comment(source.name)}: what its draw "
+                      "returns. */", "enum {",
+                      *(f"    {c} = {i}," for i, c in enumerate(constants)), "};", ""]
+    lines += ["/* The outputs: the current state's value of each output signal. */",
+              "typedef struct {"]
+    lines += [f"    {p}_out_{mangle_c(o.name)} {mangle_c(o.name)};" for o in machine.outputs]
+    lines += ["    uint8_t unused_;  /* no outputs; C99 has no empty struct */"
+              ] if not machine.outputs else []
+    lines += [f"}} {p}_outputs;", "", "/* The inputs of one tick, as logical values (decode raw "
+              f"readings with {p}_decode_*). */", "typedef struct {"]
+    for item in machine.inputs:
+        ctype = "bool" if item.type == "bool" else f"{p}_in_{mangle_c(item.name)}"
+        lines.append(f"    {ctype} {mangle_c(item.name)};")
+    lines += ["    uint8_t unused_;  /* no inputs; C99 has no empty struct */"
+              ] if not machine.inputs else []
+    lines += [f"}} {p}_inputs;", "",
+              "/* The running machine. Read it; change it only through the functions below. */",
+              "typedef struct {", f"    {p}_state state;",
+              f"    {ctime} time_in_state_ms;  /* 0 on entry; saturates instead of wrapping */",
+              "    int32_t fired;  /* index of the transition that fired at the last step, "
+              "or -1 */", f"    {p}_outputs outputs;  /* the Moore outputs of `state` */",
+              f"}} {p}_machine;", "",
+              "/* A transition as the machine file declares it, for logging. */",
+              "typedef struct {", f"    {p}_state from;", f"    {p}_state to;",
+              "    const char *guard;", f"}} {p}_transition;", "",
+              "/* A value as text (as in an input script or a trace), whether it is a number, and",
+              " * what it means: for an input's raw value its logical value (0/1 for false/true,",
+              " * else the enum value's index); for a random value its index. */",
+              "typedef struct {", "    const char *text;", "    bool is_number;",
+              "    int32_t value;", f"}} {p}_value;", "",
+              f"typedef enum {{ {p}_OK = 0, {p}_BAD_DRAW = 1 }} {p}_status;", "",
+              "/* Returns the index of the value drawn for `source` (see the value enums), or a",
+              " * negative number for a failed draw. */",
+              f"typedef int32_t (*{p}_draw_fn)(void *ctx, int32_t source);", ""]
+    lines += [f"/* Start: the initial state, time in state 0, its outputs. */",
+              f"void {p}_init({p}_machine *m);", "",
+              "/* One tick (docs/semantics.md S3-S7): advance time in state, try the state's",
+              " * transitions in file order, fire the first whose guard holds. `draw` is called",
+              " * at most once per random source, only when a guard reads it; it may be NULL if",
+              " * the machine has no random sources. On a bad draw returns *_BAD_DRAW and",
+              " * leaves `m` as it was. */",
+              f"{p}_status {p}_step({p}_machine *m, const {p}_inputs *in, {p}_draw_fn draw, "
+              "void *ctx);", "",
+              f"/* A draw callback for the RNG disabled: every source takes its declared value. "
+              "*/", f"int32_t {p}_draw_disabled(void *ctx, int32_t source);", ""]
+    for item in machine.inputs:
+        arg = "int32_t raw" if all(isinstance(r, int) for r in item.raw_values) else \
+            "const char *raw"
+        ctype = "bool" if item.type == "bool" else f"{p}_in_{mangle_c(item.name)}"
+        lines += [f"/* Input {_comment(item.name)}: the logical value of a raw reading; false "
+                  "if the reading is outside its raw values. */",
+                  f"bool {p}_decode_{mangle_c(item.name)}({arg}, {ctype} *value);", ""]
+    lines += ["/* Names for logging, indexed like the enums above. */",
+              f"extern const char *const {p}_names_states[];",
+              f"extern const char *const {p}_names_outputs[];",
+              f"extern const char *const *const {p}_names_output_values[];",
+              f"extern const char *const {p}_names_inputs[];",
+              f"extern const char *const {p}_names_random[];",
+              f"extern const {p}_transition {p}_transitions[];",
+              f"extern const {p}_outputs {p}_outputs_of_states[];",
+              f"/* Raw values of each input, its default, values of each random source. */",
+              f"extern const {p}_value *const {p}_input_raw_values[];",
+              f"extern const uint16_t {p}_input_raw_counts[];",
+              f"extern const {p}_value {p}_input_defaults[];",
+              f"extern const {p}_value *const {p}_random_values[];",
+              f"extern const uint16_t {p}_random_value_counts[];",
+              f"extern const int32_t {p}_random_disabled[];"]
+    if machine.safe_outputs is not None:
+        lines += ["/* The outputs to drive when something goes wrong (safe_outputs). */",
+                  f"extern const {p}_outputs {p}_safe_outputs;"]
+    lines += ["", "#ifdef __cplusplus", "}", "#endif", "", f"#endif /* {guard} */", ""]
+    return "\n".join(lines)
+
+
+def _outputs_init(machine: Machine, p: str, values: dict[str, str] | None) -> str:
+    if not machine.outputs or values is None:
+        return "{0}"
+    return "{" + ", ".join(f"{p}_out_{mangle_c(o.name)}__{mangle_c(values[o.name])}"
+                           for o in machine.outputs) + "}"
+
+
+def _value(text: str, is_number: bool, value: int) -> str:
+    return f"{{{c_string(text)}, {'true' if is_number else 'false'}, {value}}}"
+
+
+def _source(machine: Machine, p: str, time: str, ctime: str, codes: dict[int, str],
+            head: Sequence[str]) -> str:
+    lines = _banner(p, "c", head)
+    lines += [f'#include "{p}.h"', ""]
+    if any(isinstance(r, str) for i in machine.inputs for r in i.raw_values):
+        lines += ["#include <string.h>", ""]
+    lines += _tables(machine, p)
+    if machine.random_sources:
+        lines += ["", "/* The value of random source `source` this tick: drawn the first time a "
+                  "guard reads it", " * (docs/semantics.md S10), the same value after that. "
+                  "After a bad draw nothing", " * more is drawn; the step then reports it. */",
+                  f"static int32_t {p}_read_random(int32_t *drawn, int32_t source, int32_t count,"
+                  f" {p}_draw_fn draw, void *ctx, bool *failed)", "{",
+                  "    if (drawn[source] < 0 && !*failed) {",
+                  "        int32_t value = draw(ctx, source);",
+                  "        if (value < 0 || value >= count) {", "            *failed = true;",
+                  "        } else {", "            drawn[source] = value;", "        }", "    }",
+                  "    return drawn[source];", "}"]
+    initial = f"{p}_state_{mangle_c(machine.initial)}"
+    lines += ["", f"void {p}_init({p}_machine *m)", "{", f"    m->state = {initial};",
+              "    m->time_in_state_ms = 0;", "    m->fired = -1;",
+              f"    m->outputs = {p}_outputs_of_states[{initial}];", "}", ""]
+    lines += [f"{p}_status {p}_step({p}_machine *m, const {p}_inputs *in, {p}_draw_fn draw, "
+              "void *ctx)", "{", f"    {ctime} t = m->time_in_state_ms;",
+              f"    {p}_state next = m->state;", "    int32_t fired = -1;"]
+    if machine.random_sources:
+        count = len(machine.random_sources)
+        lines += [f"    int32_t drawn[{count}] = {{{', '.join(['-1'] * count)}}};",
+                  "    bool failed = false;", "    bool hit;"]
+    else:
+        lines += ["    (void)draw;", "    (void)ctx;"]
+    if not machine.inputs:
+        lines.append("    (void)in;")
+    lines += [f"    t = t <= {time}_MAX - {p}_TICK_MS ? t + {p}_TICK_MS : {time}_MAX;",
+              "    switch (m->state) {"]
+    quiet: list[str] = []
+    for state in machine.states:
+        transitions = machine.transitions_from(state.name)
+        label = f"    case {p}_state_{mangle_c(state.name)}:"
+        if not transitions:
+            quiet.append(label)
+            continue
+        lines.append(label)
+        for t in transitions:
+            fire = [f"next = {p}_state_{mangle_c(t.target)};", f"fired = {t.index};", "break;"]
+            lines.append(f"        /* {_comment(t.label)}: {_comment(t.guard_text)} */")
+            if random_reads(t.guard, machine):
+                lines += [f"        hit = {codes[t.index]};",
+                          f"        if (failed) return {p}_BAD_DRAW;",
+                          f"        if (hit) {{ {' '.join(fire)} }}"]
+            else:
+                lines.append(f"        if ({codes[t.index]}) {{ {' '.join(fire)} }}")
+        lines.append("        break;")
+    lines += quiet
+    lines += ["    default:", "        break;", "    }", "    if (fired >= 0) {",
+              "        m->state = next;", "        m->time_in_state_ms = 0;",
+              f"        m->outputs = {p}_outputs_of_states[next];", "    } else {",
+              "        m->time_in_state_ms = t;", "    }", "    m->fired = fired;",
+              f"    return {p}_OK;", "}", ""]
+    lines += [f"int32_t {p}_draw_disabled(void *ctx, int32_t source)", "{", "    (void)ctx;",
+              f"    return source >= 0 && source < {p}_RANDOM_COUNT ? "
+              f"{p}_random_disabled[source] : -1;", "}"]
+    for item in machine.inputs:
+        lines += _decoder(item, p)
+    return "\n".join(lines) + "\n"
+
+
+def _decoder(item: Input, p: str) -> list[str]:
+    numeric = all(isinstance(r, int) for r in item.raw_values)
+    ctype = "bool" if item.type == "bool" else f"{p}_in_{mangle_c(item.name)}"
+    lines = ["", f"bool {p}_decode_{mangle_c(item.name)}({'int32_t' if numeric else 'const char *'}"
+             f" raw, {ctype} *value)", "{"]
+    for raw, logical in item.encoding:
+        if isinstance(logical, bool):
+            code = "true" if logical else "false"
+        else:
+            code = f"{p}_in_{mangle_c(item.name)}__{mangle_c(str(logical))}"
+        test = f"raw == {raw}" if numeric else f"strcmp(raw, {c_string(str(raw))}) == 0"
+        lines += [f"    if ({test}) {{", f"        *value = {code};", "        return true;",
+                  "    }"]
+    return [*lines, "    return false;", "}"]
+
+
+def _tables(machine: Machine, p: str) -> list[str]:
+    lines: list[str] = []
+    lines += _array("char *const", f"{p}_names_states", [c_string(s.name) for s in machine.states],
+                    f"{p}_STATE_COUNT")
+    lines += _array("char *const", f"{p}_names_outputs",
+                    [c_string(o.name) for o in machine.outputs], f"{p}_OUTPUT_COUNT")
+    for index, output in enumerate(machine.outputs):
+        lines.append(f"static const char *const {p}_names_values_of_output_{index}[] = {{"
+                     + ", ".join(c_string(v) for v in output.values) + "};")
+    lines += _array("char *const *const", f"{p}_names_output_values",
+                    [f"{p}_names_values_of_output_{i}" for i in range(len(machine.outputs))],
+                    f"{p}_OUTPUT_COUNT")
+    lines += _array("char *const", f"{p}_names_inputs",
+                    [c_string(i.name) for i in machine.inputs], f"{p}_INPUT_COUNT")
+    lines += _array("char *const", f"{p}_names_random",
+                    [c_string(s.name) for s in machine.random_sources], f"{p}_RANDOM_COUNT")
+    state_index = {s.name: f"{p}_state_{mangle_c(s.name)}" for s in machine.states}
+    lines += _array(f"{p}_transition", f"{p}_transitions",
+                    [f"{{{state_index[t.source]}, {state_index[t.target]}, "
+                     f"{c_string(t.guard_text)}}}" for t in machine.transitions],
+                    f"{p}_TRANSITION_COUNT")
+    lines += _array(f"{p}_outputs", f"{p}_outputs_of_states",
+                    [_outputs_init(machine, p, dict(s.outputs)) for s in machine.states],
+                    f"{p}_STATE_COUNT")
+    for index, item in enumerate(machine.inputs):
+        values = [_value(str(raw), isinstance(raw, int), _logical(item, logical))
+                  for raw, logical in item.encoding]
+        lines.append(f"static const {p}_value {p}_raw_values_of_input_{index}[] = {{"
+                     + ", ".join(values) + "};")
+    lines += _array(f"{p}_value *const", f"{p}_input_raw_values",
+                    [f"{p}_raw_values_of_input_{i}" for i in range(len(machine.inputs))],
+                    f"{p}_INPUT_COUNT")
+    lines += _array("uint16_t", f"{p}_input_raw_counts",
+                    [str(len(i.encoding)) for i in machine.inputs], f"{p}_INPUT_COUNT")
+    lines += _array(f"{p}_value", f"{p}_input_defaults",
+                    [_value(str(i.default), isinstance(i.default, int),
+                            _logical(i, i.decode(i.default))) for i in machine.inputs],
+                    f"{p}_INPUT_COUNT")
+    for index, source in enumerate(machine.random_sources):
+        values = [_value(str(v), isinstance(v, int), k) for k, v in enumerate(source.values)]
+        lines.append(f"static const {p}_value {p}_values_of_random_{index}[] = {{"
+                     + ", ".join(values) + "};")
+    lines += _array(f"{p}_value *const", f"{p}_random_values",
+                    [f"{p}_values_of_random_{i}" for i in range(len(machine.random_sources))],
+                    f"{p}_RANDOM_COUNT")
+    lines += _array("uint16_t", f"{p}_random_value_counts",
+                    [str(len(s.values)) for s in machine.random_sources], f"{p}_RANDOM_COUNT")
+    lines += _array("int32_t", f"{p}_random_disabled",
+                    [str(_index(s.values, s.disabled)) for s in machine.random_sources],
+                    f"{p}_RANDOM_COUNT")
+    if machine.safe_outputs is not None:
+        lines.append(f"const {p}_outputs {p}_safe_outputs = "
+                     f"{_outputs_init(machine, p, dict(machine.safe_outputs))};")
+    return lines
+
+
+def _logical(item: Input, logical: object) -> int:
+    if isinstance(logical, bool):
+        return int(logical)
+    return _index(item.values, logical)
+
+
+def _index(domain: Sequence[object], value: object) -> int:
+    for index, candidate in enumerate(domain):
+        if candidate == value and type(candidate) is type(value):
+            return index
+    raise Unsupported(f"the value {value!r}, not one of {list(domain)!r}")

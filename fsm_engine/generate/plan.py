@@ -1,0 +1,199 @@
+"""What every generator needs from a machine: indices, value positions, and refusals.
+
+A generator turns a guard into target code through :func:`guard_code`, which walks the guard
+AST once and asks the target for each construct. A construct a target has no translation for is
+refused with an ``E530`` diagnostic naming it (never wrong code). Imports the model, the guard
+AST and errors; never the interpreter, the loader or the CLI.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Protocol
+
+from ..errors import Diagnostic, Location, MachineError
+from ..expr.ast import After, BoolOp, Compare, Const, Guard, LiteralValue, Name, Not, walk
+from ..model import Input, Machine, RandomSource, RawValue, Transition, Value
+from .provenance import Provenance
+
+__all__ = [
+    "GeneratedFile",
+    "GuardTarget",
+    "Unsupported",
+    "guard_code",
+    "position",
+    "provenance",
+    "random_reads",
+    "refuse",
+    "translate_guards",
+]
+
+
+@dataclass(frozen=True, slots=True)
+class GeneratedFile:
+    """One generated file: its name (no directory) and its text."""
+
+    name: str
+    text: str
+
+
+class Unsupported(Exception):
+    """A construct a target cannot translate; ``what`` names it for the E530 message."""
+
+    def __init__(self, what: str) -> None:
+        super().__init__(what)
+        self.what = what
+
+
+def position(domain: Sequence[Value | RawValue], value: LiteralValue) -> int:
+    """The index of ``value`` in ``domain``, compared type-safely (``1`` is not ``true``).
+
+    Raises:
+        Unsupported: ``value`` is not in the domain (the loader refuses such guards: E303).
+    """
+    for index, candidate in enumerate(domain):
+        if candidate == value and isinstance(candidate, bool) is isinstance(value, bool):
+            return index
+    raise Unsupported(f"comparison with {value!r}, which is not one of {list(domain)!r}")
+
+
+class GuardTarget(Protocol):
+    """How one target language spells each guard construct (operands are already code)."""
+
+    def after(self, ms: int) -> str:
+        """``time in state >= ms``."""
+        ...
+
+    def const(self, value: bool) -> str:
+        """``true`` / ``false``."""
+        ...
+
+    def bool_input(self, item: Input, index: int, holds: bool) -> str:
+        """A bool input is true (``holds``) or false."""
+        ...
+
+    def enum_input(self, item: Input, index: int, value: int, equal: bool) -> str:
+        """An enum input equals (``equal``) or differs from its ``value``-th value."""
+        ...
+
+    def random(self, source: RandomSource, index: int, value: int, equal: bool) -> str:
+        """A random source (drawn lazily) equals or differs from its ``value``-th value."""
+        ...
+
+    def negate(self, code: str) -> str:
+        """``not code``."""
+        ...
+
+    def join(self, op: str, codes: Sequence[str]) -> str:
+        """``and`` / ``or`` of operands, left to right, short-circuit."""
+        ...
+
+
+def guard_code(node: Guard, machine: Machine, target: GuardTarget) -> str:
+    """The target's code for ``node``.
+
+    Raises:
+        Unsupported: the guard holds a construct the target has no translation for.
+    """
+    if isinstance(node, After):
+        return target.after(node.ms)
+    if isinstance(node, Const):
+        return target.const(node.value)
+    if isinstance(node, Name | Compare):
+        return _test(node, machine, target)
+    if isinstance(node, Not) and isinstance(node.operand, Name | Compare):
+        flipped = Compare(node.operand.name, "!=", True, node.span, node.span, node.span) \
+            if isinstance(node.operand, Name) else Compare(
+                node.operand.name, "!=" if node.operand.op == "==" else "==",
+                node.operand.value, node.span, node.span, node.span)
+        return _test(flipped, machine, target)
+    if isinstance(node, Not):
+        return target.negate(guard_code(node.operand, machine, target))
+    if isinstance(node, BoolOp):
+        if not node.operands:
+            return target.const(node.op == "and")
+        return target.join(node.op, [guard_code(o, machine, target) for o in node.operands])
+    raise Unsupported(f"the guard construct {type(node).__name__}")
+
+
+def _test(node: Name | Compare, machine: Machine, target: GuardTarget) -> str:
+    names = [item.name for item in machine.inputs]
+    sources = [source.name for source in machine.random_sources]
+    value: LiteralValue = True if isinstance(node, Name) else node.value
+    equal = isinstance(node, Name) or node.op == "=="
+    if isinstance(node, Compare) and node.name in names and isinstance(value, bool):
+        value, equal = value is equal, True  # b == false is not b: one spelling per test
+    if node.name in names:
+        index = names.index(node.name)
+        item = machine.inputs[index]
+        if item.type == "bool":
+            if not isinstance(value, bool):
+                raise Unsupported(f"bool input {item.name} compared with {value!r}")
+            return target.bool_input(item, index, value is equal)
+        if isinstance(node, Name):
+            raise Unsupported(f"enum input {item.name} used as a condition on its own")
+        return target.enum_input(item, index, position(item.values, value), equal)
+    if node.name in sources:
+        if isinstance(node, Name):
+            raise Unsupported(f"random source {node.name} used as a condition on its own")
+        index = sources.index(node.name)
+        source = machine.random_sources[index]
+        return target.random(source, index, position(source.values, value), equal)
+    raise Unsupported(f"the name {node.name}, which is no input or random source")
+
+
+def random_reads(guard: Guard, machine: Machine) -> tuple[int, ...]:
+    """Indices of the random sources ``guard`` may draw, in first-read order."""
+    sources = [source.name for source in machine.random_sources]
+    seen: dict[int, None] = {}
+    for node in walk(guard):
+        if isinstance(node, Compare | Name) and node.name in sources:
+            seen.setdefault(sources.index(node.name), None)
+    return tuple(seen)
+
+
+def refuse(machine: Machine, lang: str, problems: Sequence[tuple[Transition | None, str]]) -> None:
+    """Raise one ``E530`` diagnostic per unsupported construct, if there are any.
+
+    Raises:
+        MachineError: ``problems`` is not empty.
+    """
+    if not problems:
+        return
+    diagnostics = []
+    for transition, what in problems:
+        location = Location(machine.source)
+        if transition is not None:
+            location = transition.guard_location or transition.location or location
+        diagnostics.append(Diagnostic(
+            "E530", f"the {lang} generator does not support {what}", location,
+            hint="run the machine with `fsm-engine run`, or leave that construct out"))
+    raise MachineError(diagnostics)
+
+
+def translate_guards(
+    machine: Machine, lang: str, translate: Callable[[Transition], str]
+) -> dict[int, str]:
+    """Each transition's guard code, by transition index; every refusal reported at once.
+
+    Raises:
+        MachineError: some guard holds a construct ``translate`` refuses (E530).
+    """
+    codes: dict[int, str] = {}
+    problems: list[tuple[Transition | None, str]] = []
+    for transition in machine.transitions:
+        try:
+            codes[transition.index] = translate(transition)
+        except Unsupported as exc:
+            problems.append((transition, exc.what))
+    refuse(machine, lang, problems)
+    return codes
+
+
+def provenance(lang: str, machine_file: str, sha256: str | None) -> Provenance:
+    """The provenance of a file generated now for ``lang``."""
+    from .. import __version__  # at call time: the package is fully imported by then
+
+    return Provenance(machine_file, sha256 or "unknown", f"fsm-engine {__version__} generate "
+                      f"--lang {lang}")

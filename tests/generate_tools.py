@@ -1,0 +1,181 @@
+"""Running generated code beside the interpreter: the differential tests' tools.
+
+- :func:`interpreter_trace`: ``fsm-engine run --format jsonl`` on a machine file;
+- :func:`build_c_harness`: generated C for many machines, with tests/c/harness.h, in one
+  translation unit and one gcc call (the machine has few cores);
+- :func:`c_trace` and :func:`python_trace`: the same JSON Lines from the generated C and the
+  generated Python module.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import io
+import json
+import os
+import shutil
+import subprocess
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+import pytest
+
+from fsm_engine import Machine
+from fsm_engine.cli import main
+from fsm_engine.generate import generate_c, generate_python, mangle_c
+from fsm_engine.providers import ScriptedInputs, random_from_spec
+
+HARNESS = Path(__file__).parent / "c" / "harness.h"
+CFLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
+
+
+def compiler(name: str = "gcc") -> str:
+    """The path of ``name``; a failure under CI=true (CI installs it), else a skip."""
+    path = shutil.which(name)
+    if path is None:
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"{name} is not installed; .ci/run installs it")
+        pytest.skip(f"{name} is not installed")
+    return path
+
+
+def interpreter_trace(machine_file: Path, csv: Path, ticks: int, rng: str) -> tuple[str, int]:
+    """What ``fsm-engine run FILE --inputs CSV --ticks N --rng RNG --format jsonl`` prints."""
+    out, err = io.StringIO(), io.StringIO()
+    status = main(["run", str(machine_file), "--inputs", str(csv), "--ticks", str(ticks),
+                   "--rng", rng, "--format", "jsonl"], out, err)
+    return out.getvalue(), status
+
+
+def _glue(machine: Machine, prefix: str) -> str:
+    p = prefix
+    sets = []
+    for k, item in enumerate(machine.inputs):
+        field = mangle_c(item.name)
+        value = "v != 0" if item.type == "bool" else f"({p}_in_{field})v"
+        sets.append(f"    case {k}: in->{field} = {value}; break;")
+    gets = [f"    case {k}: return (int32_t)m->outputs.{mangle_c(o.name)};"
+            for k, o in enumerate(machine.outputs)]
+    return "\n".join([
+        f"#define FSM {p}", f'#include "{p}.c"',
+        f"static void {p}_harness_set_input({p}_inputs *in, int k, int32_t v)", "{",
+        "    (void)in; (void)v;", "    switch (k) {", *sets, "    default: break;", "    }", "}",
+        f"static int32_t {p}_harness_get_output(const {p}_machine *m, int k)", "{",
+        "    (void)m;", "    switch (k) {", *gets, "    default: return 0;", "    }", "}",
+        f'#include "{HARNESS}"', "#undef FSM", ""])
+
+
+def write_c(machine: Machine, prefix: str, directory: Path) -> None:
+    """Write ``prefix.h`` and ``prefix.c`` for ``machine`` into ``directory``."""
+    for generated in generate_c(machine, name=prefix):
+        (directory / generated.name).write_text(generated.text, "utf-8")
+
+
+def build_c_harness(machines: Sequence[tuple[str, Machine]], directory: Path,
+                    flags: Sequence[str] = ()) -> Path:
+    """One harness binary for every ``(prefix, machine)``: ``binary PREFIX CSV TICKS RNG``."""
+    parts = ["#include <stdio.h>", "#include <stdlib.h>", "#include <string.h>"]
+    for prefix, machine in machines:
+        write_c(machine, prefix, directory)
+        parts.append(_glue(machine, prefix))
+    parts += ["int main(int argc, char **argv)", "{",
+              '    if (argc != 5) { fputs("usage: harness MACHINE CSV TICKS RNG\\n", stderr); '
+              "return 2; }"]
+    parts += [f'    if (strcmp(argv[1], "{p}") == 0) return {p}_harness(argv[2], '
+              "atol(argv[3]), argv[4]);" for p, _ in machines]
+    parts += ['    fputs("unknown machine\\n", stderr);', "    return 2;", "}", ""]
+    unit = directory / "all_machines.c"
+    unit.write_text("\n".join(parts), "utf-8")
+    binary = directory / "harness"
+    result = subprocess.run([compiler(), *CFLAGS, *flags, "-I", str(directory), "-o",
+                             str(binary), str(unit)], capture_output=True, text=True, check=False)
+    assert result.returncode == 0, result.stderr[:4000]
+    return binary
+
+
+def c_trace(binary: Path, prefix: str, csv: Path, ticks: int, rng: str) -> tuple[str, int]:
+    """The harness's JSON Lines for one machine, and its exit status."""
+    result = subprocess.run([str(binary), prefix, str(csv), str(ticks), rng],
+                            capture_output=True, text=True, check=False, encoding="utf-8")
+    return result.stdout, result.returncode
+
+
+def load_module(path: Path) -> ModuleType:
+    """Import a generated Python module from its file."""
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def write_python(machine: Machine, name: str, directory: Path) -> Path:
+    """Write the generated module ``name.py``; return its path."""
+    (generated,) = generate_python(machine, name=name)
+    path = directory / generated.name
+    path.write_text(generated.text, "utf-8")
+    return path
+
+
+def _value(module: ModuleType, record: dict[str, Any]) -> str:
+    return json.dumps(record, ensure_ascii=False, separators=(",", ":"))
+
+
+def python_trace(module: ModuleType, machine: Machine, csv: Path, ticks: int,
+                 rng: str) -> tuple[str, int]:
+    """JSON Lines of the generated module run like ``fsm-engine run``, and the exit status.
+
+    The script's raw values come from the interpreter's CSV reader (that is not what is
+    tested); decoding, stepping and every name come from the generated module.
+    """
+    script = ScriptedInputs.from_csv(csv, machine)
+    provider = random_from_spec(rng)
+    drawn: dict[str, object] = {}
+
+    def draw(source: int) -> object:
+        value = provider.draw(machine.random_sources[source])
+        drawn[module.RANDOM[source]] = value
+        return value
+
+    raw = list(module.INPUT_DEFAULTS)
+    m = module.init()
+    lines = []
+
+    def record(tick: int) -> None:
+        fired = None
+        if m.fired is not None:
+            source, target, guard = module.TRANSITIONS[m.fired]
+            fired = {"index": m.fired, "from": module.STATES[source],
+                     "to": module.STATES[target], "guard": guard}
+        lines.append(_value(module, {
+            "tick": tick, "t": tick * module.TICK_MS / 1000, "state": module.STATES[m.state],
+            "time_in_state": m.time_in_state_ms / 1000,
+            "outputs": dict(zip(module.OUTPUTS, m.outputs)),
+            "inputs": dict(zip(module.INPUTS, raw)), "draws": dict(drawn), "fired": fired,
+        }) + "\n")
+
+    record(0)
+    for tick in range(1, ticks + 1):
+        got = script.read(tick * module.TICK_MS)
+        raw = [got.get(name, raw[k]) for k, name in enumerate(module.INPUTS)]
+        drawn.clear()
+        try:
+            module.step(m, [module.decode(k, r) for k, r in enumerate(raw)], draw)
+        except ValueError:
+            return "".join(lines), 3
+        record(tick)
+    return "".join(lines), 0
+
+
+def python_subprocess_ok(path: Path) -> bool:
+    """The module imports in a fresh interpreter with nothing but the standard library."""
+    code = ("import sys; sys.path[:] = [p for p in sys.path if 'site-packages' not in p]; "
+            f"sys.path.insert(0, {str(path.parent)!r}); import {path.stem}; "
+            "bad = [n for n in sys.modules if n.split('.')[0] in ('fsm_engine', 'yaml', "
+            "'typing', 'dataclasses', 'jsonschema')]; print(bad); sys.exit(1 if bad else 0)")
+    result = subprocess.run([sys.executable, "-S", "-c", code], capture_output=True, text=True,
+                            check=False)
+    return result.returncode == 0
