@@ -42,6 +42,7 @@ nav:
   - Python API: api.md
   - Simulation: simulation.md
   - On the robot: robot.md
+  - Code generation: generate.md
   - Machines:
       - machines/index.md
       - Obstacle avoider: machines/obstacle_avoider.md

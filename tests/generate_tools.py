@@ -23,12 +23,14 @@ from typing import Any
 
 import pytest
 
-from fsm_engine import Machine
+from fsm_engine import Interpreter, Machine, ProviderError, State, Transition, load_machine
 from fsm_engine.cli import main
+from fsm_engine.cli._tickwriters import JsonlWriter
 from fsm_engine.generate import generate_c, generate_python, mangle_c
 from fsm_engine.providers import ScriptedInputs, random_from_spec
 
 HARNESS = Path(__file__).parent / "c" / "harness.h"
+ROBOT = Path(__file__).resolve().parents[1] / "machines" / "obstacle_avoider.yaml"
 CFLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
 
 
@@ -106,7 +108,8 @@ def c_trace(binary: Path, prefix: str, csv: Path, ticks: int, rng: str) -> tuple
 def load_module(path: Path) -> ModuleType:
     """Import a generated Python module from its file."""
     spec = importlib.util.spec_from_file_location(path.stem, path)
-    assert spec is not None and spec.loader is not None
+    assert spec is not None
+    assert spec.loader is not None
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
@@ -153,8 +156,9 @@ def python_trace(module: ModuleType, machine: Machine, csv: Path, ticks: int,
         lines.append(_value(module, {
             "tick": tick, "t": tick * module.TICK_MS / 1000, "state": module.STATES[m.state],
             "time_in_state": m.time_in_state_ms / 1000,
-            "outputs": dict(zip(module.OUTPUTS, m.outputs)),
-            "inputs": dict(zip(module.INPUTS, raw)), "draws": dict(drawn), "fired": fired,
+            "outputs": dict(zip(module.OUTPUTS, m.outputs, strict=True)),
+            "inputs": dict(zip(module.INPUTS, raw, strict=True)), "draws": dict(drawn),
+            "fired": fired,
         }) + "\n")
 
     record(0)
@@ -179,3 +183,37 @@ def python_subprocess_ok(path: Path) -> bool:
     result = subprocess.run([sys.executable, "-S", "-c", code], capture_output=True, text=True,
                             check=False)
     return result.returncode == 0
+
+
+def robot_ring(copies: int) -> Machine:
+    """``copies`` obstacle-avoiders in a ring (6 states each): copy k's turns drive on into
+    copy k+1. Each state does the robot's work per tick, so the cost per tick of a large machine
+    compares with the robot's. Built from the model: the loader refuses files over 1 MiB."""
+    robot = load_machine(str(ROBOT))
+    states, transitions = [], []
+    for k in range(copies):
+        states += [State(f"{s.name}_{k}", s.outputs) for s in robot.states]
+        for t in robot.transitions:
+            ring = t.source.startswith("Turn_")
+            target = f"{t.target}_{(k + 1) % copies if ring else k}"
+            transitions.append(Transition(len(transitions), f"{t.source}_{k}", target,
+                                          t.guard_text, t.guard))
+    return Machine(name="robot_ring", description="", tick_ms=robot.tick_ms,
+                   initial="Start_0", inputs=robot.inputs, random_sources=robot.random_sources,
+                   outputs=robot.outputs, states=tuple(states), transitions=tuple(transitions),
+                   safe_outputs=robot.safe_outputs)
+
+
+def machine_trace(machine: Machine, csv: Path, ticks: int, rng: str) -> tuple[str, int]:
+    """``fsm-engine run --format jsonl`` for a machine that is no file: the same interpreter
+    and JSON Lines writer the command uses."""
+    out = io.StringIO()
+    writer = JsonlWriter(out)
+    interpreter = Interpreter(machine, inputs=ScriptedInputs.from_csv(csv, machine),
+                              rng=random_from_spec(rng))
+    try:
+        for snapshot in interpreter.run(ticks):
+            writer.write(snapshot)
+    except ProviderError:
+        return out.getvalue(), 3
+    return out.getvalue(), 0

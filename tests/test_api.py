@@ -76,7 +76,7 @@ _clocks: list[Clock] = [VirtualClock(), MonotonicClock()]
 DOCUMENTED_MODULES = ["fsm_engine", "fsm_engine.providers", "fsm_engine.analysis",
                       "fsm_engine.export", "fsm_engine.realtime", "fsm_engine.trace",
                       "fsm_engine.replay", "fsm_engine.sim", "fsm_engine.wiring",
-                      "fsm_engine.gpio"]
+                      "fsm_engine.gpio", "fsm_engine.generate"]
 
 
 @pytest.mark.parametrize("module_name", DOCUMENTED_MODULES)

@@ -19,12 +19,12 @@ from typing import Any, TextIO
 
 from .. import __version__
 from ..errors import FsmError, MachineError, RunError, ScriptError
-from . import check, diagram, docs, replay, run, simulate, table, validate
+from . import check, diagram, docs, generate, replay, run, simulate, table, validate
 from ._console import EXIT_INVALID, EXIT_RUN_FAILED, Console
 
 __all__ = ["main"]
 
-COMMANDS = (validate, run, diagram, table, docs, check, simulate, replay)
+COMMANDS = (validate, run, diagram, table, docs, check, simulate, replay, generate)
 
 
 class _Parser(argparse.ArgumentParser):

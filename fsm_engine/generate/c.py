@@ -13,11 +13,11 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from ..expr.ast import after_thresholds
-from ..model import Input, Machine, RandomSource
+from ..model import Input, Machine, RandomSource, State
 from .mangle import mangle_c, mangle_value
 from .plan import (
     GeneratedFile,
-    Unsupported,
+    UnsupportedError,
     guard_code,
     provenance,
     random_reads,
@@ -28,6 +28,7 @@ from .plan import (
 __all__ = ["c_string", "generate_c"]
 
 _U32_MAX = 2**32 - 1
+_BLOCK = 256
 _I32 = range(-(2**31), 2**31)
 
 
@@ -73,8 +74,7 @@ class _Guards:
         return f"in->{mangle_c(item.name)} {'==' if equal else '!='} {constant}"
 
     def random(self, source: RandomSource, index: int, value: int, equal: bool) -> str:
-        read = (f"{self.p}_read_random(drawn, {self.p}_rnd_{mangle_c(source.name)}, "
-                f"{len(source.values)}, draw, ctx, &failed)")
+        read = f"{self.p}_RANDOM({index}, {len(source.values)})"
         constant = f"{self.p}_rnd_{mangle_c(source.name)}__{mangle_value(source.values[value])}"
         return f"{read} {'==' if equal else '!='} {constant}"
 
@@ -204,7 +204,7 @@ def _header(machine: Machine, p: str, ctime: str, head: Sequence[str]) -> str:
               "/* Returns the index of the value drawn for `source` (see the value enums), or a",
               " * negative number for a failed draw. */",
               f"typedef int32_t (*{p}_draw_fn)(void *ctx, int32_t source);", ""]
-    lines += [f"/* Start: the initial state, time in state 0, its outputs. */",
+    lines += ["/* Start: the initial state, time in state 0, its outputs. */",
               f"void {p}_init({p}_machine *m);", "",
               "/* One tick (docs/semantics.md S3-S7): advance time in state, try the state's",
               " * transitions in file order, fire the first whose guard holds. `draw` is called",
@@ -213,7 +213,7 @@ def _header(machine: Machine, p: str, ctime: str, head: Sequence[str]) -> str:
               " * leaves `m` as it was. */",
               f"{p}_status {p}_step({p}_machine *m, const {p}_inputs *in, {p}_draw_fn draw, "
               "void *ctx);", "",
-              f"/* A draw callback for the RNG disabled: every source takes its declared value. "
+              "/* A draw callback for the RNG disabled: every source takes its declared value. "
               "*/", f"int32_t {p}_draw_disabled(void *ctx, int32_t source);", ""]
     for item in machine.inputs:
         arg = "int32_t raw" if all(isinstance(r, int) for r in item.raw_values) else \
@@ -230,7 +230,7 @@ def _header(machine: Machine, p: str, ctime: str, head: Sequence[str]) -> str:
               f"extern const char *const {p}_names_random[];",
               f"extern const {p}_transition {p}_transitions[];",
               f"extern const {p}_outputs {p}_outputs_of_states[];",
-              f"/* Raw values of each input, its default, values of each random source. */",
+              "/* Raw values of each input, its default, values of each random source. */",
               f"extern const {p}_value *const {p}_input_raw_values[];",
               f"extern const uint16_t {p}_input_raw_counts[];",
               f"extern const {p}_value {p}_input_defaults[];",
@@ -262,64 +262,89 @@ def _source(machine: Machine, p: str, time: str, ctime: str, codes: dict[int, st
     if any(isinstance(r, str) for i in machine.inputs for r in i.raw_values):
         lines += ["#include <string.h>", ""]
     lines += _tables(machine, p)
-    if machine.random_sources:
-        lines += ["", "/* The value of random source `source` this tick: drawn the first time a "
-                  "guard reads it", " * (docs/semantics.md S10), the same value after that. "
-                  "After a bad draw nothing", " * more is drawn; the step then reports it. */",
-                  f"static int32_t {p}_read_random(int32_t *drawn, int32_t source, int32_t count,"
-                  f" {p}_draw_fn draw, void *ctx, bool *failed)", "{",
-                  "    if (drawn[source] < 0 && !*failed) {",
-                  "        int32_t value = draw(ctx, source);",
-                  "        if (value < 0 || value >= count) {", "            *failed = true;",
-                  "        } else {", "            drawn[source] = value;", "        }", "    }",
-                  "    return drawn[source];", "}"]
+    reads = any(random_reads(t.guard, machine) for t in machine.transitions)
+    if reads:
+        lines += ["", "/* The value of random source K (with COUNT values) this tick: drawn the "
+                  "first time a", " * guard reads it (docs/semantics.md S10), the same value "
+                  "after that. A draw outside", " * 0..COUNT-1 fails the step; after it nothing "
+                  "more is drawn. Locals, not pointers:", " * compilers handle a 10,000-state "
+                  "switch quickly only without address-taken locals. */",
+                  f"#define {p}_RANDOM(K, COUNT) \\",
+                  "    (drawn_##K >= 0 || failed ? drawn_##K \\",
+                  "     : (drawn_##K = draw(ctx, K)) >= 0 && drawn_##K < (COUNT) ? drawn_##K \\",
+                  "     : (failed = true, drawn_##K = -1))"]
     initial = f"{p}_state_{mangle_c(machine.initial)}"
     lines += ["", f"void {p}_init({p}_machine *m)", "{", f"    m->state = {initial};",
               "    m->time_in_state_ms = 0;", "    m->fired = -1;",
               f"    m->outputs = {p}_outputs_of_states[{initial}];", "}", ""]
-    lines += [f"{p}_status {p}_step({p}_machine *m, const {p}_inputs *in, {p}_draw_fn draw, "
-              "void *ctx)", "{", f"    {ctime} t = m->time_in_state_ms;",
-              f"    {p}_state next = m->state;", "    int32_t fired = -1;"]
-    if machine.random_sources:
-        count = len(machine.random_sources)
-        lines += [f"    int32_t drawn[{count}] = {{{', '.join(['-1'] * count)}}};",
-                  "    bool failed = false;", "    bool hit;"]
+    lines += [] if not machine.transitions else [
+              "/* Fire transition `fired`: enter `next` with time in state 0 and its outputs. "
+              "Every", " * transition returns through here, so that no variable merges "
+              "thousands of paths", " * (compilers are slow on that). */",
+              f"static {p}_status {p}_enter({p}_machine *m, {p}_state next, int32_t fired)",
+              "{", "    m->state = next;", "    m->time_in_state_ms = 0;", "    m->fired = fired;",
+              f"    m->outputs = {p}_outputs_of_states[next];", f"    return {p}_OK;", "}", ""]
+    params = f"{p}_machine *m, const {p}_inputs *in, {p}_draw_fn draw, void *ctx"
+    step = [f"{p}_status {p}_step({params})", "{", f"    {ctime} t = m->time_in_state_ms;",
+            f"    t = t <= {time}_MAX - {p}_TICK_MS ? t + {p}_TICK_MS : {time}_MAX;"]
+    states = machine.states
+    if len(states) <= _BLOCK:
+        lines += [*step, *_switch(machine, p, states, codes)]
     else:
-        lines += ["    (void)draw;", "    (void)ctx;"]
-    if not machine.inputs:
-        lines.append("    (void)in;")
-    lines += [f"    t = t <= {time}_MAX - {p}_TICK_MS ? t + {p}_TICK_MS : {time}_MAX;",
-              "    switch (m->state) {"]
-    quiet: list[str] = []
-    for state in machine.states:
-        transitions = machine.transitions_from(state.name)
-        label = f"    case {p}_state_{mangle_c(state.name)}:"
-        if not transitions:
-            quiet.append(label)
-            continue
-        lines.append(label)
-        for t in transitions:
-            fire = [f"next = {p}_state_{mangle_c(t.target)};", f"fired = {t.index};", "break;"]
-            lines.append(f"        /* {_comment(t.label)}: {_comment(t.guard_text)} */")
-            if random_reads(t.guard, machine):
-                lines += [f"        hit = {codes[t.index]};",
-                          f"        if (failed) return {p}_BAD_DRAW;",
-                          f"        if (hit) {{ {' '.join(fire)} }}"]
-            else:
-                lines.append(f"        if ({codes[t.index]}) {{ {' '.join(fire)} }}")
-        lines.append("        break;")
-    lines += quiet
-    lines += ["    default:", "        break;", "    }", "    if (fired >= 0) {",
-              "        m->state = next;", "        m->time_in_state_ms = 0;",
-              f"        m->outputs = {p}_outputs_of_states[next];", "    } else {",
-              "        m->time_in_state_ms = t;", "    }", "    m->fired = fired;",
-              f"    return {p}_OK;", "}", ""]
+        # gcc's warning passes take time quadratic in a function's switch cases: thousands
+        # of states go into blocks of _BLOCK, each its own switch, picked by a first switch.
+        blocks = range(0, len(states), _BLOCK)
+        for first in blocks:
+            lines += [f"static {p}_status {p}_step_block_{first // _BLOCK}({params}, {ctime} t)",
+                      "{", *_switch(machine, p, states[first:first + _BLOCK], codes), ""]
+        lines += [*step, f"    switch (m->state / {_BLOCK}) {{"]
+        lines += [f"    case {k}: return {p}_step_block_{k}(m, in, draw, ctx, t);"
+                  for k in range(len(blocks))]
+        lines += [f"    default: return {p}_OK;", "    }", "}", ""]
     lines += [f"int32_t {p}_draw_disabled(void *ctx, int32_t source)", "{", "    (void)ctx;",
               f"    return source >= 0 && source < {p}_RANDOM_COUNT ? "
               f"{p}_random_disabled[source] : -1;", "}"]
     for item in machine.inputs:
         lines += _decoder(item, p)
     return "\n".join(lines) + "\n"
+
+
+def _switch(machine: Machine, p: str, states: Sequence[State], codes: dict[int, str]
+            ) -> list[str]:
+    """The locals, the switch over ``states`` and the no-transition ending of a step."""
+    read = sorted({k for state in states for t in machine.transitions_from(state.name)
+                   for k in random_reads(t.guard, machine)})
+    lines = [f"    int32_t drawn_{k} = -1;" for k in read]
+    if read:
+        lines += ["    bool failed = false;"]
+    # Not every machine reads every parameter; the casts keep -Wunused-parameter quiet.
+    lines += ["    (void)in;", "    (void)draw;", "    (void)ctx;", "    switch (m->state) {"]
+    quiet: list[str] = []
+    for state in states:
+        transitions = machine.transitions_from(state.name)
+        label = f"    case {p}_state_{mangle_c(state.name)}:"
+        if not transitions:
+            quiet.append(label)
+            continue
+        lines.append(label)
+        drew = False
+        for t in transitions:
+            enter = f"{p}_enter(m, {p}_state_{mangle_c(t.target)}, {t.index})"
+            # Once a guard of this state may have drawn, any later fire first asks whether a
+            # draw failed: the failed guard evaluated to something, and must not count.
+            drew = drew or bool(random_reads(t.guard, machine))
+            if drew:
+                enter = f"failed ? {p}_BAD_DRAW : {enter}"
+            lines.append(f"        /* {_comment(t.label)}: {_comment(t.guard_text)} */")
+            lines.append(f"        if ({codes[t.index]}) return {enter};")
+        lines.append("        break;")
+    lines += [*quiet, "    default:", "        break;", "    }"]
+    if read:
+        # After a failed draw the guards go on without drawing (no side effect) and nothing
+        # is committed: the caller sees the machine as it was (S12).
+        lines += [f"    if (failed) return {p}_BAD_DRAW;"]
+    return [*lines, "    m->time_in_state_ms = t;", "    m->fired = -1;", f"    return {p}_OK;",
+            "}"]
 
 
 def _decoder(item: Input, p: str) -> list[str]:
@@ -404,4 +429,4 @@ def _index(domain: Sequence[object], value: object) -> int:
     for index, candidate in enumerate(domain):
         if candidate == value and type(candidate) is type(value):
             return index
-    raise Unsupported(f"the value {value!r}, not one of {list(domain)!r}")
+    raise UnsupportedError(f"the value {value!r}, not one of {list(domain)!r}")

@@ -25,7 +25,7 @@ _PLAIN = re.compile(r"[A-Za-z0-9]+(?:_[A-Za-z0-9]+)*\Z")
 _WORDS = re.compile(r"[A-Za-z0-9]+")
 _ESCAPE_MARK = "U_"
 
-C_RESERVED = frozenset(
+_C_WORDS = (
     # C99 keywords, the C11/C23 ones a newer compiler may enforce, and the macros and type names
     # of the headers generated code includes (stdbool.h, stdint.h, string.h, stddef.h).
     "auto break case char const continue default do double else enum extern float for goto if "
@@ -37,18 +37,26 @@ C_RESERVED = frozenset(
     "intmax_t uintmax_t int_fast8_t int_fast16_t int_fast32_t int_fast64_t uint_fast8_t "
     "uint_fast16_t uint_fast32_t uint_fast64_t int_least8_t int_least16_t int_least32_t "
     "int_least64_t uint_least8_t uint_least16_t uint_least32_t uint_least64_t "
+    # C++ keywords: the header is included from C++ too (an Arduino sketch is C++).
+    "and and_eq asm bitand bitor catch char8_t char16_t char32_t class compl concept "
+    "consteval constinit const_cast co_await co_return co_yield decltype delete dynamic_cast "
+    "explicit export friend mutable namespace new noexcept not not_eq operator or or_eq "
+    "private protected public reinterpret_cast requires static_cast template this throw try "
+    "typeid typename using virtual xor xor_eq "
     # Macros of Arduino.h a sketch always sees: a struct field named HIGH would not compile.
     "HIGH LOW INPUT OUTPUT INPUT_PULLUP LED_BUILTIN PI HALF_PI TWO_PI DEG_TO_RAD RAD_TO_DEG "
     "EULER SERIAL DISPLAY LSBFIRST MSBFIRST CHANGE FALLING RISING DEFAULT EXTERNAL INTERNAL "
-    "min max abs constrain round radians degrees sq bit word byte boolean".split()
+    "min max abs constrain round radians degrees sq bit word byte boolean"
 )
+# Names generated modules use for themselves, and builtins they call.
+_PYTHON_WORDS = ("self cls print len range tuple list dict object int str bool isinstance "
+                 "ValueError Machine init step")
+
+C_RESERVED = frozenset(_C_WORDS.split())
 """Names :func:`mangle_c` never keeps as written."""
 
-PYTHON_RESERVED = frozenset(keyword.kwlist) | frozenset(keyword.softkwlist) | frozenset(
-    # Names generated modules use for themselves, and builtins they call.
-    "self cls print len range tuple list dict object int str bool isinstance ValueError "
-    "Machine init step".split()
-)
+PYTHON_RESERVED = (frozenset(keyword.kwlist) | frozenset(keyword.softkwlist)
+                   | frozenset(_PYTHON_WORDS.split()))
 """Names :func:`mangle_python` never keeps as written."""
 
 

@@ -20,7 +20,7 @@ from .provenance import Provenance
 __all__ = [
     "GeneratedFile",
     "GuardTarget",
-    "Unsupported",
+    "UnsupportedError",
     "guard_code",
     "position",
     "provenance",
@@ -38,7 +38,7 @@ class GeneratedFile:
     text: str
 
 
-class Unsupported(Exception):
+class UnsupportedError(Exception):
     """A construct a target cannot translate; ``what`` names it for the E530 message."""
 
     def __init__(self, what: str) -> None:
@@ -50,12 +50,12 @@ def position(domain: Sequence[Value | RawValue], value: LiteralValue) -> int:
     """The index of ``value`` in ``domain``, compared type-safely (``1`` is not ``true``).
 
     Raises:
-        Unsupported: ``value`` is not in the domain (the loader refuses such guards: E303).
+        UnsupportedError: ``value`` is not in the domain (the loader refuses such guards: E303).
     """
     for index, candidate in enumerate(domain):
         if candidate == value and isinstance(candidate, bool) is isinstance(value, bool):
             return index
-    raise Unsupported(f"comparison with {value!r}, which is not one of {list(domain)!r}")
+    raise UnsupportedError(f"comparison with {value!r}, which is not one of {list(domain)!r}")
 
 
 class GuardTarget(Protocol):
@@ -94,7 +94,7 @@ def guard_code(node: Guard, machine: Machine, target: GuardTarget) -> str:
     """The target's code for ``node``.
 
     Raises:
-        Unsupported: the guard holds a construct the target has no translation for.
+        UnsupportedError: the guard holds a construct the target has no translation for.
     """
     if isinstance(node, After):
         return target.after(node.ms)
@@ -114,7 +114,7 @@ def guard_code(node: Guard, machine: Machine, target: GuardTarget) -> str:
         if not node.operands:
             return target.const(node.op == "and")
         return target.join(node.op, [guard_code(o, machine, target) for o in node.operands])
-    raise Unsupported(f"the guard construct {type(node).__name__}")
+    raise UnsupportedError(f"the guard construct {type(node).__name__}")
 
 
 def _test(node: Name | Compare, machine: Machine, target: GuardTarget) -> str:
@@ -129,18 +129,18 @@ def _test(node: Name | Compare, machine: Machine, target: GuardTarget) -> str:
         item = machine.inputs[index]
         if item.type == "bool":
             if not isinstance(value, bool):
-                raise Unsupported(f"bool input {item.name} compared with {value!r}")
+                raise UnsupportedError(f"bool input {item.name} compared with {value!r}")
             return target.bool_input(item, index, value is equal)
         if isinstance(node, Name):
-            raise Unsupported(f"enum input {item.name} used as a condition on its own")
+            raise UnsupportedError(f"enum input {item.name} used as a condition on its own")
         return target.enum_input(item, index, position(item.values, value), equal)
     if node.name in sources:
         if isinstance(node, Name):
-            raise Unsupported(f"random source {node.name} used as a condition on its own")
+            raise UnsupportedError(f"random source {node.name} used as a condition on its own")
         index = sources.index(node.name)
         source = machine.random_sources[index]
         return target.random(source, index, position(source.values, value), equal)
-    raise Unsupported(f"the name {node.name}, which is no input or random source")
+    raise UnsupportedError(f"the name {node.name}, which is no input or random source")
 
 
 def random_reads(guard: Guard, machine: Machine) -> tuple[int, ...]:
@@ -185,7 +185,7 @@ def translate_guards(
     for transition in machine.transitions:
         try:
             codes[transition.index] = translate(transition)
-        except Unsupported as exc:
+        except UnsupportedError as exc:
             problems.append((transition, exc.what))
     refuse(machine, lang, problems)
     return codes

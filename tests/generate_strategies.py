@@ -1,0 +1,196 @@
+"""Hypothesis strategies for the generator tests: feature-rich machines with hostile names,
+input scripts and draw sequences.
+
+A machine from :func:`rich_specs` uses every construct of today's format: bool inputs with
+integer or text raw values (several raws may mean one value), enum inputs with and without an
+encoding, random sources with integer (negative too) or name values, several outputs, ``after``
+on and off the tick (``after 0ms`` too), ``==`` / ``!=`` on every kind of name, ``and`` /
+``or`` / ``not`` and ``true`` / ``false``. Its names are drawn from C and Python keywords,
+names differing only in case, unicode and names that look like generated ones.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+
+from hypothesis import strategies as st
+
+from tests.strategies import MachineSpec, machine_specs
+
+__all__ = ["HOSTILE_NAMES", "Case", "cases", "rich_specs"]
+
+HOSTILE_NAMES = (
+    "int", "switch", "class", "None", "True", "False_", "bool", "HIGH", "NULL", "main", "self",
+    "len", "step", "init", "Machine", "in", "t", "m", "next", "fired", "drawn", "hit", "draw",
+    "ctx", "i", "r0", "Stop", "stop", "STOP", "_x", "__x", "a__b", "x_", "U_x", "U_78",
+    "state_A", "out_A", "é", "É", "ﬁ", "fi", "名前", "Ωmega", "x1", "X1", "def", "return",
+)
+
+
+def _names(count: int) -> st.SearchStrategy[list[str]]:
+    plain = st.from_regex(r"[A-Za-z][A-Za-z0-9_]{0,6}", fullmatch=True).filter(
+        lambda n: n not in ("and", "or", "not", "after", "true", "false"))
+    return st.lists(st.one_of(st.sampled_from(HOSTILE_NAMES), plain), min_size=count,
+                    max_size=count, unique=True)
+
+
+def _q(text: object) -> str:
+    return json.dumps(text, ensure_ascii=False)
+
+
+@dataclass(frozen=True)
+class RichSpec:
+    """A machine using every construct, as YAML parts."""
+
+    tick_ms: int
+    inputs: tuple[tuple[str, str, tuple[object, ...], tuple[tuple[object, object], ...]], ...]
+    random: tuple[tuple[str, tuple[object, ...], object], ...]
+    outputs: tuple[tuple[str, tuple[str, ...]], ...]
+    states: tuple[tuple[str, tuple[str, ...]], ...]
+    transitions: tuple[tuple[str, str, str], ...]
+
+    def yaml(self) -> str:
+        """The machine as a YAML document the loader accepts."""
+        lines = ["format: 1", "name: rich", f"tick: {self.tick_ms}ms",
+                 f"initial: {_q(self.states[0][0])}"]
+        if self.inputs:
+            lines.append("inputs:")
+        for name, kind, values, encoding in self.inputs:
+            parts = [f"type: {kind}"]
+            if kind == "enum":
+                parts.append(f"values: [{', '.join(_q(v) for v in values)}]")
+            if encoding:
+                pairs = ", ".join(f"{{raw: {_q(r)}, value: {_q(v)}}}" for r, v in encoding)
+                parts.append(f"encoding: [{pairs}]")
+                default = encoding[-1][0]
+            else:
+                default = values[0] if kind == "enum" else 0
+            parts.append(f"default: {_q(default)}")
+            lines.append(f"  {_q(name)}: {{{', '.join(parts)}}}")
+        if self.random:
+            lines.append("random:")
+        for name, values, disabled in self.random:
+            lines.append(f"  {_q(name)}: {{values: [{', '.join(_q(v) for v in values)}], "
+                         f"disabled: {_q(disabled)}}}")
+        lines.append("outputs:")
+        for name, values in self.outputs:
+            lines.append(f"  {_q(name)}: {{values: [{', '.join(_q(v) for v in values)}]}}")
+        lines.append("safe_outputs: {" + ", ".join(
+            f"{_q(name)}: {_q(values[0])}" for name, values in self.outputs) + "}")
+        lines.append("states:")
+        for name, chosen in self.states:
+            pairs = zip(self.outputs, chosen, strict=True)
+            outs = ", ".join(f"{_q(o)}: {_q(v)}" for (o, _), v in pairs)
+            lines.append(f"  {_q(name)}: {{outputs: {{{outs}}}}}")
+        lines.append("transitions:" if self.transitions else "transitions: []")
+        lines += [f"  - {{from: {_q(a)}, to: {_q(b)}, guard: {_q(g)}}}"
+                  for a, b, g in self.transitions]
+        return "\n".join(lines) + "\n"
+
+    def raw_texts(self) -> dict[str, list[str]]:
+        """Each input's raw values as CSV cells."""
+        return {name: [str(r) for r, _ in encoding] if encoding else
+                ([str(v) for v in values] if kind == "enum" else ["0", "1"])
+                for name, kind, values, encoding in self.inputs}
+
+
+@st.composite
+def rich_specs(draw: st.DrawFn) -> RichSpec:
+    """A :class:`RichSpec`: up to 5 states, 3 inputs, 2 random sources, 2 outputs."""
+    n_in, n_rnd, n_out = draw(st.integers(0, 3)), draw(st.integers(0, 2)), draw(st.integers(1, 2))
+    n_states = draw(st.integers(1, 5))
+    names = draw(_names(n_in + n_rnd + n_out + n_states).filter(
+        lambda found: "t" not in found[:n_in]))  # an input script's time column is t
+    inputs = []
+    for name in names[:n_in]:
+        if draw(st.booleans()):
+            style = draw(st.sampled_from(["plain", "low", "text", "many"]))
+            encoding = {"plain": (), "low": ((0, True), (1, False)),
+                        "text": (("HIGH", True), ("LOW", False)),
+                        "many": ((0, False), (1, True), (2, True), ("x", False))}[style]
+            inputs.append((name, "bool", (), encoding))
+        else:
+            values = tuple(draw(_names(draw(st.integers(1, 3)))))
+            encoding = ()
+            if draw(st.booleans()):
+                encoding = tuple((k * 3 - 2, values[k % len(values)])
+                                 for k in range(len(values) + draw(st.integers(0, 1))))
+            inputs.append((name, "enum", values, encoding))
+    random = []
+    for name in names[n_in:n_in + n_rnd]:
+        values = tuple(draw(st.one_of(
+            st.lists(st.integers(-3, 3), min_size=1, max_size=3, unique=True),
+            _names(draw(st.integers(1, 3))))))
+        random.append((name, values, draw(st.sampled_from(values))))
+    outputs = []
+    for name in names[n_in + n_rnd:n_in + n_rnd + n_out]:
+        outputs.append((name, tuple(draw(_names(draw(st.integers(1, 3)))))))
+    state_names = names[n_in + n_rnd + n_out:]
+    states = tuple((s, tuple(draw(st.sampled_from(values)) for _, values in outputs))
+                   for s in state_names)
+    atoms: list[st.SearchStrategy[str]] = [st.sampled_from(
+        ["after 0ms", "after 100ms", "after 150ms", "after 250ms", "after 1s", "true", "false"])]
+    for name, kind, values, _ in inputs:
+        if kind == "bool":
+            atoms.append(st.sampled_from([name, f"not {name}", f"{name} == true",
+                                          f"{name} != true", f"{name} == false"]))
+        else:
+            atoms.append(st.builds(lambda op, v, n=name: f"{n} {op} {v}",
+                                   st.sampled_from(["==", "!="]), st.sampled_from(values)))
+    for name, values, _ in random:
+        atoms.append(st.builds(lambda op, v, n=name: f"{n} {op} {v}",
+                               st.sampled_from(["==", "!="]), st.sampled_from(values)))
+    guards = st.recursive(st.one_of(atoms), lambda inner: st.one_of(
+        inner.map(lambda g: f"not ({g})"),
+        st.builds(lambda a, op, b: f"({a}) {op} ({b})", inner, st.sampled_from(["and", "or"]),
+                  inner)), max_leaves=4)
+    transitions = tuple(draw(st.lists(
+        st.tuples(st.sampled_from(state_names), st.sampled_from(state_names), guards),
+        max_size=8, unique_by=lambda t: (t[0], t[2]))))
+    return RichSpec(draw(st.sampled_from([50, 100])), tuple(inputs), tuple(random),
+                    tuple(outputs), states, transitions)
+
+
+def _simple_raw_texts(spec: MachineSpec) -> dict[str, list[str]]:
+    texts = {name: ["0", "1"] for name, _ in spec.bools}
+    if spec.enum_values:
+        texts["e0"] = list(spec.enum_values)
+    return texts
+
+
+def _random_texts(spec: RichSpec | MachineSpec) -> list[str]:
+    if isinstance(spec, RichSpec):
+        return [str(v) for _, values, _ in spec.random for v in values]
+    return [str(v) for v in spec.random_values]
+
+
+@dataclass(frozen=True)
+class Case:
+    """A machine, an input script and a draw sequence for one differential run."""
+
+    yaml: str
+    csv: str
+    rng: str
+    ticks: int
+
+
+@st.composite
+def cases(draw: st.DrawFn) -> Case:
+    """A machine (from tests/strategies.py or :func:`rich_specs`) with a script and draws."""
+    spec: RichSpec | MachineSpec = draw(st.one_of(machine_specs(), rich_specs()))
+    raw = spec.raw_texts() if isinstance(spec, RichSpec) else _simple_raw_texts(spec)
+    columns = list(raw)
+    times = sorted(set(draw(st.lists(st.integers(0, 60), max_size=6))))
+    rows = ["t" + "".join(f",{c}" for c in columns)]
+    for time in times:
+        cells = [draw(st.sampled_from(["", *raw[c]])) for c in columns]
+        rows.append(f"{time * 35 / 1000:g}" + "".join(f",{c}" for c in cells))
+    choices = _random_texts(spec)
+    rng = "disabled"
+    if choices and draw(st.booleans()):
+        # Now and then a value outside a source's domain: both must stop at the same tick.
+        sequence = draw(st.lists(st.sampled_from([*choices, *choices, "99"]), min_size=1,
+                                 max_size=6))
+        rng = "sequence:" + ",".join(sequence)
+    return Case(spec.yaml(), "\n".join(rows) + "\n", rng, draw(st.integers(5, 60)))

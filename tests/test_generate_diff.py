@@ -1,0 +1,163 @@
+"""Differential tests: generated C and generated Python print exactly the JSON Lines of
+``fsm-engine run --format jsonl``, for the shipped machines and for generated ones.
+
+The C runs through tests/c/harness.h, compiled with gcc -std=c99 -Wall -Wextra -Werror
+-pedantic (a failure, not a skip, under CI=true when gcc is missing). Many machines share one
+gcc call: the machine has few cores.
+"""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+
+import pytest
+from hypothesis import HealthCheck, Phase, given, settings
+from hypothesis import strategies as st
+
+from fsm_engine import load_machine
+from tests.conftest import MACHINES, SHIPPED_MACHINES
+from tests.generate_strategies import Case, cases
+from tests.generate_tools import (
+    build_c_harness,
+    c_trace,
+    interpreter_trace,
+    load_module,
+    python_trace,
+    write_python,
+)
+
+SCENARIOS = sorted((MACHINES / "scenarios").glob("*.csv"))
+SEQUENCES = ("disabled", "sequence:1", "sequence:0,1", "sequence:1,1,0", "sequence:0,0,1,0,1,1")
+
+
+def _scenarios(machine_file: Path) -> list[Path]:
+    return [s for s in SCENARIOS if s.stem.startswith(machine_file.stem)]
+
+
+@pytest.mark.parametrize("machine_file", SHIPPED_MACHINES, ids=lambda p: p.stem)
+def test_shipped_machines_give_the_interpreters_trace(machine_file: Path, tmp_path: Path) -> None:
+    """Every shipped machine x its scenarios x draw sequences: C, Python and the
+    interpreter print byte-identical traces (the robot turns both ways on these draws)."""
+    machine = load_machine(str(machine_file))
+    binary = build_c_harness([("shipped", machine)], tmp_path)
+    module = load_module(write_python(machine, "shipped_py", tmp_path))
+    scenarios = _scenarios(machine_file)
+    assert scenarios, "every shipped machine has a scenario"
+    runs = 0
+    for scenario in scenarios:
+        for rng in SEQUENCES:
+            expected = interpreter_trace(machine_file, scenario, 200, rng)
+            assert expected[0].count("\n") == 201
+            assert c_trace(binary, "shipped", scenario, 200, rng) == expected
+            assert python_trace(module, machine, scenario, 200, rng) == expected
+            runs += 1
+    assert runs >= len(SEQUENCES)
+
+
+def test_a_bad_draw_stops_both_at_the_same_tick(obstacle_avoider_path: Path,
+                                                tmp_path: Path) -> None:
+    """A draw outside the source's values stops the run (exit 3) after the same ticks."""
+    machine = load_machine(str(obstacle_avoider_path))
+    binary = build_c_harness([("bad", machine)], tmp_path)
+    module = load_module(write_python(machine, "bad_py", tmp_path))
+    scenario = _scenarios(obstacle_avoider_path)[0]
+    expected = interpreter_trace(obstacle_avoider_path, scenario, 200, "sequence:7")
+    assert expected[1] == 3
+    assert 0 < expected[0].count("\n") < 201
+    assert c_trace(binary, "bad", scenario, 200, "sequence:7") == expected
+    assert python_trace(module, machine, scenario, 200, "sequence:7") == expected
+
+
+def _run_batch(batch: list[Case]) -> None:
+    with tempfile.TemporaryDirectory() as directory:
+        root = Path(directory)
+        machines = []
+        for k, case in enumerate(batch):
+            (root / f"m{k}.yaml").write_text(case.yaml, "utf-8")
+            (root / f"m{k}.csv").write_text(case.csv, "utf-8")
+            machines.append((f"m{k}", load_machine(str(root / f"m{k}.yaml"))))
+        binary = build_c_harness(machines, root)
+        for k, case in enumerate(batch):
+            machine_file, csv = root / f"m{k}.yaml", root / f"m{k}.csv"
+            expected = interpreter_trace(machine_file, csv, case.ticks, case.rng)
+            assert expected[1] in (0, 3), expected
+            assert c_trace(binary, f"m{k}", csv, case.ticks, case.rng) == expected, case
+            module = load_module(write_python(machines[k][1], f"m{k}_py", root))
+            assert python_trace(module, machines[k][1], csv, case.ticks, case.rng) == expected, \
+                case
+
+
+# No shrinking: a batch of eight compiled machines shrinks for minutes, and the failing
+# assertion already names its case.
+@settings(max_examples=12, deadline=None, phases=[Phase.explicit, Phase.reuse, Phase.generate],
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+@given(st.lists(cases(), min_size=8, max_size=8))
+def test_generated_machines_give_the_interpreters_trace(batch: list[Case]) -> None:
+    """Random machines (every construct, hostile names) x input scripts x draw sequences:
+    eight machines per gcc call, each run by C, Python and the interpreter."""
+    _run_batch(batch)
+
+
+FAILED_DRAW_THEN_PLAIN_GUARD = Case(
+    yaml="""format: 1
+name: failing
+tick: 50ms
+initial: A
+inputs:
+  b: {type: bool, encoding: [{raw: HIGH, value: true}, {raw: LOW, value: false}], default: LOW}
+random:
+  r: {values: [h, F], disabled: h}
+outputs:
+  o: {values: [x, y]}
+states:
+  A: {outputs: {o: x}}
+  B: {outputs: {o: y}}
+transitions:
+  - {from: A, to: B, guard: "not ((r != F) or (not b))"}
+  - {from: A, to: B, guard: "not b"}
+  - {from: B, to: A, guard: "r == h or after 100ms"}
+""", csv="t,b\n0,LOW\n", rng="sequence:F,h,99", ticks=12)
+
+HOSTILE = Case(
+    yaml="""format: 1
+name: "int main(void) { return 0; } /* ?? */"
+tick: 100ms
+initial: "int"
+inputs:
+  "switch": {type: bool, encoding: [{raw: 0, value: true}, {raw: 1, value: false}], default: 1}
+  "class": {type: enum, values: ["None", "none", "é"], encoding: [{raw: -1, value: "None"},
+            {raw: 0, value: "none"}, {raw: 5, value: "é"}], default: 0}
+  "HIGH": {type: bool, encoding: [{raw: "HIGH", value: true}, {raw: "LOW", value: false}],
+           default: "LOW"}
+random:
+  "True": {values: [-3, 0, 7], disabled: 0}
+  "ﬁ": {values: ["fi", "U_x", "_"], disabled: "_"}
+outputs:
+  "bool": {values: ["Stop", "stop", "STOP"]}
+  "名前": {values: ["a__b", "x_"]}
+safe_outputs: {"bool": "Stop", "名前": "a__b"}
+states:
+  "int": {outputs: {"bool": "Stop", "名前": "a__b"}}
+  "Int": {outputs: {"bool": "stop", "名前": "x_"}}
+  "self": {outputs: {"bool": "STOP", "名前": "a__b"}}
+  "state_int": {outputs: {"bool": "Stop", "名前": "x_"}}
+transitions:
+  - {from: "int", to: "Int", guard: "switch and class != none"}
+  - {from: "int", to: "self", guard: "after 200ms and True == 7"}
+  - {from: "Int", to: "self", guard: "ﬁ == U_x or (HIGH and True != -3)"}
+  - {from: "self", to: "state_int", guard: "not switch or class == é"}
+  - {from: "state_int", to: "int", guard: "after 0ms and ﬁ != _"}
+""", csv="t,switch,class,HIGH\n0,1,0,LOW\n0.3,0,-1,HIGH\n0.75,,5,\n1.2,1,0,LOW\n1.5,0,,HIGH\n",
+    rng="sequence:7,-3,U_x,0,_,fi", ticks=40)
+
+
+def test_a_failed_draw_stops_the_step_even_if_a_later_guard_holds() -> None:
+    """S12: once a draw fails the step fails; a later guard that needs no draw is no way out."""
+    _run_batch([FAILED_DRAW_THEN_PLAIN_GUARD])
+
+
+def test_hostile_but_valid_names_compile_and_run_like_the_interpreter() -> None:
+    """Keywords of C, C++ and Python, case-only twins, unicode (ﬁ folds to fi in Python),
+    names that look generated, a machine name full of C."""
+    _run_batch([HOSTILE])
