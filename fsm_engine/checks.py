@@ -9,11 +9,13 @@ those), so one run reports every problem it can. Imports :mod:`fsm_engine.errors
 from __future__ import annotations
 
 import re
+import unicodedata
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
-from .errors import Diagnostic, Location, did_you_mean
+from .codes import E201, E202, E203, E204, E205, E206, E207, E208, E209, E210, E212
+from .errors import Diagnostic, Location, clip, did_you_mean
 from .expr.ast import Guard, referenced_names
 from .expr.check import Symbol, check_guard
 from .expr.parser import (
@@ -27,9 +29,12 @@ from .expr.parser import (
 from .yamlread import DataPath, YamlDocument
 
 # The schema's duration pattern; a tick that does not match it is the schema's to report.
+MAX_NAME_LENGTH = 64
+"""Longest name of a state, input, random source, output or value (E209)."""
+
 _DURATION = re.compile(r"[0-9]+(\.[0-9]+)?(ms|s)")
 
-__all__ = ["CheckResult", "check_document", "duration_hint", "is_name"]
+__all__ = ["MAX_NAME_LENGTH", "CheckResult", "check_document", "duration_hint", "is_name"]
 
 
 def duration_hint(value: object) -> str | None:
@@ -61,13 +66,12 @@ def _is_raw(value: object) -> bool:
     return isinstance(value, int | str) and not isinstance(value, bool)
 
 
-def _same(a: object, b: object) -> bool:
-    """Equality that keeps ``1``, ``"1"`` and ``True`` apart, as sensor readings must."""
-    return type(a) is type(b) and a == b
+def _raw_key(value: object) -> tuple[type, object]:
+    """A set key that keeps ``1``, ``"1"`` and ``True`` apart, as sensor readings must.
 
-
-def _contains(options: Iterable[object], value: object) -> bool:
-    return any(_same(option, value) for option in options)
+    Membership goes through a set, not a scan: a list of 100,000 values is checked in
+    linear time (a scan per value made ``validate`` quadratic)."""
+    return type(value), value
 
 
 def _show(value: object) -> str:
@@ -139,25 +143,61 @@ class _Checker:
                 for i, value in enumerate(_items(_mapping(entry).get("values"))):
                     if isinstance(value, str):
                         self.name((section, owner, "values", i), value, kind, key=False)
+        self.same_after_normalising()
         inputs = _mapping(self.data.get("inputs"))
         for name in _mapping(self.data.get("random")):
             if name in inputs:
                 self.at_key(
-                    "E208",
+                    E208,
                     ("random", name),
                     f"'{name}' is both an input and a random source",
                     "rename one of them: a guard could not tell them apart",
                 )
 
+    def same_after_normalising(self) -> None:
+        """Refuse two names that differ only in Unicode normalisation ('Café' composed and
+        decomposed, or 'ﬁ' and 'fi'): they look alike, and other tools may fold them."""
+        spaces: list[list[tuple[DataPath, str, bool]]] = [
+            [(("states", n), n, True) for n in _mapping(self.data.get("states"))],
+            [((section, n), n, True) for section in ("inputs", "random")
+             for n in _mapping(self.data.get(section))],
+            [(("outputs", n), n, True) for n in _mapping(self.data.get("outputs"))],
+        ]
+        for section in ("outputs", "inputs"):
+            for owner, entry in _mapping(self.data.get(section)).items():
+                values = _items(_mapping(entry).get("values"))
+                spaces.append([((section, owner, "values", i), v, False)
+                               for i, v in enumerate(values) if isinstance(v, str)])
+        for names in spaces:
+            first: dict[str, tuple[DataPath, str, bool]] = {}
+            for path, name, key in names:
+                folded = unicodedata.normalize("NFKC", name)
+                if folded not in first:
+                    first[folded] = (path, name, key)
+                    continue
+                first_path, first_name, first_key = first[folded]
+                if first_name == name:
+                    continue  # the same spelling twice is the schema's or YAML's to report
+                where = self.doc.key_location(first_path) if first_key else \
+                    self.doc.value_location(first_path)
+                report = self.at_key if key else self.at_value
+                report(E212, path, f"{name!a} and {first_name!a} (line {where.line}) "
+                       "are the same name after Unicode normalisation (NFKC)",
+                       "spell them the same way, or choose different names")
+
     def name(self, path: DataPath, name: str, kind: str, *, key: bool) -> None:
+        report = self.at_key if key else self.at_value
+        if len(name) > MAX_NAME_LENGTH:
+            report(E209, path, f"{kind} name {clip(name)!r} is longer than {MAX_NAME_LENGTH} "
+                   "characters", "a name is shown in every table, diagram and trace; shorten it")
+            return
         if is_name(name):
             return
         if name in KEYWORDS:
             hint = f"'{name}' is a word of the guard language; choose another name"
         else:
             hint = "use letters, digits and _, not starting with a digit"
-        report = self.at_key if key else self.at_value
-        report("E209", path, f"'{name}' is not a valid {kind} name", hint)
+        report(E209, path, f"'{name}' is not a valid {kind} name", hint)
 
     def tick(self) -> None:
         tick = self.data.get("tick")
@@ -166,10 +206,10 @@ class _Checker:
         try:
             ms = parse_duration_ms(tick)
         except DurationError as exc:
-            self.at_value("E210", ("tick",), f"tick: {exc.message}", exc.hint)
+            self.at_value(E210, ("tick",), f"tick: {exc.message}", exc.hint)
             return
         if ms <= 0:
-            self.at_value("E210", ("tick",), "tick must be longer than 0ms", "write e.g. 100ms")
+            self.at_value(E210, ("tick",), "tick must be longer than 0ms", "write e.g. 100ms")
 
     def state_references(self) -> None:
         states = _mapping(self.data.get("states"))
@@ -179,7 +219,7 @@ class _Checker:
                 refs.append((("transitions", i, key), _mapping(item).get(key)))
         for path, name in refs:
             if isinstance(name, str) and name not in states:
-                self.at_value("E201", path, f"unknown state '{name}'", did_you_mean(name, states))
+                self.at_value(E201, path, f"unknown state '{name}'", did_you_mean(name, states))
 
     def outputs(self, section: str) -> None:
         declared = _mapping(self.data.get("outputs"))
@@ -200,12 +240,12 @@ class _Checker:
             for signal, value in given.items():
                 if signal not in declared:
                     hint = did_you_mean(signal, declared)
-                    self.at_key("E202", (*path, signal), f"unknown output '{signal}'", hint)
+                    self.at_key(E202, (*path, signal), f"unknown output '{signal}'", hint)
                     continue
                 values = _items(_mapping(declared[signal]).get("values"))
                 if isinstance(value, str) and values and value not in values:
                     self.at_value(
-                        "E203",
+                        E203,
                         (*path, signal),
                         f"output '{signal}' has no value '{value}'",
                         did_you_mean(value, values),
@@ -216,7 +256,7 @@ class _Checker:
                 values = _items(_mapping(declared[signal]).get("values"))
                 choices = ", ".join(str(v) for v in values)
                 hint = f"add {signal}: one of {choices}" if choices else None
-                self.at_key("E204", where, f"{owner} sets no value for output '{signal}'", hint)
+                self.at_key(E204, where, f"{owner} sets no value for output '{signal}'", hint)
 
     def duplicate_transitions(self) -> None:
         exact: dict[tuple[str, str, str], int] = {}
@@ -230,7 +270,7 @@ class _Checker:
             if (source, target, text) in exact:
                 first = exact[(source, target, text)]
                 self.at_value(
-                    "E205",
+                    E205,
                     ("transitions", i),
                     f"transition {source} -> {target} is written twice",
                     f"same as transitions[{first}] at line {self.line(('transitions', first))}",
@@ -238,7 +278,7 @@ class _Checker:
             elif (source, text) in by_guard:
                 first = by_guard[(source, text)]
                 self.at_value(
-                    "E205",
+                    E205,
                     ("transitions", i),
                     f"transition {source} -> {target} can never fire: transitions[{first}] "
                     f"leaves {source} on the same guard first",
@@ -263,20 +303,24 @@ class _Checker:
             and all(_is_raw(e.get("raw")) for e in table)
         )
         raws: list[object] = []
+        seen: set[tuple[type, object]] = set()
+        known_values = set(values)
         for i, row in enumerate(table):
             raw = row.get("raw")
-            if _is_raw(raw) and _contains(raws, raw):
+            if _is_raw(raw) and _raw_key(raw) in seen:
                 self.at_value(
-                    "E206",
+                    E206,
                     (*base, "encoding", i, "raw"),
                     f"raw value {_show(raw)} appears twice in the encoding of '{name}'",
                     "each raw value may mean only one thing",
                 )
             raws.append(raw)
+            if _is_raw(raw):
+                seen.add(_raw_key(raw))
             value = row.get("value")
-            if kind == "enum" and isinstance(value, str) and values and value not in values:
+            if kind == "enum" and isinstance(value, str) and values and value not in known_values:
                 self.at_value(
-                    "E206",
+                    E206,
                     (*base, "encoding", i, "value"),
                     f"'{value}' is not one of the values of input '{name}'",
                     did_you_mean(value, values),
@@ -288,7 +332,7 @@ class _Checker:
             for missing in (True, False):
                 if missing not in logical:
                     self.at_value(
-                        "E206",
+                        E206,
                         (*base, "encoding"),
                         f"the encoding of '{name}' never gives {_show(missing)}",
                         f"add an entry {{raw: ..., value: {_show(missing)}}}",
@@ -298,10 +342,10 @@ class _Checker:
         else:
             domain = [0, 1] if kind == "bool" else list(values)
         default = entry.get("default")
-        if _is_raw(default) and domain and not _contains(domain, default):
+        if _is_raw(default) and domain and _raw_key(default) not in {_raw_key(v) for v in domain}:
             shown = ", ".join(_show(v) for v in domain)
             self.at_value(
-                "E206",
+                E206,
                 (*base, "default"),
                 f"default {_show(default)} of input '{name}' is not one of its raw values {shown}",
                 _type_hint(default, domain),
@@ -310,19 +354,22 @@ class _Checker:
     def random_source(self, name: str, entry: dict[str, Any]) -> None:
         base: DataPath = ("random", name)
         values: list[object] = []
+        seen: set[tuple[type, object]] = set()
         for i, value in enumerate(_items(entry.get("values"))):
-            if _is_raw(value) and _contains(values, value):
+            if _is_raw(value) and _raw_key(value) in seen:
                 self.at_value(
-                    "E207",
+                    E207,
                     (*base, "values", i),
                     f"random source '{name}' lists {_show(value)} twice",
                     "each value once; list weights are not supported",
                 )
             values.append(value)
+            if _is_raw(value):
+                seen.add(_raw_key(value))
         disabled = entry.get("disabled")
-        if values and _is_raw(disabled) and not _contains(values, disabled):
+        if values and _is_raw(disabled) and _raw_key(disabled) not in seen:
             self.at_value(
-                "E207",
+                E207,
                 (*base, "disabled"),
                 f"disabled value {_show(disabled)} is not one of the values of '{name}'",
                 _type_hint(disabled, values),

@@ -14,6 +14,7 @@ Exception tree::
 from __future__ import annotations
 
 import difflib
+import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from enum import Enum
@@ -28,8 +29,10 @@ __all__ = [
     "RunError",
     "ScriptError",
     "Severity",
+    "clip",
     "did_you_mean",
     "file_order",
+    "lone_surrogate",
 ]
 
 PathPart = str | int
@@ -99,6 +102,26 @@ def file_order(item: _Placed) -> tuple[int, int, str]:
     return (item.location.line or 0, item.location.col or 0, item.code)
 
 
+def clip(text: str, limit: int = 40) -> str:
+    """``text`` cut to ``limit`` characters (ending in ``...``) for a message: a value shown
+    in a diagnostic can be as long as the file it came from."""
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+_SURROGATE = re.compile("[\ud800-\udfff]")
+
+
+def lone_surrogate(text: str) -> str | None:
+    """The first lone surrogate in ``text`` (from a ``\\ud800`` escape in a YAML or JSON file),
+    or ``None``. Such text cannot be printed or written as UTF-8, so readers refuse it."""
+    found = _SURROGATE.search(text)
+    return None if found is None else found.group()
+
+
+_HINT_CHARS = 100
+"""Longer words get no did-you-mean hint: difflib's cost grows with the product of lengths."""
+
+
 def did_you_mean(word: object, options: Iterable[object]) -> str | None:
     """``"did you mean 'X'?"`` for the option closest to ``word``, or ``None``.
 
@@ -106,9 +129,9 @@ def did_you_mean(word: object, options: Iterable[object]) -> str | None:
     'of' far from 'Off', which is a likely slip for a human. ``None`` when ``word`` is itself
     an option, or is not text.
     """
-    if not isinstance(word, str):
+    if not isinstance(word, str) or len(word) > _HINT_CHARS:
         return None
-    texts = [o for o in options if isinstance(o, str)]
+    texts = [o for o in options if isinstance(o, str) and len(o) <= _HINT_CHARS]
     if word in texts:
         return None
     folded: dict[str, str] = {}

@@ -2,20 +2,41 @@
 
 A wiring file is YAML (read by :mod:`fsm_engine.yamlread`, so positions are exact and YAML 1.1
 booleans stay text), validated by ``schemas/wiring.schema.json``, then checked against the
-machine: every input and output wired, every output value given an action, no pin used twice.
-All problems come at once in one :class:`~fsm_engine.errors.ScriptError`. Plain data: never
-imports gpiozero, the interpreter or the CLI.
+machine: every pin a GPIO pin, every input and output wired, every output value given an
+action, no pin used twice. All problems come at once in one
+:class:`~fsm_engine.errors.ScriptError`.
+
+Pin names are gpiozero's. With gpiozero installed (the ``gpio`` extra) each pin is looked up
+by its ``board_info.to_gpio()`` for the 40-pin header, so a pin is refused exactly when gpiozero
+would refuse it (E614, at its line and column), and ``17``, ``"GPIO17"``, ``"BCM17"``,
+``"BOARD11"``, ``"J8:11"`` and ``"WPI0"`` are one pin. Without gpiozero, BCM numbers 0-27 and
+their ``GPIO``/``BCM`` names are checked and resolved; ``BOARD``/``J8:``/``WPI`` names are
+accepted as written and compared as written (``"BOARD11"`` and ``17`` are not seen as one pin),
+and gpiozero checks them when the pins are opened. gpiozero is imported only for that lookup;
+never the interpreter or the CLI.
 """
 
 from __future__ import annotations
 
+import functools
+import importlib
 import os
 import re
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from .errors import Diagnostic, Location, MachineError, ScriptError, did_you_mean, file_order
+from .codes import E602, E614
+from .errors import (
+    Diagnostic,
+    Location,
+    MachineError,
+    ScriptError,
+    clip,
+    did_you_mean,
+    file_order,
+)
+from .loader import schema_diagnostics
 from .model import Machine, frozen_mapping
 from .schema import schema_validator
 from .yamlread import YamlDocument, read_yaml_file
@@ -24,6 +45,7 @@ __all__ = ["WIRING_SCHEMA_FILE", "DigitalOutputWiring", "InputWiring", "MotorWir
            "load_wiring"]
 
 WIRING_SCHEMA_FILE = "schemas/wiring.schema.json"
+"""Where the wiring schema is, relative to the shipped data root."""
 
 Pin = int | str
 """A pin as gpiozero names it: a BCM number or a name like ``"GPIO17"``."""
@@ -85,7 +107,9 @@ def load_wiring(path: str | os.PathLike[str], machine: Machine) -> Wiring:
         doc = read_yaml_file(path)
     except MachineError as exc:  # the same strict reader as machines; a wiring file is a script
         raise ScriptError(exc.diagnostics) from exc
-    problems = list(_schema_problems(doc))
+    problems = schema_diagnostics(doc, schema_validator("wiring"))
+    if not problems:
+        problems = list(_pin_problems(doc)) + list(_pwm_problems(doc))
     if not problems:
         problems = list(_machine_problems(doc, machine))
     if problems:
@@ -93,27 +117,10 @@ def load_wiring(path: str | os.PathLike[str], machine: Machine) -> Wiring:
     return _build(doc)
 
 
-def _schema_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
-    for error in schema_validator("wiring").iter_errors(doc.data):
-        path = tuple(error.absolute_path)
-        where = doc.value_location(path)
-        if error.validator == "additionalProperties" and isinstance(error.instance, dict):
-            allowed = list(error.schema.get("properties", {})) if isinstance(error.schema,
-                                                                              dict) else []
-            for key in error.instance:
-                if key not in allowed:
-                    yield Diagnostic("E601", f"unknown key {key!r} in {where.json_path}",
-                                     doc.key_location((*path, key)),
-                                     hint=did_you_mean(key, allowed)
-                                     or f"allowed: {', '.join(allowed)}")
-            continue
-        yield Diagnostic("E601", f"{where.json_path}: {error.message}", where)
-
-
 def _problem(doc: YamlDocument, path: tuple[str | int, ...], message: str,
              hint: str | None = None, *, key: bool = True) -> Diagnostic:
     where = doc.key_location(path) if key else doc.value_location(path)
-    return Diagnostic("E602", message, where, hint=hint)
+    return Diagnostic(E602, message, where, hint=hint)
 
 
 def _machine_problems(doc: YamlDocument, machine: Machine) -> Iterator[Diagnostic]:
@@ -174,26 +181,82 @@ def _pins(doc: YamlDocument) -> Iterator[tuple[tuple[str | int, ...], object]]:
                 yield ("outputs", name, "motor", end), entry["motor"][end]
 
 
-# The Raspberry Pi's 40-pin header (BOARD / J8 numbering) to BCM GPIO numbers; the other
-# header pins are power and ground, which nobody wires a sensor or a motor to.
-_HEADER_TO_BCM = {3: 2, 5: 3, 7: 4, 8: 14, 10: 15, 11: 17, 12: 18, 13: 27, 15: 22, 16: 23,
-                  18: 24, 19: 10, 21: 9, 22: 25, 23: 11, 24: 8, 26: 7, 27: 0, 28: 1, 29: 5,
-                  31: 6, 32: 12, 33: 13, 35: 19, 36: 16, 37: 26, 38: 20, 40: 21}
-_PIN_NAME = re.compile(r"(?i)(GPIO|BCM|BOARD|J8:)?(\d+)")
+# Every Raspberry Pi with the 40-pin J8 header (the B+ onwards) numbers it the same way; the
+# Pi 4 Model B stands for them all.
+_HEADER_BOARD_REVISION = 0xC03111
+_BCM_COUNT = 28  # GPIO0-GPIO27 on the header
+_BCM_NAME = re.compile(r"(GPIO|BCM)?(0|[1-9][0-9]?)", re.ASCII)  # as gpiozero: case matters
+_HEADER_NAME = re.compile(r"(BOARD|J8:|WPI)(0|[1-9][0-9]?)", re.ASCII)
+
+
+@functools.cache
+def _board_info() -> Any | None:
+    """gpiozero's description of the 40-pin header, or ``None`` without gpiozero."""
+    try:
+        pi = importlib.import_module("gpiozero.pins.pi")
+    except ImportError:
+        return None
+    return pi.PiBoardInfo.from_revision(_HEADER_BOARD_REVISION)
+
+
+def _bcm_number(pin: object) -> int | None:
+    """The BCM number of ``17`` / ``"17"`` / ``"GPIO17"`` / ``"BCM17"``, else ``None``."""
+    if isinstance(pin, int) and not isinstance(pin, bool):
+        return pin
+    match = _BCM_NAME.fullmatch(pin) if isinstance(pin, str) else None
+    return int(match[2]) if match else None
+
+
+def pin_problem(pin: object) -> str | None:
+    """Why ``pin`` is not a GPIO pin of the 40-pin header, or ``None`` if it is one.
+
+    gpiozero's own answer when it is installed; without it, BCM numbers and names are checked
+    and header names (``BOARD11``, ``J8:11``, ``WPI0``) are left to gpiozero when the pins are
+    opened. Refused here, at its line and column (E614), rather than with no position (E611).
+    """
+    if isinstance(pin, bool) or not isinstance(pin, int | str):
+        return "not a pin: write a BCM number (17) or a name like GPIO17 or BOARD11"
+    board = _board_info()
+    if board is not None:
+        try:
+            board.to_gpio(pin)
+        except ValueError as exc:  # gpiozero's PinInvalidPin, or int() of a huge number
+            return clip(str(exc))
+        return None
+    number = _bcm_number(pin)
+    if number is not None:
+        return None if 0 <= number < _BCM_COUNT else \
+            f"there is no GPIO{number}; BCM numbers are 0 to 27"
+    if isinstance(pin, str) and _HEADER_NAME.fullmatch(pin):
+        return None  # gpiozero (the gpio extra) is needed to map header pins
+    return "not a pin: write a BCM number (17) or a name like GPIO17 or BOARD11"
+
+
+def _pin_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
+    for path, pin in _pins(doc):
+        problem = pin_problem(pin)
+        if problem is not None:
+            yield Diagnostic(E614, f"pin {clip(repr(pin))}: {problem}", doc.value_location(path))
+
+
+def _pwm_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
+    for name, entry in doc.data["outputs"].items():
+        speed = entry.get("speed", 1.0)
+        if entry.get("pwm", True) is False and speed != 1:
+            yield Diagnostic(E602, f"{name}: speed {speed} needs PWM, but pwm is false",
+                             doc.value_location(("outputs", name, "speed")),
+                             hint="set pwm: true, or leave speed out (full speed)")
 
 
 def pin_key(pin: object) -> object:
-    """One key per physical pin, so ``17``, ``"GPIO17"``, ``"BCM17"``, ``"BOARD11"`` and
-    ``"J8:11"`` are recognised as the same; a name not understood is kept as written."""
-    if isinstance(pin, int) and not isinstance(pin, bool):
-        return ("BCM", pin)
-    match = _PIN_NAME.fullmatch(pin.strip()) if isinstance(pin, str) else None
-    if match is None:
-        return pin
-    prefix, number = (match[1] or "").upper(), int(match[2])
-    if prefix in ("BOARD", "J8:"):
-        return ("BCM", _HEADER_TO_BCM[number]) if number in _HEADER_TO_BCM else ("BOARD", number)
-    return ("BCM", number)
+    """One key per physical pin of a valid ``pin`` (see :func:`pin_problem`): ``"GPIO17"`` for
+    ``17``, ``"BCM17"``, ``"BOARD11"``, ``"J8:11"``, ``"WPI0"`` by gpiozero when it is
+    installed; without it BCM numbers and names are resolved and other names kept as written."""
+    board = _board_info()
+    if board is not None:
+        return str(board.to_gpio(pin))
+    number = _bcm_number(pin)
+    return pin if number is None else f"GPIO{number}"
 
 
 def _pin_reuse(doc: YamlDocument) -> Iterator[Diagnostic]:

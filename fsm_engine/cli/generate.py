@@ -13,6 +13,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from ..codes import E504
 from ..errors import Diagnostic, Location, ScriptError
 from ..generate import GeneratedFile, generate_c, generate_python, read_provenance
 from ..loader import load_machine
@@ -62,7 +63,7 @@ def handle(args: argparse.Namespace, console: Console) -> int:
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise ScriptError([Diagnostic("E504", f"cannot create {out}: {exc.strerror or exc}",
+        raise ScriptError([Diagnostic(E504, f"cannot create {out}: {exc.strerror or exc}",
                                       Location(str(out)), hint="choose another -o DIR")]) from exc
     for generated in files:
         path = out / generated.name

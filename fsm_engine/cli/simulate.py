@@ -7,6 +7,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from ..codes import E609
 from ..errors import Diagnostic, Location, ScriptError
 from ..interpreter import Snapshot
 from ..loader import load_machine
@@ -15,6 +16,7 @@ from ..providers.base import RandomProvider
 from ..schema import shipped_file
 from ..sim import (
     DEFAULT_ARENA,
+    MAX_SIMULATED_SECONDS,
     format_summary,
     load_arena,
     load_robot,
@@ -95,7 +97,7 @@ def _output_kind(output: str) -> str:
     suffix = Path(output).suffix.lower()
     if suffix in (".svg", ".png"):
         return suffix[1:]
-    raise ScriptError([Diagnostic("E609", f"cannot tell the picture format of {output!r}",
+    raise ScriptError([Diagnostic(E609, f"cannot tell the picture format of {output!r}",
                                   Location("--output"), hint="end the name in .svg or .png")])
 
 
@@ -108,7 +110,7 @@ def _rng(args: argparse.Namespace) -> tuple[RandomProvider, str]:
 def handle(args: argparse.Namespace, console: Console) -> int:
     """Simulate, write the picture (and trace), print the summary."""
     kind = _output_kind(args.output)
-    seconds_ms = parse_seconds(args.seconds, "--seconds")
+    seconds_ms = parse_seconds(args.seconds, "--seconds", MAX_SIMULATED_SECONDS)
     machine = load_machine(args.file or str(shipped_file(DEFAULT_MACHINE)))
     arena = load_arena(args.arena)
     robot = load_robot(args.robot) if args.robot else robot_for(machine)

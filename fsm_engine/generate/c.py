@@ -128,11 +128,10 @@ def generate_c(
 
 
 def _check_raw_ints(machine: Machine) -> None:
-    for item in machine.inputs:
-        for raw in item.raw_values:
-            if isinstance(raw, int) and raw not in _I32:
-                refuse(machine, "C", [(None, f"the raw value {raw} of input {item.name}, "
-                                              "which does not fit in 32 bits")])
+    refuse(machine, "C", [(item.location, f"the raw value {raw} of input {item.name}, which "
+                                          "does not fit in 32 bits")
+                          for item in machine.inputs for raw in item.raw_values
+                          if isinstance(raw, int) and raw not in _I32])
 
 
 def _banner(p: str, kind: str, head: Sequence[str]) -> list[str]:

@@ -12,6 +12,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
+from ..codes import E530
 from ..errors import Diagnostic, Location, MachineError
 from ..expr.ast import After, BoolOp, Compare, Const, Guard, LiteralValue, Name, Not, walk
 from ..model import Input, Machine, RandomSource, RawValue, Transition, Value
@@ -153,7 +154,8 @@ def random_reads(guard: Guard, machine: Machine) -> tuple[int, ...]:
     return tuple(seen)
 
 
-def refuse(machine: Machine, lang: str, problems: Sequence[tuple[Transition | None, str]]) -> None:
+def refuse(machine: Machine, lang: str,
+           problems: Sequence[tuple[Transition | Location | None, str]]) -> None:
     """Raise one ``E530`` diagnostic per unsupported construct, if there are any.
 
     Raises:
@@ -164,10 +166,12 @@ def refuse(machine: Machine, lang: str, problems: Sequence[tuple[Transition | No
     diagnostics = []
     for transition, what in problems:
         location = Location(machine.source)
-        if transition is not None:
+        if isinstance(transition, Location):
+            location = transition
+        elif transition is not None:
             location = transition.guard_location or transition.location or location
         diagnostics.append(Diagnostic(
-            "E530", f"the {lang} generator does not support {what}", location,
+            E530, f"the {lang} generator does not support {what}", location,
             hint="run the machine with `fsm-engine run`, or leave that construct out"))
     raise MachineError(diagnostics)
 
@@ -181,7 +185,7 @@ def translate_guards(
         MachineError: some guard holds a construct ``translate`` refuses (E530).
     """
     codes: dict[int, str] = {}
-    problems: list[tuple[Transition | None, str]] = []
+    problems: list[tuple[Transition | Location | None, str]] = []
     for transition in machine.transitions:
         try:
             codes[transition.index] = translate(transition)

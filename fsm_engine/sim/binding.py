@@ -16,12 +16,13 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
+from ..codes import E604, E605, E606, E607, E608, E613
 from ..errors import Diagnostic, Location, ScriptError, did_you_mean
 from ..model import Machine, RawValue
 from ..yamlread import YamlDocument
 from ._files import read_bytes, read_checked
 from .sensor import Cone
-from .world import Body
+from .world import MAX_SUBSTEPS, Body, substeps
 
 __all__ = ["Robot", "SensorBinding", "WheelBinding", "check_binding", "load_robot",
            "load_robot_text", "robot_for"]
@@ -57,6 +58,7 @@ class Robot:
     sensors: tuple[SensorBinding, ...]
     description: str = ""
     source: str = "<robot>"
+    body_location: Location | None = field(default=None, compare=False)
 
 
 def load_robot(path: str | os.PathLike[str]) -> Robot:
@@ -84,7 +86,7 @@ def robot_for(machine: Machine) -> Robot:
         f"{machine.name}.yaml")
     if not resource.is_file():
         raise ScriptError([Diagnostic(
-            "E604", f"no simulated robot is shipped for machine {machine.name!r}",
+            E604, f"no simulated robot is shipped for machine {machine.name!r}",
             Location(machine.source),
             hint="write a robot file that binds its outputs to wheels and its obstacle input "
             "to a sensor, and pass it with --robot (see docs/simulation.md)")])
@@ -109,7 +111,7 @@ def _build(doc: YamlDocument) -> Robot:
         for name, entry in data["sensors"].items())
     return Robot(Body(float(body["radius"]), float(body["wheel_base"])),
                  _wheel(doc, "left"), _wheel(doc, "right"), sensors,
-                 data.get("description", ""), doc.source)
+                 data.get("description", ""), doc.source, doc.value_location(("body", "radius")))
 
 
 def _where(location: Location | None, source: str) -> Location:
@@ -120,7 +122,7 @@ def _wheel_problems(robot: Robot, wheel: WheelBinding, machine: Machine) -> list
     where = _where(wheel.location, robot.source)
     names = [o.name for o in machine.outputs]
     if wheel.output not in names:
-        return [Diagnostic("E605", f"machine {machine.name!r} has no output {wheel.output!r}",
+        return [Diagnostic(E605, f"machine {machine.name!r} has no output {wheel.output!r}",
                            where, hint=did_you_mean(wheel.output, names)
                            or f"outputs: {', '.join(names) or 'none'}")]
     values = machine.output(wheel.output).values
@@ -128,10 +130,10 @@ def _wheel_problems(robot: Robot, wheel: WheelBinding, machine: Machine) -> list
     extra = [v for v in wheel.speeds if v not in values]
     found = []
     if missing:
-        found.append(Diagnostic("E606", f"no speed for {wheel.output} = {', '.join(missing)}",
+        found.append(Diagnostic(E606, f"no speed for {wheel.output} = {', '.join(missing)}",
                                 where, hint="give every output value a speed in m/s"))
     if extra:
-        found.append(Diagnostic("E606", f"{wheel.output} has no value {', '.join(extra)}", where,
+        found.append(Diagnostic(E606, f"{wheel.output} has no value {', '.join(extra)}", where,
                                 hint=f"values: {', '.join(values)}"))
     return found
 
@@ -140,7 +142,7 @@ def _sensor_problems(robot: Robot, sensor: SensorBinding, machine: Machine) -> l
     where = _where(sensor.location, robot.source)
     names = [i.name for i in machine.inputs]
     if sensor.input not in names:
-        return [Diagnostic("E607", f"machine {machine.name!r} has no input {sensor.input!r}",
+        return [Diagnostic(E607, f"machine {machine.name!r} has no input {sensor.input!r}",
                            where, hint=did_you_mean(sensor.input, names)
                            or f"inputs: {', '.join(names) or 'none'}")]
     domain = machine.input(sensor.input).raw_values
@@ -149,13 +151,27 @@ def _sensor_problems(robot: Robot, sensor: SensorBinding, machine: Machine) -> l
         raw = getattr(sensor, key)
         if not any(raw == r and type(raw) is type(r) for r in domain):
             found.append(Diagnostic(
-                "E608", f"{key}: {raw!r} is not a raw value of {sensor.input}", where,
+                E608, f"{key}: {raw!r} is not a raw value of {sensor.input}", where,
                 hint=f"raw values: {', '.join(repr(r) for r in domain)}"))
     return found
 
 
+def _substep_problems(robot: Robot, machine: Machine) -> list[Diagnostic]:
+    fastest = max(abs(v) for wheel in (robot.left, robot.right) for v in wheel.speeds.values())
+    steps = substeps(fastest * machine.tick_ms / 1000, robot.body.radius)
+    if steps <= MAX_SUBSTEPS:
+        return []
+    return [Diagnostic(
+        E613, f"radius {robot.body.radius:g} m is too small for this robot's speed: "
+        f"{fastest:g} m/s for a {machine.tick_ms} ms tick needs {steps} sub-steps per tick, "
+        f"more than {MAX_SUBSTEPS}", _where(robot.body_location, robot.source),
+        hint="a sub-step moves at most a quarter of the radius; make the robot larger or "
+        "slower, or the tick shorter (see docs/limits.md)")]
+
+
 def check_binding(robot: Robot, machine: Machine) -> None:
-    """Check that ``robot`` fits ``machine``: every bound signal exists with every value.
+    """Check that ``robot`` fits ``machine``: every bound signal exists with every value, and
+    one tick's travel needs at most :data:`~fsm_engine.sim.world.MAX_SUBSTEPS` sub-steps.
 
     Raises:
         ScriptError: listing every mismatch, at its place in the robot file.
@@ -164,5 +180,7 @@ def check_binding(robot: Robot, machine: Machine) -> None:
     found += _wheel_problems(robot, robot.right, machine)
     for sensor in robot.sensors:
         found += _sensor_problems(robot, sensor, machine)
+    if not found:  # speeds are only known once every output value has one
+        found += _substep_problems(robot, machine)
     if found:
         raise ScriptError(found)
