@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 from hypothesis import strategies as st
 
+from fsm_engine import load_machine_text
 from tests.strategies import MachineSpec, machine_specs
 
 __all__ = ["HOSTILE_NAMES", "Case", "cases", "rich_specs"]
@@ -88,12 +89,6 @@ class RichSpec:
                   for a, b, g in self.transitions]
         return "\n".join(lines) + "\n"
 
-    def raw_texts(self) -> dict[str, list[str]]:
-        """Each input's raw values as CSV cells."""
-        return {name: [str(r) for r, _ in encoding] if encoding else
-                ([str(v) for v in values] if kind == "enum" else ["0", "1"])
-                for name, kind, values, encoding in self.inputs}
-
 
 @st.composite
 def rich_specs(draw: st.DrawFn) -> RichSpec:
@@ -152,19 +147,6 @@ def rich_specs(draw: st.DrawFn) -> RichSpec:
                     tuple(outputs), states, transitions)
 
 
-def _simple_raw_texts(spec: MachineSpec) -> dict[str, list[str]]:
-    texts = {name: ["0", "1"] for name, _ in spec.bools}
-    if spec.enum_values:
-        texts["e0"] = list(spec.enum_values)
-    return texts
-
-
-def _random_texts(spec: RichSpec | MachineSpec) -> list[str]:
-    if isinstance(spec, RichSpec):
-        return [str(v) for _, values, _ in spec.random for v in values]
-    return [str(v) for v in spec.random_values]
-
-
 @dataclass(frozen=True)
 class Case:
     """A machine, an input script and a draw sequence for one differential run."""
@@ -179,14 +161,16 @@ class Case:
 def cases(draw: st.DrawFn) -> Case:
     """A machine (from tests/strategies.py or :func:`rich_specs`) with a script and draws."""
     spec: RichSpec | MachineSpec = draw(st.one_of(machine_specs(), rich_specs()))
-    raw = spec.raw_texts() if isinstance(spec, RichSpec) else _simple_raw_texts(spec)
+    # Raw values and random values as the loaded machine has them, whatever the spec's shape.
+    machine = load_machine_text(spec.yaml(), "<case>")
+    raw = {item.name: [str(r) for r in item.raw_values] for item in machine.inputs}
     columns = list(raw)
     times = sorted(set(draw(st.lists(st.integers(0, 60), max_size=6))))
     rows = ["t" + "".join(f",{c}" for c in columns)]
     for time in times:
         cells = [draw(st.sampled_from(["", *raw[c]])) for c in columns]
         rows.append(f"{time * 35 / 1000:g}" + "".join(f",{c}" for c in cells))
-    choices = _random_texts(spec)
+    choices = [str(v) for source in machine.random_sources for v in source.values]
     rng = "disabled"
     if choices and draw(st.booleans()):
         # Now and then a value outside a source's domain: both must stop at the same tick.
