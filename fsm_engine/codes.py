@@ -98,6 +98,7 @@ E208 = _code("E208", "a name is both an input and a random source")
 E209 = _code("E209", "a name is not a valid identifier")
 E210 = _code("E210", "the tick is not a positive duration")
 E212 = _code("E212", "two names are the same after Unicode normalisation (NFKC)")
+E213 = _code("E213", "a final state has transitions")
 
 # -- E3xx: guards -----------------------------------------------------------------------------
 E301 = _code("E301", "guard syntax error")
