@@ -5,13 +5,14 @@ A machine from :func:`rich_specs` uses every construct of today's format: bool i
 integer or text raw values (several raws may mean one value), enum inputs with and without an
 encoding, random sources with integer (negative too) or name values, several outputs, ``after``
 on and off the tick (``after 0ms`` too), ``==`` / ``!=`` on every kind of name, ``and`` /
-``or`` / ``not`` and ``true`` / ``false``. Its names are drawn from C and Python keywords,
+``or`` / ``not``, ``true`` / ``false``, and final states. Its names are drawn from C and Python keywords,
 names differing only in case, unicode and names that look like generated ones.
 """
 
 from __future__ import annotations
 
 import json
+import unicodedata
 from dataclasses import dataclass
 
 from hypothesis import strategies as st
@@ -32,8 +33,9 @@ HOSTILE_NAMES = (
 def _names(count: int) -> st.SearchStrategy[list[str]]:
     plain = st.from_regex(r"[A-Za-z][A-Za-z0-9_]{0,6}", fullmatch=True).filter(
         lambda n: n not in ("and", "or", "not", "after", "true", "false"))
+    # Names equal after NFKC are one name to the loader (E212): draw them unique that way.
     return st.lists(st.one_of(st.sampled_from(HOSTILE_NAMES), plain), min_size=count,
-                    max_size=count, unique=True)
+                    max_size=count, unique_by=lambda n: unicodedata.normalize("NFKC", n))
 
 
 def _q(text: object) -> str:
@@ -50,6 +52,7 @@ class RichSpec:
     outputs: tuple[tuple[str, tuple[str, ...]], ...]
     states: tuple[tuple[str, tuple[str, ...]], ...]
     transitions: tuple[tuple[str, str, str], ...]
+    finals: tuple[str, ...] = ()  # final states (S16), each without transitions
 
     def yaml(self) -> str:
         """The machine as a YAML document the loader accepts."""
@@ -83,7 +86,8 @@ class RichSpec:
         for name, chosen in self.states:
             pairs = zip(self.outputs, chosen, strict=True)
             outs = ", ".join(f"{_q(o)}: {_q(v)}" for (o, _), v in pairs)
-            lines.append(f"  {_q(name)}: {{outputs: {{{outs}}}}}")
+            final = "final: true, " if name in self.finals else ""
+            lines.append(f"  {_q(name)}: {{{final}outputs: {{{outs}}}}}")
         lines.append("transitions:" if self.transitions else "transitions: []")
         lines += [f"  - {{from: {_q(a)}, to: {_q(b)}, guard: {_q(g)}}}"
                   for a, b, g in self.transitions]
@@ -143,8 +147,10 @@ def rich_specs(draw: st.DrawFn) -> RichSpec:
     transitions = tuple(draw(st.lists(
         st.tuples(st.sampled_from(state_names), st.sampled_from(state_names), guards),
         max_size=8, unique_by=lambda t: (t[0], t[2]))))
+    quiet = [name for name in state_names if name not in {t[0] for t in transitions}]
+    finals = tuple(name for name in quiet if draw(st.booleans()))
     return RichSpec(draw(st.sampled_from([50, 100])), tuple(inputs), tuple(random),
-                    tuple(outputs), states, transitions)
+                    tuple(outputs), states, transitions, finals)
 
 
 @dataclass(frozen=True)

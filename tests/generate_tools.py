@@ -153,16 +153,21 @@ def python_trace(module: ModuleType, machine: Machine, csv: Path, ticks: int,
             source, target, guard = module.TRANSITIONS[m.fired]
             fired = {"index": m.fired, "from": module.STATES[source],
                      "to": module.STATES[target], "guard": guard}
-        lines.append(_value(module, {
+        values: dict[str, Any] = {
             "tick": tick, "t": tick * module.TICK_MS / 1000, "state": module.STATES[m.state],
             "time_in_state": m.time_in_state_ms / 1000,
             "outputs": dict(zip(module.OUTPUTS, m.outputs, strict=True)),
             "inputs": dict(zip(module.INPUTS, raw, strict=True)), "draws": dict(drawn),
             "fired": fired,
-        }) + "\n")
+        }
+        if module.FINAL[m.state]:
+            values["final"] = True
+        lines.append(_value(module, values) + "\n")
 
     record(0)
     for tick in range(1, ticks + 1):
+        if module.FINAL[m.state]:
+            break  # S16: the tick that entered a final state was the last
         got = script.read(tick * module.TICK_MS)
         raw = [got.get(name, raw[k]) for k, name in enumerate(module.INPUTS)]
         drawn.clear()

@@ -199,7 +199,9 @@ def _header(machine: Machine, p: str, ctime: str, head: Sequence[str]) -> str:
               " * else the enum value's index); for a random value its index. */",
               "typedef struct {", "    const char *text;", "    bool is_number;",
               "    int32_t value;", f"}} {p}_value;", "",
-              f"typedef enum {{ {p}_OK = 0, {p}_BAD_DRAW = 1 }} {p}_status;", "",
+              "/* What a step did: stepped; or nothing, because a draw failed (S12) or the "
+              "machine", " * is in a final state and the run has ended (S16). */",
+              f"typedef enum {{ {p}_OK = 0, {p}_BAD_DRAW = 1, {p}_ENDED = 2 }} {p}_status;", "",
               "/* Returns the index of the value drawn for `source` (see the value enums), or a",
               " * negative number for a failed draw. */",
               f"typedef int32_t (*{p}_draw_fn)(void *ctx, int32_t source);", ""]
@@ -208,8 +210,8 @@ def _header(machine: Machine, p: str, ctime: str, head: Sequence[str]) -> str:
               "/* One tick (docs/semantics.md S3-S7): advance time in state, try the state's",
               " * transitions in file order, fire the first whose guard holds. `draw` is called",
               " * at most once per random source, only when a guard reads it; it may be NULL if",
-              " * the machine has no random sources. On a bad draw returns *_BAD_DRAW and",
-              " * leaves `m` as it was. */",
+              " * the machine has no random sources. On a bad draw returns *_BAD_DRAW, in a",
+              " * final state *_ENDED, and leaves `m` as it was. */",
               f"{p}_status {p}_step({p}_machine *m, const {p}_inputs *in, {p}_draw_fn draw, "
               "void *ctx);", "",
               "/* A draw callback for the RNG disabled: every source takes its declared value. "
@@ -229,6 +231,8 @@ def _header(machine: Machine, p: str, ctime: str, head: Sequence[str]) -> str:
               f"extern const char *const {p}_names_random[];",
               f"extern const {p}_transition {p}_transitions[];",
               f"extern const {p}_outputs {p}_outputs_of_states[];",
+              "/* Whether each state is final: entering it ends the run (S16). */",
+              f"extern const bool {p}_final_states[];",
               "/* Raw values of each input, its default, values of each random source. */",
               f"extern const {p}_value *const {p}_input_raw_values[];",
               f"extern const uint16_t {p}_input_raw_counts[];",
@@ -322,6 +326,9 @@ def _switch(machine: Machine, p: str, states: Sequence[State], codes: dict[int, 
     for state in states:
         transitions = machine.transitions_from(state.name)
         label = f"    case {p}_state_{mangle_c(state.name)}:"
+        if state.final:
+            lines += [label, f"        return {p}_ENDED;  /* a final state: the run has ended */"]
+            continue
         if not transitions:
             quiet.append(label)
             continue
@@ -383,6 +390,8 @@ def _tables(machine: Machine, p: str) -> list[str]:
                     [f"{{{state_index[t.source]}, {state_index[t.target]}, "
                      f"{c_string(t.guard_text)}}}" for t in machine.transitions],
                     f"{p}_TRANSITION_COUNT")
+    lines += _array("bool", f"{p}_final_states",
+                    ["true" if s.final else "false" for s in machine.states], f"{p}_STATE_COUNT")
     lines += _array(f"{p}_outputs", f"{p}_outputs_of_states",
                     [_outputs_init(machine, p, dict(s.outputs)) for s in machine.states],
                     f"{p}_STATE_COUNT")

@@ -90,6 +90,8 @@ def generate_python(
               "# (raw, logical value) pairs of each input, in declared order.",
               f"INPUT_RAW = {_tuple([item.encoding for item in machine.inputs])}",
               f"INPUT_DEFAULTS = {_tuple([item.default for item in machine.inputs])}", ""]
+    lines += ["# Whether each state is final: entering it ends the run.",
+              f"FINAL = {_tuple([s.final for s in machine.states])}", ""]
     lines += [f"OUTPUTS = {_tuple([o.name for o in machine.outputs])}"]
     lines += [f"OUT_{mangle_python(o.name)} = {k}" for k, o in enumerate(machine.outputs)]
     lines += [f"OUTPUT_VALUES = {_tuple([o.values for o in machine.outputs])}",
@@ -109,6 +111,9 @@ def generate_python(
     names = []
     for index, state in enumerate(machine.states):
         transitions = machine.transitions_from(state.name)
+        if state.final:
+            names.append("_ended")
+            continue
         if not transitions:
             names.append("_stay")
             continue
@@ -127,8 +132,8 @@ def generate_python(
               "def step(m, inputs, draw=draw_disabled):",
               '    """One tick (docs/semantics.md S3-S7): try the current state\'s transitions in',
               "    file order and fire the first whose guard holds. ``inputs`` holds the logical",
-              "    values in INPUTS order. A bad draw raises ValueError and leaves ``m`` as it",
-              '    was."""',
+              "    values in INPUTS order. A bad draw raises ValueError, a step in a final state",
+              '    RuntimeError (the run has ended); both leave ``m`` as it was."""',
               "    _STEP[m.state](m, inputs, draw, m.time_in_state_ms + TICK_MS)", ""]
     return (GeneratedFile(f"{module}.py", "\n".join(lines)),)
 
@@ -172,6 +177,10 @@ def _draw(draw, source):
             return value
     raise ValueError("drew %r for %s, which is not one of %r"
                      % (value, RANDOM[source], RANDOM_VALUES[source]))
+
+
+def _ended(m, i, draw, t):
+    raise RuntimeError("the run has ended: %s is a final state" % STATES[m.state])
 
 
 def _stay(m, i, draw, t):

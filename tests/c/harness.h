@@ -251,6 +251,7 @@ static void H(harness_print)(const H(machine) *m, unsigned long long tick, const
         h_json_string(t->guard);
         putchar('}');
     }
+    if (H(final_states)[m->state]) fputs(",\"final\":true", stdout);
     fputs("}\n", stdout);
 }
 
@@ -281,7 +282,7 @@ int H(harness)(const char *csv, long ticks, const char *spec)
     }
     H(init)(&m);
     H(harness_print)(&m, 0, raw, &rng);
-    for (tick = 1; tick <= ticks; tick++) {
+    for (tick = 1; tick <= ticks && !H(final_states)[m.state]; tick++) {
         long now = tick * (long)H(TICK_MS);
         while (next_row < script.row_count && script.rows[next_row].ms <= now) {
             h_row *row = &script.rows[next_row++];

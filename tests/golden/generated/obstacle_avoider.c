@@ -40,6 +40,14 @@ const obstacle_avoider_transition obstacle_avoider_transitions[obstacle_avoider_
     {obstacle_avoider_state_Turn_left, obstacle_avoider_state_Move_forward, "after 0.5s and not Obstacle_detector"},
     {obstacle_avoider_state_Turn_right, obstacle_avoider_state_Move_forward, "after 0.5s and not Obstacle_detector"},
 };
+const bool obstacle_avoider_final_states[obstacle_avoider_STATE_COUNT] = {
+    false,
+    false,
+    false,
+    false,
+    false,
+    false,
+};
 const obstacle_avoider_outputs obstacle_avoider_outputs_of_states[obstacle_avoider_STATE_COUNT] = {
     {obstacle_avoider_out_Left_motor__Stop, obstacle_avoider_out_Right_motor__Stop},
     {obstacle_avoider_out_Left_motor__Forward, obstacle_avoider_out_Right_motor__Forward},

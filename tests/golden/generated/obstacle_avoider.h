@@ -96,7 +96,9 @@ typedef struct {
     int32_t value;
 } obstacle_avoider_value;
 
-typedef enum { obstacle_avoider_OK = 0, obstacle_avoider_BAD_DRAW = 1 } obstacle_avoider_status;
+/* What a step did: stepped; or nothing, because a draw failed (S12) or the machine
+ * is in a final state and the run has ended (S16). */
+typedef enum { obstacle_avoider_OK = 0, obstacle_avoider_BAD_DRAW = 1, obstacle_avoider_ENDED = 2 } obstacle_avoider_status;
 
 /* Returns the index of the value drawn for `source` (see the value enums), or a
  * negative number for a failed draw. */
@@ -108,8 +110,8 @@ void obstacle_avoider_init(obstacle_avoider_machine *m);
 /* One tick (docs/semantics.md S3-S7): advance time in state, try the state's
  * transitions in file order, fire the first whose guard holds. `draw` is called
  * at most once per random source, only when a guard reads it; it may be NULL if
- * the machine has no random sources. On a bad draw returns *_BAD_DRAW and
- * leaves `m` as it was. */
+ * the machine has no random sources. On a bad draw returns *_BAD_DRAW, in a
+ * final state *_ENDED, and leaves `m` as it was. */
 obstacle_avoider_status obstacle_avoider_step(obstacle_avoider_machine *m, const obstacle_avoider_inputs *in, obstacle_avoider_draw_fn draw, void *ctx);
 
 /* A draw callback for the RNG disabled: every source takes its declared value. */
@@ -126,6 +128,8 @@ extern const char *const obstacle_avoider_names_inputs[];
 extern const char *const obstacle_avoider_names_random[];
 extern const obstacle_avoider_transition obstacle_avoider_transitions[];
 extern const obstacle_avoider_outputs obstacle_avoider_outputs_of_states[];
+/* Whether each state is final: entering it ends the run (S16). */
+extern const bool obstacle_avoider_final_states[];
 /* Raw values of each input, its default, values of each random source. */
 extern const obstacle_avoider_value *const obstacle_avoider_input_raw_values[];
 extern const uint16_t obstacle_avoider_input_raw_counts[];

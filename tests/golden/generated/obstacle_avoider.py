@@ -32,6 +32,9 @@ INPUT_VALUES = ((False, True),)
 INPUT_RAW = (((0, True), (1, False)),)
 INPUT_DEFAULTS = (1,)
 
+# Whether each state is final: entering it ends the run.
+FINAL = (False, False, False, False, False, False)
+
 OUTPUTS = ('Left_motor', 'Right_motor')
 OUT_Left_motor = 0
 OUT_Right_motor = 1
@@ -86,6 +89,10 @@ def _draw(draw, source):
             return value
     raise ValueError("drew %r for %s, which is not one of %r"
                      % (value, RANDOM[source], RANDOM_VALUES[source]))
+
+
+def _ended(m, i, draw, t):
+    raise RuntimeError("the run has ended: %s is a final state" % STATES[m.state])
 
 
 def _stay(m, i, draw, t):
@@ -185,6 +192,6 @@ _STEP = (
 def step(m, inputs, draw=draw_disabled):
     """One tick (docs/semantics.md S3-S7): try the current state's transitions in
     file order and fire the first whose guard holds. ``inputs`` holds the logical
-    values in INPUTS order. A bad draw raises ValueError and leaves ``m`` as it
-    was."""
+    values in INPUTS order. A bad draw raises ValueError, a step in a final state
+    RuntimeError (the run has ended); both leave ``m`` as it was."""
     _STEP[m.state](m, inputs, draw, m.time_in_state_ms + TICK_MS)
