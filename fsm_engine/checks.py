@@ -14,7 +14,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
-from .codes import E201, E202, E203, E204, E205, E206, E207, E208, E209, E210, E212, E213
+from .codes import E201, E202, E203, E204, E205, E206, E207, E208, E209, E210, E211, E212, E213
 from .documents.strict_yaml import DataPath, YamlDocument
 from .errors import Diagnostic, Location, clip, did_you_mean
 from .expr.ast import Guard, referenced_names
@@ -35,7 +35,13 @@ MAX_NAME_LENGTH = 64
 
 _DURATION = re.compile(r"[0-9]+(\.[0-9]+)?(ms|s)")
 
-__all__ = ["MAX_NAME_LENGTH", "CheckResult", "check_document", "duration_hint", "is_name"]
+__all__ = ["MAX_NAME_LENGTH", "RESERVED_NAMES", "CheckResult", "check_document",
+           "duration_hint", "is_name"]
+
+
+RESERVED_NAMES = ("tick", "t", "state", "fired")
+"""Names no input, output or random source may have: the columns of ``run --format csv``
+(``tick,t,state,...,fired``) and of input scripts (``t,...``)."""
 
 
 def is_name(value: object) -> bool:
@@ -143,6 +149,18 @@ class _Checker:
                     f"'{name}' is both an input and a random source",
                     "rename one of them: a guard could not tell them apart",
                 )
+
+        for section, kind in (("inputs", "input"), ("outputs", "output"),
+                              ("random", "random source")):
+            for name in _mapping(self.data.get(section)):
+                if name in RESERVED_NAMES:
+                    self.at_key(
+                        E211, (section, name),
+                        f"'{name}' cannot be the name of an {kind}" if kind != "random source"
+                        else f"'{name}' cannot be the name of a {kind}",
+                        f"rename it (e.g. {name}_{kind.split()[0]}): "
+                        f"{', '.join(RESERVED_NAMES)} are the columns fsm-engine adds to input "
+                        "scripts and run/witness CSV files, which could not tell them apart")
 
     def same_after_normalising(self) -> None:
         """Refuse two names that differ only in Unicode normalisation ('Café' composed and

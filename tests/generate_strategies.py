@@ -22,9 +22,12 @@ from tests.strategies import MachineSpec, machine_specs
 
 __all__ = ["HOSTILE_NAMES", "Case", "cases", "rich_specs"]
 
+# The columns run adds to CSV files: no input, random source or output may be called so (E211).
+_CSV_COLUMNS = ("tick", "t", "state", "fired")
+
 HOSTILE_NAMES = (
     "int", "switch", "class", "None", "True", "False_", "bool", "HIGH", "NULL", "main", "self",
-    "len", "step", "init", "Machine", "in", "t", "m", "next", "fired", "drawn", "hit", "draw",
+    "len", "step", "init", "Machine", "in", "m", "next", "drawn", "hit", "draw",
     "ctx", "i", "r0", "Stop", "stop", "STOP", "_x", "__x", "a__b", "x_", "U_x", "U_78",
     "state_A", "out_A", "é", "É", "ﬁ", "fi", "名前", "Ωmega", "x1", "X1", "def", "return",
 )
@@ -32,7 +35,7 @@ HOSTILE_NAMES = (
 
 def _names(count: int) -> st.SearchStrategy[list[str]]:
     plain = st.from_regex(r"[A-Za-z][A-Za-z0-9_]{0,6}", fullmatch=True).filter(
-        lambda n: n not in ("and", "or", "not", "after", "true", "false"))
+        lambda n: n not in ("and", "or", "not", "after", "true", "false", *_CSV_COLUMNS))
     # Names equal after NFKC are one name to the loader (E212): draw them unique that way.
     return st.lists(st.one_of(st.sampled_from(HOSTILE_NAMES), plain), min_size=count,
                     max_size=count, unique_by=lambda n: unicodedata.normalize("NFKC", n))
@@ -99,8 +102,7 @@ def rich_specs(draw: st.DrawFn) -> RichSpec:
     """A :class:`RichSpec`: up to 5 states, 3 inputs, 2 random sources, 2 outputs."""
     n_in, n_rnd, n_out = draw(st.integers(0, 3)), draw(st.integers(0, 2)), draw(st.integers(1, 2))
     n_states = draw(st.integers(1, 5))
-    names = draw(_names(n_in + n_rnd + n_out + n_states).filter(
-        lambda found: "t" not in found[:n_in]))  # an input script's time column is t
+    names = draw(_names(n_in + n_rnd + n_out + n_states))
     inputs = []
     for name in names[:n_in]:
         if draw(st.booleans()):
@@ -179,8 +181,8 @@ def cases(draw: st.DrawFn) -> Case:
     choices = [str(v) for source in machine.random_sources for v in source.values]
     rng = "disabled"
     if choices and draw(st.booleans()):
-        # Now and then a value outside a source's domain: both must stop at the same tick.
-        sequence = draw(st.lists(st.sampled_from([*choices, *choices, "99"]), min_size=1,
-                                 max_size=6))
+        # With two sources, one's values are outside the other's domain: both implementations
+        # must stop at the same tick. (A value of no source at all is refused before tick 0.)
+        sequence = draw(st.lists(st.sampled_from(choices), min_size=1, max_size=6))
         rng = "sequence:" + ",".join(sequence)
     return Case(spec.yaml(), "\n".join(rows) + "\n", rng, draw(st.integers(5, 60)))

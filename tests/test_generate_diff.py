@@ -23,6 +23,7 @@ from tests.generate_tools import (
     c_trace,
     interpreter_trace,
     load_module,
+    machine_trace,
     python_trace,
     write_python,
 )
@@ -62,7 +63,8 @@ def test_a_bad_draw_stops_both_at_the_same_tick(obstacle_avoider_path: Path,
     binary = build_c_harness([("bad", machine)], tmp_path)
     module = load_module(write_python(machine, "bad_py", tmp_path))
     scenario = _scenarios(obstacle_avoider_path)[0]
-    expected = interpreter_trace(obstacle_avoider_path, scenario, 200, "sequence:7")
+    # The interpreter itself: `fsm-engine run` refuses a value of no source before tick 0.
+    expected = machine_trace(machine, scenario, 200, "sequence:7")
     assert expected[1] == 3
     assert 0 < expected[0].count("\n") < 201
     assert c_trace(binary, "bad", scenario, 200, "sequence:7") == expected
@@ -108,6 +110,7 @@ inputs:
   b: {type: bool, encoding: [{raw: HIGH, value: true}, {raw: LOW, value: false}], default: LOW}
 random:
   r: {values: [h, F], disabled: h}
+  s: {values: [h, F, zz], disabled: zz}
 outputs:
   o: {values: [x, y]}
 states:
@@ -117,7 +120,7 @@ transitions:
   - {from: A, to: B, guard: "not ((r != F) or (not b))"}
   - {from: A, to: B, guard: "not b"}
   - {from: B, to: A, guard: "r == h or after 100ms"}
-""", csv="t,b\n0,LOW\n", rng="sequence:F,h,99", ticks=12)
+""", csv="t,b\n0,LOW\n", rng="sequence:F,h,zz", ticks=12)
 
 HOSTILE = Case(
     yaml="""format: 1

@@ -24,11 +24,19 @@ class Console:
     Attributes:
         github: write diagnostics as GitHub Actions annotations on ``out`` (``--format
             github``) instead of ``file:line:col`` lines on ``err``.
+        quiet: drop the messages that only say all went well (``ok``, ``wrote``, summaries;
+            ``--quiet``), never the data asked for or a problem.
     """
 
     out: TextIO
     err: TextIO
     github: bool = False
+    quiet: bool = False
+
+    def info(self, message: str) -> None:
+        """``message`` on stdout, unless ``--quiet``."""
+        if not self.quiet:
+            self.out.write(message + "\n")
 
     def error(self, message: str) -> None:
         """``fsm-engine: error: message`` on stderr."""

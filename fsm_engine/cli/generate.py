@@ -8,22 +8,17 @@ version, or edited by hand), like ``docs --check``.
 from __future__ import annotations
 
 import argparse
-import difflib
-from collections.abc import Callable, Sequence
-from pathlib import Path
-from typing import Any
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
-from ..codes import E504
-from ..errors import Diagnostic, Location, ScriptError
-from ..generate import GeneratedFile, generate_c, generate_python, read_provenance
-from ..loader import load_machine
-from ..model import Machine
-from ..trace import file_sha256
 from ._console import EXIT_FOUND, EXIT_OK, Console
-from ._files import write_file
 
-Generator = Callable[..., Sequence[GeneratedFile]]
-GENERATORS: dict[str, Generator] = {"c": generate_c, "python": generate_python}
+if TYPE_CHECKING:
+    from pathlib import Path
+
+    from ..generate import GeneratedFile
+
+LANGUAGES = ("c", "python")
 _DIFF_LINES = 20
 
 
@@ -36,7 +31,7 @@ def register(subparsers: Any) -> None:
         "DIR/NAME.py (standard library only, MicroPython too). With --check, write nothing and "
         "exit 1 if a file in DIR is missing or differs from what would be generated.")
     parser.add_argument("file", metavar="FILE", help="machine YAML file")
-    parser.add_argument("--lang", required=True, choices=tuple(GENERATORS),
+    parser.add_argument("--lang", required=True, choices=LANGUAGES,
                         help="target language")
     parser.add_argument("-o", "--output", metavar="DIR", default=".",
                         help="directory for the generated files (default: the current one)")
@@ -49,13 +44,25 @@ def register(subparsers: Any) -> None:
 
 def generated_files(file: str, lang: str, name: str | None = None) -> Sequence[GeneratedFile]:
     """What ``generate FILE --lang LANG`` writes: the machine file loaded and generated."""
-    machine: Machine = load_machine(file)
-    return GENERATORS[lang](machine, name=name, machine_file=Path(file).name,
-                            sha256=file_sha256(file))
+    from pathlib import Path
+
+    from ..generate import generate_c, generate_python
+    from ..loader import load_machine
+    from ..trace import file_sha256
+
+    generator = generate_c if lang == "c" else generate_python
+    return generator(load_machine(file), name=name, machine_file=Path(file).name,
+                     sha256=file_sha256(file))
 
 
 def handle(args: argparse.Namespace, console: Console) -> int:
     """Generate the files, or check them."""
+    from pathlib import Path
+
+    from ..codes import E504
+    from ..errors import Diagnostic, Location, ScriptError
+    from ..output import refuse_input, write_output_file
+
     files = generated_files(args.file, args.lang, args.name)
     out = Path(args.output)
     if args.check:
@@ -70,7 +77,8 @@ def handle(args: argparse.Namespace, console: Console) -> int:
         data = generated.text.encode("utf-8")
         if path.is_file() and path.read_bytes() == data:
             continue
-        write_file(path, data)
+        refuse_input(path, [args.file])
+        write_output_file(path, data)
         console.out.write(f"wrote {path.as_posix()}\n")
     return EXIT_OK
 
@@ -92,6 +100,10 @@ def _check(files: Sequence[GeneratedFile], out: Path, args: argparse.Namespace,
 
 
 def _check_file(path: Path, expected: str) -> str | None:
+    import difflib
+
+    from ..generate import read_provenance
+
     if not path.is_file():
         return f"{path.as_posix()}: missing"
     actual = path.read_text("utf-8", "replace")

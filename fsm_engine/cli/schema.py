@@ -9,16 +9,10 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
-from ..schema import shipped_file
 from ._console import EXIT_OK, Console
-from ._files import write_output
+from ._files import schema_bytes, write_output
 
 KINDS = ("machine", "wiring", "arena", "robot")
-
-
-def schema_bytes(kind: str) -> bytes:
-    """The packaged ``schemas/<kind>.schema.json``, exactly as shipped."""
-    return shipped_file(f"schemas/{kind}.schema.json").read_bytes()
 
 
 def register(subparsers: Any) -> None:

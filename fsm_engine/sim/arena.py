@@ -39,7 +39,7 @@ def load_arena(name_or_path: str | os.PathLike[str]) -> Arena:
     # os.path.exists, not Path.exists: it is False (not OSError) for a name too long to exist.
     if not os.path.exists(text) and os.sep not in text and not text.endswith((".yaml", ".yml")):
         raise ScriptError([Diagnostic(E612, f"no shipped arena called {clip(text)!r}",
-                                      Location("--arena"),
+                                      Location(clip(text)),
                                       hint=did_you_mean(text, shipped_arenas())
                                       or f"shipped: {', '.join(shipped_arenas())}; "
                                       "or give the path of an arena file")])
