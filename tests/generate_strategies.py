@@ -5,8 +5,8 @@ A machine from :func:`rich_specs` uses every construct of today's format: bool i
 integer or text raw values (several raws may mean one value), enum inputs with and without an
 encoding, random sources with integer (negative too) or name values, several outputs, ``after``
 on and off the tick (``after 0ms`` too), ``==`` / ``!=`` on every kind of name, ``and`` /
-``or`` / ``not``, ``true`` / ``false``, and final states. Its names are drawn from C and Python keywords,
-names differing only in case, unicode and names that look like generated ones.
+``or`` / ``not``, ``true`` / ``false``, and final states. Its names are drawn from C and
+Python keywords, names differing only in case, unicode and names that look like generated ones.
 """
 
 from __future__ import annotations
