@@ -21,6 +21,14 @@ DEFAULT_MACHINE = "machines/obstacle_avoider.yaml"
 
 RNG_FORMS = "disabled, fixed:V, sequence:a,b,... or seed:N"
 
+MAX_DEADLINE_S = 60
+"""Most seconds ``--input-deadline`` and ``--overrun-limit`` accept (E502): a read allowed to
+hang longer leaves the motors on their last command for that long."""
+
+SIMULATED_SECONDS_HELP = "at most 3600"
+"""How ``simulate --help`` states :data:`fsm_engine.sim.MAX_SIMULATED_SECONDS` without importing
+the simulator at start-up (a test holds the two equal)."""
+
 
 def non_negative_int(text: str) -> int:
     """argparse type: a whole number >= 0."""

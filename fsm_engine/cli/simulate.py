@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 from ..codes import E609
 from ._console import EXIT_OK, EXIT_RUN_FAILED, Console
-from ._options import RNG_FORMS, default_machine_file, parse_seconds
+from ._options import RNG_FORMS, SIMULATED_SECONDS_HELP, default_machine_file, parse_seconds
 
 if TYPE_CHECKING:
     from ..interpreter import Snapshot
@@ -42,7 +42,8 @@ def register(subparsers: Any) -> None:
                         help="robot file binding the machine's outputs to wheels and inputs to "
                         "sensors (default: the one shipped for the machine's name)")
     parser.add_argument("--seconds", default=DEFAULT_SECONDS, metavar="S",
-                        help=f"simulated time (default: {DEFAULT_SECONDS})")
+                        help=f"simulated time, {SIMULATED_SECONDS_HELP} "
+                        f"(default: {DEFAULT_SECONDS})")
     parser.add_argument("--seed", type=int, default=1, metavar="N",
                         help="seed of the machine's random sources (default: 1; the same as "
                         "--rng seed:N)")
