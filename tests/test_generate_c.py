@@ -8,13 +8,14 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import pytest
 
-from fsm_engine import MachineError, load_machine
+from fsm_engine import MachineError, load_machine, load_machine_text
 from fsm_engine.cli import main
 from fsm_engine.expr.ast import Span
-from fsm_engine.generate import generate_c
+from fsm_engine.generate import generate_c, generate_python
 from tests.conftest import ROOT
 from tests.generate_tools import (
     CFLAGS,
@@ -139,3 +140,29 @@ def test_docs_show_the_generated_step_of_the_golden_file() -> None:
                      flags=re.MULTILINE | re.DOTALL)
     assert step is not None
     assert "```c\n" + step[0] + "```" in (ROOT / "docs" / "generate.md").read_text("utf-8")
+
+
+NUMBER_MACHINE = """format: 1
+name: ranger
+tick: 100ms
+initial: Far
+inputs:
+  Distance: {type: number, range: [0, 400], default: 400}
+states:
+  Far: {}
+  Near: {}
+transitions:
+  - {from: Far, to: Near, guard: Distance < 20}
+"""
+
+
+@pytest.mark.parametrize("generate", [generate_c, generate_python])
+def test_number_inputs_are_refused_by_name_not_half_translated(generate: Any) -> None:
+    """Number inputs (S17) landed after the generators: E530 names them and their guards."""
+    with pytest.raises(MachineError) as caught:
+        generate(load_machine_text(NUMBER_MACHINE, "ranger.yaml"))
+    messages = [(d.code, d.location.line, d.message) for d in caught.value.diagnostics]
+    assert [code for code, _, _ in messages] == ["E530", "E530"]
+    assert "the number input Distance" in messages[0][2]
+    assert "Order" in messages[1][2]
+    assert messages[1][1] == 11

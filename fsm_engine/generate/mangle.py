@@ -80,15 +80,15 @@ def mangle_python(name: str) -> str:
     return _mangle(name, PYTHON_RESERVED)
 
 
-def mangle_value(value: int | str) -> str:
+def mangle_value(value: int | float | str) -> str:
     """The identifier part for a value of a random source or enum input: integers as digits
     (``0n3`` for -3: no name starts with a digit), names through :func:`mangle_c`.
 
     A value is only ever used after a prefix (``robot_rnd_Dice__3``), so every target spells
     it this way.
     """
-    if isinstance(value, bool):
-        raise TypeError("a bool value has no identifier")
+    if isinstance(value, bool | float):
+        raise TypeError(f"{value!r} has no identifier: only integers and names do")
     if isinstance(value, int):
         return str(value) if value >= 0 else f"0n{-value}"
     return mangle_c(value)

@@ -176,16 +176,30 @@ def refuse(machine: Machine, lang: str,
     raise MachineError(diagnostics)
 
 
+def _declarations(machine: Machine) -> list[tuple[Transition | Location | None, str]]:
+    # Number inputs (S17) and non-integer random values came after the generators: refused
+    # by name until they are translated, never half supported.
+    problems: list[tuple[Transition | Location | None, str]] = [
+        (item.location, f"the number input {item.name}")
+        for item in machine.inputs if item.type not in ("bool", "enum")]
+    problems += [(source.location, f"the value {value!r} of random source {source.name} "
+                  "(only integers and names are translated)")
+                 for source in machine.random_sources for value in source.values
+                 if not isinstance(value, int | str) or isinstance(value, bool)]
+    return problems
+
+
 def translate_guards(
     machine: Machine, lang: str, translate: Callable[[Transition], str]
 ) -> dict[int, str]:
-    """Each transition's guard code, by transition index; every refusal reported at once.
+    """Each transition's guard code, by transition index; every refusal reported at once
+    (number inputs and non-integer random values too).
 
     Raises:
-        MachineError: some guard holds a construct ``translate`` refuses (E530).
+        MachineError: some guard or declaration holds a construct the target refuses (E530).
     """
     codes: dict[int, str] = {}
-    problems: list[tuple[Transition | Location | None, str]] = []
+    problems = _declarations(machine)
     for transition in machine.transitions:
         try:
             codes[transition.index] = translate(transition)
