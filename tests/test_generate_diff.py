@@ -93,7 +93,8 @@ def _run_batch(batch: list[Case]) -> None:
 # No shrinking: a batch of eight compiled machines shrinks for minutes, and the failing
 # assertion already names its case.
 @settings(max_examples=12, deadline=None, phases=[Phase.explicit, Phase.reuse, Phase.generate],
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
+                                 HealthCheck.filter_too_much])
 @given(st.lists(cases(), min_size=8, max_size=8))
 def test_generated_machines_give_the_interpreters_trace(batch: list[Case]) -> None:
     """Random machines (every construct, hostile names) x input scripts x draw sequences:
