@@ -20,8 +20,8 @@ import bisect
 import itertools
 from collections import deque
 from collections.abc import Callable, Iterator, Mapping
-from dataclasses import dataclass
-from typing import Literal, NamedTuple
+from dataclasses import dataclass, field
+from typing import Any, Literal, NamedTuple
 
 from ..codes import E405
 from ..errors import Diagnostic, Location, MachineError
@@ -420,6 +420,8 @@ class Exploration:
         depth: per reachable configuration, the number of ticks of a shortest run to it.
         entries: per reachable state, its shallowest configuration.
         leaving: states from which some transition to another state fires.
+        witness_cache: what :mod:`.witness` memoises along the tree.
+        memo: results of the checks computed once per graph (see :mod:`.findings`).
     """
 
     machine: Machine
@@ -431,6 +433,8 @@ class Exploration:
     depth: dict[Configuration, int]
     entries: dict[str, Configuration]
     leaving: set[str]
+    witness_cache: dict[Configuration, Any] = field(default_factory=dict, repr=False)
+    memo: dict[str, Any] = field(default_factory=dict, repr=False)
 
     @property
     def reachable_states(self) -> Mapping[str, Configuration]:
