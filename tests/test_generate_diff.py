@@ -36,7 +36,19 @@ def _scenarios(machine_file: Path) -> list[Path]:
     return [s for s in SCENARIOS if s.stem.startswith(machine_file.stem)]
 
 
-@pytest.mark.parametrize("machine_file", SHIPPED_MACHINES, ids=lambda p: p.stem)
+def _translatable(path: Path) -> bool:
+    # Number inputs are refused with E530 (tests/test_generate_c.py); the rest is translated.
+    return all(item.type in ("bool", "enum") for item in load_machine(str(path)).inputs)
+
+
+TRANSLATABLE = [path for path in SHIPPED_MACHINES if _translatable(path)]
+
+
+def test_the_spec_robot_is_among_the_translated_shipped_machines() -> None:
+    assert MACHINES / "obstacle_avoider.yaml" in TRANSLATABLE
+
+
+@pytest.mark.parametrize("machine_file", TRANSLATABLE, ids=lambda p: p.stem)
 def test_shipped_machines_give_the_interpreters_trace(machine_file: Path, tmp_path: Path) -> None:
     """Every shipped machine x its scenarios x draw sequences: C, Python and the
     interpreter print byte-identical traces (the robot turns both ways on these draws)."""
