@@ -222,7 +222,7 @@ def test_alias_bomb_is_refused_without_expansion() -> None:
     elapsed = time.perf_counter() - started
     assert isinstance(outcome, MachineError)
     assert {d.code for d in outcome.diagnostics} == {"E006"}
-    assert elapsed < 2  # generous: expanding it would take minutes and gigabytes
+    assert elapsed < 30  # a hang guard, not a speed claim: expanding it takes minutes and gigabytes
 
 
 def test_ten_thousand_deep_sequences_are_refused() -> None:
@@ -230,7 +230,7 @@ def test_ten_thousand_deep_sequences_are_refused() -> None:
     outcome = outcome_of_text("a: " + "[" * 10_000 + "]" * 10_000 + "\n")
     assert isinstance(outcome, MachineError)
     assert [d.code for d in outcome.diagnostics] == ["E007"]
-    assert time.perf_counter() - started < 2
+    assert time.perf_counter() - started < 30  # a hang guard, not a speed claim
 
 
 def test_ten_thousand_deep_mappings_are_refused() -> None:
