@@ -65,6 +65,10 @@ def _glue(machine: Machine, prefix: str) -> str:
         f"#define FSM {p}", f'#include "{p}.c"',
         f"static void {p}_harness_set_input({p}_inputs *in, int k, int32_t v)", "{",
         "    (void)in; (void)v;", "    switch (k) {", *sets, "    default: break;", "    }", "}",
+        f"static int {p}_harness_latched(int k)", "{", "    (void)k;",
+        *(f"    if (k == {k}) return 1;" for k, item in enumerate(machine.inputs)
+          if getattr(item, "latched", False)),
+        "    return 0;", "}",
         f"static int32_t {p}_harness_get_output(const {p}_machine *m, int k)", "{",
         "    (void)m;", "    switch (k) {", *gets, "    default: return 0;", "    }", "}",
         f'#include "{HARNESS}"', "#undef FSM", ""])

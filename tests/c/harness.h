@@ -260,6 +260,7 @@ int H(harness)(const char *csv, long ticks, const char *spec)
     static h_script script;
     static h_rng rng;
     int32_t raw[H(INPUT_COUNT) + 1];
+    int32_t read[H(INPUT_COUNT) + 1];
     int column_input[H_MAX_CELLS];
     H(machine) m;
     H(inputs) in;
@@ -284,6 +285,8 @@ int H(harness)(const char *csv, long ticks, const char *spec)
     H(harness_print)(&m, 0, raw, &rng);
     for (tick = 1; tick <= ticks && !H(final_states)[m.state]; tick++) {
         long now = tick * (long)H(TICK_MS);
+        int32_t seen[H(INPUT_COUNT) + 1];  /* S18: a latched input's true reading since the last tick */
+        for (k = 0; k < H(INPUT_COUNT); k++) seen[k] = -1;
         while (next_row < script.row_count && script.rows[next_row].ms <= now) {
             h_row *row = &script.rows[next_row++];
             for (c = 0; c < row->count && c < script.header.count; c++) {
@@ -294,15 +297,17 @@ int H(harness)(const char *csv, long ticks, const char *spec)
                     if (strcmp(H(input_raw_values)[k][r].text, row->cells[c]) == 0) break;
                 if (r == (int32_t)H(input_raw_counts)[k]) { fprintf(stderr, "bad cell %s\n", row->cells[c]); return 2; }
                 raw[k] = r;
+                if (seen[k] < 0 && H(harness_latched)(k) && H(input_raw_values)[k][r].value) seen[k] = r;
             }
         }
-        for (k = 0; k < H(INPUT_COUNT); k++) H(harness_set_input)(&in, k, H(input_raw_values)[k][raw[k]].value);
+        for (k = 0; k < H(INPUT_COUNT); k++) read[k] = seen[k] >= 0 ? seen[k] : raw[k];
+        for (k = 0; k < H(INPUT_COUNT); k++) H(harness_set_input)(&in, k, H(input_raw_values)[k][read[k]].value);
         rng.drawn = 0;
         if (H(step)(&m, &in, H(harness_draw), &rng) != H(OK)) {
             fprintf(stderr, "fsm-engine: error: bad draw at tick %ld\n", tick);
             return 3;
         }
-        H(harness_print)(&m, (unsigned long long)tick, raw, &rng);
+        H(harness_print)(&m, (unsigned long long)tick, read, &rng);
     }
     return 0;
 }
