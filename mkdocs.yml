@@ -57,6 +57,7 @@ nav:
   - Semantics: semantics.md
   - Command line: cli.md
   - Checking a machine: analysis.md
+  - Architecture: architecture.md
   - Python API: api.md
   - API reference: reference.md
   - Diagnostic codes: errors.md

@@ -27,8 +27,7 @@ if TYPE_CHECKING:
     from .loader import load_machine, load_machine_text
     from .model import Input, Machine, Output, RandomSource, State, Transition
 
-__version__ = "0.1.0"
-"""The version of fsm-engine (of the ``robot-fsm-engine`` distribution)."""
+from ._version import __version__ as __version__  # one place; see fsm_engine/_version.py
 
 _LAZY = {
     **dict.fromkeys(("Interpreter", "Snapshot", "TickInputs", "initial_snapshot", "step"),

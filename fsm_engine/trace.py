@@ -18,6 +18,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, TextIO
 
+from ._version import __version__
 from .codes import E701, E703, W701
 from .documents.source import read_source
 from .errors import Diagnostic, Location, ScriptError, Severity, clip, lone_surrogate
@@ -98,8 +99,6 @@ class TraceWriter:
     """
 
     def __init__(self, out: TextIO, machine: Machine, providers: Mapping[str, Any]) -> None:
-        from . import __version__  # at call time: the package is fully imported by then
-
         self._out = out
         self._write({
             "type": "header",

@@ -101,6 +101,8 @@ def build_parser(console: Console) -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"fsm-engine {__version__}")
     _add_quiet(parser, False)
+    # For commands that need the whole parser (completion), without importing this module.
+    parser.set_defaults(root_parser=parser)
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for command in COMMANDS:
         command.register(subparsers)

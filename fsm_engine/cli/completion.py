@@ -37,8 +37,8 @@ def handle(args: argparse.Namespace, console: Console) -> int:
         raise ScriptError([Diagnostic(
             E542, "shell completion needs shtab, which is not installed", Location("shtab"),
             hint="pip install 'robot-fsm-engine[completion]'")]) from exc
-    from . import build_parser
-
-    parser = build_parser(Console(console.out, console.err))
+    # The root parser comes with the arguments (fsm_engine.cli sets it as a default): a command
+    # module never imports the package that registers it (no cli <-> cli.completion cycle).
+    parser: argparse.ArgumentParser = args.root_parser
     console.out.write(shtab.complete(parser, shell=args.shell))
     return EXIT_OK
