@@ -67,6 +67,7 @@ nav:
   - Hooks and CI: hooks.md
   - Simulation: simulation.md
   - On the robot: robot.md
+  - Code generation: generate.md
   - Machines:
       - machines/index.md
       - Obstacle avoider: machines/obstacle_avoider.md

@@ -29,6 +29,7 @@ from . import (
     completion,
     diagram,
     docs,
+    generate,
     init,
     replay,
     run,
@@ -42,12 +43,12 @@ from ._console import EXIT_INVALID, EXIT_OK, EXIT_RUN_FAILED, Console
 __all__ = ["EXIT_CODES", "build_parser", "main"]
 
 COMMANDS = (validate, run, diagram, table, docs, check, simulate, replay, schema, init,
-            completion)
+            completion, generate)
 
 EXIT_CODES = (
     (0, "success"),
     (1, "the command found what it checks for (check: an error finding; docs --check: a "
-        "stale page; replay: a divergence)"),
+        "stale page; generate --check: a stale file; replay: a divergence)"),
     (2, "invalid input: a machine or other user file, an option; also no command given"),
     (3, "the run failed: a provider fault, or the trace or stdout could not be written"),
     (4, "check failed inside fsm-engine (a bug, reported with a message, never a finding)"),
