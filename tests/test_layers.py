@@ -147,6 +147,8 @@ def layer_violations(graph: Mapping[str, set[str]], layers: list[Layer]) -> list
     problems = []
     for source in sorted(graph):
         for target in sorted(graph[source]):
+            if source not in where or target not in where:
+                continue  # an unplaced module: test_every_module_is_placed… names it
             a, b = where[source], where[target]
             if b.rank < a.rank:
                 problems.append(f"{source} ({a.name}) imports {target} ({b.name}), a higher layer")

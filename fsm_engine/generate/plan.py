@@ -211,7 +211,7 @@ def translate_guards(
 
 def provenance(lang: str, machine_file: str, sha256: str | None) -> Provenance:
     """The provenance of a file generated now for ``lang``."""
-    from .. import __version__  # at call time: the package is fully imported by then
+    from .._version import __version__  # not the package root: it sits above generate
 
     return Provenance(machine_file, sha256 or "unknown", f"fsm-engine {__version__} generate "
                       f"--lang {lang}")
