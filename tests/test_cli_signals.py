@@ -106,3 +106,16 @@ def test_a_signal_on_a_plain_run_is_the_trace_end_reason(tmp_path: Path, name: s
     assert err == f"fsm-engine: error: interrupted by {name}\n"
     end = _records(trace)[-1]
     assert end == {"type": "end", "reason": name}
+
+
+def test_a_plain_run_into_a_closed_pipe_ends_quietly_with_a_sigpipe_end_record(
+        tmp_path: Path) -> None:
+    machine = tmp_path / "go.yaml"
+    machine.write_text(GO, encoding="utf-8")
+    trace = tmp_path / "t.jsonl"
+    command = (f"{sys.executable} -m fsm_engine run {machine} --until 1000 --format jsonl "
+               f"--trace {trace} | head -1")
+    result = subprocess.run(["bash", "-o", "pipefail", "-c", command], capture_output=True,
+                            text=True, timeout=60, check=False)
+    assert (result.returncode, result.stderr) == (0, "")
+    assert _records(trace)[-1] == {"type": "end", "reason": "SIGPIPE"}

@@ -185,6 +185,9 @@ def _plain_run(args: argparse.Namespace, console: Console, machine: Machine,
         for snapshot in snapshots:
             try:
                 writer.write(snapshot)
+            except BrokenPipeError:
+                reason = "SIGPIPE"  # `run | head`: the reader is gone; main() exits quietly
+                raise
             except OSError as exc:
                 failure = f"cannot write the ticks to stdout: {exc.strerror or exc}"
                 reason = "output-error"
