@@ -84,7 +84,7 @@ DOCUMENTED_MODULES = ["fsm_engine", "fsm_engine.providers", "fsm_engine.analysis
                       "fsm_engine.export", "fsm_engine.realtime", "fsm_engine.trace",
                       "fsm_engine.replay", "fsm_engine.sim", "fsm_engine.wiring",
                       "fsm_engine.gpio", "fsm_engine.testing", "fsm_engine.codes",
-                      "fsm_engine.documents"]
+                      "fsm_engine.documents", "fsm_engine.generate"]
 
 
 @pytest.mark.parametrize("module_name", DOCUMENTED_MODULES)
