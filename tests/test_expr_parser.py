@@ -491,7 +491,10 @@ def _nested(kind: str, levels: int) -> str:
 
 @pytest.mark.parametrize("kind", ["parens", "not"])
 def test_nesting_up_to_the_limit_is_fine(kind: str) -> None:
-    parse_guard(_nested(kind, MAX_GUARD_DEPTH))
+    guard = parse_guard(_nested(kind, MAX_GUARD_DEPTH))
+    nots = sum(isinstance(node, Not) for node in walk(guard))
+    assert nots == (MAX_GUARD_DEPTH if kind == "not" else 0)
+    assert [node.name for node in walk(guard) if isinstance(node, Name)] == ["a"]
 
 
 @pytest.mark.parametrize("kind", ["parens", "not"])

@@ -18,6 +18,7 @@ from fsm_engine import (
     step,
 )
 from fsm_engine.model import RandomSource
+from fsm_engine.reference import reference_initial_snapshot, reference_step
 from fsm_engine.providers import DisabledRandom, ScriptedInputs, SeededRandom, SequenceRandom
 
 ROBOT = load_machine(Path(__file__).resolve().parents[1] / "machines" / "obstacle_avoider.yaml")
@@ -106,14 +107,16 @@ def test_the_pure_step_and_the_interpreter_agree(raws: list[int], draws: list[in
 
 
 @given(raw_scripts)
-def test_with_a_fixed_rng_a_run_is_a_pure_function_of_the_input_script(raws: list[int]) -> None:
-    def run() -> list[Snapshot]:
-        interpreter = Interpreter(
-            ROBOT, rng=DisabledRandom(), inputs=lambda t: {"Obstacle_detector": raws[t // 100 - 1]}
-        )
-        return list(interpreter.run(len(raws)))
-
-    assert run() == run()
+def test_with_the_rng_disabled_a_run_is_a_pure_function_of_the_input_script(raws: list[int]) -> None:
+    """The run equals the reference semantics fed nothing but the script: no hidden state."""
+    interpreter = Interpreter(
+        ROBOT, rng=DisabledRandom(), inputs=lambda t: {"Obstacle_detector": raws[t // 100 - 1]}
+    )
+    expected = [reference_initial_snapshot(ROBOT)]
+    for raw in raws:
+        tick_inputs = TickInputs({"Obstacle_detector": raw}, DisabledRandom().draw)
+        expected.append(reference_step(ROBOT, expected[-1], tick_inputs))
+    assert list(interpreter.run(len(raws))) == expected
 
 
 @given(raw_scripts, st.integers(0, 2**32))

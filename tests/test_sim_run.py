@@ -27,10 +27,22 @@ def machine() -> Machine:
 
 
 def test_the_simulated_robot_uses_the_real_robots_provider_protocols(machine: Machine) -> None:
+    """The simulated sensors and motors are providers a real run could take, and behave so."""
     robot = robot_for(machine)
     world = World(load_arena("open"), robot.body)
-    assert isinstance(SimSensors(world, robot), InputProvider)
-    assert isinstance(SimMotors(world, robot), OutputProvider)
+    sensors: InputProvider = SimSensors(world, robot)
+    motors: OutputProvider = SimMotors(world, robot)
+    row = sensors.read(0)
+    assert set(row) == {input_.name for input_ in machine.inputs}
+    assert all(value in input_.raw_values for input_ in machine.inputs
+               for value in [row[input_.name]])
+    forward = machine.state("Move_forward").outputs
+    motors.write(forward)
+    assert world.left > 0 and world.right > 0
+    motors.write(machine.state("Turn_right").outputs)
+    assert world.left > 0 > world.right
+    motors.write(machine.state("Start").outputs)
+    assert world.left == world.right == 0
 
 
 def test_the_same_seed_gives_the_same_run_and_another_seed_another(machine: Machine) -> None:
