@@ -18,8 +18,8 @@ from fsm_engine import (
     step,
 )
 from fsm_engine.model import RandomSource
-from fsm_engine.reference import reference_initial_snapshot, reference_step
 from fsm_engine.providers import DisabledRandom, ScriptedInputs, SeededRandom, SequenceRandom
+from fsm_engine.reference import reference_initial_snapshot, reference_step
 
 ROBOT = load_machine(Path(__file__).resolve().parents[1] / "machines" / "obstacle_avoider.yaml")
 OBSTACLE, CLEAR = 0, 1
@@ -107,7 +107,7 @@ def test_the_pure_step_and_the_interpreter_agree(raws: list[int], draws: list[in
 
 
 @given(raw_scripts)
-def test_with_the_rng_disabled_a_run_is_a_pure_function_of_the_input_script(raws: list[int]) -> None:
+def test_with_the_rng_disabled_a_run_is_a_pure_function_of_its_script(raws: list[int]) -> None:
     """The run equals the reference semantics fed nothing but the script: no hidden state."""
     interpreter = Interpreter(
         ROBOT, rng=DisabledRandom(), inputs=lambda t: {"Obstacle_detector": raws[t // 100 - 1]}

@@ -38,7 +38,8 @@ def test_the_simulated_robot_uses_the_real_robots_provider_protocols(machine: Ma
                for value in [row[input_.name]])
     forward = machine.state("Move_forward").outputs
     motors.write(forward)
-    assert world.left > 0 and world.right > 0
+    assert world.left > 0
+    assert world.right > 0
     motors.write(machine.state("Turn_right").outputs)
     assert world.left > 0 > world.right
     motors.write(machine.state("Start").outputs)
