@@ -8,11 +8,10 @@ record names the signal instead of ``done``.
 
 from __future__ import annotations
 
-import signal
-import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
-from types import FrameType
+
+from ..realtime.runner import on_signals
 
 STOP_SIGNALS = ("SIGTERM", "SIGHUP")
 
@@ -28,17 +27,9 @@ class SignalStop(Exception):  # noqa: N818 - a stop request, not an error
 @contextmanager
 def stop_on_signals() -> Iterator[None]:
     """While inside, SIGTERM and SIGHUP raise :class:`SignalStop` (main thread only)."""
-    if threading.current_thread() is not threading.main_thread():
+    with on_signals(STOP_SIGNALS, _raise_stop):
         yield
-        return
 
-    def on_signal(signum: int, frame: FrameType | None) -> None:
-        raise SignalStop(signal.Signals(signum).name)
 
-    signals = [getattr(signal, name) for name in STOP_SIGNALS if hasattr(signal, name)]
-    previous = {sig: signal.signal(sig, on_signal) for sig in signals}
-    try:
-        yield
-    finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
+def _raise_stop(name: str) -> None:
+    raise SignalStop(name)

@@ -310,6 +310,28 @@ STOP_SIGNALS = ("SIGINT", "SIGTERM", "SIGHUP", "SIGPIPE")
 
 
 @contextmanager
+def on_signals(names: Sequence[str], callback: Callable[[str], None]) -> Iterator[None]:
+    """While inside, each of the signals ``names`` (those the platform has) calls ``callback``
+    with the signal's name; the previous handlers come back on leaving. Main thread only:
+    elsewhere Python cannot install handlers, and nothing is changed.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def on_signal(signum: int, frame: FrameType | None) -> None:
+        callback(signal.Signals(signum).name)
+
+    signals = [getattr(signal, name) for name in names if hasattr(signal, name)]
+    previous = {sig: signal.signal(sig, on_signal) for sig in signals}
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+
+
+@contextmanager
 def handle_signals(runner: RealtimeRunner) -> Iterator[None]:
     """While inside, SIGINT, SIGTERM, SIGHUP and SIGPIPE stop ``runner`` cleanly (main thread
     only): the run ends before its next tick on the safe outputs, its reason the signal's name.
@@ -318,17 +340,5 @@ def handle_signals(runner: RealtimeRunner) -> Iterator[None]:
     reading its output (``| head``) exits. Left to their defaults they would kill the process
     with the motors as they were.
     """
-    if threading.current_thread() is not threading.main_thread():
+    with on_signals(STOP_SIGNALS, runner.stop):
         yield
-        return
-
-    def on_signal(signum: int, frame: FrameType | None) -> None:
-        runner.stop(signal.Signals(signum).name)
-
-    signals = [getattr(signal, name) for name in STOP_SIGNALS if hasattr(signal, name)]
-    previous = {sig: signal.signal(sig, on_signal) for sig in signals}
-    try:
-        yield
-    finally:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
