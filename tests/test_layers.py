@@ -181,6 +181,15 @@ def test_no_import_cycle() -> None:
     assert find_cycles(GRAPH) == []
 
 
+def test_the_diagram_draws_the_layers_of_the_list_in_order() -> None:
+    """The Mermaid drawing's node ids, in order of appearance, are the layer names."""
+    drawing = re.search(r"^```mermaid\n(.*?)^```", ARCHITECTURE.read_text(encoding="utf-8"),
+                        re.MULTILINE | re.DOTALL)
+    assert drawing, "docs/architecture.md has no Mermaid drawing"
+    ids = re.findall(r"(\w+)\[", drawing.group(1))
+    assert ids == [layer.name for layer in LAYERS]
+
+
 def test_the_graph_sees_function_level_relative_and_type_checking_imports(
         tmp_path: Path) -> None:
     """The edges a checker that only read module-level absolute imports would miss."""
