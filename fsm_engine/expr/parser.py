@@ -589,15 +589,7 @@ class _Parser:
         else:
             raise self.unexpected(token, f"expected a value after '{op}'")
         self.advance()
-        node = Compare(
-            name.text,
-            op,
-            value,
-            Span(name.start, token.end),
-            Span(name.start, name.end),
-            Span(token.start, token.end),
-        )
-        return _Parsed(node, name.start, token.end, 0)
+        return _comparison(Compare(name.text, op, value, *_comparison_spans(name, token)))
 
 
     def decimal(self, token: _Token) -> float:
@@ -624,15 +616,17 @@ class _Parser:
         else:
             raise self.unexpected(token, f"expected a number after '{op}', e.g. '{op} 20'")
         self.advance()
-        node = Order(
-            name.text,
-            op,
-            value,
-            Span(name.start, token.end),
-            Span(name.start, name.end),
-            Span(token.start, token.end),
-        )
-        return _Parsed(node, name.start, token.end, 0)
+        return _comparison(Order(name.text, op, value, *_comparison_spans(name, token)))
+
+
+def _comparison_spans(name: _Token, value: _Token) -> tuple[Span, Span, Span]:
+    """The spans of ``name OP value``: the whole comparison, the name, the value."""
+    return (Span(name.start, value.end), Span(name.start, name.end),
+            Span(value.start, value.end))
+
+
+def _comparison(node: Compare | Order) -> _Parsed:
+    return _Parsed(node, node.span.start, node.span.end, 0)
 
 
 def duration_hint(value: object) -> str | None:
