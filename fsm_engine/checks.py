@@ -29,12 +29,14 @@ from .codes import (
     E212,
     E213,
     E214,
+    E225,
 )
 from .documents.strict_yaml import DataPath, YamlDocument
 from .errors import Diagnostic, Location, clip, did_you_mean
 from .expr.ast import Guard, referenced_names
 from .expr.check import Symbol, check_guard
 from .expr.parser import (
+    EDGE_FUNCTIONS,
     KEYWORDS,
     DurationError,
     GuardProblem,
@@ -189,6 +191,15 @@ class _Checker:
                         f"rename it (e.g. {name}_{kind.split()[0]}): "
                         f"{', '.join(RESERVED_NAMES)} are the columns fsm-engine adds to input "
                         "scripts and run/witness CSV files, which could not tell them apart")
+        for section, kind in (("inputs", "an input"), ("random", "a random source")):
+            for name in _mapping(self.data.get(section)):
+                if name in EDGE_FUNCTIONS:
+                    self.at_key(
+                        E225, (section, name),
+                        f"'{name}' cannot be the name of {kind}: guards write {name}(X) for "
+                        "an edge of a bool input",
+                        f"rename it, e.g. {name}_{kind.split()[-1]}, so that '{name}' and "
+                        f"'{name}(X)' cannot be confused")
 
     def same_after_normalising(self) -> None:
         """Refuse two names that differ only in Unicode normalisation ('Café' composed and

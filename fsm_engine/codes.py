@@ -101,6 +101,7 @@ E211 = _code("E211", "an input, output or random source has a name CSV files res
 E212 = _code("E212", "two names are the same after Unicode normalisation (NFKC)")
 E213 = _code("E213", "a final state has transitions")
 E214 = _code("E214", "a number input's range or default is inconsistent")
+E225 = _code("E225", "an input or random source is named rose or fell, the guard functions")
 
 # -- E3xx: guards -----------------------------------------------------------------------------
 E301 = _code("E301", "guard syntax error")
@@ -112,6 +113,9 @@ E306 = _code("E306", "a guard is nested too deeply")
 E307 = _code("E307", "a malformed 'after' duration")
 E308 = _code("E308", "a guard compares a number input with a constant outside its range")
 E309 = _code("E309", "a number comparison that is always true or always false over the range")
+E315 = _code("E315", "rose() or fell() of an input that is not a bool input")
+E316 = _code("E316", "rose() or fell() of a random source")
+E317 = _code("E317", "rose() or fell() of a name that is no input")
 
 # -- E4xx/W4xx/I4xx: analysis (fsm-engine check) ----------------------------------------------
 E401 = _code("E401", "a state is unreachable")

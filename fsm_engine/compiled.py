@@ -28,12 +28,14 @@ from .expr.ast import (
     BoolOp,
     Compare,
     Const,
+    Edge,
     Guard,
     Name,
     Not,
     Order,
     after_thresholds,
     children,
+    edge_names,
     referenced_names,
 )
 from .expr.evaluate import evaluate
@@ -45,10 +47,11 @@ Draw = Callable[[int], RawValue]
 """Draws random source number ``j`` (its position in ``machine.random_sources``) for this tick;
 the caller caches it, so a source is drawn at most once per tick (S10)."""
 
-Rule = Callable[[int, tuple[Value, ...], Draw], int | None]
-"""A state's transitions as one function ``rule(time_in_state_ms, values, draw)``: the position
-(in ``machine.transitions``) of the first transition whose guard holds, or ``None`` (S5, S6).
-``values`` are the logical input values in declared input order."""
+Rule = Callable[[int, tuple[Value, ...], Draw, tuple[Value, ...]], int | None]
+"""A state's transitions as one function ``rule(time_in_state_ms, values, draw, previous)``: the
+position (in ``machine.transitions``) of the first transition whose guard holds, or ``None``
+(S5, S6). ``values`` are the logical input values in declared input order, ``previous`` those
+of the tick before (read only by ``rose()`` / ``fell()``, S30)."""
 
 # Deeper guards (only hand-built ASTs: parsed guards stop at 32) would hit Python's nesting
 # limits in generated source; they are decided by the guard evaluator instead.
@@ -85,6 +88,10 @@ class CompiledMachine:
             ticks whose time reaches the threshold, distinct, ascending.
         decode_known: the common case of :meth:`decode`, generated: raises ``KeyError`` or
             ``TypeError`` for anything it does not decode.
+        edges: per state index, whether a guard of the state reads ``rose()`` / ``fell()``:
+            its rule's answer can change at the tick after the inputs changed, with the same
+            inputs (S31).
+        has_edges: whether any guard of the machine reads ``rose()`` / ``fell()``.
     """
 
     machine: Machine
@@ -106,6 +113,8 @@ class CompiledMachine:
     threshold_ticks: tuple[tuple[int, ...] | None, ...]
     decode_known: Callable[[Mapping[str, RawValue], object],
                            tuple[dict[str, RawValue], tuple[Value, ...]]]
+    edges: tuple[bool, ...] = ()
+    has_edges: bool = False
 
     def decode(
         self, previous: Mapping[str, RawValue], got: object, tick: int
@@ -275,6 +284,8 @@ def _build(machine: Machine) -> CompiledMachine:
     same_answer = generator.same_answer(machine)
     thresholds = tuple(_thresholds(machine.transitions_from(name), generator.random_names)
                        for name in state_names)
+    edges = tuple(any(edge_names(t.guard) for t in machine.transitions_from(name))
+                  for name in state_names)
     return CompiledMachine(
         machine=machine,
         state_names=state_names,
@@ -300,6 +311,8 @@ def _build(machine: Machine) -> CompiledMachine:
             None if found is None
             else tuple(sorted({-(-ms // machine.tick_ms) for ms in found}))
             for found in thresholds),
+        edges=edges,
+        has_edges=any(edges),
     )
 
 
@@ -337,7 +350,7 @@ class _Generator:
         if not transitions:
             return None
         self.constants: dict[str, object] = {}
-        lines = ["def rule(t, v, d):"]
+        lines = ["def rule(t, v, d, p):"]
         for position, transition in transitions:
             lines.append(f"    if {self.guard(transition.guard)}:")
             lines.append(f"        return {position}")
@@ -415,6 +428,10 @@ class _Generator:
             # The operator through a fixed table: a hand-built node's text never reaches source.
             operator = _ORDER_SOURCE[node.op]
             return f"{self.read(node.name)} {operator} {self.constant(node.value)}"
+        if isinstance(node, Edge):  # a bool input: its values are the True / False objects
+            i = self.input_index[node.name]
+            now, before = ("True", "False") if node.op == "rose" else ("False", "True")
+            return f"(v[{i}] is {now} and p[{i}] is {before})"
         if isinstance(node, Not):
             return f"not ({self.expression(node.operand)})"
         if isinstance(node, BoolOp):
@@ -441,24 +458,27 @@ class _Generator:
         input_index, source_index = self.input_index, self.source_index
         random_names = self.random_names
 
-        def decide(t: int, v: tuple[Value, ...], d: Draw) -> bool:
+        def decide(t: int, v: tuple[Value, ...], d: Draw, p: tuple[Value, ...]) -> bool:
             view = _View(t, {name: v[i] for name, i in input_index.items()},
-                         lambda name: d(source_index[name]))
+                         lambda name: d(source_index[name]),
+                         {name: p[i] for name, i in input_index.items()})
             return evaluate(node, view, random_names)
 
-        return f"{self.constant(decide)}(t, v, d)"
+        return f"{self.constant(decide)}(t, v, d, p)"
 
 
 class _View:
     """A guard's view of one tick, for guards decided by the evaluator."""
 
-    __slots__ = ("_draw", "inputs", "time_in_state_ms")
+    __slots__ = ("_draw", "inputs", "previous", "time_in_state_ms")
 
     def __init__(
-        self, t: int, inputs: Mapping[str, Value], draw: Callable[[str], RawValue]
+        self, t: int, inputs: Mapping[str, Value], draw: Callable[[str], RawValue],
+        previous: Mapping[str, Value],
     ) -> None:
         self.time_in_state_ms = t
         self.inputs = inputs
+        self.previous = previous
         self._draw = draw
 
     def draw(self, name: str) -> RawValue:

@@ -106,9 +106,14 @@ def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snaps
             got, previous)  # type: ignore[arg-type]
     except Exception:  # an unknown name, or not a mapping: the decode names the problem
         same = False
+    before: tuple[Value, ...] = ()
     if same:
         raw_inputs, values = previous, last[1]  # type: ignore[index]  # the snapshot before's
+        before = values
     else:
+        if compiled.has_edges:  # S30: rose() / fell() read the tick before's logical values
+            before = (last[1] if last is not None and last[0] is previous
+                      else compiled.decode(compiled.default_raw, previous, tick)[1])
         raw, values = compiled.decode(previous, got, tick)
         raw_inputs = MappingProxyType(raw)
         compiled.last_step[0] = (raw_inputs, values)  # one slot, replaced whole: thread-safe
@@ -120,7 +125,7 @@ def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snaps
         # A state whose guards read no random source needs no draws for the tick.
         draws = None if compiled.thresholds[state] is not None else _TickDraws(
             compiled, tick_inputs.draw, tick)
-        position = rule(time_in_state, values, _no_draw if draws is None else draws)
+        position = rule(time_in_state, values, _no_draw if draws is None else draws, before)
     fired = None
     if position is not None:
         fired = machine.transitions[position]
@@ -192,6 +197,7 @@ class Interpreter:
         self._raw: Mapping[str, RawValue] = compiled.default_raw
         self._values = compiled.default_values
         self._thresholds = compiled.threshold_ticks
+        self._edges = compiled.edges
         self._next_read = 1  # the first tick at which the provider is read again
         self._next_eval = 1  # the first tick at which the current state's rule runs again
         self._quiet_until = 1  # min(_next_read, _next_eval)
@@ -400,7 +406,8 @@ class Interpreter:
         if rule is not None:
             try:
                 position = rule((tick - self._entry) * self._period,
-                                self._values if incoming is None else incoming[1], self._draw)
+                                self._values if incoming is None else incoming[1], self._draw,
+                                self._values)
             except BaseException:
                 self._refused()
                 raise
@@ -414,6 +421,10 @@ class Interpreter:
             # so their results stay the same until it reaches the next one.
             thresholds = self._thresholds[self._state]
             if thresholds is None:  # its guards read a random source: each tick draws (S10)
+                next_eval = tick + 1
+            elif incoming is not None and self._edges[self._state]:
+                # New inputs: rose() / fell() may say otherwise at the next tick with the same
+                # inputs, when the tick before has them too (S31).
                 next_eval = tick + 1
             elif not thresholds:  # its guards never look at time
                 next_eval = _NEVER
@@ -435,7 +446,9 @@ class Interpreter:
         if thresholds is not None and not self._final[state]:  # a final state's tick raises
             rule = self._rules[state]
             try:
-                says = None if rule is None else rule(self._period, self._values, _no_draw)
+                # The next tick with the same inputs: the tick before it has them too.
+                says = None if rule is None else rule(self._period, self._values, _no_draw,
+                                                      self._values)
             except Exception:  # the tick through this method decides it, and raises
                 says = -1
             if says is None:

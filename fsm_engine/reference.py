@@ -36,11 +36,13 @@ class _ReferenceView:
     """A guard's view of one tick; draws each random source on first read, once (S10)."""
 
     def __init__(self, machine: Machine, tick: int, time_in_state_ms: int,
-                 inputs: dict[str, Value], tick_inputs: TickInputs) -> None:
+                 inputs: dict[str, Value], previous: dict[str, Value],
+                 tick_inputs: TickInputs) -> None:
         self.machine = machine
         self.tick = tick
         self.time_in_state_ms = time_in_state_ms
         self.inputs = inputs
+        self.previous = previous
         self.tick_inputs = tick_inputs
         self.draws: dict[str, RawValue] = {}
 
@@ -92,7 +94,10 @@ def reference_step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs
                                 provider="inputs", tick=tick)
         raw[name] = value
     values = {item.name: item.decode(raw[item.name]) for item in machine.inputs}
-    view = _ReferenceView(machine, tick, time_in_state, values, tick_inputs)
+    # S30: rose() / fell() compare with the logical values of the tick before: those of the
+    # raw inputs it read (the defaults at tick 0).
+    previous = {item.name: item.decode(snapshot.raw_inputs[item.name]) for item in machine.inputs}
+    view = _ReferenceView(machine, tick, time_in_state, values, previous, tick_inputs)
     random_names = {source.name for source in machine.random_sources}
     fired = None
     for transition in machine.transitions_from(snapshot.state):  # S5: in declared order

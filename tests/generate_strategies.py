@@ -169,7 +169,7 @@ class Case:
 def cases(draw: st.DrawFn) -> Case:
     """A machine (from tests/strategies.py or :func:`rich_specs`) with a script and draws."""
     # Number inputs are refused by the generators (E530, tested in test_generate_c.py).
-    plain = machine_specs().filter(lambda spec: spec.number_default is None)
+    plain = machine_specs(edges=False).filter(lambda spec: spec.number_default is None)
     spec: RichSpec | MachineSpec = draw(st.one_of(plain, rich_specs()))
     # Raw values and random values as the loaded machine has them, whatever the spec's shape.
     machine = load_machine_text(spec.yaml(), "<case>")

@@ -47,7 +47,8 @@ def test_soundness_random_runs_stay_in_the_reachable_set(
     dead = {t.index for t in report.dead}
     interpreter = Interpreter(machine, inputs=scripted(machine, inputs), rng=_rng(mode, draws))
     for snapshot in interpreter.run(len(inputs)):
-        config = configuration_of(machine, snapshot.state, snapshot.time_in_state_ms)
+        config = configuration_of(machine, snapshot.state, snapshot.time_in_state_ms,
+                                  snapshot.raw_inputs)
         assert config in report.configurations
         assert snapshot.fired is None or snapshot.fired.index not in dead
 
@@ -60,14 +61,17 @@ def test_completeness_each_state_witness_reaches_its_state(machine: Machine, mod
         witness = report.witness(state)
         interpreter = replay(machine, witness)
         assert interpreter.state == state
-        assert configuration_of(machine, state, interpreter.time_in_state_ms) == witness.target
+        assert configuration_of(machine, state, interpreter.time_in_state_ms,
+                                interpreter.raw_inputs) == witness.target
 
 
 class _View:
-    def __init__(self, tis: int, inputs: dict[str, object], randoms: dict[str, object]) -> None:
+    def __init__(self, tis: int, inputs: dict[str, object], randoms: dict[str, object],
+                 previous: dict[str, object]) -> None:
         self.time_in_state_ms = tis
         self.inputs = inputs
         self.randoms = randoms
+        self.previous = previous
 
     def draw(self, name: str) -> object:
         return self.randoms[name]
@@ -81,10 +85,11 @@ def test_nondeterminism_witness_enables_both_transitions(machine: Machine, mode:
         interpreter = replay(machine, witness, witness.ticks - 1)
         assert interpreter.state == first.source
         tis = interpreter.time_in_state_ms + machine.tick_ms
+        previous = dict(interpreter.inputs)
         fired = interpreter.step()
         final = dict(witness.final or ())
         assert all(final[name] == value for name, value in interpreter.draws.items())
-        view = _View(tis, dict(interpreter.inputs), final)
+        view = _View(tis, dict(interpreter.inputs), final, previous)
         assert evaluate(first.guard, view, randoms)  # type: ignore[arg-type]
         assert evaluate(second.guard, view, randoms)  # type: ignore[arg-type]
         assert fired is not None
@@ -110,7 +115,8 @@ def _brute_force(machine: Machine, mode: Mode, depth: int) -> tuple[set[object],
              for combo in itertools.product(*domains)]
     randoms = {r.name for r in machine.random_sources}
     frontier = [initial_snapshot(machine)]
-    seen = {(machine.initial, 0)}
+    # A snapshot's raw inputs are the tick before's, for the next tick's rose() / fell().
+    seen = {(machine.initial, 0, tuple(frontier[0].raw_inputs.items()))}
     fired: set[int] = set()
     deterministic = True
     for _ in range(depth):
@@ -122,22 +128,28 @@ def _brute_force(machine: Machine, mode: Mode, depth: int) -> tuple[set[object],
                 after = step(machine, snapshot, TickInputs(raw, lambda s, v=values: v[s.name]))
                 fired |= {after.fired.index} if after.fired else set()
                 view = _View(snapshot.time_in_state_ms + machine.tick_ms,
-                             {i.name: i.decode(raw[i.name]) for i in machine.inputs}, values)
+                             {i.name: i.decode(raw[i.name]) for i in machine.inputs}, values,
+                             {i.name: i.decode(snapshot.raw_inputs[i.name])
+                              for i in machine.inputs})
                 holding = [t for t in machine.transitions_from(snapshot.state)
                            if evaluate(t.guard, view, randoms)]  # type: ignore[arg-type]
                 deterministic &= len(holding) < 2
-                key = (after.state, after.time_in_state_ms)
+                key = (after.state, after.time_in_state_ms, tuple(after.raw_inputs.items()))
                 if key not in seen:
                     seen.add(key)
                     following.append(after)
         frontier = following
-    return {configuration_of(machine, *key) for key in seen}, fired, deterministic
+    return ({configuration_of(machine, state, ms, dict(raw)) for state, ms, raw in seen}, fired,
+            deterministic)
 
 
 def _depth_bound(machine: Machine) -> int:
     """Ticks enough to reach every reachable configuration: a shortest path visits each
-    configuration once, and a state has at most cap + 1 of them (known without analysing)."""
-    return sum(configuration_of(machine, s, 10**12).ticks + 1 for s in machine.state_names) + 1
+    configuration once, and a state has at most cap + 1 of them (known without analysing),
+    times one per memory of the inputs that rose() / fell() read (two values each)."""
+    memories = 2 ** len(configuration_of(machine, machine.initial, 0).memory)
+    return memories * sum(configuration_of(machine, s, 10**12).ticks + 1
+                          for s in machine.state_names) + 1
 
 
 @given(machines(max_states=3), MODES)
@@ -165,7 +177,7 @@ def test_check_agrees_with_brute_force_on_reachable_states_and_dead_transitions(
         status = main(["check", str(path), "--format", "json", "--rng", mode], out, err)
     assert status in (0, 1), err.getvalue()
     document = json.loads(out.getvalue())
-    reachable = {state for state, _ in configs}
+    reachable = {config.state for config in configs}
     assert document["states"]["reachable"] == [s for s in machine.state_names if s in reachable]
     assert [t["index"] for t in document["transitions"]["dead"]] == [
         t.index for t in machine.transitions if t.index not in fired]
@@ -196,14 +208,15 @@ def state_stall(machine: Machine, witness: Witness, rounds: int) -> None:
     for _ in range(prefix):
         interpreter.step()
     counting.restart = counting.used  # the cycle's draws repeat, not the prefix's
-    start = configuration_of(machine, interpreter.state, interpreter.time_in_state_ms)
+    start = configuration_of(machine, interpreter.state, interpreter.time_in_state_ms,
+                             interpreter.raw_inputs)
     assert start == witness.target
     for tick in range(witness.cycle * (rounds + 1)):
         interpreter.step()
         assert interpreter.state == witness.target.state
         if (tick + 1) % witness.cycle == 0:
-            assert configuration_of(machine, interpreter.state,
-                                    interpreter.time_in_state_ms) == witness.target
+            assert configuration_of(machine, interpreter.state, interpreter.time_in_state_ms,
+                                    interpreter.raw_inputs) == witness.target
 
 
 class _Draws:

@@ -276,7 +276,7 @@ def test_error_is_a_value_error_and_an_fsm_error_and_pickles() -> None:
         ("NOT a", 0, "keywords are lower-case: did you mean 'not'?"),
         ("AFTER 3s", 0, "keywords are lower-case: did you mean 'after'?"),
         ("3s", 0, "did you mean 'after 3s'?"),
-        ("f(x)", 1, "guards cannot call anything"),
+        ("f(x)", 1, "guards call nothing but rose(X) and fell(X), the edges of a bool input"),
         ("1 < a", 0, "write the input first, e.g. 'Distance > 20' for '20 < Distance'"),
         ("a < b", 4, "expected a number after '<', e.g. '< 20'"),
         ("x == 'Stop'", 5, "values are written without quotes, e.g. Mode == Idle"),

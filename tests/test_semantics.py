@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import io
 import json
 from collections.abc import Mapping
@@ -605,3 +606,172 @@ def test_s18_a_latched_tick_reads_true_when_any_row_since_the_tick_before_was_tr
         pressed = any(v == 1 and (start < t <= end or (k == 1 and t == 0)) for t, v in rows)
         plain = next((v for t, v in reversed(rows) if t <= end), 0)
         assert script.read(end).get("Button", 0) == (1 if pressed else plain), (k, rows)
+
+
+EDGES = """\
+format: 1
+name: toggle
+tick: 100ms
+initial: Off
+inputs:
+  Button: {type: bool, DEFAULT}
+  Dark: {type: bool, default: 1, encoding: [{raw: 0, value: true}, {raw: 1, value: false}]}
+outputs:
+  Lamp: {values: [Off, On]}
+states:
+  Off: {outputs: {Lamp: Off}}
+  On: {outputs: {Lamp: On}}
+  Night: {outputs: {Lamp: On}}
+transitions:
+  - {from: Off, to: On, guard: rose(Button)}
+  - {from: Off, to: Night, guard: rose(Dark)}
+  - {from: On, to: Off, guard: rose(Button) or fell(Dark)}
+  - {from: Night, to: Off, guard: fell(Dark)}
+"""
+
+
+def _edge_machine(default: str = "default: 0", latched: bool = False) -> Machine:
+    text = EDGES.replace("DEFAULT", default + (", latched: true" if latched else ""))
+    return load_machine_text(text, "toggle.yaml")
+
+
+def _three_ways(machine: Machine, rows: list[dict[str, int]]) -> list[str]:
+    """The states of ticks 0..n, by the interpreter, the pure step() and the reference, which
+    must agree."""
+    pulled = Interpreter(machine, inputs=lambda t: rows[t // 100 - 1])
+    states = [s.state for s in pulled.run(len(rows))]
+    snapshot, reference = initial_snapshot(machine), reference_initial_snapshot(machine)
+    pure, slow = [snapshot.state], [reference.state]
+    for row in rows:
+        snapshot = step(machine, snapshot, TickInputs(row, lambda source: 0))
+        reference = reference_step(machine, reference, TickInputs(row, lambda source: 0))
+        pure.append(snapshot.state)
+        slow.append(reference.state)
+    assert states == pure == slow
+    return states
+
+
+def test_s30_rose_holds_at_the_tick_a_bool_input_goes_from_false_to_true() -> None:
+    rows = [{"Button": b} for b in (0, 1, 1, 1, 0, 1, 1)]
+    # Holding the button toggles once: On at tick 2, Off again only at the next press (6).
+    assert _three_ways(_edge_machine(), rows) == [
+        "Off", "Off", "On", "On", "On", "On", "Off", "Off"]
+
+
+def test_s30_at_tick_1_the_value_before_is_the_defaults() -> None:
+    assert _three_ways(_edge_machine("default: 0"), [{"Button": 1}])[1] == "On"
+    assert _three_ways(_edge_machine("default: 1"), [{"Button": 1}])[1] == "Off"
+
+
+def test_s30_edges_compare_logical_values_so_an_active_low_input_rises_on_raw_1_to_0() -> None:
+    # Dark is active low: raw 1 (its default) is false, raw 0 true.
+    states = _three_ways(_edge_machine(), [{"Dark": 1}, {"Dark": 0}, {"Dark": 0}, {"Dark": 1}])
+    assert states == ["Off", "Off", "Night", "Night", "Off"]
+
+
+@pytest.mark.parametrize(("guard", "code"), [
+    ("rose(Mode)", "E315"), ("fell(Coin)", "E316"), ("rose(Buton)", "E317")])
+def test_s30_only_bool_inputs_have_edges(guard: str, code: str) -> None:
+    with pytest.raises(MachineError) as caught:
+        small_machine([("A", "B", guard)])
+    (diagnostic,) = caught.value.diagnostics
+    assert diagnostic.code == code
+    if code == "E317":
+        assert diagnostic.hint == "did you mean 'Button'?"
+
+
+def test_s30_an_input_named_like_an_edge_function_is_e225() -> None:
+    text = TEMPLATE.format(name="m", tick="100ms", initial="A",
+                           states="  A: {outputs: {Lamp: Off}}",
+                           transitions="  []").replace("Button:", "fell:")
+    with pytest.raises(MachineError) as caught:
+        load_machine_text(text.replace("transitions:\n  []", "transitions: []"), "m.yaml")
+    assert [d.code for d in caught.value.diagnostics] == ["E225"]
+
+
+def test_s31_an_edge_lasts_one_tick_and_the_state_it_enters_does_not_see_it() -> None:
+    # Off -> On on rose(Button); On -> Off on rose(Button): one press enters On and stays.
+    machine = _edge_machine()
+    states = _three_ways(machine, [{"Button": 1}] * 5)
+    assert states == ["Off", "On", "On", "On", "On", "On"]
+    fell = small_machine([("A", "B", "fell(Button)"), ("B", "A", "not fell(Button)")])
+    rows = [{"Button": 1}, {"Button": 0}, {"Button": 0}]
+    # fell at tick 2 enters B; at tick 3 fell no longer holds, so 'not fell' takes it back.
+    assert _three_ways(fell, rows) == ["A", "A", "B", "A"]
+
+
+def test_s31_an_omitted_input_keeps_its_value_and_has_no_edge() -> None:
+    rows: list[dict[str, int]] = [{"Button": 1}, {}, {}, {"Button": 1}, {"Button": 0}, {}]
+    # On at tick 1; a press is needed again to go back: none comes (omitted = still 1, then 0).
+    assert _three_ways(_edge_machine(), rows) == ["Off", "On", "On", "On", "On", "On", "On"]
+
+
+def test_s31_a_change_undone_between_two_ticks_is_not_seen() -> None:
+    machine = _edge_machine()
+    script = ScriptedInputs.from_csv_text("t,Button\n0.13,1\n0.16,0\n", machine)
+    assert [s.state for s in Interpreter(machine, inputs=script).run(4)] == ["Off"] * 5
+
+
+def test_s32_a_latched_press_shorter_than_a_tick_rises_then_falls() -> None:
+    machine = load_machine_text(
+        EDGES.replace("DEFAULT", "default: 0, latched: true").replace(
+            "guard: rose(Button) or fell(Dark)", "guard: fell(Button)"), "toggle.yaml")
+    script = ScriptedInputs.from_csv_text("t,Button\n0.13,1\n0.16,0\n", machine)
+    snapshots = list(Interpreter(machine, inputs=script).run(4))
+    assert [s.raw_inputs["Button"] for s in snapshots] == [0, 0, 1, 0, 0]
+    # rose at tick 2 (it reads the latched press), fell at tick 3.
+    assert [s.state for s in snapshots] == ["Off", "Off", "On", "Off", "Off"]
+
+
+def test_s32_a_release_and_press_between_two_true_ticks_is_no_edge() -> None:
+    machine = _edge_machine(latched=True)
+    script = ScriptedInputs.from_csv_text("t,Button\n0.1,1\n0.13,0\n0.16,1\n", machine)
+    # On at tick 1; ticks 1 and 2 both read true, so the release between them is no edge.
+    assert [s.state for s in Interpreter(machine, inputs=script).run(3)] == ["Off", "On", "On",
+                                                                              "On"]
+
+
+def test_s33_a_snapshot_is_all_step_needs_the_value_before_is_its_raw_inputs() -> None:
+    machine = _edge_machine()
+    start = initial_snapshot(machine)
+    pressed = step(machine, start, TickInputs({"Button": 1}, lambda source: 0))
+    held = dataclasses.replace(start, raw_inputs={"Button": 1, "Dark": 1})
+    # The same tick inputs from a snapshot whose Button was already 1: no edge.
+    assert pressed.state == "On"
+    assert step(machine, held, TickInputs({"Button": 1}, lambda source: 0)).state == "Off"
+    assert reference_step(machine, held, TickInputs({"Button": 1}, lambda s: 0)).state == "Off"
+
+
+def test_s33_a_trace_replays_edges(tmp_path: Path) -> None:
+    machine = tmp_path / "toggle.yaml"
+    machine.write_text(EDGES.replace("DEFAULT", "default: 0"))
+    script = tmp_path / "p.csv"
+    script.write_text("t,Button\n0.1,1\n0.3,0\n0.5,1\n")
+    trace = tmp_path / "t.jsonl"
+    out, err = io.StringIO(), io.StringIO()
+    assert main(["run", str(machine), "--inputs", str(script), "--ticks", "6", "--format",
+                 "jsonl", "--trace", str(trace)], stdout=out, stderr=err) == 0, err.getvalue()
+    states = [json.loads(line)["state"] for line in out.getvalue().splitlines()]
+    assert states == ["Off", "On", "On", "On", "On", "Off", "Off"]
+    assert main(["replay", str(trace), str(machine)], stdout=io.StringIO(), stderr=err) == 0
+
+
+def test_s33_check_is_exact_with_edges_and_its_witnesses_replay() -> None:
+    machine = small_machine([("A", "B", "rose(Button) and fell(Button)"),
+                             ("A", "C", "rose(Button)"), ("C", "A", "fell(Button)"),
+                             ("C", "B", "Button and not rose(Button) and after 300ms")])
+    report = analyse(machine)
+    assert report.reachable == ("A", "B", "C")
+    assert [t.index for t in report.dead] == [0]  # never both edges at one tick
+    witness = report.witness("B")
+    # Into C on the press, then the button held three ticks: no new edge, so C -> B.
+    inputs = ScriptedInputs.from_csv_text(witness.csv_text(), machine)
+    interpreter = Interpreter(machine, inputs=inputs)
+    states = [s.state for s in interpreter.run(witness.ticks)]
+    assert states[-1] == "B"
+    assert states[1] == "C"
+    held = small_machine([("A", "B", "rose(Button)"), ("B", "C", "rose(Button)")])
+    # B is entered on a press; C needs another press, so a release in between.
+    witness = analyse(held).witness("C")
+    buttons = [row[0] for row in witness.rows]
+    assert buttons == [1, 0, 1]

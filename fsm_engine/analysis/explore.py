@@ -10,6 +10,11 @@ once per analysis with the interpreter's own compiler (:func:`compile_guard`), s
 in the interpreter's lazy order (docs/semantics.md S10), and the cases of one list of guards
 are computed once, for every state that has the same guards.
 
+A machine whose guards read ``rose(X)`` / ``fell(X)`` depends on the tick before as well: its
+configurations carry a *memory*, the logical values of those inputs at the last tick (S33). A
+tick's cases then depend on (time class, memory) — a :data:`Moment` — and fix every such
+input, since its value is the next configuration's memory. Without edges the memory is ``()``.
+
 Imports the model, the errors, the code registry and the guard compiler; never the loader,
 the interpreter or the CLI.
 """
@@ -25,7 +30,7 @@ from typing import Any, Literal, NamedTuple
 
 from ..codes import E405
 from ..errors import Diagnostic, Location, MachineError
-from ..expr.ast import after_thresholds, number_constants, referenced_names
+from ..expr.ast import after_thresholds, edge_names, number_constants, referenced_names
 from ..expr.evaluate import CompiledGuard, compile_guard, same_value
 from ..model import Input, Machine, RawValue, Transition, Value
 
@@ -39,7 +44,9 @@ __all__ = [
     "Exploration",
     "GuardInfo",
     "Guards",
+    "Memory",
     "Mode",
+    "Moment",
     "Progress",
     "StateTable",
     "TooLargeError",
@@ -75,11 +82,21 @@ class TooLargeError(MachineError):
     """The machine is past a documented limit of the analysis; the diagnostic names the state."""
 
 
+Memory = tuple[Value, ...]
+"""The logical values, at the last tick, of the inputs the machine's guards read with
+``rose()`` / ``fell()`` (in declared input order); ``()`` for a machine without edges."""
+
+Moment = tuple[int, Memory]
+"""What a tick's cases depend on besides the state's guards: its time class and the memory."""
+
+
 class Configuration(NamedTuple):
-    """A state and the ticks spent in it, capped where the state's last ``after`` holds."""
+    """A state, the ticks spent in it (capped where the state's last ``after`` holds), and the
+    memory of the tick (see :data:`Memory`)."""
 
     state: str
     ticks: int
+    memory: Memory = ()
 
 
 Named = tuple[tuple[str, Value], ...]
@@ -142,11 +159,13 @@ class _PartialValues(Mapping[str, Value]):
 class _PartialView:
     """A tick as a compiled guard sees it, with only some names fixed; records reads."""
 
-    __slots__ = ("inputs", "time_in_state_ms")
+    __slots__ = ("inputs", "previous", "time_in_state_ms")
 
-    def __init__(self, time_in_state_ms: int, known: dict[str, Value]) -> None:
+    def __init__(self, time_in_state_ms: int, known: dict[str, Value],
+                 previous: Mapping[str, Value]) -> None:
         self.time_in_state_ms = time_in_state_ms
         self.inputs = _PartialValues(known)
+        self.previous = previous
 
     def draw(self, name: str) -> Value:
         return self.inputs[name]
@@ -163,19 +182,30 @@ class Cases:
     """
 
     def __init__(self, guards: tuple[CompiledGuard, ...], thresholds: tuple[int, ...],
-                 domains: Mapping[str, tuple[Value, ...]], random_names: frozenset[str]) -> None:
+                 domains: Mapping[str, tuple[Value, ...]], random_names: frozenset[str],
+                 edge_inputs: tuple[str, ...] = ()) -> None:
         self._guards = guards
         self._thresholds = thresholds
         self._domains = domains
         self._random_names = random_names
+        self._edge_inputs = edge_inputs
         self.thresholds = thresholds
-        self._cases: dict[int, tuple[Assignment, ...]] = {}
-        self._outcomes: dict[int, dict[int | None, Assignment]] = {}
-        self._pairs: dict[tuple[int, int, int], Assignment | None] = {}
-        self._overlapping: dict[int, dict[tuple[int, int], Assignment]] = {}
+        self._cases: dict[Moment, tuple[Assignment, ...]] = {}
+        self._outcomes: dict[Moment, dict[int | None, Assignment]] = {}
+        self._moves: dict[Moment, tuple[tuple[int | None, Memory, Assignment], ...]] = {}
+        self._pairs: dict[tuple[Moment, int, int], Assignment | None] = {}
+        self._overlapping: dict[Moment, dict[tuple[int, int], Assignment]] = {}
 
-    def cases(self, time_class: int) -> tuple[Assignment, ...]:
-        """Every case of a tick in ``time_class``, up to the first guard that holds."""
+    def memory_of(self, case: Assignment) -> Memory:
+        """The memory after a tick of ``case``: the values it fixes for the edge inputs."""
+        if not self._edge_inputs:
+            return ()
+        values = dict(case.inputs)
+        return tuple(values[name] for name in self._edge_inputs)
+
+    def cases(self, time_class: Moment) -> tuple[Assignment, ...]:
+        """Every case of a tick at ``time_class`` (a :data:`Moment`), up to the first guard
+        that holds."""
         found = self._cases.get(time_class)
         if found is None:
             guards = self._guards
@@ -189,7 +219,7 @@ class Cases:
             found = self._cases[time_class] = tuple(self._split(time_class, first, False))
         return found
 
-    def outcomes(self, time_class: int) -> Mapping[int | None, Assignment]:
+    def outcomes(self, time_class: Moment) -> Mapping[int | None, Assignment]:
         """The first case for each outcome (the fired position, ``None`` when nothing fires)."""
         found = self._outcomes.get(time_class)
         if found is None:
@@ -199,7 +229,18 @@ class Cases:
             self._outcomes[time_class] = found
         return found
 
-    def both(self, time_class: int, first: int, second: int) -> Assignment | None:
+    def moves(self, time_class: Moment) -> tuple[tuple[int | None, Memory, Assignment], ...]:
+        """The first case for each (fired position, memory after the tick)."""
+        found = self._moves.get(time_class)
+        if found is None:
+            first: dict[tuple[int | None, Memory], Assignment] = {}
+            for case in self.cases(time_class):
+                first.setdefault((case.fired, self.memory_of(case)), case)
+            found = self._moves[time_class] = tuple(
+                (fired, memory, case) for (fired, memory), case in first.items())
+        return found
+
+    def both(self, time_class: Moment, first: int, second: int) -> Assignment | None:
         """A case where guards ``first`` and ``second`` both hold, or ``None``."""
         key = (time_class, first, second)
         if key not in self._pairs:
@@ -209,7 +250,7 @@ class Cases:
             self._pairs[key] = next(holding, None)
         return self._pairs[key]
 
-    def overlapping(self, time_class: int) -> Mapping[tuple[int, int], Assignment]:
+    def overlapping(self, time_class: Moment) -> Mapping[tuple[int, int], Assignment]:
         """Each pair of positions whose guards can both hold in ``time_class``, with a case."""
         found = self._overlapping.get(time_class)
         if found is None:
@@ -223,28 +264,37 @@ class Cases:
             self._overlapping[time_class] = found
         return found
 
-    def _split(self, time_class: int, decide: Callable[[_PartialView], object],
+    def _split(self, time_class: Moment, decide: Callable[[_PartialView], object],
                as_flag: bool) -> Iterator[Assignment]:
-        """Depth first over partial values: split a name only when an evaluation reads it."""
-        tis = self._thresholds[time_class - 1] if time_class else 0
+        """Depth first over partial values: split a name only when an evaluation reads it, and
+        every edge input, whose value is the next tick's memory, in any case."""
+        classes, memory = time_class
+        tis = self._thresholds[classes - 1] if classes else 0
+        previous = dict(zip(self._edge_inputs, memory, strict=True))
         stack: list[dict[str, Value]] = [{}]
         count = 0
         while stack:
             known = stack.pop()
-            view = _PartialView(tis, known)
+            view = _PartialView(tis, known, previous)
             try:
                 result = decide(view)
             except _Unknown as unknown:
                 domain = self._domains[unknown.name]
                 stack.extend({**known, unknown.name: value} for value in reversed(domain))
                 continue
+            unset = next((n for n in self._edge_inputs if n not in known), None)
+            if unset is not None:
+                domain = self._domains[unset]
+                stack.extend({**known, unset: value} for value in reversed(domain))
+                continue
             count += 1
             if count > MAX_CASES:
                 raise _TooManyCases
             fired = (0 if result else None) if as_flag else result
-            read = view.inputs.read.items()
-            inputs = tuple((n, v) for n, v in read if n not in self._random_names)
-            randoms = tuple((n, v) for n, v in read if n in self._random_names)
+            read = view.inputs.read
+            inputs = tuple((n, v) for n, v in read.items() if n not in self._random_names)
+            inputs += tuple((n, known[n]) for n in self._edge_inputs if n not in read)
+            randoms = tuple((n, v) for n, v in read.items() if n in self._random_names)
             yield Assignment(inputs, randoms, fired)  # type: ignore[arg-type]
 
 
@@ -264,41 +314,46 @@ class StateTable:
         self.cap = _cap(thresholds, machine.tick_ms)
         self._tick_ms = machine.tick_ms
         self._cases = cases
-        self._moves: dict[int, tuple[tuple[str | None, Assignment], ...]] = {}
+        self._moves: dict[Moment, tuple[tuple[str | None, Memory, Assignment], ...]] = {}
 
     def time_class(self, ticks: int) -> int:
         """The time class of a tick evaluated ``ticks`` ticks after entering the state."""
         return bisect.bisect_right(self.thresholds, ticks * self._tick_ms)
 
-    def cases(self, time_class: int) -> tuple[Assignment, ...]:
-        """Every case of a tick in ``time_class`` (see :class:`Cases`)."""
+    def cases(self, time_class: Moment) -> tuple[Assignment, ...]:
+        """Every case of a tick at ``time_class`` (see :class:`Cases`)."""
         try:
             return self._cases.cases(time_class)
         except _TooManyCases:
             raise self._too_many() from None
 
-    def outcomes(self, time_class: int) -> Mapping[int | None, Assignment]:
+    def outcomes(self, time_class: Moment) -> Mapping[int | None, Assignment]:
         """What can happen at ``time_class``: the first case for each fired position."""
         try:
             return self._cases.outcomes(time_class)
         except _TooManyCases:
             raise self._too_many() from None
 
-    def overlapping(self, time_class: int) -> Mapping[tuple[int, int], Assignment]:
+    def overlapping(self, time_class: Moment) -> Mapping[tuple[int, int], Assignment]:
         """Each pair of positions whose guards can both hold at ``time_class``, with a case."""
         try:
             return self._cases.overlapping(time_class)
         except _TooManyCases:
             raise self._too_many() from None
 
-    def moves(self, time_class: int) -> tuple[tuple[str | None, Assignment], ...]:
-        """Per outcome at ``time_class``: the target state (``None``: nothing fires), a case."""
+    def moves(self, time_class: Moment) -> tuple[tuple[str | None, Memory, Assignment], ...]:
+        """Per outcome at ``time_class``: the target state (``None``: nothing fires), the
+        memory after the tick, and a case."""
         found = self._moves.get(time_class)
         if found is None:
             targets = self.targets
+            try:
+                moves = self._cases.moves(time_class)
+            except _TooManyCases:
+                raise self._too_many() from None
             found = self._moves[time_class] = tuple(
-                (None if fired is None else targets[fired], case)
-                for fired, case in self.outcomes(time_class).items())
+                (None if fired is None else targets[fired], memory, case)
+                for fired, memory, case in moves)
         return found
 
     @property
@@ -349,6 +404,8 @@ class Guards:
     def __init__(self, machine: Machine) -> None:
         self.machine = machine
         self._random_names = frozenset(r.name for r in machine.random_sources)
+        edges = {name for t in machine.transitions for name in edge_names(t.guard)}
+        self.edge_inputs = tuple(i.name for i in machine.inputs if i.name in edges)
         self._info: dict[str, GuardInfo] = {}
         self._cases: dict[tuple[Mode, tuple[str, ...]], Cases] = {}
         inputs = {i.name: input_domain(machine, i) for i in machine.inputs}
@@ -385,7 +442,7 @@ class Guards:
         if cases is None:
             cases = self._cases[key] = Cases(
                 tuple(self.compiled(t) for t in transitions), thresholds,
-                self._domains[mode], self._random_names)
+                self._domains[mode], self._random_names, self.edge_inputs)
         return StateTable(self.machine, state, cases, thresholds)
 
     def check_limits(self) -> None:
@@ -415,8 +472,8 @@ class Exploration:
         parents: every reachable configuration, mapped to the configuration before it on a
             shortest path and the case of the tick between (``None`` for the start): one
             breadth-first tree that every witness is read from.
-        tried: per state, each time class evaluated at some reachable configuration, mapped
-            to the first (shallowest) configuration whose next tick is in that class.
+        tried: per state, each :data:`Moment` evaluated at some reachable configuration,
+            mapped to the first (shallowest) configuration whose next tick is at it.
         depth: per reachable configuration, the number of ticks of a shortest run to it.
         entries: per reachable state, its shallowest configuration.
         leaving: states from which some transition to another state fires.
@@ -429,7 +486,7 @@ class Exploration:
     tables: dict[str, StateTable]
     guards: Guards
     parents: dict[Configuration, tuple[Configuration, Assignment] | None]
-    tried: dict[str, dict[int, Configuration]]
+    tried: dict[str, dict[Moment, Configuration]]
     depth: dict[Configuration, int]
     entries: dict[str, Configuration]
     leaving: set[str]
@@ -441,17 +498,18 @@ class Exploration:
         """States of every reachable configuration (a mapping, so ``in`` is fast)."""
         return self.entries
 
-    def next_class(self, config: Configuration) -> int:
-        """The time class of the tick after ``config``."""
+    def next_class(self, config: Configuration) -> Moment:
+        """The moment (time class and memory) of the tick after ``config``."""
         table = self.tables[config.state]
-        return table.time_class(min(config.ticks + 1, table.cap))
+        return table.time_class(min(config.ticks + 1, table.cap)), config.memory
 
-    def successor(self, config: Configuration, fired: int | None) -> Configuration:
-        """The configuration after ``config`` when ``fired`` fires (``None``: nothing)."""
+    def successor(self, config: Configuration, case: Assignment) -> Configuration:
+        """The configuration after a tick of ``case`` from ``config``."""
         table = self.tables[config.state]
-        if fired is None:
-            return Configuration(config.state, min(config.ticks + 1, table.cap))
-        return Configuration(table.targets[fired], 0)
+        memory = table.shared.memory_of(case)
+        if case.fired is None:
+            return Configuration(config.state, min(config.ticks + 1, table.cap), memory)
+        return Configuration(table.targets[case.fired], 0, memory)
 
     def path(self, config: Configuration) -> list[tuple[Configuration, Assignment]]:
         """A shortest run from tick 0 to ``config``: each tick's configuration before it and
@@ -467,8 +525,11 @@ class Exploration:
     def equivalents(self, before: Configuration, assignment: Assignment) -> list[Assignment]:
         """Cases of the tick after ``before`` that fire like ``assignment``: interchangeable
         in a witness."""
-        cases = self.tables[before.state].cases(self.next_class(before))
-        return [a for a in cases if a.fired == assignment.fired]
+        table = self.tables[before.state]
+        cases = table.cases(self.next_class(before))
+        memory = table.shared.memory_of(assignment)
+        return [a for a in cases if a.fired == assignment.fired
+                and table.shared.memory_of(a) == memory]
 
 
 def explore(machine: Machine, mode: Mode, guards: Guards | None = None,
@@ -483,9 +544,10 @@ def explore(machine: Machine, mode: Mode, guards: Guards | None = None,
     guards = guards if guards is not None else Guards(machine)
     guards.check_limits()
     tables = {state.name: guards.table(state.name, mode) for state in machine.states}
-    start = Configuration(machine.initial, 0)
+    start = Configuration(machine.initial, 0, tuple(
+        machine.input(name).decode(machine.input(name).default) for name in guards.edge_inputs))
     parents: dict[Configuration, tuple[Configuration, Assignment] | None] = {start: None}
-    tried: dict[str, dict[int, Configuration]] = {}
+    tried: dict[str, dict[Moment, Configuration]] = {}
     depth = {start: 0}
     entries = {start.state: start}
     leaving: set[str] = set()
@@ -495,20 +557,20 @@ def explore(machine: Machine, mode: Mode, guards: Guards | None = None,
     while queue:
         config = queue.popleft()
         popped += 1
-        state, ticks = config
+        state, ticks, memory = config
         table = tables[state]
         if ticks < table.cap:
             ticks += 1
-        time_class = table.time_class(ticks) if table.cap else 0
+        time_class = (table.time_class(ticks) if table.cap else 0, memory)
         classes = tried.get(state)
         if classes is None:
             classes = tried[state] = {}
         if time_class not in classes:
             classes[time_class] = config
         next_depth = depth[config] + 1
-        for target, case in table.moves(time_class):
+        for target, after, case in table.moves(time_class):
             # A plain tuple equals (and hashes like) the Configuration: build one only when new.
-            key = (state, ticks) if target is None else (target, 0)
+            key = (state, ticks, after) if target is None else (target, 0, after)
             if target is not None and target != state:
                 leaving.add(state)
             if key not in parents:
@@ -529,10 +591,18 @@ def explore(machine: Machine, mode: Mode, guards: Guards | None = None,
     return Exploration(machine, mode, tables, guards, parents, tried, depth, entries, leaving)
 
 
-def configuration_of(machine: Machine, state: str, time_in_state_ms: int) -> Configuration:
-    """The configuration of a running machine (e.g. of an interpreter snapshot)."""
+def configuration_of(machine: Machine, state: str, time_in_state_ms: int,
+                     raw_inputs: Mapping[str, RawValue] | None = None) -> Configuration:
+    """The configuration of a running machine (e.g. of an interpreter snapshot).
+
+    ``raw_inputs`` (the snapshot's) give the memory of a machine with edges (S33); without
+    them, the inputs are taken at their defaults.
+    """
     cap = _cap(_thresholds(machine.transitions_from(state)), machine.tick_ms)
-    return Configuration(state, min(time_in_state_ms // machine.tick_ms, cap))
+    edges = {name for t in machine.transitions for name in edge_names(t.guard)}
+    memory = tuple(item.decode(item.default if raw_inputs is None else raw_inputs[item.name])
+                   for item in machine.inputs if item.name in edges)
+    return Configuration(state, min(time_in_state_ms // machine.tick_ms, cap), memory)
 
 
 def ticks_until(ms: int, tick_ms: int) -> int:

@@ -36,7 +36,14 @@ from ..errors import Location, Severity, file_order
 from ..expr.ast import Const
 from ..expr.render import value_text
 from ..model import Machine, RawValue, Transition, Value
-from .explore import Assignment, Configuration, Exploration, readable_values, ticks_until
+from .explore import (
+    Assignment,
+    Configuration,
+    Exploration,
+    Moment,
+    readable_values,
+    ticks_until,
+)
 from .graph import bottom_components
 from .stall import stalls
 from .witness import Witness, build_witness
@@ -316,7 +323,7 @@ def _may_stall(checked: Exploration) -> Iterator[Finding]:
 def _always_true(checked: Exploration) -> Iterator[Finding]:
     machine = checked.machine
     # Depends only on the state's guards and the time classes tried: shared by similar states.
-    done: dict[tuple[int, tuple[int, ...]], list[int]] = {}
+    done: dict[tuple[int, tuple[Moment, ...]], list[int]] = {}
     for state, classes in checked.tried.items():
         table = checked.tables[state]
         key = (id(table.shared), tuple(sorted(classes)))

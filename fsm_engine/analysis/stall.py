@@ -55,11 +55,13 @@ def stalls(exploration: Exploration, states: Iterable[str]) -> dict[str, Stall]:
     share the search, done once with the state left out.
     """
     found = {}
-    done: dict[tuple[int, tuple[int, ...]], Stall | None] = {}
+    done: dict[tuple[int, tuple[int, ...], str], Stall | None] = {}
     for state in states:
         table = exploration.tables[state]
         loops = tuple(p for p, target in enumerate(table.targets) if target == state)
-        key = (id(table.shared), loops)
+        # With edges, what happens inside a state also depends on the memories it is entered
+        # with, which are the state's own: no sharing.
+        key = (id(table.shared), loops, state if exploration.guards.edge_inputs else "")
         if key not in done:
             done[key] = _search(exploration, state)
         stall = done[key]
@@ -69,10 +71,13 @@ def stalls(exploration: Exploration, states: Iterable[str]) -> dict[str, Stall]:
 
 
 def _search(exploration: Exploration, state: str) -> Stall | None:
-    """The stall of ``state``: every configuration of it is reached from time in state 0."""
-    start = Configuration(state, 0)
+    """The stall of ``state``: every configuration of it is reached from time in state 0
+    (with one of the memories the state is entered with, when the machine has edges)."""
+    if exploration.guards.edge_inputs:
+        pending = [c for c in exploration.parents if c.state == state and c.ticks == 0]
+    else:
+        pending = [Configuration(state, 0)]
     edges: dict[Configuration, list[Edge]] = {}
-    pending = [start]
     while pending:
         config = pending.pop()
         if config in edges:
@@ -89,7 +94,7 @@ def _stays(exploration: Exploration, config: Configuration) -> list[Edge]:
     out = []
     for case in table.cases(exploration.next_class(config)):
         if case.fired is None or table.targets[case.fired] == config.state:
-            out.append((case, exploration.successor(config, case.fired)))
+            out.append((case, exploration.successor(config, case)))
     return out
 
 

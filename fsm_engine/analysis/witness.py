@@ -223,13 +223,14 @@ def _apply(machine: Machine, step: Assignment, logical: dict[str, Value],
 class _ConcreteView:
     """A tick with every value known, as the interpreter sees it; records draws in order."""
 
-    __slots__ = ("draws", "inputs", "randoms", "time_in_state_ms")
+    __slots__ = ("draws", "inputs", "previous", "randoms", "time_in_state_ms")
 
     def __init__(self, time_in_state_ms: int, inputs: dict[str, Value],
-                 randoms: dict[str, RawValue]) -> None:
+                 randoms: dict[str, RawValue], previous: dict[str, Value]) -> None:
         self.time_in_state_ms = time_in_state_ms
         self.inputs = inputs
         self.randoms = randoms
+        self.previous = previous
         self.draws: dict[str, RawValue] = {}
 
     def draw(self, name: str) -> RawValue:
@@ -250,7 +251,8 @@ def _draws(exploration: Exploration, before: Configuration, step: Assignment,
                for r in machine.random_sources}
     randoms.update(step.randoms)
     ticks = min(before.ticks + 1, table.cap)
-    view = _ConcreteView(ticks * machine.tick_ms, logical, randoms)
+    previous = dict(zip(exploration.guards.edge_inputs, before.memory, strict=True))
+    view = _ConcreteView(ticks * machine.tick_ms, logical, randoms, previous)
     for transition in table.transitions:
         if exploration.guards.compiled(transition)(view):
             break

@@ -15,6 +15,7 @@ __all__ = [
     "BoolOp",
     "Compare",
     "Const",
+    "Edge",
     "Guard",
     "LiteralValue",
     "Name",
@@ -23,6 +24,7 @@ __all__ = [
     "Span",
     "after_thresholds",
     "children",
+    "edge_names",
     "number_constants",
     "referenced_names",
     "walk",
@@ -86,6 +88,22 @@ class Order:
 
 
 @dataclass(frozen=True, slots=True)
+class Edge:
+    """``rose(name)`` or ``fell(name)`` for a bool input: holds at the tick whose logical value
+    of the input differs from the previous tick's (``rose``: false -> true; ``fell``: true ->
+    false). At tick 1 the previous value is the default's (docs/semantics.md S30-S33).
+
+    A node of its own, not a :class:`Name`: a consumer that knows only the current tick meets
+    a type it does not handle instead of misreading an edge as a level.
+    """
+
+    name: str
+    op: Literal["rose", "fell"]
+    span: Span
+    name_span: Span
+
+
+@dataclass(frozen=True, slots=True)
 class Const:
     """The literal ``true`` or ``false``."""
 
@@ -110,7 +128,7 @@ class BoolOp:
     span: Span
 
 
-Guard = After | Name | Compare | Order | Const | Not | BoolOp
+Guard = After | Name | Compare | Order | Edge | Const | Not | BoolOp
 """Any guard node."""
 
 
@@ -136,9 +154,15 @@ def referenced_names(node: Guard) -> tuple[str, ...]:
     """Input and random-source names the guard reads, in first-use order, without repeats."""
     seen: dict[str, None] = {}
     for sub in walk(node):
-        if isinstance(sub, Name | Compare | Order):
+        if isinstance(sub, Name | Compare | Order | Edge):
             seen.setdefault(sub.name, None)
     return tuple(seen)
+
+
+def edge_names(node: Guard) -> tuple[str, ...]:
+    """Inputs the guard reads with ``rose()`` / ``fell()``, in first-use order, without repeats:
+    the inputs whose previous tick's value it depends on."""
+    return tuple(dict.fromkeys(sub.name for sub in walk(node) if isinstance(sub, Edge)))
 
 
 def number_constants(node: Guard, name: str) -> tuple[int | float, ...]:

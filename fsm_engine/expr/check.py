@@ -14,12 +14,12 @@ from dataclasses import dataclass
 from typing import Literal
 
 from fsm_engine.errors import did_you_mean
-from fsm_engine.expr.ast import Compare, Guard, Name, Order, walk
+from fsm_engine.expr.ast import Compare, Edge, Guard, Name, Order, walk
 from fsm_engine.expr.evaluate import same_value
 from fsm_engine.expr.parser import KEYWORDS, GuardProblem
 from fsm_engine.expr.render import value_text
 
-from ..codes import E302, E303, E304, E308, E309
+from ..codes import E302, E303, E304, E308, E309, E315, E316, E317
 
 __all__ = ["Symbol", "check_guard"]
 
@@ -50,7 +50,8 @@ def check_guard(guard: Guard, symbols: Mapping[str, Symbol]) -> list[GuardProble
 
     Codes: ``E302`` unknown name, ``E303`` value not in the symbol's values, ``E304`` type
     misuse (an enum or random source used as a condition on its own; a bool input compared with
-    something other than ``true``/``false``). Offsets point at the name or the value.
+    something other than ``true``/``false``), ``E315``-``E317`` ``rose()`` / ``fell()`` of a
+    non-bool input, a random source, an unknown name. Offsets point at the name or the value.
 
     Args:
         guard: a parsed guard.
@@ -65,7 +66,47 @@ def check_guard(guard: Guard, symbols: Mapping[str, Symbol]) -> list[GuardProble
             problems.extend(_check_name(node, symbols))
         elif isinstance(node, Compare | Order):
             problems.extend(_check_compare(node, symbols))
+        elif isinstance(node, Edge):
+            problems.extend(_check_edge(node, symbols))
     return problems
+
+
+def _check_edge(node: Edge, symbols: Mapping[str, Symbol]) -> Iterable[GuardProblem]:
+    """``rose(X)`` / ``fell(X)``: X must be a bool input (E315 other inputs, E316 a random
+    source, E317 no such name)."""
+    symbol = symbols.get(node.name)
+    offset = node.name_span.start
+    if symbol is None:
+        bools = [name for name, s in symbols.items() if s.kind == "input" and s.type == "bool"]
+        hint = did_you_mean(node.name, bools) or did_you_mean(node.name, list(symbols))
+        if hint is None:
+            hint = (f"the bool inputs are: {', '.join(bools)}" if bools
+                    else "declare a bool input, e.g. 'Button: {type: bool, default: 0}'")
+        yield GuardProblem(E317, f"{node.op}() of unknown name '{node.name}'", offset, hint)
+    elif symbol.kind == "random":
+        yield GuardProblem(
+            E316,
+            f"{node.op}() of random source '{node.name}': a random value has no previous tick "
+            "to change from",
+            offset,
+            f"{node.op}() reads bool inputs; compare the source instead, e.g. "
+            f"'{node.name} == {value_text(symbol.values[0]) if symbol.values else '…'}'",
+        )
+    elif symbol.type != "bool":
+        if symbol.type == "number":
+            hint = (f"compare it, e.g. '{node.name} < 20'; to react to a crossing, use a state "
+                    "for each side")
+        else:
+            example = value_text(symbol.values[0]) if symbol.values else "…"
+            hint = (f"compare it, e.g. '{node.name} == {example}'; to react to a change, use a "
+                    "state for each value")
+        yield GuardProblem(
+            E315,
+            f"{node.op}() of '{node.name}', which is {_kind_text(symbol)}: edges are for bool "
+            "inputs",
+            offset,
+            hint,
+        )
 
 
 def _kind_text(symbol: Symbol) -> str:

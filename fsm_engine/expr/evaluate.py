@@ -1,7 +1,8 @@
 """Deciding a guard for one tick: a reference evaluator and a closure compiler that agree.
 
 Both read the tick through a :class:`TickView`: ``time_in_state_ms``, the logical ``inputs``,
-and ``draw(name)`` for random sources. ``and``/``or`` short-circuit left to right, so a random
+the ``previous`` tick's logical inputs (for ``rose()`` / ``fell()``) and ``draw(name)`` for
+random sources. ``and``/``or`` short-circuit left to right, so a random
 source is drawn only if evaluation reaches it; caching draws within a tick is the caller's job.
 
 Values compare type-safely: the integer ``1`` never equals ``true`` (Python's ``1 == True``
@@ -21,6 +22,7 @@ from fsm_engine.expr.ast import (
     BoolOp,
     Compare,
     Const,
+    Edge,
     Guard,
     LiteralValue,
     Name,
@@ -29,7 +31,8 @@ from fsm_engine.expr.ast import (
     children,
 )
 
-__all__ = ["CompiledGuard", "TickView", "compile_guard", "evaluate", "ordered", "same_value"]
+__all__ = ["CompiledGuard", "TickView", "compile_guard", "edge_holds", "evaluate", "ordered",
+           "same_value"]
 
 CompiledGuard = Callable[["TickView"], bool]
 """A guard compiled by :func:`compile_guard`: call it with a tick's view."""
@@ -52,9 +55,22 @@ class TickView(Protocol):
         """Logical value of every input for this tick."""
         ...
 
+    @property
+    def previous(self) -> Mapping[str, bool | int | float | str]:
+        """Logical value of every input at the tick before (the defaults' at tick 1); read
+        only by ``rose()`` / ``fell()``, always after the input's value for this tick."""
+        ...
+
     def draw(self, name: str) -> bool | int | float | str:
         """The random source ``name``'s value for this tick (the caller caches it)."""
         ...
+
+
+def edge_holds(op: str, now: object, before: object) -> bool:
+    """``rose``: ``before`` is false and ``now`` true; ``fell``: the other way round."""
+    if op == "rose":
+        return now is True and before is False
+    return now is False and before is True
 
 
 def same_value(actual: object, expected: LiteralValue) -> bool:
@@ -90,6 +106,9 @@ def _leaf(node: Guard, view: TickView, random_names: AbstractSet[str]) -> bool:
         return equal if node.op == "==" else not equal
     if isinstance(node, Order):
         return ordered(_read(node.name, view, random_names), node.op, node.value)
+    if isinstance(node, Edge):
+        now = view.inputs[node.name]  # the current value first: the analysis splits on it
+        return edge_holds(node.op, now, view.previous[node.name])
     if isinstance(node, BoolOp):
         # Only an empty BoolOp reaches here (the parser never builds one): the identity.
         return node.op == "and"
@@ -175,6 +194,11 @@ def _compile(node: Guard, random_names: frozenset[str]) -> CompiledGuard:
         return _compile_test(node.name, node.value, node.op, random_names)
     if isinstance(node, Order):
         return _compile_order(node)
+    if isinstance(node, Edge):
+        name = node.name
+        if node.op == "rose":
+            return lambda v: v.inputs[name] is True and v.previous[name] is False
+        return lambda v: v.inputs[name] is False and v.previous[name] is True
     if isinstance(node, Not):
         operand = node.operand
         if isinstance(operand, Name):

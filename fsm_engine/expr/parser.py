@@ -7,6 +7,7 @@ The grammar (see ``docs/guards.md``)::
     and_expr := not_expr ('and' not_expr)*
     not_expr := 'not' not_expr | atom
     atom     := '(' guard ')' | 'after' DURATION | 'true' | 'false'
+              | ('rose' | 'fell') '(' NAME ')'
               | NAME [ ('==' | '!=') VALUE ]
               | NAME ('<' | '<=' | '>' | '>=') NUMBER
     VALUE    := 'true' | 'false' | NUMBER | NAME
@@ -33,6 +34,7 @@ from fsm_engine.expr.ast import (
     BoolOp,
     Compare,
     Const,
+    Edge,
     Guard,
     LiteralValue,
     Name,
@@ -44,6 +46,7 @@ from fsm_engine.expr.ast import (
 from ..codes import E301, E305, E306, E307
 
 __all__ = [
+    "EDGE_FUNCTIONS",
     "KEYWORDS",
     "MAX_GUARD_DEPTH",
     "MAX_GUARD_LENGTH",
@@ -63,6 +66,19 @@ MAX_GUARD_DEPTH = 32
 
 KEYWORDS = frozenset({"and", "or", "not", "after", "true", "false"})
 """Reserved words of the guard language; case-sensitive."""
+
+EDGE_FUNCTIONS = ("rose", "fell")
+"""The guard language's only functions, ``rose(X)`` and ``fell(X)``: a name followed by ``(``.
+Not keywords (a bare ``rose`` is still a name), but no input or random source may be called
+so (E225)."""
+
+# Words people write for an edge, with the function they most likely mean.
+_EDGE_SYNONYMS = {
+    **dict.fromkeys(("rising", "rise", "rises", "posedge", "pressed", "on_press", "went_high",
+                     "up", "edge", "changed", "became"), "rose"),
+    **dict.fromkeys(("falling", "fall", "falls", "negedge", "released", "on_release",
+                     "went_low", "down"), "fell"),
+}
 
 # Aliases people write for the two units; the value is the unit to suggest and its factor in
 # the suggested unit (so '2min' suggests '120s').
@@ -433,7 +449,11 @@ class _Parser:
                 E301, message, token.start, f"keywords are lower-case: did you mean '{variant}'?"
             )
         if token.kind == "(" and previous is not None and previous.kind == "word":
-            return self.fail(E301, message, token.start, "guards cannot call anything")
+            return self.fail(E301, message, token.start, _call_hint(previous.text))
+        if (previous is not None and previous.kind == "word" and previous.text in EDGE_FUNCTIONS
+                and token.kind == "word"):
+            return self.fail(E301, message, token.start,
+                             f"write the input in parentheses: '{previous.text}({token.text})'")
         if token.kind == "word" and token.text == "is":
             return self.fail(E301, message, token.start, "did you mean '==' or '!='?")
         if token.kind == "number" and isinstance(_read_duration(token.text), int):
@@ -525,6 +545,10 @@ class _Parser:
         if token.kind == "word" and token.text == "after":
             self.advance()
             return self.duration(token)
+        if (token.kind == "word" and token.text in EDGE_FUNCTIONS
+                and self.tokens[self.pos + 1].kind == "("):
+            self.advance()
+            return self.edge(token)
         if token.kind == "word" and token.text not in KEYWORDS:
             self.advance()
             if self.peek().kind in ("==", "!="):
@@ -572,6 +596,37 @@ class _Parser:
             raise self.fail(E307, message, token.start, hint)
         node = After(result, Span(after.start, end))
         return _Parsed(node, after.start, end, 0)
+
+    def edge(self, function: _Token) -> _Parsed:
+        """``rose(NAME)`` / ``fell(NAME)``: exactly one name in the parentheses."""
+        self.advance()  # '('
+        op: Literal["rose", "fell"] = "rose" if function.text == "rose" else "fell"
+        example = f"e.g. '{op}(Button)'"
+        token = self.peek()
+        if token.kind == ")":
+            raise self.fail(E301, f"{op}() needs the name of a bool input", token.start,
+                            f"write the input in the parentheses, {example}")
+        if token.kind == "word" and token.text == "not":
+            other = "fell" if op == "rose" else "rose"
+            raise self.fail(E301, f"{op}() takes an input's name, not a condition", token.start,
+                            f"for the opposite edge write {other}(X), not {op}(not X)")
+        if token.kind != "word" or token.text in KEYWORDS:
+            raise self.unexpected(token, f"{op}() takes the name of a bool input, {example}")
+        self.advance()
+        close = self.peek()
+        if close.kind != ")":
+            if close.problem is not None:
+                raise GuardSyntaxError(close.problem)
+            what = "unexpected end of guard" if close.kind == "end" else (
+                f"unexpected {_show_text(close.text)}")
+            raise self.fail(
+                E301, what, close.start,
+                f"{op}() takes one input's name only: write '{op}({token.text})' and combine it "
+                "with 'and' / 'or' outside the parentheses")
+        self.advance()
+        node = Edge(token.text, op, Span(function.start, close.end),
+                    Span(token.start, token.end))
+        return _Parsed(node, function.start, close.end, 0)
 
     def compare(self, name: _Token) -> _Parsed:
         op_token = self.advance()
@@ -627,6 +682,17 @@ def _comparison_spans(name: _Token, value: _Token) -> tuple[Span, Span, Span]:
 
 def _comparison(node: Compare | Order) -> _Parsed:
     return _Parsed(node, node.span.start, node.span.end, 0)
+
+
+def _call_hint(word: str) -> str:
+    """The hint for ``word(`` where ``word`` is not an edge function."""
+    lower = word.lower()
+    if lower in EDGE_FUNCTIONS:
+        return f"function names are lower-case: did you mean '{lower}'?"
+    meant = _EDGE_SYNONYMS.get(lower)
+    if meant is not None:
+        return f"for an edge of a bool input write {meant}(X); did you mean '{meant}'?"
+    return "guards call nothing but rose(X) and fell(X), the edges of a bool input"
 
 
 def duration_hint(value: object) -> str | None:

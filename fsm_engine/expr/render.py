@@ -16,6 +16,7 @@ from fsm_engine.expr.ast import (
     BoolOp,
     Compare,
     Const,
+    Edge,
     Guard,
     LiteralValue,
     Name,
@@ -60,6 +61,8 @@ def to_text(guard: Guard) -> str:
         return value_text(guard.value)
     if isinstance(guard, Name):
         return guard.name
+    if isinstance(guard, Edge):
+        return f"{guard.op}({guard.name})"
     if isinstance(guard, Compare | Order):
         return f"{guard.name} {guard.op} {value_text(guard.value)}"
     if isinstance(guard, Not):

@@ -75,7 +75,8 @@ class MachineSpec:
 
 
 def _atoms(spec_bools: tuple[str, ...], enum_values: tuple[str, ...],
-           random_values: tuple[int, ...], number: bool = False) -> st.SearchStrategy[str]:
+           random_values: tuple[int, ...], number: bool = False,
+           edges: bool = False) -> st.SearchStrategy[str]:
     options: list[st.SearchStrategy[str]] = [
         st.sampled_from(["after 100ms", "after 200ms", "after 250ms", "after 300ms", "true",
                          "false"]),
@@ -87,6 +88,10 @@ def _atoms(spec_bools: tuple[str, ...], enum_values: tuple[str, ...],
                                  st.sampled_from(NUMBER_CONSTANTS)))
     if spec_bools:
         options.append(st.sampled_from(spec_bools))
+        if edges:
+            options.append(st.builds(lambda op, name: f"{op}({name})",
+                                     st.sampled_from(["rose", "fell"]),
+                                     st.sampled_from(spec_bools)))
     if enum_values:
         options.append(st.builds(lambda op, v: f"e0 {op} {v}", st.sampled_from(["==", "!="]),
                                  st.sampled_from(enum_values)))
@@ -132,8 +137,9 @@ def _encodings(draw: st.DrawFn, values: tuple[str, ...]) -> tuple[tuple[int | st
 
 
 @st.composite
-def machine_specs(draw: st.DrawFn, max_states: int = 4) -> MachineSpec:
-    """A :class:`MachineSpec` for a small random valid machine."""
+def machine_specs(draw: st.DrawFn, max_states: int = 4, edges: bool = True) -> MachineSpec:
+    """A :class:`MachineSpec` for a small random valid machine; with ``edges``, guards may
+    read ``rose(X)`` / ``fell(X)`` of its bool inputs."""
     tick_ms = draw(st.sampled_from([50, 100]))
     bool_count = draw(st.integers(0, 2))
     bool_names = draw(st.lists(st.sampled_from(BOOL_NAMES), min_size=bool_count,
@@ -150,7 +156,7 @@ def machine_specs(draw: st.DrawFn, max_states: int = 4) -> MachineSpec:
     states = tuple((name, draw(st.sampled_from(["Stop", "Go"]))) for name in names)
     number_default = draw(st.sampled_from([None, None, 0, 6, 2.5]))
     guards = _guards(_atoms(tuple(n for n, _ in bools), enum_values, random_values,
-                            number_default is not None))
+                            number_default is not None, edges))
     # Self-loops are drawn on purpose, not only when the two names happen to match.
     edge = st.one_of(st.tuples(st.sampled_from(names), st.sampled_from(names)),
                      st.sampled_from(names).map(lambda n: (n, n)))
@@ -164,11 +170,12 @@ def machine_specs(draw: st.DrawFn, max_states: int = 4) -> MachineSpec:
                        random_disabled, states, transitions, finals, number_default)
 
 
-def machine_texts(max_states: int = 4) -> st.SearchStrategy[str]:
-    """YAML text of small random valid machines."""
-    return machine_specs(max_states).map(MachineSpec.yaml)
+def machine_texts(max_states: int = 4, edges: bool = True) -> st.SearchStrategy[str]:
+    """YAML text of small random valid machines (``edges``: see :func:`machine_specs`)."""
+    return machine_specs(max_states, edges).map(MachineSpec.yaml)
 
 
-def machines(max_states: int = 4) -> st.SearchStrategy[Machine]:
+def machines(max_states: int = 4, edges: bool = True) -> st.SearchStrategy[Machine]:
     """Small random valid machines, loaded through the real loader."""
-    return machine_texts(max_states).map(lambda text: load_machine_text(text, "<generated>"))
+    return machine_texts(max_states, edges).map(
+        lambda text: load_machine_text(text, "<generated>"))
