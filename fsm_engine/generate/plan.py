@@ -14,7 +14,18 @@ from typing import Protocol
 
 from ..codes import E530
 from ..errors import Diagnostic, Location, MachineError
-from ..expr.ast import After, BoolOp, Compare, Const, Guard, LiteralValue, Name, Not, walk
+from ..expr.ast import (
+    After,
+    BoolOp,
+    Compare,
+    Const,
+    Edge,
+    Guard,
+    LiteralValue,
+    Name,
+    Not,
+    walk,
+)
 from ..model import Input, Machine, RandomSource, RawValue, Transition, Value
 from .provenance import Provenance
 
@@ -115,6 +126,8 @@ def guard_code(node: Guard, machine: Machine, target: GuardTarget) -> str:
         if not node.operands:
             return target.const(node.op == "and")
         return target.join(node.op, [guard_code(o, machine, target) for o in node.operands])
+    if isinstance(node, Edge):
+        raise UnsupportedError(f"the edge {node.op}({node.name})")
     raise UnsupportedError(f"the guard construct {type(node).__name__}")
 
 
