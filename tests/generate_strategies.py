@@ -2,25 +2,29 @@
 input scripts and draw sequences.
 
 A machine from :func:`rich_specs` uses every construct of today's format: bool inputs with
-integer or text raw values (several raws may mean one value), enum inputs with and without an
-encoding, random sources with integer (negative too) or name values, several outputs, ``after``
-on and off the tick (``after 0ms`` too), ``==`` / ``!=`` on every kind of name, ``and`` /
-``or`` / ``not``, ``true`` / ``false``, and final states. Its names are drawn from C and
-Python keywords, names differing only in case, unicode and names that look like generated ones.
+integer or text raw values (several raws may mean one value), latched (S18) or not, enum inputs
+with and without an encoding, number inputs (S17) with integer, negative, fractional and wide
+ranges compared by ``== != < <= > >=``, random sources with integer (negative too) or name
+values, several outputs, ``after`` on and off the tick (``after 0ms`` too), ``==`` / ``!=`` on
+every kind of name, ``and`` / ``or`` / ``not``, ``true`` / ``false``, and final states. Its
+names are drawn from C and Python keywords, names differing only in case, unicode and names
+that look like generated ones.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import unicodedata
 from dataclasses import dataclass
 
 from hypothesis import strategies as st
 
-from fsm_engine import load_machine_text
+from fsm_engine import Input, load_machine_text
+from fsm_engine.providers.inputs import number_cell
 from tests.strategies import MachineSpec, machine_specs
 
-__all__ = ["HOSTILE_NAMES", "Case", "cases", "rich_specs"]
+__all__ = ["HOSTILE_NAMES", "Case", "cases", "number_cells", "rich_specs"]
 
 # The columns run adds to CSV files: no input, random source or output may be called so (E211).
 _CSV_COLUMNS = ("tick", "t", "state", "fired")
@@ -50,6 +54,8 @@ class RichSpec:
     """A machine using every construct, as YAML parts."""
 
     tick_ms: int
+    # (name, kind, values, encoding); kind "bool", "latched" (a latched bool), "enum" or
+    # "number", whose values are (low, high, default)
     inputs: tuple[tuple[str, str, tuple[object, ...], tuple[tuple[object, object], ...]], ...]
     random: tuple[tuple[str, tuple[object, ...], object], ...]
     outputs: tuple[tuple[str, tuple[str, ...]], ...]
@@ -64,7 +70,12 @@ class RichSpec:
         if self.inputs:
             lines.append("inputs:")
         for name, kind, values, encoding in self.inputs:
-            parts = [f"type: {kind}"]
+            if kind == "number":
+                low, high, default = values
+                lines.append(f"  {_q(name)}: {{type: number, range: [{low}, {high}], "
+                             f"default: {default}}}")
+                continue
+            parts = ["type: bool, latched: true" if kind == "latched" else f"type: {kind}"]
             if kind == "enum":
                 parts.append(f"values: [{', '.join(_q(v) for v in values)}]")
             if encoding:
@@ -103,14 +114,21 @@ def rich_specs(draw: st.DrawFn) -> RichSpec:
     n_in, n_rnd, n_out = draw(st.integers(0, 3)), draw(st.integers(0, 2)), draw(st.integers(1, 2))
     n_states = draw(st.integers(1, 5))
     names = draw(_names(n_in + n_rnd + n_out + n_states))
-    inputs = []
+    inputs: list[tuple[str, str, tuple[object, ...], tuple[tuple[object, object], ...]]] = []
+    numbers: dict[str, tuple[int | float, ...]] = {}
     for name in names[:n_in]:
-        if draw(st.booleans()):
+        kind = draw(st.sampled_from(["bool", "enum", "number"]))
+        if kind == "bool":
             style = draw(st.sampled_from(["plain", "low", "text", "many"]))
             encoding = {"plain": (), "low": ((0, True), (1, False)),
                         "text": (("HIGH", True), ("LOW", False)),
                         "many": ((0, False), (1, True), (2, True), ("x", False))}[style]
-            inputs.append((name, "bool", (), encoding))
+            inputs.append((name, "latched" if draw(st.booleans()) else "bool", (), encoding))
+        elif kind == "number":
+            low, high, inside = draw(st.sampled_from(_NUMBER_RANGES))
+            numbers[name] = inside
+            default = draw(st.sampled_from([low, high, *inside]))
+            inputs.append((name, "number", (low, high, default), ()))
         else:
             values = tuple(draw(_names(draw(st.integers(1, 3)))))
             encoding = ()
@@ -133,9 +151,14 @@ def rich_specs(draw: st.DrawFn) -> RichSpec:
     atoms: list[st.SearchStrategy[str]] = [st.sampled_from(
         ["after 0ms", "after 100ms", "after 150ms", "after 250ms", "after 1s", "true", "false"])]
     for name, kind, values, _ in inputs:
-        if kind == "bool":
+        if kind in ("bool", "latched"):
             atoms.append(st.sampled_from([name, f"not {name}", f"{name} == true",
                                           f"{name} != true", f"{name} == false"]))
+        elif kind == "number":
+            # Constants strictly inside the range: never always true or false (E309).
+            atoms.append(st.builds(lambda op, v, n=name: f"{n} {op} {v}",
+                                   st.sampled_from(["==", "!=", "<", "<=", ">", ">="]),
+                                   st.sampled_from(numbers[name])))
         else:
             atoms.append(st.builds(lambda op, v, n=name: f"{n} {op} {v}",
                                    st.sampled_from(["==", "!="]), st.sampled_from(values)))
@@ -155,6 +178,35 @@ def rich_specs(draw: st.DrawFn) -> RichSpec:
                     tuple(outputs), states, transitions, finals)
 
 
+# (low, high, constants strictly inside): whole, negative, fractional, tiny, wide, 2^53.
+_NUMBER_RANGES: tuple[tuple[int | float, int | float, tuple[int | float, ...]], ...] = (
+    (0, 400, (20, 40, 39, 20.5)),
+    (-50, 50, (-10, 0, 0.0, 12, -0.5)),
+    (0.5, 10.25, (1, 2.5, 9.75, 0.75)),
+    (0, 1, (0.1, 0.3, 0.5, 0.9999)),
+    (-1000000, 1000000, (-999999.5, 0.001, 123456)),
+    (-9007199254740992, 9007199254740992, (9007199254740991, -1, 1e15, 0.5)),
+)
+
+
+def number_cells(item: Input) -> st.SearchStrategy[str]:
+    """CSV cells of number input ``item`` as people and sensors write them (``25``, ``007``,
+    ``-0``, ``12.50``, ``-0.0``, 20 decimals), each within the range (S17)."""
+    assert item.range is not None
+    low, high = item.range
+    whole = st.integers(math.ceil(low), math.floor(high))
+    texts = st.one_of(
+        whole.map(str), whole.map(lambda n: f"{n:04d}"),
+        st.sampled_from(["0", "-0", "-0.0", "0.0", "1.5", "12.50", "0.1", "0.30000000000000004",
+                         "2.4999999999999999", "39.99999999999999999999"]),
+        st.builds(lambda n, digits: f"{n}.{digits}", whole,
+                  st.from_regex(r"[0-9]{1,20}", fullmatch=True)),
+        st.floats(low, high, allow_nan=False, allow_infinity=False).map(repr),
+        st.integers(-3, 3).flatmap(lambda k: st.sampled_from(
+            [repr(float(low) + k), repr(float(high) - abs(k))])))
+    return texts.filter(lambda text: number_cell(text, low, high) is not None)
+
+
 @dataclass(frozen=True)
 class Case:
     """A machine, an input script and a draw sequence for one differential run."""
@@ -168,17 +220,17 @@ class Case:
 @st.composite
 def cases(draw: st.DrawFn) -> Case:
     """A machine (from tests/strategies.py or :func:`rich_specs`) with a script and draws."""
-    # Number inputs are refused by the generators (E530, tested in test_generate_c.py).
-    plain = machine_specs().filter(lambda spec: spec.number_default is None)
-    spec: RichSpec | MachineSpec = draw(st.one_of(plain, rich_specs()))
+    spec: RichSpec | MachineSpec = draw(st.one_of(machine_specs(), rich_specs()))
     # Raw values and random values as the loaded machine has them, whatever the spec's shape.
     machine = load_machine_text(spec.yaml(), "<case>")
-    raw = {item.name: [str(r) for r in item.raw_values] for item in machine.inputs}
-    columns = list(raw)
+    cell = {item.name: st.one_of(st.just(""), number_cells(item)) if item.range is not None
+            else st.sampled_from(["", *(str(r) for r in item.raw_values)])
+            for item in machine.inputs}
+    columns = list(cell)
     times = sorted(set(draw(st.lists(st.integers(0, 60), max_size=6))))
     rows = ["t" + "".join(f",{c}" for c in columns)]
     for time in times:
-        cells = [draw(st.sampled_from(["", *raw[c]])) for c in columns]
+        cells = [draw(cell[c]) for c in columns]
         rows.append(f"{time * 35 / 1000:g}" + "".join(f",{c}" for c in cells))
     choices = [str(v) for source in machine.random_sources for v in source.values]
     rng = "disabled"

@@ -12,7 +12,6 @@ from __future__ import annotations
 import importlib.util
 import io
 import json
-import os
 import shutil
 import subprocess
 import sys
@@ -27,6 +26,7 @@ from fsm_engine import Interpreter, Machine, ProviderError, State, Transition, l
 from fsm_engine.cli import main
 from fsm_engine.cli._tickwriters import JsonlWriter
 from fsm_engine.generate import generate_c, generate_python, mangle_c
+from fsm_engine.generate.c import number_type
 from fsm_engine.providers import ScriptedInputs, random_from_spec
 
 HARNESS = Path(__file__).parent / "c" / "harness.h"
@@ -35,12 +35,11 @@ CFLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
 
 
 def compiler(name: str = "gcc") -> str:
-    """The path of ``name``; a failure under CI=true (CI installs it), else a skip."""
+    """The path of ``name``. gcc and g++ are required: their absence fails the test (.ci/run
+    installs them); an optional compiler (clang) is only asked for when installed."""
     path = shutil.which(name)
     if path is None:
-        if os.environ.get("CI") == "true":
-            pytest.fail(f"{name} is not installed; .ci/run installs it")
-        pytest.skip(f"{name} is not installed")
+        pytest.fail(f"{name} is not installed; .ci/run installs it")
     return path
 
 
@@ -52,26 +51,54 @@ def interpreter_trace(machine_file: Path, csv: Path, ticks: int, rng: str) -> tu
     return out.getvalue(), status
 
 
+def _set_number(machine: Machine, prefix: str) -> list[str]:
+    """The glue's ``harness_set_number``: a number read from the script into the input's C
+    double through the generated decoder; 1 (refused) outside the range."""
+    p = prefix
+    cases = []
+    for k, item in enumerate(machine.inputs):
+        if item.range is None:
+            continue
+        field = mangle_c(item.name)
+        assert number_type(machine, item) == "double"
+        # An int beyond 2^53 would round into the range: it is outside it (E531 keeps the
+        # range within).
+        cases += [f"    case {k}:",
+                  "        if (!v->is_float && (v->i < -(1LL << 53) || v->i > (1LL << 53))) "
+                  "return 1;",
+                  f"        return {p}_decode_{field}(v->is_float ? v->d : (double)v->i, "
+                  f"&in->{field}) ? 0 : 1;"]
+    return [f"static int {p}_harness_set_number({p}_inputs *in, int k, const h_number *v)", "{",
+            "    (void)in; (void)v;", "    switch (k) {", *cases, "    default: return 1;",
+            "    }", "}",
+            f"static int {p}_harness_number(int k)", "{", "    (void)k;",
+            *(f"    if (k == {k}) return 1;" for k, item in enumerate(machine.inputs)
+              if item.range is not None), "    return 0;", "}"]
+
+
 def _glue(machine: Machine, prefix: str) -> str:
     p = prefix
     sets = []
     for k, item in enumerate(machine.inputs):
         field = mangle_c(item.name)
+        if item.range is not None:
+            continue
         value = "v != 0" if item.type == "bool" else f"({p}_in_{field})v"
         sets.append(f"    case {k}: in->{field} = {value}; break;")
     gets = [f"    case {k}: return (int32_t)m->outputs.{mangle_c(o.name)};"
             for k, o in enumerate(machine.outputs)]
     return "\n".join([
-        f"#define FSM {p}", f'#include "{p}.c"',
+        f'#include "{p}.c"',
         f"static void {p}_harness_set_input({p}_inputs *in, int k, int32_t v)", "{",
         "    (void)in; (void)v;", "    switch (k) {", *sets, "    default: break;", "    }", "}",
+        *_set_number(machine, p),
         f"static int {p}_harness_latched(int k)", "{", "    (void)k;",
         *(f"    if (k == {k}) return 1;" for k, item in enumerate(machine.inputs)
-          if getattr(item, "latched", False)),
+          if item.latched),
         "    return 0;", "}",
         f"static int32_t {p}_harness_get_output(const {p}_machine *m, int k)", "{",
         "    (void)m;", "    switch (k) {", *gets, "    default: return 0;", "    }", "}",
-        f'#include "{HARNESS}"', "#undef FSM", ""])
+        f"#define FSM {p}", f'#include "{HARNESS}"', "#undef FSM", ""])
 
 
 def write_c(machine: Machine, prefix: str, directory: Path) -> None:
@@ -83,7 +110,9 @@ def write_c(machine: Machine, prefix: str, directory: Path) -> None:
 def build_c_harness(machines: Sequence[tuple[str, Machine]], directory: Path,
                     flags: Sequence[str] = ()) -> Path:
     """One harness binary for every ``(prefix, machine)``: ``binary PREFIX CSV TICKS RNG``."""
-    parts = ["#include <stdio.h>", "#include <stdlib.h>", "#include <string.h>"]
+    # The harness's common part first (h_number for the glue), then each machine's part.
+    parts = ["#include <stdio.h>", "#include <stdlib.h>", "#include <string.h>",
+             f'#include "{HARNESS}"']
     for prefix, machine in machines:
         write_c(machine, prefix, directory)
         parts.append(_glue(machine, prefix))

@@ -8,7 +8,6 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
-from typing import Any
 
 import pytest
 
@@ -16,7 +15,7 @@ from fsm_engine import MachineError, load_machine, load_machine_text
 from fsm_engine.cli import main
 from fsm_engine.expr.ast import Span
 from fsm_engine.generate import generate_c, generate_python
-from tests.conftest import ROOT
+from tests.conftest import ROOT, SHIPPED_MACHINES
 from tests.generate_tools import (
     CFLAGS,
     build_c_harness,
@@ -40,17 +39,44 @@ def test_the_golden_generated_files_are_what_generate_writes(lang: str) -> None:
 
 
 def _compilers() -> list[str]:
-    # gcc always (CI installs it); clang too where it is installed.
+    # gcc always (its absence fails the test: CI installs it); clang too where installed.
     return ["gcc"] + (["clang"] if shutil.which("clang") else [])
+
+
+def _compile(cc: str, source: Path, *flags: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([compiler(cc), *CFLAGS, *flags, "-c", str(source), "-o",
+                           str(source.with_suffix(".o"))], capture_output=True, text=True,
+                          check=False)
 
 
 @pytest.mark.parametrize("cc", _compilers())
 @pytest.mark.parametrize("optimise", ["-O0", "-O2"])
 def test_the_robot_compiles_warning_free_with_strict_flags(cc: str, optimise: str,
                                                            tmp_path: Path) -> None:
-    result = subprocess.run([compiler(cc), *CFLAGS, optimise, "-c", str(GOLDEN /
-                             "obstacle_avoider.c"), "-o", str(tmp_path / "robot.o")],
-                            capture_output=True, text=True, check=False)
+    shutil.copy(GOLDEN / "obstacle_avoider.c", tmp_path)
+    shutil.copy(GOLDEN / "obstacle_avoider.h", tmp_path)
+    result = _compile(cc, tmp_path / "obstacle_avoider.c", optimise)
+    assert result.returncode == 0, result.stderr
+    assert result.stderr == ""
+
+
+@pytest.mark.parametrize("cc", _compilers())
+@pytest.mark.parametrize("machine_file", SHIPPED_MACHINES, ids=lambda p: p.stem)
+def test_every_shipped_machine_compiles_warning_free(cc: str, machine_file: Path,
+                                                     tmp_path: Path) -> None:
+    """Number inputs (sonar_avoider) and latched inputs (traffic_light) too."""
+    machine = load_machine(str(machine_file))
+    write_c(machine, machine_file.stem, tmp_path)
+    result = _compile(cc, tmp_path / f"{machine_file.stem}.c", "-O2")
+    assert result.returncode == 0, result.stderr
+    assert result.stderr == ""
+
+
+@pytest.mark.parametrize("cc", _compilers())
+def test_a_10000_state_machine_compiles_warning_free(cc: str, tmp_path: Path) -> None:
+    """With gcc the differential test below compiles it too; here with every compiler."""
+    write_c(robot_ring(1667), "ring", tmp_path)
+    result = _compile(cc, tmp_path / "ring.c")
     assert result.returncode == 0, result.stderr
     assert result.stderr == ""
 
@@ -66,14 +92,23 @@ def test_the_header_compiles_as_cpp_too(tmp_path: Path) -> None:
     assert result.returncode == 0, result.stderr
 
 
-def test_the_generated_c_uses_no_heap_no_float_and_no_recursion() -> None:
-    text = (GOLDEN / "obstacle_avoider.c").read_text("utf-8")
-    code = re.sub(r"/\*.*?\*/|\"(\\.|[^\"\\])*\"", "", text, flags=re.DOTALL)
-    assert not re.search(r"\b(malloc|calloc|realloc|free|float|double)\b", code)
+@pytest.mark.parametrize("machine_file", SHIPPED_MACHINES, ids=lambda p: p.stem)
+def test_the_generated_c_uses_no_heap_no_recursion_and_floats_only_for_number_inputs(
+        machine_file: Path) -> None:
+    """The robot's C has no float; sonar_avoider's has doubles for its Distance only."""
+    machine = load_machine(str(machine_file))
+    header, source = generate_c(machine, name="m")
+    code = re.sub(r"/\*.*?\*/|\"(\\.|[^\"\\])*\"", "", header.text + source.text,
+                  flags=re.DOTALL)
+    assert not re.search(r"\b(malloc|calloc|realloc|free|float)\b", code)
+    numbers = {item.name for item in machine.inputs if item.range is not None}
+    doubles = [line for line in code.splitlines() if re.search(r"\bdouble\b", line)]
+    assert bool(doubles) == bool(numbers)
+    assert all(any(f"m_decode_{name}(" in line or f"double {name};" in line
+                   for name in numbers) for line in doubles), doubles
     functions = re.findall(r"^\w[\w\s\*]*\b(\w+)\(([^)]*)\)\n\{(.*?)^\}", code,
                            flags=re.MULTILINE | re.DOTALL)
-    assert {name for name, _, _ in functions} >= {"obstacle_avoider_step",
-                                                  "obstacle_avoider_init"}
+    assert {name for name, _, _ in functions} >= {"m_step", "m_init"}
     for name, _, body in functions:
         assert not re.search(rf"\b{name}\(", body), f"{name} calls itself"
 
@@ -147,22 +182,64 @@ name: ranger
 tick: 100ms
 initial: Far
 inputs:
-  Distance: {type: number, range: [0, 400], default: 400}
+  Distance: {type: number, unit: cm, range: [-2.5, 400], default: 400}
 states:
   Far: {}
   Near: {}
 transitions:
-  - {from: Far, to: Near, guard: Distance < 20}
+  - {from: Far, to: Near, guard: Distance < 20 and not (Distance <= 12.5) and Distance != 15}
 """
 
 
-@pytest.mark.parametrize("generate", [generate_c, generate_python])
-def test_number_inputs_are_refused_by_name_not_half_translated(generate: Any) -> None:
-    """Number inputs (S17) landed after the generators: E530 names them and their guards."""
+def test_s17_a_number_input_is_a_double_compared_exactly_and_range_checked(
+        tmp_path: Path) -> None:
+    """A reading may be fractional (S17) whatever the constants: a double, never an integer
+    that would truncate 19.7; decode refuses what the interpreter refuses (NaN, ±inf, out of
+    the range) and keeps the reading as it is."""
+    header, source = generate_c(load_machine_text(NUMBER_MACHINE, "ranger.yaml"))
+    assert "    double Distance;  /* a number from -2.5 to 400 cm */" in header.text
+    assert "in->Distance < 20.0" in source.text
+    assert "raw >= -2.5 && raw <= 400.0" in source.text
+    (tmp_path / header.name).write_text(header.text, "utf-8")
+    (tmp_path / source.name).write_text(source.text, "utf-8")
+    (tmp_path / "main.c").write_text("""#include <math.h>
+#include <stdio.h>
+#include "ranger.h"
+int main(void)
+{
+    const double readings[] = {-2.5, 400.0, 19.7, 12.5, 15.0, -2.6, 400.0000001, NAN, INFINITY};
+    unsigned k;
+    for (k = 0; k < sizeof readings / sizeof readings[0]; k++) {
+        ranger_machine m;
+        ranger_inputs in;
+        bool ok = ranger_decode_Distance(readings[k], &in.Distance);
+        ranger_init(&m);
+        if (ok) ranger_step(&m, &in, NULL, NULL);
+        printf("%d %d\\n", ok, ok ? (int)m.state : -1);
+    }
+    return 0;
+}
+""", "utf-8")
+    binary = tmp_path / "ranger"
+    result = subprocess.run([compiler(), *CFLAGS, "-o", str(binary), str(tmp_path / "main.c"),
+                             str(tmp_path / "ranger.c")], capture_output=True, text=True,
+                            check=False)
+    assert result.returncode == 0, result.stderr
+    lines = subprocess.run([str(binary)], capture_output=True, text=True, check=True).stdout
+    # Far is 0, Near is 1: 19.7 < 20 and > 12.5 fires; 12.5 and 15 do not; the last four
+    # readings are refused.
+    assert lines.split("\n")[:-1] == ["1 0", "1 0", "1 1", "1 0", "1 0", "0 -1", "0 -1",
+                                       "0 -1", "0 -1"]
+
+
+def test_a_number_range_beyond_2_to_the_53_is_refused_with_e531() -> None:
+    """Beyond ±2^53 a double skips integers the interpreter tells apart: refused, not
+    rounded."""
+    wide = NUMBER_MACHINE.replace("[-2.5, 400]", "[0, 9007199254740993]")
     with pytest.raises(MachineError) as caught:
-        generate(load_machine_text(NUMBER_MACHINE, "ranger.yaml"))
-    messages = [(d.code, d.location.line, d.message) for d in caught.value.diagnostics]
-    assert [code for code, _, _ in messages] == ["E530", "E530"]
-    assert "the number input Distance" in messages[0][2]
-    assert "Order" in messages[1][2]
-    assert messages[1][1] == 11
+        generate_c(load_machine_text(wide, "ranger.yaml"))
+    (diagnostic,) = caught.value.diagnostics
+    assert diagnostic.code == "E531"
+    assert "Distance" in diagnostic.message
+    assert diagnostic.location.line == 6
+    assert generate_python(load_machine_text(wide, "ranger.yaml"))  # Python ints are exact

@@ -2,7 +2,7 @@
 ``fsm-engine run --format jsonl``, for the shipped machines and for generated ones.
 
 The C runs through tests/c/harness.h, compiled with gcc -std=c99 -Wall -Wextra -Werror
--pedantic (a failure, not a skip, under CI=true when gcc is missing). Many machines share one
+-pedantic (a failure, not a skip, when gcc is missing). Many machines share one
 gcc call: the machine has few cores.
 """
 
@@ -15,7 +15,7 @@ import pytest
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
-from fsm_engine import load_machine
+from fsm_engine import load_machine, load_machine_text
 from tests.conftest import MACHINES, SHIPPED_MACHINES
 from tests.generate_strategies import Case, cases
 from tests.generate_tools import (
@@ -36,19 +36,16 @@ def _scenarios(machine_file: Path) -> list[Path]:
     return [s for s in SCENARIOS if s.stem.startswith(machine_file.stem)]
 
 
-def _translatable(path: Path) -> bool:
-    # Number inputs are refused with E530 (tests/test_generate_c.py); the rest is translated.
-    return all(item.type in ("bool", "enum") for item in load_machine(str(path)).inputs)
+def test_every_shipped_machine_is_tested_with_every_feature_it_shows() -> None:
+    """The robot, a number input (sonar_avoider, S17) and a latched input (traffic_light,
+    S18) are all among the machines below: every shipped machine generates."""
+    machines = {path.stem: load_machine(str(path)) for path in SHIPPED_MACHINES}
+    assert "obstacle_avoider" in machines
+    assert any(item.range is not None for m in machines.values() for item in m.inputs)
+    assert any(item.latched for m in machines.values() for item in m.inputs)
 
 
-TRANSLATABLE = [path for path in SHIPPED_MACHINES if _translatable(path)]
-
-
-def test_the_spec_robot_is_among_the_translated_shipped_machines() -> None:
-    assert MACHINES / "obstacle_avoider.yaml" in TRANSLATABLE
-
-
-@pytest.mark.parametrize("machine_file", TRANSLATABLE, ids=lambda p: p.stem)
+@pytest.mark.parametrize("machine_file", SHIPPED_MACHINES, ids=lambda p: p.stem)
 def test_shipped_machines_give_the_interpreters_trace(machine_file: Path, tmp_path: Path) -> None:
     """Every shipped machine x its scenarios x draw sequences: C, Python and the
     interpreter print byte-identical traces (the robot turns both ways on these draws)."""
@@ -177,3 +174,36 @@ def test_hostile_but_valid_names_compile_and_run_like_the_interpreter() -> None:
     """Keywords of C, C++ and Python, case-only twins, unicode (ﬁ folds to fi in Python),
     names that look generated, a machine name full of C."""
     _run_batch([HOSTILE])
+
+
+SHORT_PRESSES_AND_FRACTIONS = Case(
+    yaml="""format: 1
+name: presses
+tick: 100ms
+initial: Idle
+inputs:
+  Button: {type: bool, latched: true, default: HIGH,
+           encoding: [{raw: LOW, value: true}, {raw: HIGH, value: false}]}
+  Level: {type: number, unit: V, range: [-0.5, 3.3], default: 0.0}
+outputs:
+  Lamp: {values: [Off, On]}
+states:
+  Idle: {outputs: {Lamp: Off}}
+  Lit: {outputs: {Lamp: On}}
+transitions:
+  - {from: Idle, to: Lit, guard: "Button or Level > 2.5"}
+  - {from: Lit, to: Idle, guard: "after 200ms and not Button and Level <= 0.1"}
+""",
+    csv="t,Button,Level\n0,HIGH,0.0\n0.01,LOW,-0\n0.02,HIGH,\n0.33,,2.5000000000000001\n"
+        "0.41,,2.50000000000001\n0.6,LOW,0.1\n0.61,HIGH,0.10\n0.9,,-0.0\n1.25,LOW,3.3\n"
+        "1.26,HIGH,-0.5\n1.5,,0.30000000000000004\n",
+    rng="disabled", ticks=25)
+
+
+def test_s17_s18_short_presses_and_fractional_readings_run_like_the_interpreter() -> None:
+    """A press shorter than a tick counts (latched, S18, active low, text raws) and number
+    readings keep their form in the trace: -0 is 0, -0.0 stays -0.0, 0.10 is 0.1, 17+ digits
+    round as Python rounds them (S17)."""
+    machine = load_machine_text(SHORT_PRESSES_AND_FRACTIONS.yaml, "presses.yaml")
+    assert machine.inputs[0].latched
+    _run_batch([SHORT_PRESSES_AND_FRACTIONS])

@@ -66,3 +66,24 @@ def test_the_robot_runs_the_spec_with_names_for_logging() -> None:
     assert module.STATES[m.state] == "Move_forward"
     assert m.outputs == ("Forward", "Forward")
     assert module.TRANSITIONS[m.fired] == (0, 1, "after 3s")
+
+
+def test_s17_decode_of_a_number_input_is_the_reading_within_its_range(tmp_path: Path) -> None:
+    """Like the interpreter: an int or a float within the range, kept as it is (20 stays an
+    int, 35.5 a float); a bool, text, NaN, ±inf or a reading outside the range is refused."""
+    machine = load_machine(str(ROOT / "machines" / "sonar_avoider.yaml"))
+    module = load_module(write_python(machine, "sonar_py", tmp_path))
+    k = module.IN_Distance
+    assert module.INPUT_RANGES[k] == (0, 400)
+    assert module.decode(k, 20) == 20
+    assert type(module.decode(k, 20)) is int
+    assert module.decode(k, 35.5) == 35.5
+    assert module.decode(k, 0) == 0
+    assert module.decode(k, 400.0) == 400.0
+    for bad in (True, "20", float("nan"), float("inf"), -0.5, 400.01, None):
+        with pytest.raises(ValueError, match="not a number in the range of input Distance"):
+            module.decode(k, bad)
+    m = module.init()
+    for reading in (400,) * 30 + (19.9,):
+        module.step(m, [module.decode(k, reading)])
+    assert module.STATES[m.state] == "Obstacle"

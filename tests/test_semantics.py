@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import io
 import json
+import math
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -465,6 +466,14 @@ def test_s17_csv_cells_are_decimal_numbers_in_range(sonar: Machine, cell: str,
         value = ScriptedInputs.from_csv_text(text, sonar, "s.csv").read(100)["Distance"]
         assert value == ok
         assert type(value) is type(ok)
+
+
+def test_s17_a_script_keeps_negative_zero_as_read_after_a_row_of_zero(sonar: Machine) -> None:
+    """-0.0 equals 0.0 (and hashes alike), but the trace shows the number as it was read."""
+    script = ScriptedInputs.from_csv_text("t,Distance\n0.1,0.0\n0.2,5\n0.3,-0.0\n", sonar)
+    value = script.read(300)["Distance"]
+    assert (value, math.copysign(1.0, value)) == (0.0, -1.0)
+    assert math.copysign(1.0, script.read(100)["Distance"]) == 1.0
 
 
 @pytest.mark.parametrize(("guard", "code"), [

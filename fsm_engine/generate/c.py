@@ -1,8 +1,9 @@
 """``--lang c``: a machine as C99 — ``NAME.h`` and ``NAME.c``, one ``switch`` on the state.
 
-No heap, no recursion, no floating point; fixed-width integers; ``after`` compared in integer
-milliseconds; each random source drawn through the caller's callback at most once per tick,
-the first time a guard being evaluated reads it (docs/semantics.md S10). Every identifier is
+No heap, no recursion, no floating point unless a number input needs it (:func:`number_type`);
+fixed-width integers; ``after`` compared in integer milliseconds; each random source drawn
+through the caller's callback at most once per tick, the first time a guard being evaluated
+reads it (docs/semantics.md S10). Every identifier is
 ``<prefix>_<tag>_<mangled name>``; the tags (``state_``, ``out_``, ``in_``, ``rnd_``,
 ``decode_``) never start a fixed name, and mangled names never contain ``__``, so no two
 identifiers collide. Imports the model, the plan and the mangler; never the interpreter.
@@ -12,6 +13,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+from ..codes import E531
+from ..errors import Diagnostic, Location, MachineError
 from ..expr.ast import after_thresholds
 from ..model import Input, Machine, RandomSource, State
 from .mangle import mangle_c, mangle_value
@@ -25,11 +28,12 @@ from .plan import (
     translate_guards,
 )
 
-__all__ = ["c_string", "generate_c"]
+__all__ = ["c_string", "generate_c", "number_type"]
 
 _U32_MAX = 2**32 - 1
 _BLOCK = 256
 _I32 = range(-(2**31), 2**31)
+_EXACT = 2**53  # every integer up to this is a double exactly (and Python compares exactly)
 
 
 def c_string(text: str) -> str:
@@ -52,12 +56,41 @@ def _comment(text: str) -> str:
         "*/", "* /").replace("??", "?-?")
 
 
+def number_type(machine: Machine, item: Input) -> str:
+    """The C type of number input ``item``: ``double``.
+
+    A reading may be fractional whatever the range and the constants (S17: ``35.5`` cm), and
+    an integer field would silently truncate it (``x <= 19`` would hold for 19.7), so a
+    number input is the one thing that brings floating point into generated C. A double holds
+    every integer up to 2^53 exactly and compares like Python.
+
+    Raises:
+        MachineError: the range reaches beyond ±2^53, where a double does not hold every
+            integer reading exactly (E531).
+    """
+    assert item.range is not None
+    low, high = item.range
+    if low >= -_EXACT and high <= _EXACT:
+        return "double"
+    raise MachineError([Diagnostic(
+        E531, f"the C generator cannot compute exactly with number input {item.name}: its "
+        f"range [{low}, {high}] reaches beyond ±2^53, where a double does not hold every "
+        "integer", item.location or Location(machine.source),
+        hint="narrow the range to what the sensor can report")])
+
+
+def _number_literal(value: int | float) -> str:
+    """``value`` as a C double constant: exact, since the range is within ±2^53."""
+    return repr(float(value))
+
+
 class _Guards:
     """The C spelling of each guard construct (see :class:`plan.GuardTarget`)."""
 
-    def __init__(self, prefix: str, time: str) -> None:
+    def __init__(self, prefix: str, time: str, types: dict[str, str]) -> None:
         self.p = prefix
         self.time = time
+        self.types = types  # number input name -> its C type
 
     def after(self, ms: int) -> str:
         # t >= 0 is always true, and gcc -Wextra says so (-Wtype-limits).
@@ -77,6 +110,9 @@ class _Guards:
         read = f"{self.p}_RANDOM({index}, {len(source.values)})"
         constant = f"{self.p}_rnd_{mangle_c(source.name)}__{mangle_value(source.values[value])}"
         return f"{read} {'==' if equal else '!='} {constant}"
+
+    def number_input(self, item: Input, index: int, op: str, value: int | float) -> str:
+        return f"in->{mangle_c(item.name)} {op} {_number_literal(value)}"
 
     def negate(self, code: str) -> str:
         return f"!({code})"
@@ -118,13 +154,36 @@ def generate_c(
                     default=0)
     time = "UINT32" if max_after <= _U32_MAX - machine.tick_ms else "UINT64"
     ctime = time.lower() + "_t"
-    guards = _Guards(p, time)
+    types = _number_types(machine)
+    guards = _Guards(p, time, types)
     codes = translate_guards(machine, "C", lambda t: guard_code(t.guard, machine, guards))
     _check_raw_ints(machine)
     head = provenance("c", machine_file, sha256).lines()
-    header = _header(machine, p, ctime, head)
-    source = _source(machine, p, time, ctime, codes, head)
+    header = _header(machine, p, ctime, head, types)
+    source = _source(machine, p, time, ctime, codes, head, types)
     return GeneratedFile(f"{p}.h", header), GeneratedFile(f"{p}.c", source)
+
+
+def _number_types(machine: Machine) -> dict[str, str]:
+    """Each number input's C type, by name; every too-wide range reported at once (E531)."""
+    types: dict[str, str] = {}
+    diagnostics: list[Diagnostic] = []
+    for item in machine.inputs:
+        if item.range is not None:
+            try:
+                types[item.name] = number_type(machine, item)
+            except MachineError as exc:
+                diagnostics += exc.diagnostics
+    if diagnostics:
+        raise MachineError(diagnostics)
+    return types
+
+
+def _input_type(p: str, item: Input, types: dict[str, str]) -> str:
+    """The C type of input ``item``'s logical value."""
+    if item.type == "bool":
+        return "bool"
+    return types.get(item.name) or f"{p}_in_{mangle_c(item.name)}"
 
 
 def _check_raw_ints(machine: Machine) -> None:
@@ -139,7 +198,8 @@ def _banner(p: str, kind: str, head: Sequence[str]) -> list[str]:
             *(f" * {_comment(line)}" for line in head), " */"]
 
 
-def _header(machine: Machine, p: str, ctime: str, head: Sequence[str]) -> str:
+def _header(machine: Machine, p: str, ctime: str, head: Sequence[str],
+            types: dict[str, str]) -> str:
     lines = _banner(p, "h", head)
     guard = f"{p}_H_INCLUDED"
     lines += [f"#ifndef {guard}", f"#define {guard}", "", "#include <stdbool.h>",
@@ -180,8 +240,13 @@ def _header(machine: Machine, p: str, ctime: str, head: Sequence[str]) -> str:
     lines += [f"}} {p}_outputs;", "", "/* The inputs of one tick, as logical values (decode raw "
               f"readings with {p}_decode_*). */", "typedef struct {"]
     for item in machine.inputs:
-        ctype = "bool" if item.type == "bool" else f"{p}_in_{mangle_c(item.name)}"
-        lines.append(f"    {ctype} {mangle_c(item.name)};")
+        note = ""
+        if item.range is not None:
+            unit = f" {_comment(item.unit)}" if item.unit else ""
+            note = f"  /* a number from {item.range[0]} to {item.range[1]}{unit} */"
+        elif item.latched:
+            note = "  /* latched (S18): true if a true reading was seen since the last step */"
+        lines.append(f"    {_input_type(p, item, types)} {mangle_c(item.name)};{note}")
     lines += ["    uint8_t unused_;  /* no inputs; C99 has no empty struct */"
               ] if not machine.inputs else []
     lines += [f"}} {p}_inputs;", "",
@@ -217,11 +282,14 @@ def _header(machine: Machine, p: str, ctime: str, head: Sequence[str]) -> str:
               "/* A draw callback for the RNG disabled: every source takes its declared value. "
               "*/", f"int32_t {p}_draw_disabled(void *ctx, int32_t source);", ""]
     for item in machine.inputs:
+        ctype = _input_type(p, item, types)
         arg = "int32_t raw" if all(isinstance(r, int) for r in item.raw_values) else \
             "const char *raw"
-        ctype = "bool" if item.type == "bool" else f"{p}_in_{mangle_c(item.name)}"
+        what = "outside its raw values"
+        if item.range is not None:
+            arg, what = f"{ctype} raw", "outside its range (the reading is its value)"
         lines += [f"/* Input {_comment(item.name)}: the logical value of a raw reading; false "
-                  "if the reading is outside its raw values. */",
+                  f"if the reading is {what}. */",
                   f"bool {p}_decode_{mangle_c(item.name)}({arg}, {ctype} *value);", ""]
     lines += ["/* Names for logging, indexed like the enums above. */",
               f"extern const char *const {p}_names_states[];",
@@ -233,7 +301,8 @@ def _header(machine: Machine, p: str, ctime: str, head: Sequence[str]) -> str:
               f"extern const {p}_outputs {p}_outputs_of_states[];",
               "/* Whether each state is final: entering it ends the run (S16). */",
               f"extern const bool {p}_final_states[];",
-              "/* Raw values of each input, its default, values of each random source. */",
+              "/* Raw values of each input (none for a number input), its default, values of "
+              "each", " * random source. */",
               f"extern const {p}_value *const {p}_input_raw_values[];",
               f"extern const uint16_t {p}_input_raw_counts[];",
               f"extern const {p}_value {p}_input_defaults[];",
@@ -259,7 +328,7 @@ def _value(text: str, is_number: bool, value: int) -> str:
 
 
 def _source(machine: Machine, p: str, time: str, ctime: str, codes: dict[int, str],
-            head: Sequence[str]) -> str:
+            head: Sequence[str], types: dict[str, str]) -> str:
     lines = _banner(p, "c", head)
     lines += [f'#include "{p}.h"', ""]
     if any(isinstance(r, str) for i in machine.inputs for r in i.raw_values):
@@ -308,7 +377,8 @@ def _source(machine: Machine, p: str, time: str, ctime: str, codes: dict[int, st
               f"    return source >= 0 && source < {p}_RANDOM_COUNT ? "
               f"{p}_random_disabled[source] : -1;", "}"]
     for item in machine.inputs:
-        lines += _decoder(item, p)
+        lines += _number_decoder(item, p, types[item.name]) if item.range is not None else \
+            _decoder(item, p)
     return "\n".join(lines) + "\n"
 
 
@@ -369,6 +439,15 @@ def _decoder(item: Input, p: str) -> list[str]:
     return [*lines, "    return false;", "}"]
 
 
+def _number_decoder(item: Input, p: str, ctype: str) -> list[str]:
+    assert item.range is not None
+    low, high = (_number_literal(bound) for bound in item.range)
+    # NaN fails both comparisons: it is outside every range (S17), and so are ±inf.
+    return ["", f"bool {p}_decode_{mangle_c(item.name)}({ctype} raw, {ctype} *value)", "{",
+            f"    if (raw >= {low} && raw <= {high}) {{", "        *value = raw;",
+            "        return true;", "    }", "    return false;", "}"]
+
+
 def _tables(machine: Machine, p: str) -> list[str]:
     lines: list[str] = []
     lines += _array("char *const", f"{p}_names_states", [c_string(s.name) for s in machine.states],
@@ -396,19 +475,22 @@ def _tables(machine: Machine, p: str) -> list[str]:
                     [_outputs_init(machine, p, dict(s.outputs)) for s in machine.states],
                     f"{p}_STATE_COUNT")
     for index, item in enumerate(machine.inputs):
+        if item.range is not None:
+            continue  # a number input has no raw values: its reading is its value
         values = [_value(str(raw), isinstance(raw, int), _logical(item, logical))
                   for raw, logical in item.encoding]
         lines.append(f"static const {p}_value {p}_raw_values_of_input_{index}[] = {{"
                      + ", ".join(values) + "};")
     lines += _array(f"{p}_value *const", f"{p}_input_raw_values",
-                    [f"{p}_raw_values_of_input_{i}" for i in range(len(machine.inputs))],
-                    f"{p}_INPUT_COUNT")
+                    ["0" if item.range is not None else f"{p}_raw_values_of_input_{i}"
+                     for i, item in enumerate(machine.inputs)], f"{p}_INPUT_COUNT")
     lines += _array("uint16_t", f"{p}_input_raw_counts",
                     [str(len(i.encoding)) for i in machine.inputs], f"{p}_INPUT_COUNT")
+    # A number input's default is its value: its text is what a trace shows (value 0).
     lines += _array(f"{p}_value", f"{p}_input_defaults",
-                    [_value(str(i.default), isinstance(i.default, int),
-                            _logical(i, i.decode(i.default))) for i in machine.inputs],
-                    f"{p}_INPUT_COUNT")
+                    [_value(str(i.default), isinstance(i.default, int | float),
+                            0 if i.range is not None else _logical(i, i.decode(i.default)))
+                     for i in machine.inputs], f"{p}_INPUT_COUNT")
     for index, source in enumerate(machine.random_sources):
         values = [_value(str(v), isinstance(v, int), k) for k, v in enumerate(source.values)]
         lines.append(f"static const {p}_value {p}_values_of_random_{index}[] = {{"

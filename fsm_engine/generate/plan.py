@@ -14,7 +14,18 @@ from typing import Protocol
 
 from ..codes import E530
 from ..errors import Diagnostic, Location, MachineError
-from ..expr.ast import After, BoolOp, Compare, Const, Guard, LiteralValue, Name, Not, walk
+from ..expr.ast import (
+    After,
+    BoolOp,
+    Compare,
+    Const,
+    Guard,
+    LiteralValue,
+    Name,
+    Not,
+    Order,
+    walk,
+)
 from ..model import Input, Machine, RandomSource, RawValue, Transition, Value
 from .provenance import Provenance
 
@@ -82,6 +93,11 @@ class GuardTarget(Protocol):
         """A random source (drawn lazily) equals or differs from its ``value``-th value."""
         ...
 
+    def number_input(self, item: Input, index: int, op: str, value: int | float) -> str:
+        """A number input compared (``op``: ``==`` ``!=`` ``<`` ``<=`` ``>`` ``>=``) with a
+        number constant, in plain arithmetic (S17)."""
+        ...
+
     def negate(self, code: str) -> str:
         """``not code``."""
         ...
@@ -101,7 +117,7 @@ def guard_code(node: Guard, machine: Machine, target: GuardTarget) -> str:
         return target.after(node.ms)
     if isinstance(node, Const):
         return target.const(node.value)
-    if isinstance(node, Name | Compare):
+    if isinstance(node, Name | Compare | Order):
         return _test(node, machine, target)
     if isinstance(node, Not) and isinstance(node.operand, Name | Compare):
         flipped = Compare(node.operand.name, "!=", True, node.span, node.span, node.span) \
@@ -118,9 +134,12 @@ def guard_code(node: Guard, machine: Machine, target: GuardTarget) -> str:
     raise UnsupportedError(f"the guard construct {type(node).__name__}")
 
 
-def _test(node: Name | Compare, machine: Machine, target: GuardTarget) -> str:
+def _test(node: Name | Compare | Order, machine: Machine, target: GuardTarget) -> str:
     names = [item.name for item in machine.inputs]
     sources = [source.name for source in machine.random_sources]
+    if isinstance(node, Order) or (node.name in names and
+                                   machine.inputs[names.index(node.name)].type == "number"):
+        return _number(node, machine, target)
     value: LiteralValue = True if isinstance(node, Name) else node.value
     equal = isinstance(node, Name) or node.op == "=="
     if isinstance(node, Compare) and node.name in names and isinstance(value, bool):
@@ -142,6 +161,20 @@ def _test(node: Name | Compare, machine: Machine, target: GuardTarget) -> str:
         source = machine.random_sources[index]
         return target.random(source, index, position(source.values, value), equal)
     raise UnsupportedError(f"the name {node.name}, which is no input or random source")
+
+
+def _number(node: Name | Compare | Order, machine: Machine, target: GuardTarget) -> str:
+    # The loader allows only number constants with a number input (and only number inputs
+    # in an order comparison); anything else is refused, not guessed.
+    names = [item.name for item in machine.inputs]
+    if node.name not in names or machine.inputs[names.index(node.name)].type != "number":
+        raise UnsupportedError(f"the order comparison of {node.name}, which is no number input")
+    index = names.index(node.name)
+    item = machine.inputs[index]
+    if isinstance(node, Name) or isinstance(node.value, bool) or \
+            not isinstance(node.value, int | float):
+        raise UnsupportedError(f"number input {item.name} used other than with a number")
+    return target.number_input(item, index, node.op, node.value)
 
 
 def random_reads(guard: Guard, machine: Machine) -> tuple[int, ...]:
@@ -177,11 +210,11 @@ def refuse(machine: Machine, lang: str,
 
 
 def _declarations(machine: Machine) -> list[tuple[Transition | Location | None, str]]:
-    # Number inputs (S17) and non-integer random values came after the generators: refused
-    # by name until they are translated, never half supported.
+    # An input type or random value that came after the generators is refused by name until
+    # it is translated, never half supported.
     problems: list[tuple[Transition | Location | None, str]] = [
-        (item.location, f"the number input {item.name}")
-        for item in machine.inputs if item.type not in ("bool", "enum")]
+        (item.location, f"the {item.type} input {item.name}")
+        for item in machine.inputs if item.type not in ("bool", "enum", "number")]
     problems += [(source.location, f"the value {value!r} of random source {source.name} "
                   "(only integers and names are translated)")
                  for source in machine.random_sources for value in source.values
@@ -193,7 +226,7 @@ def translate_guards(
     machine: Machine, lang: str, translate: Callable[[Transition], str]
 ) -> dict[int, str]:
     """Each transition's guard code, by transition index; every refusal reported at once
-    (number inputs and non-integer random values too).
+    (unknown input types and non-integer random values too).
 
     Raises:
         MachineError: some guard or declaration holds a construct the target refuses (E530).

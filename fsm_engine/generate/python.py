@@ -37,6 +37,9 @@ class _Guards:
         read = f"(r{index} if r{index} is not None else (r{index} := _draw(draw, {index})))"
         return f"{read} {'==' if equal else '!='} {source.values[value]!r}"
 
+    def number_input(self, item: Input, index: int, op: str, value: int | float) -> str:
+        return f"i[{index}] {op} {value!r}"  # Python compares an int with a float exactly
+
     def negate(self, code: str) -> str:
         return f"not ({code})"
 
@@ -89,6 +92,8 @@ def generate_python(
     lines += [f"INPUT_VALUES = {_tuple([item.values for item in machine.inputs])}",
               "# (raw, logical value) pairs of each input, in declared order.",
               f"INPUT_RAW = {_tuple([item.encoding for item in machine.inputs])}",
+              "# (low, high) of each number input (its reading is its value); None for the others.",
+              f"INPUT_RANGES = {_tuple([item.range for item in machine.inputs])}",
               f"INPUT_DEFAULTS = {_tuple([item.default for item in machine.inputs])}", ""]
     lines += ["# Whether each state is final: entering it ends the run.",
               f"FINAL = {_tuple([s.final for s in machine.states])}", ""]
@@ -158,7 +163,14 @@ def init():
 
 
 def decode(k, raw):
-    """The logical value of input k's raw reading; ValueError outside its raw values."""
+    """The logical value of input k's raw reading; ValueError outside its raw values (for a
+    number input: the reading itself, an int or a float within its range)."""
+    bounds = INPUT_RANGES[k]
+    if bounds is not None:
+        # Not a bool, not text; NaN fails both comparisons (docs/semantics.md S17).
+        if type(raw) in (int, float) and bounds[0] <= raw <= bounds[1]:
+            return raw
+        raise ValueError("%r is not a number in the range of input %s" % (raw, INPUTS[k]))
     for candidate, value in INPUT_RAW[k]:
         if candidate == raw and type(candidate) is type(raw):
             return value

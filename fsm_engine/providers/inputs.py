@@ -10,6 +10,7 @@ import bisect
 import collections
 import csv
 import io
+import math
 import os
 import re
 from collections.abc import Iterable, Iterator, Mapping, Sequence
@@ -73,11 +74,12 @@ class ScriptedInputs:
         self.source = source
         self._times: list[int] = []
         self._values: list[Mapping[str, RawValue]] = []
-        # Rows that merge to the same values (exactly: names, values and value types) share one
+        # Rows that merge to the same values (exactly: names, values, value types and the sign
+        # of a float zero, since -0.0 == 0.0 but a trace shows it as read) share one
         # mapping: a long script of a few readings costs a pointer per row, not a dict per row
         # (1M rows: ~600 MB before), and a reader that decodes each object once decodes each
         # distinct row once.
-        shared: dict[tuple[tuple[str, type, RawValue], ...], Mapping[str, RawValue]] = {}
+        shared: dict[tuple[tuple[str, type, RawValue, bool], ...], Mapping[str, RawValue]] = {}
         merged: dict[str, RawValue] = {}
         for time_ms, values in rows:
             if self._times and time_ms <= self._times[-1]:
@@ -86,7 +88,8 @@ class ScriptedInputs:
                 )
             merged.update(values)
             try:
-                key = tuple(sorted(((n, type(v), v) for n, v in merged.items()), key=_by_name))
+                key = tuple(sorted(((n, type(v), v, _zero_sign(v)) for n, v in merged.items()),
+                                   key=_by_name))
                 row = shared.get(key)
                 if row is None:
                     row = shared[key] = MappingProxyType(dict(merged))
@@ -182,8 +185,13 @@ def latch_rows(rows: Sequence[tuple[int, Mapping[str, RawValue]]],
             for time_ms in sorted(set(times) | set(extra))]
 
 
-def _by_name(item: tuple[str, type, RawValue]) -> str:
+def _by_name(item: tuple[str, type, RawValue, bool]) -> str:
     return item[0]
+
+
+def _zero_sign(value: RawValue) -> bool:
+    """Whether ``value`` is the float -0.0 (equal to 0.0, and hashed alike, yet read apart)."""
+    return type(value) is float and value == 0 and math.copysign(1.0, value) < 0
 
 
 def _cell_columns(cells: Sequence[str]) -> list[int]:

@@ -4,18 +4,29 @@
  * prints, byte for byte.
  *
  * Include it once per machine, after the machine's generated .c and after defining
- *   FSM                      the machine's identifier prefix,
- *   FSM_set_input(in, k, v)  sets input k of an inputs struct to logical value v,
- *   H(harness_get_output)(m, k)     reads output k of a machine as a value index.
- * It defines `int <FSM>_harness(const char *csv, long ticks, const char *rng)`. The test
+ *   FSM                                the machine's identifier prefix,
+ *   H(harness_set_input)(in, k, v)     sets input k of an inputs struct to logical value v,
+ *   H(harness_number)(k)               whether input k is a number input (S17),
+ *   H(harness_set_number)(in, k, num)  sets number input k from a number read as run reads
+ *                                      it; 0, or nonzero when it is outside the input's range,
+ *   H(harness_latched)(k)              whether input k is latched (S18),
+ *   H(harness_get_output)(m, k)        reads output k of a machine as a value index.
+ * It defines `int <FSM>_harness(const char *csv, long ticks, const char *rng)`. Included
+ * without FSM defined, it declares only the common part (h_number, which the glue uses). The test
  * (tests/generate_tools.py) writes that glue and a main() that picks the machine.
  *
  * The CSV reader handles what the tests write: a header with t and input names, unquoted
- * cells, times in seconds with at most three decimals. rng is "disabled" or "sequence:a,b,c"
+ * cells, times in seconds with at most three decimals. A number cell is read as run reads it
+ * (S17: `-?[0-9]{1,20}(\.[0-9]{1,20})?`, an integer without a point, else the nearest double)
+ * and printed as Python's json prints it (an int as is, a float as repr: shortest digits).
+ * The whole script is checked before tick 0, as run does (a bad cell: exit 2, nothing out). rng is "disabled" or "sequence:a,b,c"
  * (cycled, one value per draw, like --rng sequence:...).
  */
 #ifndef HARNESS_COMMON_INCLUDED
 #define HARNESS_COMMON_INCLUDED
+#include <errno.h>
+#include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -98,6 +109,88 @@ static long h_ms(const char *text)
     return ms;
 }
 
+/* A number input's reading: an int (Python int) or a float (Python float), as run reads it. */
+typedef struct {
+    int is_float;
+    long long i;
+    double d;
+} h_number;
+
+/* A cell as fsm_engine.providers.inputs.number_cell reads it: 0, or -1 for no number. */
+static int h_number_cell(const char *text, h_number *out)
+{
+    const char *p = text;
+    int digits = 0, decimals = -1;
+    if (*p == '-') p++;
+    for (; *p >= '0' && *p <= '9'; p++) digits++;
+    if (*p == '.') {
+        decimals = 0;
+        for (p++; *p >= '0' && *p <= '9'; p++) decimals++;
+    }
+    if (*p || digits < 1 || digits > 20 || decimals == 0 || decimals > 20) return -1;
+    out->is_float = decimals > 0;
+    if (out->is_float) {
+        out->d = strtod(text, NULL);  /* correctly rounded, like Python's float() */
+        return 0;
+    }
+    errno = 0;
+    out->i = strtoll(text, NULL, 10);
+    return errno == ERANGE ? -1 : 0;  /* beyond 64 bits: outside every range C can hold */
+}
+
+/* A default as the generated table holds it (Python's str of an int or a float). */
+static void h_number_default(const char *text, h_number *out)
+{
+    out->is_float = strpbrk(text, ".einf") != NULL;
+    if (out->is_float) out->d = strtod(text, NULL); else out->i = strtoll(text, NULL, 10);
+}
+
+/* A float as Python's repr writes it (json.dumps does the same): the shortest digits that
+ * read back as the same double, fixed notation for decimal exponents -4 < e <= 16 with at
+ * least one digit after the point, else d.ddde+XX. (The shortest digits are found as the
+ * first precision whose correctly rounded %e reads back; Python's algorithm can differ only
+ * for a few powers of two, which the tests' decimal cells never are.) */
+static void h_float(double d)
+{
+    char text[40], digits[24];
+    int precision, count = 0, exponent, point;
+    const char *p;
+    if (d == 0) { fputs(signbit(d) ? "-0.0" : "0.0", stdout); return; }
+    for (precision = 1; precision <= 17; precision++) {
+        snprintf(text, sizeof text, "%.*e", precision - 1, d);
+        if (strtod(text, NULL) == d) break;
+    }
+    p = text;
+    if (*p == '-') { putchar('-'); p++; }
+    for (; *p != 'e'; p++) if (*p != '.') digits[count++] = *p;
+    while (count > 1 && digits[count - 1] == '0') count--;
+    digits[count] = '\0';
+    exponent = atoi(p + 1);
+    point = exponent + 1;
+    if (point > -4 && point <= 16) {
+        if (point <= 0) {
+            fputs("0.", stdout);
+            for (; point < 0; point++) putchar('0');
+            fputs(digits, stdout);
+        } else if (point >= count) {
+            fputs(digits, stdout);
+            for (; point > count; point--) putchar('0');
+            fputs(".0", stdout);
+        } else {
+            printf("%.*s.%s", point, digits, digits + point);
+        }
+    } else {
+        putchar(digits[0]);
+        if (count > 1) printf(".%s", digits + 1);
+        printf("e%c%02d", exponent < 0 ? '-' : '+', exponent < 0 ? -exponent : exponent);
+    }
+}
+
+static void h_print_number(const h_number *number)
+{
+    if (number->is_float) h_float(number->d); else printf("%lld", number->i);
+}
+
 typedef struct {
     char *cells[H_MAX_CELLS];
     int count;
@@ -178,6 +271,8 @@ static void h_read_rng(const char *spec, h_rng *rng)
 }
 #endif /* HARNESS_COMMON_INCLUDED */
 
+#ifdef FSM
+
 #define H_CAT(a, b) a##_##b
 #define H_NAME(a, b) H_CAT(a, b)
 #define H(x) H_NAME(FSM, x)
@@ -206,7 +301,8 @@ static int32_t H(harness_draw)(void *ctx, int32_t source)
     return value;
 }
 
-static void H(harness_print)(const H(machine) *m, unsigned long long tick, const int32_t *raw, const h_rng *rng)
+static void H(harness_print)(const H(machine) *m, unsigned long long tick, const int32_t *raw,
+                             const h_number *numbers, const h_rng *rng)
 {
     int k;
     printf("{\"tick\":%llu,\"t\":", tick);
@@ -224,11 +320,13 @@ static void H(harness_print)(const H(machine) *m, unsigned long long tick, const
     }
     fputs("},\"inputs\":{", stdout);
     for (k = 0; k < H(INPUT_COUNT); k++) {
-        const H(value) *value = &H(input_raw_values)[k][raw[k]];
+        const H(value) *value = H(harness_number)(k) ? NULL : &H(input_raw_values)[k][raw[k]];
         if (k) putchar(',');
         h_json_string(H(names_inputs)[k]);
         putchar(':');
-        if (value->is_number) fputs(value->text, stdout); else h_json_string(value->text);
+        if (!value) h_print_number(&numbers[k]);
+        else if (value->is_number) fputs(value->text, stdout);
+        else h_json_string(value->text);
     }
     fputs("},\"draws\":{", stdout);
     for (k = 0; k < rng->drawn; k++) {
@@ -255,18 +353,34 @@ static void H(harness_print)(const H(machine) *m, unsigned long long tick, const
     fputs("}\n", stdout);
 }
 
+/* Raw value index of a cell of table input k (or -1); for a number input 0 and *number. */
+static int32_t H(harness_cell)(int k, const char *cell, h_number *number, H(inputs) *check)
+{
+    int32_t r;
+    if (H(harness_number)(k)) {
+        if (h_number_cell(cell, number) != 0 || H(harness_set_number)(check, k, number) != 0)
+            return -1;
+        return 0;
+    }
+    for (r = 0; r < (int32_t)H(input_raw_counts)[k]; r++)
+        if (strcmp(H(input_raw_values)[k][r].text, cell) == 0) return r;
+    return -1;
+}
+
 int H(harness)(const char *csv, long ticks, const char *spec)
 {
     static h_script script;
     static h_rng rng;
     int32_t raw[H(INPUT_COUNT) + 1];
     int32_t read[H(INPUT_COUNT) + 1];
+    h_number numbers[H(INPUT_COUNT) + 1];
     int column_input[H_MAX_CELLS];
     H(machine) m;
     H(inputs) in;
-    int k, c, next_row = 0;
+    int k, c, r, next_row = 0;
     long tick;
     memset(&in, 0, sizeof in);
+    memset(numbers, 0, sizeof numbers);
     if (h_read_script(csv, &script) != 0) { fprintf(stderr, "cannot read %s\n", csv); return 2; }
     h_read_rng(spec, &rng);
     for (c = 0; c < script.header.count; c++) {
@@ -274,15 +388,32 @@ int H(harness)(const char *csv, long ticks, const char *spec)
         for (k = 0; k < H(INPUT_COUNT); k++)
             if (strcmp(script.header.cells[c], H(names_inputs)[k]) == 0) column_input[c] = k;
     }
+    /* As run does: every cell is checked before tick 0 (E518, exit 2, no output). */
+    for (r = 0; r < script.row_count; r++) {
+        h_row *row = &script.rows[r];
+        for (c = 0; c < row->count && c < script.header.count; c++) {
+            h_number number;
+            k = column_input[c];
+            if (k < 0 || !row->cells[c][0]) continue;
+            if (H(harness_cell)(k, row->cells[c], &number, &in) < 0) {
+                fprintf(stderr, "E518 bad cell %s\n", row->cells[c]);
+                return 2;
+            }
+        }
+    }
     for (k = 0; k < H(INPUT_COUNT); k++) {
-        int32_t r;
+        if (H(harness_number)(k)) {
+            h_number_default(H(input_defaults)[k].text, &numbers[k]);
+            raw[k] = 0;
+            continue;
+        }
         for (r = 0; r < (int32_t)H(input_raw_counts)[k]; r++)
             if (strcmp(H(input_raw_values)[k][r].text, H(input_defaults)[k].text) == 0
                 && H(input_raw_values)[k][r].is_number == H(input_defaults)[k].is_number) break;
         raw[k] = r;
     }
     H(init)(&m);
-    H(harness_print)(&m, 0, raw, &rng);
+    H(harness_print)(&m, 0, raw, numbers, &rng);
     for (tick = 1; tick <= ticks && !H(final_states)[m.state]; tick++) {
         long now = tick * (long)H(TICK_MS);
         int32_t seen[H(INPUT_COUNT) + 1];  /* S18: a latched input's true reading since the last tick */
@@ -290,26 +421,27 @@ int H(harness)(const char *csv, long ticks, const char *spec)
         while (next_row < script.row_count && script.rows[next_row].ms <= now) {
             h_row *row = &script.rows[next_row++];
             for (c = 0; c < row->count && c < script.header.count; c++) {
-                int32_t r;
                 k = column_input[c];
                 if (k < 0 || !row->cells[c][0]) continue;
-                for (r = 0; r < (int32_t)H(input_raw_counts)[k]; r++)
-                    if (strcmp(H(input_raw_values)[k][r].text, row->cells[c]) == 0) break;
-                if (r == (int32_t)H(input_raw_counts)[k]) { fprintf(stderr, "bad cell %s\n", row->cells[c]); return 2; }
-                raw[k] = r;
-                if (seen[k] < 0 && H(harness_latched)(k) && H(input_raw_values)[k][r].value) seen[k] = r;
+                raw[k] = H(harness_cell)(k, row->cells[c], &numbers[k], &in);
+                if (seen[k] < 0 && H(harness_latched)(k) && H(input_raw_values)[k][raw[k]].value)
+                    seen[k] = raw[k];
             }
         }
         for (k = 0; k < H(INPUT_COUNT); k++) read[k] = seen[k] >= 0 ? seen[k] : raw[k];
-        for (k = 0; k < H(INPUT_COUNT); k++) H(harness_set_input)(&in, k, H(input_raw_values)[k][read[k]].value);
+        for (k = 0; k < H(INPUT_COUNT); k++) {
+            if (H(harness_number)(k)) H(harness_set_number)(&in, k, &numbers[k]);
+            else H(harness_set_input)(&in, k, H(input_raw_values)[k][read[k]].value);
+        }
         rng.drawn = 0;
         if (H(step)(&m, &in, H(harness_draw), &rng) != H(OK)) {
             fprintf(stderr, "fsm-engine: error: bad draw at tick %ld\n", tick);
             return 3;
         }
-        H(harness_print)(&m, (unsigned long long)tick, read, &rng);
+        H(harness_print)(&m, (unsigned long long)tick, read, numbers, &rng);
     }
     return 0;
 }
 
 #undef H
+#endif /* FSM */

@@ -130,7 +130,8 @@ extern const obstacle_avoider_transition obstacle_avoider_transitions[];
 extern const obstacle_avoider_outputs obstacle_avoider_outputs_of_states[];
 /* Whether each state is final: entering it ends the run (S16). */
 extern const bool obstacle_avoider_final_states[];
-/* Raw values of each input, its default, values of each random source. */
+/* Raw values of each input (none for a number input), its default, values of each
+ * random source. */
 extern const obstacle_avoider_value *const obstacle_avoider_input_raw_values[];
 extern const uint16_t obstacle_avoider_input_raw_counts[];
 extern const obstacle_avoider_value obstacle_avoider_input_defaults[];

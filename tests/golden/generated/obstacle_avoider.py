@@ -30,6 +30,8 @@ IN_Obstacle_detector = 0
 INPUT_VALUES = ((False, True),)
 # (raw, logical value) pairs of each input, in declared order.
 INPUT_RAW = (((0, True), (1, False)),)
+# (low, high) of each number input (its reading is its value); None for the others.
+INPUT_RANGES = (None,)
 INPUT_DEFAULTS = (1,)
 
 # Whether each state is final: entering it ends the run.
@@ -70,7 +72,14 @@ def init():
 
 
 def decode(k, raw):
-    """The logical value of input k's raw reading; ValueError outside its raw values."""
+    """The logical value of input k's raw reading; ValueError outside its raw values (for a
+    number input: the reading itself, an int or a float within its range)."""
+    bounds = INPUT_RANGES[k]
+    if bounds is not None:
+        # Not a bool, not text; NaN fails both comparisons (docs/semantics.md S17).
+        if type(raw) in (int, float) and bounds[0] <= raw <= bounds[1]:
+            return raw
+        raise ValueError("%r is not a number in the range of input %s" % (raw, INPUTS[k]))
     for candidate, value in INPUT_RAW[k]:
         if candidate == raw and type(candidate) is type(raw):
             return value
