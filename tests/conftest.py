@@ -1,4 +1,7 @@
-"""Shared test configuration: Hypothesis profiles, and paths to the shipped files.
+"""Shared test configuration: Hypothesis profiles and the fixtures every test module may use.
+
+Fixtures only: test modules ask for them by parameter name and never import this module (paths
+are in :mod:`tests.paths`; see tests/README.md).
 
 Profiles: ``dev`` (default, quick), ``ci`` (more examples; chosen when CI=true), ``thorough``
 (for a long local run: ``HYPOTHESIS_PROFILE=thorough python -m pytest``).
@@ -12,9 +15,7 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, settings
 
-ROOT = Path(__file__).resolve().parents[1]
-MACHINES = ROOT / "machines"
-SHIPPED_MACHINES = sorted(MACHINES.glob("*.yaml"))
+from tests.paths import MACHINES, SHIPPED_MACHINES
 
 settings.register_profile("dev", max_examples=60, deadline=None)
 settings.register_profile(

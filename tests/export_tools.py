@@ -14,15 +14,14 @@ import re
 import shutil
 import subprocess
 import xml.etree.ElementTree as ET
-from pathlib import Path
 from typing import Any
 
 import pytest
 from hypothesis import strategies as st
 
 from fsm_engine.export.graph import Edge, Graph, Node, one_line
+from tests.paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 MERMAID_SCRIPT = ROOT / "tests" / "js" / "parse_mermaid.mjs"
 SVG_NS = "{http://www.w3.org/2000/svg}"
 

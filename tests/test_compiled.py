@@ -16,8 +16,6 @@ from dataclasses import dataclass
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
-from machine_texts import small_machine
-from strategies import machines
 
 from fsm_engine import (
     Interpreter,
@@ -35,6 +33,8 @@ from fsm_engine.model import RandomSource, RawValue, Transition
 from fsm_engine.providers import ConstantInputs, ScriptedInputs
 from fsm_engine.reference import reference_initial_snapshot, reference_step
 from fsm_engine.testing import raw_values
+from tests.machine_texts import small_machine
+from tests.strategies import machines
 
 Row = dict[str, object]
 

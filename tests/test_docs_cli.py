@@ -11,16 +11,12 @@ import argparse
 import io
 import os
 import re
-import sys
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from fsm_engine.cli import build_parser, main  # noqa: E402
-from fsm_engine.cli._console import Console  # noqa: E402
+from fsm_engine.cli import build_parser, main
+from fsm_engine.cli._console import Console
+from tests.paths import ROOT
 
 PAGE = ROOT / "docs" / "cli.md"
 BLOCK = re.compile(r"(## `fsm-engine (?P<name>\w+)`\n.*?```text\n)(?P<help>.*?)(```)", re.DOTALL)

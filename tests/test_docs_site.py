@@ -14,7 +14,8 @@ from xml.etree import ElementTree as ET
 
 import pytest
 
-from tests.export_tools import ROOT, SVG_NS, require, svg_texts
+from tests.export_tools import SVG_NS, require, svg_texts
+from tests.paths import ROOT
 
 COLUMN_PX = 700  # the docs' content column, as the issue measured it (Material: ~690 px)
 SMALLEST_LABEL_PX = 10

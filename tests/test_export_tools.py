@@ -106,7 +106,7 @@ def _plantuml_lines(graph: Graph, texts: list[str]) -> None:
 
 def test_plantuml_renders_every_shipped_machine_and_random_labels() -> None:
     """One Java start for all: the shipped machines, then a batch of Hypothesis graphs."""
-    from tests.conftest import SHIPPED_MACHINES
+    from tests.paths import SHIPPED_MACHINES
 
     shipped = [from_machine(load_machine(path)) for path in SHIPPED_MACHINES]
     drawn: list[Graph] = []

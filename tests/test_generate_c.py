@@ -6,7 +6,6 @@ import dataclasses
 import re
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -16,7 +15,6 @@ from fsm_engine import MachineError, load_machine, load_machine_text
 from fsm_engine.cli import main
 from fsm_engine.expr.ast import Span
 from fsm_engine.generate import generate_c, generate_python
-from tests.conftest import ROOT
 from tests.generate_tools import (
     CFLAGS,
     build_c_harness,
@@ -26,9 +24,8 @@ from tests.generate_tools import (
     robot_ring,
     write_c,
 )
-
-sys.path.insert(0, str(ROOT / "tests" / "golden"))
-from regenerate_generated import LANGUAGES, arguments
+from tests.golden.regenerate_generated import LANGUAGES, arguments
+from tests.paths import ROOT
 
 GOLDEN = ROOT / "tests" / "golden" / "generated"
 

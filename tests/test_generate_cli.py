@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from fsm_engine.cli import main
-from tests.conftest import MACHINES
+from tests.paths import MACHINES
 
 
 def run(*args: str) -> tuple[int, str, str]:

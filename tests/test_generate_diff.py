@@ -16,7 +16,6 @@ from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
 from fsm_engine import load_machine
-from tests.conftest import MACHINES, SHIPPED_MACHINES
 from tests.generate_strategies import Case, cases
 from tests.generate_tools import (
     build_c_harness,
@@ -27,6 +26,7 @@ from tests.generate_tools import (
     python_trace,
     write_python,
 )
+from tests.paths import MACHINES, SHIPPED_MACHINES
 
 SCENARIOS = sorted((MACHINES / "scenarios").glob("*.csv"))
 SEQUENCES = ("disabled", "sequence:1", "sequence:0,1", "sequence:1,1,0", "sequence:0,0,1,0,1,1")

@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 
 from fsm_engine import load_machine
-from tests.conftest import ROOT
 from tests.generate_tools import load_module, python_subprocess_ok, robot_ring, write_python
+from tests.paths import ROOT
 
 GOLDEN = ROOT / "tests" / "golden" / "generated" / "obstacle_avoider.py"
 

@@ -7,15 +7,12 @@ the diff (see tests/golden/regenerate.py).
 from __future__ import annotations
 
 import json
-import sys
-from pathlib import Path
 
 import pytest
 
-GOLDEN_DIR = Path(__file__).resolve().parent / "golden"
-sys.path.insert(0, str(GOLDEN_DIR))
+from tests.golden.regenerate import GOLDEN, HERE, produce
 
-from regenerate import GOLDEN, produce  # noqa: E402
+GOLDEN_DIR = HERE
 
 
 @pytest.mark.parametrize("name", sorted(GOLDEN))

@@ -5,7 +5,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from machine_texts import small_machine
 
 from fsm_engine import ScriptError, load_machine_text
 from fsm_engine.model import RandomSource
@@ -23,6 +22,7 @@ from fsm_engine.providers import (
     as_random_provider,
     random_from_spec,
 )
+from tests.machine_texts import small_machine
 
 MACHINE = small_machine([])
 COIN = MACHINE.random_source("Coin")

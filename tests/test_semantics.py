@@ -10,7 +10,6 @@ from pathlib import Path
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from machine_texts import TEMPLATE, small_machine
 
 from fsm_engine import (
     Interpreter,
@@ -31,6 +30,7 @@ from fsm_engine.model import RandomSource
 from fsm_engine.providers import ScriptedInputs, SequenceRandom, VirtualClock
 from fsm_engine.realtime import RealtimeRunner
 from fsm_engine.reference import reference_initial_snapshot, reference_step
+from tests.machine_texts import TEMPLATE, small_machine
 
 
 def test_s1_tick_k_is_at_k_times_the_period() -> None:
