@@ -5,13 +5,13 @@ from __future__ import annotations
 import dataclasses
 import io
 import json
+import math
 from collections.abc import Mapping
 from pathlib import Path
 
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from machine_texts import TEMPLATE, small_machine
 
 from fsm_engine import (
     Interpreter,
@@ -32,6 +32,7 @@ from fsm_engine.model import RandomSource
 from fsm_engine.providers import ScriptedInputs, SequenceRandom, VirtualClock
 from fsm_engine.realtime import RealtimeRunner
 from fsm_engine.reference import reference_initial_snapshot, reference_step
+from tests.machine_texts import TEMPLATE, small_machine
 
 
 def test_s1_tick_k_is_at_k_times_the_period() -> None:
@@ -466,6 +467,14 @@ def test_s17_csv_cells_are_decimal_numbers_in_range(sonar: Machine, cell: str,
         value = ScriptedInputs.from_csv_text(text, sonar, "s.csv").read(100)["Distance"]
         assert value == ok
         assert type(value) is type(ok)
+
+
+def test_s17_a_script_keeps_negative_zero_as_read_after_a_row_of_zero(sonar: Machine) -> None:
+    """-0.0 equals 0.0 (and hashes alike), but the trace shows the number as it was read."""
+    script = ScriptedInputs.from_csv_text("t,Distance\n0.1,0.0\n0.2,5\n0.3,-0.0\n", sonar)
+    value = script.read(300)["Distance"]
+    assert (value, math.copysign(1.0, value)) == (0.0, -1.0)
+    assert math.copysign(1.0, script.read(100)["Distance"]) == 1.0
 
 
 @pytest.mark.parametrize(("guard", "code"), [
