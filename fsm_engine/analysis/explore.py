@@ -554,10 +554,13 @@ def explore(machine: Machine, mode: Mode, guards: Guards | None = None,
     queue = deque([start])
     new = Configuration._make
     popped = 0
+    final = set(machine.final_states)
     while queue:
         config = queue.popleft()
         popped += 1
         state, ticks, memory = config
+        if state in final:
+            continue  # S16: the run ends there (no transitions; its memory changes nothing)
         table = tables[state]
         if ticks < table.cap:
             ticks += 1
