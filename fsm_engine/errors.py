@@ -8,8 +8,12 @@ Exception tree (every class fsm-engine raises on purpose; each defined where it 
     ├── DocumentError(ValueError)      a user file or option is invalid; carries every
     │   │                              Diagnostic and the file's ``kind``
     │   ├── MachineError               a machine file (kind "machine")
+    │   │   └── TooLargeError          analysis.explore: the machine is past a limit of the
+    │   │                              analysis
     │   └── ScriptError                any other user file (wiring, arena, robot, input script,
-    │                                  trace) or a command-line option
+    │       │                          trace) or a command-line option
+    │       └── OutputError            output: an output file cannot be written, or would
+    │                                  overwrite an input
     ├── GuardSyntaxError(ValueError)   expr.parser: a guard's text is not a guard
     ├── DurationError(ValueError)      expr.parser: a duration's text is not a duration
     ├── RenderError                    export.render: Graphviz failed to draw a diagram
