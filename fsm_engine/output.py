@@ -28,7 +28,7 @@ PathLike = str | os.PathLike[str]
 
 
 class OutputError(ScriptError):
-    """An output file cannot be written (E504), or would overwrite an input (E530)."""
+    """An output file cannot be written (E504), or would overwrite an input (E540)."""
 
 
 def _same_file(a: Path, b: Path) -> bool:
@@ -48,7 +48,7 @@ def refuse_input(target: PathLike, inputs: Iterable[PathLike | None],
         what: how the message names the target (``"trace"``, ``"picture"`` …).
 
     Raises:
-        OutputError: E530, naming the input that would be lost.
+        OutputError: E540, naming the input that would be lost.
     """
     path = Path(target)
     for source in inputs:
