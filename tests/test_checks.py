@@ -79,9 +79,10 @@ def test_a_reserved_csv_column_name_is_refused_for_an_input_or_output(name: str)
 
 
 def test_names_equal_after_nfkc_normalisation_are_refused() -> None:
-    text = GOOD.replace("  Button: {type: bool, default: 0}\n",
-                        "  Button: {type: bool, default: 0}\n  Ｂutton: {type: bool, default: 0}\n")
-    assert codes(text) == ["E212"]  # a fullwidth B
+    fullwidth = "\N{FULLWIDTH LATIN CAPITAL LETTER B}utton"  # NFKC: Button
+    line = "  Button: {type: bool, default: 0}\n"
+    text = GOOD.replace(line, line + line.replace("Button", fullwidth))
+    assert codes(text) == ["E212"]
 
 
 def test_a_final_state_with_transitions_is_refused() -> None:

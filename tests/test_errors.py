@@ -123,7 +123,8 @@ def test_the_error_classes_extend_the_builtins_callers_catch() -> None:
     assert issubclass(RunError, RuntimeError)
     assert issubclass(ProviderError, RunError)
     error = ProviderError("no answer", provider="inputs", tick=7)
-    assert (error.provider, error.tick, str(error)) == ("inputs", 7, "tick 7: inputs provider: no answer")
+    assert (error.provider, error.tick) == ("inputs", 7)
+    assert str(error) == "tick 7: inputs provider: no answer"
 
 
 def _public_error_classes() -> dict[str, str]:

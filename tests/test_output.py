@@ -50,7 +50,7 @@ def test_a_file_that_cannot_be_written_is_e504_naming_it(tmp_path: Path, where: 
     assert problem.location.file == str(target)
     assert problem.message.startswith(f"cannot write {target}: ")
     assert isinstance(caught.value, ScriptError)  # callers that catch ScriptError see it
-    assert not [p for p in tmp_path.rglob("*.tmp")]
+    assert not list(tmp_path.rglob("*.tmp"))
 
 
 def test_a_failed_write_keeps_the_old_file_whole(tmp_path: Path,
