@@ -6,6 +6,8 @@ from __future__ import annotations
 import ast
 import importlib
 import re
+import sys
+from pathlib import Path
 
 import pytest
 
@@ -150,3 +152,49 @@ def test_the_exception_tree_in_the_docstring_names_every_error_class() -> None:
     assert {"FsmError", "ProviderError", "DotMissingError", "ScriptError"} <= set(classes)
     assert set(classes) - drawn == set(), "draw these in the tree of fsm_engine/errors.py"
     assert drawn - set(classes) == set(), "the tree names classes that do not exist"
+
+
+def _option_names_as_places() -> list[str]:
+    """Places in library code (outside fsm_engine/cli) where a command-line option is used as
+    the file of a Location or as the default ``source`` a diagnostic would name."""
+    found = []
+    for path in sorted((ROOT / "fsm_engine").rglob("*.py")):
+        if "cli" in path.relative_to(ROOT / "fsm_engine").parts:
+            continue
+        where = path.relative_to(ROOT)
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)
+                    and node.func.id == "Location" and node.args
+                    and isinstance(node.args[0], ast.Constant)
+                    and str(node.args[0].value).startswith("-")):
+                found.append(f"{where}:{node.lineno}: Location({node.args[0].value!r})")
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                arguments = node.args
+                named = [*arguments.posonlyargs, *arguments.args][-len(arguments.defaults):] \
+                    if arguments.defaults else []
+                pairs = [*zip(named, arguments.defaults, strict=True),
+                         *zip(arguments.kwonlyargs, arguments.kw_defaults, strict=True)]
+                for argument, default in pairs:
+                    if (isinstance(default, ast.Constant) and isinstance(default.value, str)
+                            and default.value.startswith("--")):
+                        found.append(f"{where}:{node.lineno}: {node.name}("
+                                     f"{argument.arg}={default.value!r})")
+    return found
+
+
+def test_library_code_never_locates_a_problem_at_a_command_line_option() -> None:
+    """The CLI knows its option names; the library names the file or the text it was given
+    (E612 names the arena name, E610 the wiring file, random_from_spec its ``source``)."""
+    assert _option_names_as_places() == []
+
+
+def test_the_option_scan_finds_what_it_forbids(tmp_path: Path,
+                                               monkeypatch: pytest.MonkeyPatch) -> None:
+    package = tmp_path / "fsm_engine"
+    package.mkdir()
+    (package / "bad.py").write_text(
+        "def load(name, *, source='--arena'):\n    return Location('--arena')\n",
+        encoding="utf-8")
+    monkeypatch.setattr(sys.modules[__name__], "ROOT", tmp_path)
+    assert _option_names_as_places() == [
+        "fsm_engine/bad.py:1: load(source='--arena')", "fsm_engine/bad.py:2: Location('--arena')"]
