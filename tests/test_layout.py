@@ -81,6 +81,23 @@ def has_tests(path: Path) -> bool:
                and node.name.startswith("test_") for node in ast.walk(tree))
 
 
+def test_every_module_with_behaviour_has_its_test_file() -> None:
+    missing = []
+    for module in modules():
+        if module in NO_BEHAVIOUR:
+            continue
+        package = whole_package(module)
+        if package is not None:
+            if any(has_tests(path) for path in TESTS.glob(f"test_{package}*.py")):
+                continue
+            missing.append(f"{module or 'fsm_engine'}: tests/test_{package}*.py")
+            continue
+        if not any(has_tests(TESTS / name) for name in mirrors(module)):
+            missing.append(f"{module or 'fsm_engine'}: tests/{mirrors(module)[0]}")
+    assert not missing, "modules without their test file (name: the file to write):\n" + \
+        "\n".join(missing)
+
+
 def _source(module: str) -> Path:
     relative = Path(*module.split(".")) if module else Path()
     path = PACKAGE / relative.with_suffix(".py") if module else PACKAGE / "__init__.py"
