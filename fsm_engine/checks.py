@@ -477,22 +477,21 @@ class _Checker:
         symbols = self.symbols()
         declared = set(_mapping(self.data.get("inputs"))) | set(_mapping(self.data.get("random")))
         unusable = declared - set(symbols)
+        # A guard's verdict depends only on its text (the symbols are the same for every
+        # transition), and large machines repeat a few texts thousands of times: parse and
+        # check each text once. The Guard is frozen, so transitions can share it.
+        verdicts: dict[str, tuple[Guard | None, tuple[GuardProblem, ...]]] = {}
         for i, item in enumerate(_items(self.data.get("transitions"))):
             text = _mapping(item).get("guard")
             if not isinstance(text, str):
                 continue
-            path: DataPath = ("transitions", i, "guard")
-            try:
-                guard = parse_guard(text)
-            except GuardSyntaxError as exc:
-                self.guard_problem(path, exc.problem)
-                continue
-            if unusable.intersection(referenced_names(guard)):
-                continue  # its declaration is malformed and already reported; don't guess a type
-            problems = check_guard(guard, symbols)
+            verdict = verdicts.get(text)
+            if verdict is None:
+                verdict = verdicts[text] = _guard_verdict(text, symbols, unusable)
+            guard, problems = verdict
             for problem in problems:
-                self.guard_problem(path, problem)
-            if not problems:
+                self.guard_problem(("transitions", i, "guard"), problem)
+            if guard is not None:
                 self.result.guards[i] = guard
 
     def guard_problem(self, path: DataPath, problem: GuardProblem) -> None:
@@ -509,6 +508,19 @@ class _Checker:
         self.result.diagnostics.append(
             Diagnostic(problem.code, message, location, hint=problem.hint)
         )
+
+
+def _guard_verdict(text: str, symbols: dict[str, Symbol],
+                   unusable: set[str]) -> tuple[Guard | None, tuple[GuardProblem, ...]]:
+    """The guard of ``text`` if it is well formed, else ``None``; and its problems."""
+    try:
+        guard = parse_guard(text)
+    except GuardSyntaxError as exc:
+        return None, (exc.problem,)
+    if unusable.intersection(referenced_names(guard)):
+        return None, ()  # its declaration is malformed and already reported; don't guess a type
+    problems = tuple(check_guard(guard, symbols))
+    return (None if problems else guard), problems
 
 
 def check_document(doc: YamlDocument) -> CheckResult:
