@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 from ..codes import E101, E102, E103, E104, E105, E106
 from ..errors import Diagnostic, Location, clip, did_you_mean
 from ..expr.parser import duration_hint
+from .schema_check import Check, compile_check
 from .shipped import shipped_file
 from .strict_yaml import DataPath, YamlDocument
 
@@ -64,6 +65,22 @@ def schema_validator(name: str = "machine") -> Draft202012Validator:
     return validator
 
 
+@functools.cache
+def _quick_check(name: str) -> Check:
+    """The fast exact validity check of the shipped schema ``name`` (see
+    :mod:`~fsm_engine.documents.schema_check`); jsonschema is imported only if the schema
+    uses a keyword that check hands back to it."""
+    def exact(subschema: Any) -> Check:
+        built: list[Check] = []
+
+        def check(value: object) -> bool:
+            if not built:
+                built.append(schema_validator(name).evolve(schema=subschema).is_valid)
+            return built[0](value)
+        return check
+    return compile_check(load_schema(name), exact)
+
+
 # What to write for a missing required property, as a hint.
 _REQUIRED_HINTS = {
     "format": "add format: 1",
@@ -91,6 +108,8 @@ def schema_diagnostics(doc: YamlDocument, kind: str = "machine") -> list[Diagnos
     appears once: jsonschema reports one ``required`` error per missing property, and each is
     translated into all of them.
     """
+    if _quick_check(kind)(doc.data):
+        return []  # valid: jsonschema would find nothing (and is slow on large files)
     found: dict[Diagnostic, None] = {}
     for error in schema_validator(kind).iter_errors(doc.data):
         found.update(dict.fromkeys(_translate(error, doc, kind)))
