@@ -9,7 +9,6 @@ on a synthetic schema, and that a key added to a schema is followed without code
 from __future__ import annotations
 
 import copy
-from pathlib import Path
 from typing import Any
 
 import pytest
@@ -26,9 +25,9 @@ from fsm_engine.documents import (
 )
 from fsm_engine.documents import schema as schema_module
 from fsm_engine.documents.schema_check import compile_check
+from tests.paths import ROOT
 from tests.strategies import machine_texts
 
-ROOT = Path(__file__).resolve().parents[1]
 SHIPPED = {
     "machine": sorted((ROOT / "machines").glob("*.yaml")),
     "wiring": sorted((ROOT / "machines" / "wiring").glob("*.yaml")),
