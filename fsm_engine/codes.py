@@ -120,7 +120,8 @@ E402 = _code("E402", "a transition can never fire")
 I402 = _code("I402", "a transition can fire only with the random generator enabled")
 E403 = _code("E403", "a state is a trap: once entered, never left")
 I403 = _code("I403", "a state is a trap while the random generator is disabled")
-E404 = _code("E404", "two transitions of a state can be enabled at once (nondeterminism)")
+E404 = _code("E404", "two transitions of a state can hold at once in a machine that declares "
+             "exclusive_guards")
 I404 = _code("I404", "two transitions overlap only with the random generator enabled")
 E405 = _code("E405", "the machine is too large to check exactly (past a limit of the analysis)")
 W405 = _code("W405", "a set of states, once entered, is never left")
@@ -131,6 +132,7 @@ W409 = _code("W409", "an input is never read by a guard")
 W410 = _code("W410", "a random source is never read by a guard")
 W411 = _code("W411", "an output value is never set by any state")
 W412 = _code("W412", "an enum input value that no raw reading of its encoding gives")
+W415 = _code("W415", "two transitions of a state can hold at once: the declared order decides")
 
 # -- E5xx: runs, command-line options, input scripts, output files ----------------------------
 E501 = _code("E501", "a --rng random provider cannot be read")

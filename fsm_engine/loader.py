@@ -185,4 +185,5 @@ def _build(doc: YamlDocument, guards: dict[int, Guard]) -> Machine:
         transitions=transitions,
         safe_outputs=None if safe is None else frozen_mapping({o: safe[o] for o in order}),
         source=doc.source,
+        exclusive_guards=data.get("exclusive_guards", False) is True,
     )

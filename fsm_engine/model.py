@@ -182,6 +182,8 @@ class Machine:
         transitions: every transition in declared (priority) order.
         safe_outputs: outputs to drive when something goes wrong, if declared.
         source: the file the machine was loaded from (``"<string>"`` for text).
+        exclusive_guards: the file declares that no two transitions of a state hold at once;
+            ``check`` then reports an overlap as an error (E404), not a warning (W415).
     """
 
     name: str
@@ -195,6 +197,7 @@ class Machine:
     transitions: tuple[Transition, ...]
     safe_outputs: Mapping[str, str] | None = None
     source: str = "<string>"
+    exclusive_guards: bool = False
     # Lookups built once, so that asking per state stays cheap on machines of 10,000 states.
     _states_by_name: Mapping[str, State] = field(init=False, repr=False, compare=False)
     _transitions_by_source: Mapping[str, tuple[Transition, ...]] = field(
@@ -225,7 +228,7 @@ class Machine:
             safe = None if self.safe_outputs is None else tuple(self.safe_outputs.items())
             cached = hash((self.name, self.description, self.tick_ms, self.initial, self.inputs,
                            self.random_sources, self.outputs, self.states, self.transitions,
-                           safe, self.source))
+                           safe, self.source, self.exclusive_guards))
             object.__setattr__(self, "_hash", cached)
         return cached
 

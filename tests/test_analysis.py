@@ -29,12 +29,15 @@ def codes(report: Report) -> list[str]:
 
 
 def test_obstacle_avoider_checks_clean(obstacle_avoider_path: Path) -> None:
-    """All 6 states reachable, nothing dead, deterministic in both modes, no error."""
+    """All 6 states reachable, nothing dead, exclusive guards, no error; with the RNG disabled
+    a pure function of the inputs, with it enabled the draw decides the turn (footnote 1)."""
     report = analyse(load_machine(obstacle_avoider_path))
     assert len(report.reachable) == 6
     assert not report.unreachable
     assert report.dead == ()
-    assert report.deterministic == {"enabled": True, "disabled": True}
+    assert report.deterministic == {"enabled": False, "disabled": True}
+    assert report.random_states == {"enabled": ("Move_back",), "disabled": ()}
+    assert report.overlap_count == {"enabled": 0, "disabled": 0}
     assert not report.has_errors
     stalls = sorted(f.message.split("'")[1] for f in report.findings if f.code == "W406")
     assert stalls == ["Move_forward", "Turn_left", "Turn_right"]
@@ -86,9 +89,7 @@ transitions:
     assert report.has_errors
 
 
-def test_overlapping_guards_are_nondeterministic_e404_with_replayable_witness() -> None:
-    """Both guards hold at the witness's last tick; the interpreter takes the first."""
-    text = HEAD + """states:
+OVERLAP = """states:
   A: {outputs: {Motor: Stop}}
   B: {outputs: {Motor: Go}}
   C: {outputs: {Motor: Go}}
@@ -98,10 +99,26 @@ transitions:
   - {from: B, to: A, guard: "true"}
   - {from: C, to: A, guard: "true"}
 """
+
+
+@pytest.mark.parametrize("exclusive", [False, True])
+def test_overlapping_guards_are_w415_or_e404_when_declared_exclusive_with_replayable_witness(
+        exclusive: bool) -> None:
+    """An overlap resolved by the declared order is a warning naming the winner and the
+    valuation; with exclusive_guards it is an error. Both guards hold at the witness's last
+    tick and the interpreter fires the winner."""
+    text = HEAD + ("exclusive_guards: true\n" if exclusive else "") + OVERLAP
     m = load_machine_text(text, "m.yaml")
     report = analyse(m)
-    assert report.deterministic["enabled"] is False
-    finding = next(f for f in report.findings if f.code == "E404")
+    assert report.deterministic == {"enabled": True, "disabled": True}
+    assert report.overlap_count == {"enabled": 1, "disabled": 1}
+    (finding,) = (f for f in report.findings if f.code in ("E404", "W415"))
+    assert finding.code == ("E404" if exclusive else "W415")
+    assert finding.severity is (Severity.ERROR if exclusive else Severity.WARNING)
+    assert report.has_errors is exclusive
+    assert "go=true, stop=true, 0.2 s in state" in finding.message
+    assert ("the declared order picks A -> B" if exclusive
+            else "the declared order decides, A -> B wins") in finding.message
     assert finding.witness is not None
     assert dict(finding.witness.final or ()) == {"go": True, "stop": True}
     before = replay(m, finding.witness, finding.witness.ticks - 1)
@@ -122,7 +139,7 @@ transitions:
   - {from: A, to: B, guard: go or not go}
   - {from: A, to: A, guard: stop}
 """)
-    assert set(codes(report)) >= {"E403", "E402", "W407", "E404"}
+    assert set(codes(report)) >= {"E403", "E402", "W407", "W415"}
     assert [t.guard_text for t in report.dead] == ["stop"]
     dead = next(f for f in report.findings if f.code == "E402")
     assert "always fires first" in dead.message
@@ -163,6 +180,22 @@ transitions:
     assert {"W408", "W409", "W410", "W411"} <= set(found)
     assert "holds from 300ms" in next(f.message for f in report.findings if f.code == "W408")
     assert not report.has_errors
+
+
+def test_w411_counts_a_value_safe_outputs_drives_as_used() -> None:
+    """Slow is driven by no state but by safe_outputs: used. Go is driven by neither."""
+    head = HEAD.replace("outputs:\n  Motor: {values: [Stop, Go]}",
+                        "outputs:\n  Motor: {values: [Stop, Go, Slow]}\n"
+                        "safe_outputs: {Motor: Slow}")
+    report = machine("""states:
+  A: {outputs: {Motor: Stop}}
+  B: {outputs: {Motor: Stop}}
+transitions:
+  - {from: A, to: B, guard: go}
+  - {from: B, to: A, guard: stop}
+""", head)
+    unused = [f.message for f in report.findings if f.code == "W411"]
+    assert unused == ["output value Motor=Go is never driven by any state nor by safe_outputs"]
 
 
 def test_lazy_draws_are_listed_in_draw_order() -> None:
@@ -209,8 +242,8 @@ transitions:
     assert nondeterminism(explore(m, "disabled")) == []
     disabled = analyse(m, "disabled")
     assert "I404" in codes(disabled)
-    assert "E404" not in codes(disabled)
-    assert "E404" in codes(analyse(m))
+    assert "W415" not in codes(disabled)
+    assert "W415" in codes(analyse(m))
 
 
 @pytest.mark.parametrize(("ms", "text"), [(0, "0"), (100, "0.1"), (3000, "3"), (1250, "1.25")])
@@ -312,7 +345,8 @@ def test_many_inputs_read_one_at_a_time_are_cases_not_a_product() -> None:
     report = analyse(load_machine_text(text, "m.yaml"))
     assert len(report.reachable) == 23
     assert report.dead == ()
-    assert report.deterministic["enabled"] is False  # i0 and i1 can hold at once
+    assert report.overlap_count["enabled"] == 22 * 21 // 2  # any two can hold at once
+    assert report.deterministic["enabled"] is True  # the declared order decides
 
 
 def test_guards_that_distinguish_too_many_cases_are_e405_naming_the_state(

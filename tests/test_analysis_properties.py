@@ -8,6 +8,7 @@ import tempfile
 from collections.abc import Sequence
 from io import StringIO
 from pathlib import Path
+from typing import NamedTuple
 
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -23,7 +24,7 @@ from fsm_engine import (
 )
 from fsm_engine.analysis import Witness, analyse, configuration_of
 from fsm_engine.analysis.explore import Mode, explore
-from fsm_engine.analysis.findings import nondeterminism
+from fsm_engine.analysis.findings import nondeterminism, overlaps
 from fsm_engine.cli import main
 from fsm_engine.expr.evaluate import evaluate
 from fsm_engine.model import RawValue
@@ -75,7 +76,7 @@ class _View:
 
 @given(machines(), MODES)
 def test_nondeterminism_witness_enables_both_transitions(machine: Machine, mode: Mode) -> None:
-    """At a nondeterminism witness's last tick both guards hold and the first one fires."""
+    """At an overlap witness's last tick both guards hold and the first one (the winner) fires."""
     randoms = {r.name for r in machine.random_sources}
     for first, second, witness in nondeterminism(explore(machine, mode)):
         interpreter = replay(machine, witness, witness.ticks - 1)
@@ -88,7 +89,7 @@ def test_nondeterminism_witness_enables_both_transitions(machine: Machine, mode:
         assert evaluate(first.guard, view, randoms)  # type: ignore[arg-type]
         assert evaluate(second.guard, view, randoms)  # type: ignore[arg-type]
         assert fired is not None
-        assert fired.index <= first.index
+        assert fired.index == first.index
 
 
 @given(machines(), ROLLS, st.integers(0, 2**32))
@@ -101,7 +102,16 @@ def test_determinism_rng_disabled_and_seeded_runs_reproduce(
         assert traces[0] == traces[1]
 
 
-def _brute_force(machine: Machine, mode: Mode, depth: int) -> tuple[set[object], set[int], bool]:
+class Brute(NamedTuple):
+    """What a brute-force exploration found."""
+
+    configs: set[object]
+    fired: set[int]
+    overlaps: set[tuple[int, int]]  # (the transition that fired, another that held too)
+    random_states: set[str]  # where two draws, with the same inputs, fire differently
+
+
+def _brute_force(machine: Machine, mode: Mode, depth: int) -> Brute:
     """Explicit snapshots (state, ms in state) within ``depth`` ticks, every input and draw."""
     raw_rows = [dict(zip([i.name for i in machine.inputs], combo, strict=True))
                 for combo in itertools.product(*(brute_raws(i) for i in machine.inputs))]
@@ -112,26 +122,36 @@ def _brute_force(machine: Machine, mode: Mode, depth: int) -> tuple[set[object],
     frontier = [initial_snapshot(machine)]
     seen = {(machine.initial, 0)}
     fired: set[int] = set()
-    deterministic = True
+    overlaps: set[tuple[int, int]] = set()
+    random_states: set[str] = set()
     for _ in range(depth):
         following = []
         for snapshot in frontier:
             if snapshot.final:
                 continue  # S16: the run ends there
-            for raw, values in itertools.product(raw_rows, draws):
-                after = step(machine, snapshot, TickInputs(raw, lambda s, v=values: v[s.name]))
-                fired |= {after.fired.index} if after.fired else set()
-                view = _View(snapshot.time_in_state_ms + machine.tick_ms,
-                             {i.name: i.decode(raw[i.name]) for i in machine.inputs}, values)
-                holding = [t for t in machine.transitions_from(snapshot.state)
-                           if evaluate(t.guard, view, randoms)]  # type: ignore[arg-type]
-                deterministic &= len(holding) < 2
-                key = (after.state, after.time_in_state_ms)
-                if key not in seen:
-                    seen.add(key)
-                    following.append(after)
+            for raw in raw_rows:
+                outcomes = set()
+                for values in draws:
+                    after = step(machine, snapshot,
+                                 TickInputs(raw, lambda s, v=values: v[s.name]))
+                    outcomes.add(None if after.fired is None else after.fired.index)
+                    fired |= {after.fired.index} if after.fired else set()
+                    view = _View(snapshot.time_in_state_ms + machine.tick_ms,
+                                 {i.name: i.decode(raw[i.name]) for i in machine.inputs}, values)
+                    holding = [t for t in machine.transitions_from(snapshot.state)
+                               if evaluate(t.guard, view, randoms)]  # type: ignore[arg-type]
+                    if holding:
+                        assert after.fired == holding[0]  # S6: the first that holds fires
+                        overlaps |= {(holding[0].index, t.index) for t in holding[1:]}
+                    key = (after.state, after.time_in_state_ms)
+                    if key not in seen:
+                        seen.add(key)
+                        following.append(after)
+                if len(outcomes) > 1:
+                    random_states.add(snapshot.state)
         frontier = following
-    return {configuration_of(machine, *key) for key in seen}, fired, deterministic
+    return Brute({configuration_of(machine, *key) for key in seen}, fired, overlaps,
+                 random_states)
 
 
 def _depth_bound(machine: Machine) -> int:
@@ -142,12 +162,21 @@ def _depth_bound(machine: Machine) -> int:
 
 @given(machines(max_states=3), MODES)
 def test_brute_force_bounded_exploration_agrees_exactly(machine: Machine, mode: Mode) -> None:
-    """Configurations, firing transitions and determinism all match brute force."""
+    """Configurations, firing transitions, overlaps (which pair, who wins) and where random
+    values decide all match brute force; with the RNG disabled the run is a function of the
+    inputs."""
     report = analyse(machine, mode)
-    configs, fired, deterministic = _brute_force(machine, mode, _depth_bound(machine))
-    assert configs == report.configurations
-    assert fired == {t.index for t in machine.transitions} - {t.index for t in report.dead}
-    assert deterministic == report.deterministic[mode]
+    brute = _brute_force(machine, mode, _depth_bound(machine))
+    assert brute.configs == report.configurations
+    assert brute.fired == {t.index for t in machine.transitions} - {t.index for t in report.dead}
+    assert brute.overlaps == {(a.index, b.index) for a, b, _, _ in overlaps(report.exploration)}
+    assert report.overlap_count[mode] == len(brute.overlaps)
+    found = {f.overlap for f in report.findings if f.code in ("W415", "E404")}
+    assert found == brute.overlaps
+    assert set(report.random_states[mode]) == brute.random_states
+    assert report.deterministic[mode] == (not brute.random_states)
+    if mode == "disabled":
+        assert report.deterministic["disabled"] is True
 
 
 @settings(max_examples=100)
@@ -157,7 +186,8 @@ def test_check_agrees_with_brute_force_on_reachable_states_and_dead_transitions(
     """`fsm-engine check --format json` against brute force over every raw reading (S4), on
     machines with partial enum encodings, text raws, keyword-like names and self-loops."""
     machine = load_machine_text(text, "m.yaml")
-    configs, fired, _ = _brute_force(machine, mode, _depth_bound(machine))
+    brute = _brute_force(machine, mode, _depth_bound(machine))
+    configs, fired = brute.configs, brute.fired
     with tempfile.TemporaryDirectory() as directory:
         path = Path(directory) / "m.yaml"
         path.write_text(text, encoding="utf-8")
@@ -169,6 +199,23 @@ def test_check_agrees_with_brute_force_on_reachable_states_and_dead_transitions(
     assert document["states"]["reachable"] == [s for s in machine.state_names if s in reachable]
     assert [t["index"] for t in document["transitions"]["dead"]] == [
         t.index for t in machine.transitions if t.index not in fired]
+    overlaps_found = [f for f in document["findings"] if f["code"] in ("W415", "E404")]
+    assert {(f["overlap"]["wins"], f["overlap"]["holds_too"]) for f in overlaps_found} == (
+        brute.overlaps)
+    assert document["random_decides"][f"rng_{mode}"] == [
+        s for s in machine.state_names if s in brute.random_states]
+    for finding in overlaps_found[:3]:  # each witness replays to its winner firing
+        witness = finding["witness"]
+        with tempfile.TemporaryDirectory() as directory:
+            path, csv = Path(directory) / "m.yaml", Path(directory) / "w.csv"
+            path.write_text(text, encoding="utf-8")
+            csv.write_text(witness["inputs_csv"], encoding="utf-8")
+            out = StringIO()
+            status = main(["run", str(path), "--inputs", str(csv), "--rng", witness["rng"],
+                           "--ticks", str(witness["ticks"]), "--format", "jsonl"], out, StringIO())
+        assert status == 0
+        last = json.loads(out.getvalue().splitlines()[-1])
+        assert last["fired"]["index"] == finding["overlap"]["wins"]
 
 
 @given(machines(), MODES)

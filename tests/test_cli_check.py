@@ -39,14 +39,18 @@ def run(*argv: str) -> tuple[int, str, str]:
 
 
 def test_obstacle_avoider_json_is_clean(obstacle_avoider_path: Path) -> None:
-    """The issue's 'done when': 6 reachable states, no dead transition, deterministic, exit 0."""
+    """6 reachable states, no dead transition, exclusive guards, deterministic with the RNG
+    disabled (the spec's claim; enabled, the draw decides the turn), exit 0."""
     status, out, _ = run("check", str(obstacle_avoider_path), "--format", "json")
     assert status == 0
     report = json.loads(out)
     assert len(report["states"]["reachable"]) == 6
     assert report["states"]["unreachable"] == []
     assert report["transitions"]["dead"] == []
-    assert report["deterministic"] == {"rng_disabled": True, "rng_enabled": True}
+    assert report["deterministic"] == {"rng_disabled": True, "rng_enabled": False}
+    assert report["random_decides"] == {"rng_disabled": [], "rng_enabled": ["Move_back"]}
+    assert report["overlaps"] == {"rng_disabled": 0, "rng_enabled": 0}
+    assert report["exclusive_guards"] is False
     assert {f["severity"] for f in report["findings"]} == {"warning"}
     assert set(report["findings"][0]) >= {"severity", "code", "message", "location", "witness"}
 
@@ -57,18 +61,20 @@ def test_unreachable_and_overlap_exit_1_with_text_lines(tmp_path: Path) -> None:
     status, out, _ = run("check", str(path))
     assert status == 1
     assert f"{path}:14:3: error E401 state 'Lost' is unreachable" in out
-    assert "error E404 nondeterministic (rng enabled): A -> B [go] and A -> C [stop]" in out
+    assert ("warning W415 A -> B [go] and A -> C [stop] overlap (rng enabled) when go=true, "
+            "stop=true, 0.1 s in state: the declared order decides, A -> B wins") in out
     assert "--rng disabled --ticks 1" in out
+    assert "guards exclusive: no, the declared order decides 1 overlap" in out
 
 
 def test_witness_dir_files_replay_through_run(tmp_path: Path) -> None:
-    """The nondeterminism witness, fed to `fsm-engine run`, reaches the configuration."""
+    """The overlap witness, fed to `fsm-engine run`, ends with the winner firing."""
     path = tmp_path / "overlap.yaml"
     path.write_text(OVERLAP)
     witnesses = tmp_path / "w"
     status, out, _ = run("check", str(path), "--format", "json", "--witness-dir", str(witnesses))
     assert status == 1
-    finding = next(f for f in json.loads(out)["findings"] if f["code"] == "E404")
+    finding = next(f for f in json.loads(out)["findings"] if f["code"] == "W415")
     csv_path = finding["witness"]["file"]
     assert Path(csv_path).read_text() == "t,go,stop\n0,1,1\n"
     status, trace, _ = run("run", str(path), "--inputs", csv_path, "--rng",
@@ -77,6 +83,53 @@ def test_witness_dir_files_replay_through_run(tmp_path: Path) -> None:
     assert status == 0
     last = json.loads(trace.splitlines()[-1])
     assert last["state"] == "B"
+    assert last["fired"] == {"index": 0, "from": "A", "to": "B", "guard": "go"}
+
+
+def test_exclusive_guards_make_the_overlap_error_e404_exit_1(tmp_path: Path) -> None:
+    path = tmp_path / "overlap.yaml"
+    path.write_text(OVERLAP.replace("states:\n", "exclusive_guards: true\nstates:\n", 1)
+                    .replace("  - {from: Lost, to: A, guard: go}\n", ""))
+    path.write_text(path.read_text().replace("  Lost: {outputs: {Motor: Go}}\n", ""))
+    status, out, _ = run("check", str(path))
+    assert status == 1
+    assert ("error E404 nondeterministic (rng enabled): A -> B [go] and A -> C [stop] both "
+            "hold when go=true, stop=true, 0.1 s in state, but the machine declares "
+            "exclusive_guards; the declared order picks A -> B") in out
+    assert "guards exclusive: no (declared), the declared order decides 1 overlap" in out
+
+
+def test_strict_turns_warnings_into_exit_1_and_keeps_exit_4(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Warnings alone exit 0, or 1 with --strict; info never fails; a crash stays exit 4."""
+    path = tmp_path / "overlap.yaml"
+    path.write_text(OVERLAP.replace("  Lost: {outputs: {Motor: Go}}\n", "")
+                    .replace("  - {from: Lost, to: A, guard: go}\n", ""))
+    assert run("check", str(path))[0] == 0
+    assert run("check", str(path), "--strict")[0] == 1
+    assert run("check", str(path), "--strict", "--format", "json")[0] == 1
+    info_only = tmp_path / "info.yaml"
+    info_only.write_text(HEAD + """random:
+  r: {values: [0, 1], disabled: 0}
+states:
+  A: {outputs: {Motor: Stop}}
+  B: {outputs: {Motor: Go}}
+transitions:
+  - {from: A, to: B, guard: r == 1 and (go or stop)}
+  - {from: B, to: A, guard: go}
+  - {from: B, to: A, guard: not go}
+""")
+    status, out, _ = run("check", str(info_only), "--strict", "--rng", "disabled")
+    assert " 0 errors, 0 warnings, " in out
+    assert " 0 info" not in out
+    assert status == 0
+    from fsm_engine import analysis
+
+    def broken(machine: Machine, rng: str = "enabled", **options: Any) -> Report:
+        raise KeyError("a bug")
+
+    monkeypatch.setattr(analysis, "analyse", broken)
+    assert run("check", str(path), "--strict")[0] == 4
 
 
 def test_rng_disabled_mode_reports_info_and_exits_0(obstacle_avoider_path: Path) -> None:

@@ -35,6 +35,7 @@ random:
 outputs:
   Lamp: {description: l, values: [Dark, Lit]}
 safe_outputs: {Lamp: Dark}
+exclusive_guards: true
 states:
   Idle: {description: i, outputs: {Lamp: Dark}}
   Busy: {outputs: {Lamp: Lit}}
@@ -130,6 +131,7 @@ def test_shipped_machines_validate(shipped_machine_path: Path) -> None:
 def test_full_machine_validates_and_loads() -> None:
     machine = loader.load_machine_text(FULL_MACHINE)
     assert machine.input("Mode").encoding == (("S", "Slow"), ("F", "Fast"))
+    assert machine.exclusive_guards is True
 
 
 class RecordingDict(dict[str, Any]):

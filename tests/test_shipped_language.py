@@ -32,7 +32,8 @@ def test_the_machine_checks_without_errors_and_is_deterministic(name: str) -> No
     report = analyse(load_machine(MACHINES / f"{name}.yaml"))
     assert not [f for f in report.findings if f.severity is Severity.ERROR]
     assert report.unreachable == ()
-    assert report.deterministic == {"enabled": True, "disabled": True}
+    assert report.deterministic["disabled"] is True
+    assert report.overlap_count == {"enabled": 0, "disabled": 0}
 
 
 def test_the_sonar_avoider_slows_under_40_cm_and_turns_under_20_cm() -> None:

@@ -24,7 +24,7 @@ from .explore import (
     configuration_of,
     explore,
 )
-from .findings import Finding, dead_transitions, find_all, overlaps
+from .findings import Finding, dead_transitions, find_all, overlaps, random_decides
 from .witness import Witness, build_witness
 
 __all__ = [
@@ -50,8 +50,13 @@ class Report:
         unreachable: the other states, in declared order.
         configurations: every reachable configuration (in ``mode``).
         dead: transitions that never fire (in ``mode``), in file order.
-        deterministic: per mode (``"disabled"``, ``"enabled"``), whether no two transitions of
-            a state ever hold at once.
+        deterministic: per mode (``"disabled"``, ``"enabled"``), whether the run is a pure
+            function of the inputs: no random value ever decides what fires (spec footnote 1).
+            The declared order decides between guards that hold at once (S6), so overlaps do
+            not make a run nondeterministic; with the RNG disabled this is always proved.
+        random_states: per mode, the reachable states where a random value decides.
+        overlap_count: per mode, the pairs of transitions the declared order decides between
+            (:func:`.findings.overlaps`); 0 means the guards of every state are exclusive.
         findings: every finding, in file order.
         exploration: the configuration graph of ``mode``.
     """
@@ -63,6 +68,8 @@ class Report:
     configurations: frozenset[Configuration]
     dead: tuple[Transition, ...]
     deterministic: dict[str, bool]
+    random_states: dict[str, tuple[str, ...]]
+    overlap_count: dict[str, int]
     findings: tuple[Finding, ...]
     exploration: Exploration
 
@@ -75,6 +82,11 @@ class Report:
         """Whether any finding is an error."""
         return any(f.severity is Severity.ERROR for f in self.findings)
 
+    @property
+    def has_warnings(self) -> bool:
+        """Whether any finding is a warning (what ``check --strict`` fails on, besides errors)."""
+        return any(f.severity is Severity.WARNING for f in self.findings)
+
     def to_json(self) -> dict[str, Any]:
         """The JSON shape of ``fsm-engine check --format json``."""
         return {
@@ -85,6 +97,11 @@ class Report:
             "transitions": {"dead": [_transition_json(t) for t in self.dead]},
             "deterministic": {"rng_disabled": self.deterministic["disabled"],
                               "rng_enabled": self.deterministic["enabled"]},
+            "random_decides": {"rng_disabled": list(self.random_states["disabled"]),
+                               "rng_enabled": list(self.random_states["enabled"])},
+            "overlaps": {"rng_disabled": self.overlap_count["disabled"],
+                         "rng_enabled": self.overlap_count["enabled"]},
+            "exclusive_guards": self.machine.exclusive_guards,
             "findings": [f.to_json() for f in self.findings],
         }
 
@@ -131,6 +148,7 @@ def _analyse(machine: Machine, rng: Mode, progress: Progress | None) -> Report:
     disabled = explore(machine, "disabled", guards, progress) if machine.random_sources else (
         replace(enabled, mode="disabled"))
     checked = enabled if rng == "enabled" else disabled
+    graphs = {"disabled": disabled, "enabled": enabled}
     reachable = checked.reachable_states
     return Report(
         machine=machine,
@@ -139,7 +157,9 @@ def _analyse(machine: Machine, rng: Mode, progress: Progress | None) -> Report:
         unreachable=tuple(s for s in machine.state_names if s not in reachable),
         configurations=frozenset(checked.parents),
         dead=tuple(dead_transitions(checked)),
-        deterministic={"enabled": not overlaps(enabled), "disabled": not overlaps(disabled)},
+        deterministic={mode: not random_decides(graph) for mode, graph in graphs.items()},
+        random_states={mode: tuple(random_decides(graph)) for mode, graph in graphs.items()},
+        overlap_count={mode: len(overlaps(graph)) for mode, graph in graphs.items()},
         findings=tuple(find_all(checked, enabled, disabled)),
         exploration=checked,
     )

@@ -200,22 +200,33 @@ class Cases:
         return found
 
     def both(self, time_class: int, first: int, second: int) -> Assignment | None:
-        """A case where guards ``first`` and ``second`` both hold, or ``None``."""
+        """A case where guard ``first`` fires (no earlier guard holds) while the later guard
+        ``second`` holds too: the declared order decides between them. ``None`` if none."""
         key = (time_class, first, second)
         if key not in self._pairs:
-            a, b = self._guards[first], self._guards[second]
-            holding = (case for case in self._split(time_class, lambda v: a(v) and b(v), True)
+            earlier, a, b = self._guards[:first], self._guards[first], self._guards[second]
+
+            # Earlier guards first, as the interpreter tries them: the case reads (and draws)
+            # in the interpreter's order, and a tick an earlier guard decides is no overlap.
+            def decide(view: _PartialView) -> bool:
+                return not any(g(view) for g in earlier) and bool(a(view)) and bool(b(view))
+
+            holding = (case for case in self._split(time_class, decide, True)
                        if case.fired is not None)
             self._pairs[key] = next(holding, None)
         return self._pairs[key]
 
     def overlapping(self, time_class: int) -> Mapping[tuple[int, int], Assignment]:
-        """Each pair of positions whose guards can both hold in ``time_class``, with a case."""
+        """Each pair of positions ``(first, second)`` such that in ``time_class`` guard
+        ``first`` can fire while guard ``second`` holds too, with a case (see :meth:`both`)."""
         found = self._overlapping.get(time_class)
         if found is None:
             count = len(self._guards)
             found = {}
+            fires = self.outcomes(time_class)
             for first in range(count):
+                if first not in fires:
+                    continue  # it never fires here, so the order never picks it
                 for second in range(first + 1, count):
                     case = self.both(time_class, first, second)
                     if case is not None:
@@ -285,7 +296,8 @@ class StateTable:
             raise self._too_many() from None
 
     def overlapping(self, time_class: int) -> Mapping[tuple[int, int], Assignment]:
-        """Each pair of positions whose guards can both hold at ``time_class``, with a case."""
+        """Each pair of positions where the first can fire at ``time_class`` while the second
+        holds too, with a case (see :meth:`Cases.both`)."""
         try:
             return self._cases.overlapping(time_class)
         except _TooManyCases:

@@ -31,6 +31,7 @@ from ..codes import (
     W410,
     W411,
     W412,
+    W415,
 )
 from ..errors import Location, Severity, file_order
 from ..expr.ast import Const
@@ -39,9 +40,16 @@ from ..model import Machine, RawValue, Transition, Value
 from .explore import Assignment, Configuration, Exploration, readable_values, ticks_until
 from .graph import bottom_components
 from .stall import stalls
-from .witness import Witness, build_witness
+from .witness import Witness, build_witness, seconds_text
 
-__all__ = ["Finding", "dead_transitions", "find_all", "nondeterminism", "overlaps"]
+__all__ = [
+    "Finding",
+    "dead_transitions",
+    "find_all",
+    "nondeterminism",
+    "overlaps",
+    "random_decides",
+]
 
 ERROR, WARNING, INFO = Severity.ERROR, Severity.WARNING, Severity.INFO
 
@@ -55,6 +63,8 @@ class Finding:
         location: where in the YAML file the finding points.
         build: how to build the witness; it is built on first use of :attr:`witness`, so a
             report with thousands of findings builds only the witnesses someone reads.
+        overlap: for an overlap (W415, E404, I404), the indexes of the transition that wins
+            (fires at the witness's last tick) and of the one that holds too; else ``None``.
     """
 
     severity: Severity
@@ -62,6 +72,7 @@ class Finding:
     message: str
     location: Location
     build: Callable[[], Witness] | None = field(default=None, repr=False, compare=False)
+    overlap: tuple[int, int] | None = None
 
     @property
     def has_witness(self) -> bool:
@@ -76,7 +87,7 @@ class Finding:
     def to_json(self) -> dict[str, Any]:
         """A JSON-ready dictionary."""
         where = self.location
-        return {
+        data: dict[str, Any] = {
             "severity": self.severity.value,
             "code": self.code,
             "message": self.message,
@@ -84,6 +95,9 @@ class Finding:
                          "path": where.json_path},
             "witness": None if self.witness is None else self.witness.to_json(),
         }
+        if self.overlap is not None:
+            data["overlap"] = {"wins": self.overlap[0], "holds_too": self.overlap[1]}
+        return data
 
 
 def _witness(exploration: Exploration, config: Configuration, last: Assignment | None = None,
@@ -206,8 +220,14 @@ def _traps(checked: Exploration, enabled: Exploration,
 
 def overlaps(exploration: Exploration) -> list[tuple[Transition, Transition, Configuration,
                                                      Assignment]]:
-    """Each pair of transitions that can hold at once, with the shallowest configuration and
-    a case of the tick where both do, in file order."""
+    """Each pair of transitions of a state where the first fires while the second holds too
+    (the declared order decides between them), with the shallowest configuration and a case
+    of that tick, in file order.
+
+    A tick where an earlier transition fires is no overlap of two later ones: the order never
+    picks between them there. Two or more guards hold at some tick exactly when some pair is
+    found, so "no overlap" is "no two guards ever hold at once".
+    """
     memo: list[tuple[Transition, Transition, Configuration, Assignment]] | None = (
         exploration.memo.get("overlaps"))
     if memo is not None:
@@ -232,9 +252,46 @@ def overlaps(exploration: Exploration) -> list[tuple[Transition, Transition, Con
 
 
 def nondeterminism(exploration: Exploration) -> list[tuple[Transition, Transition, Witness]]:
-    """Each pair of transitions that can hold at once, with a shortest witness, in file order."""
+    """Each overlap (see :func:`overlaps`) with a shortest witness whose last tick fires the
+    first transition while the second holds too, in file order."""
     return [(a, b, build_witness(exploration, config, assignment))
             for a, b, config, assignment in overlaps(exploration)]
+
+
+def random_decides(exploration: Exploration) -> list[str]:
+    """Reachable states where a random value decides what fires, in declared order.
+
+    That is where the run is not a function of the inputs alone (the spec's footnote 1: the
+    transition rule is generated randomly). The cases of a tick are the leaves of one decision
+    tree, so two of them differ only in random values exactly when their inputs agree on every
+    name both fix; both then read a random source (the tree split on it), so only cases that
+    read one are compared. With the RNG disabled each source has one value, the tree never
+    splits on it, and the answer is none: the run is a pure function of the inputs.
+    """
+    found: list[str] | None = exploration.memo.get("random_decides")
+    if found is None:
+        decided: set[str] = set()
+        done: dict[tuple[int, int], bool] = {}
+        for state, classes in exploration.tried.items():
+            table = exploration.tables[state]
+            for time_class in classes:
+                key = (id(table.shared), time_class)
+                if key not in done:
+                    done[key] = _random_decides(table.cases(time_class))
+                if done[key]:
+                    decided.add(state)
+        found = exploration.memo["random_decides"] = [
+            s for s in exploration.machine.state_names if s in decided]
+    return found
+
+
+def _random_decides(cases: Sequence[Assignment]) -> bool:
+    drawing = [(dict(case.inputs), case.fired) for case in cases if case.randoms]
+    for position, (inputs, fired) in enumerate(drawing):
+        for other, other_fired in drawing[position + 1:]:
+            if other_fired != fired and all(other.get(n, v) == v for n, v in inputs.items()):
+                return True
+    return False
 
 
 def _values_text(assignment: tuple[tuple[str, Value | RawValue], ...]) -> str:
@@ -242,21 +299,41 @@ def _values_text(assignment: tuple[tuple[str, Value | RawValue], ...]) -> str:
     return ", ".join(shown) if shown else "any inputs"
 
 
+def _overlap_text(checked: Exploration, config: Configuration, case: Assignment) -> str:
+    """The overlap as a concrete valuation: inputs, draws and the time in state of the tick."""
+    parts = [f"{name}={value_text(value)}" for name, value in case.inputs] or ["any inputs"]
+    if case.randoms:
+        parts.append("random " + ", ".join(f"{n}={value_text(v)}" for n, v in case.randoms))
+    # The witness reaches ``config`` by a shortest path, so the ticks in state are exact.
+    ms = (config.ticks + 1) * checked.machine.tick_ms
+    parts.append(f"{seconds_text(ms)} s in state")
+    return ", ".join(parts)
+
+
 def _nondeterminism(checked: Exploration, enabled: Exploration) -> Iterator[Finding]:
+    """Overlaps: W415 where the declared order decides by design; E404 where the machine
+    declares ``exclusive_guards``; I404 (with ``--rng disabled``) for those only random
+    values give."""
     machine = checked.machine
     pairs = overlaps(checked)
     seen = {(a.index, b.index) for a, b, _, _ in pairs}
     extra = [] if checked.mode == "enabled" else [
         p for p in overlaps(enabled) if (p[0].index, p[1].index) not in seen]
-    for code, severity, found, items, note in (
-            (E404, ERROR, checked, pairs, _mode_note(checked)),
-            (I404, INFO, enabled, extra, "(only with the RNG enabled)")):
-        for a, b, config, assignment in items:
-            values = _values_text((*assignment.inputs, *assignment.randoms))
-            yield Finding(severity, code, f"nondeterministic {note}: {a.label} [{a.guard_text}] "
-                          f"and {b.label} [{b.guard_text}] both hold when {values}; only the "
-                          "declared order decides", _where(machine, b.location),
-                          _witness(found, config, assignment))
+    main = (E404, ERROR) if machine.exclusive_guards else (W415, WARNING)
+    for (code, severity), found, items in ((main, checked, pairs), ((I404, INFO), enabled, extra)):
+        note = _mode_note(checked) if found is checked else "(only with the RNG enabled)"
+        for a, b, config, case in items:
+            when = _overlap_text(found, config, case)
+            pair = f"{a.label} [{a.guard_text}] and {b.label} [{b.guard_text}]"
+            if code == E404:
+                message = (f"nondeterministic {note}: {pair} both hold when {when}, but the "
+                           f"machine declares exclusive_guards; the declared order picks "
+                           f"{a.label}")
+            else:
+                message = (f"{pair} overlap {note} when {when}: the declared order decides, "
+                           f"{a.label} wins")
+            yield Finding(severity, code, message, _where(machine, b.location),
+                          _witness(found, config, case), (a.index, b.index))
 
 
 def _sink_sets(checked: Exploration) -> Iterator[Finding]:
@@ -366,8 +443,11 @@ def _declarations(checked: Exploration) -> Iterator[Finding]:
             yield Finding(WARNING, W410, f"random source '{source.name}' is never read by a "
                           "guard", _where(machine, source.location))
     used_values = {(o, v) for s in machine.states for o, v in s.outputs.items()}
+    # A value the machine drives when something goes wrong is used, though no state sets it.
+    used_values.update((machine.safe_outputs or {}).items())
     for output in machine.outputs:
         for value in output.values:
             if (output.name, value) not in used_values:
                 yield Finding(WARNING, W411, f"output value {output.name}={value} is never "
-                              "driven by any state", _where(machine, output.location))
+                              "driven by any state nor by safe_outputs",
+                              _where(machine, output.location))

@@ -1,9 +1,9 @@
 """``fsm-engine check FILE...``: exact analysis of each machine, with witness scripts.
 
-Exit status: 0 no error finding, 1 an error finding, 2 an invalid file (or a machine past the
-analysis limits), 4 ``check`` itself failed: an unexpected exception is a bug in fsm-engine,
-reported as ``internal error while checking FILE: ...`` and never as exit 1, so CI can tell
-a crash from a finding. Every file is checked either way.
+Exit status: 0 no error finding, 1 an error finding (or, with ``--strict``, a warning), 2 an
+invalid file (or a machine past the analysis limits), 4 ``check`` itself failed: an unexpected
+exception is a bug in fsm-engine, reported as ``internal error while checking FILE: ...`` and
+never as exit 1, so CI can tell a crash from a finding. Every file is checked either way.
 """
 
 from __future__ import annotations
@@ -36,7 +36,8 @@ def register(subparsers: Any) -> None:
         description="Explore every configuration each machine can reach over all input "
         "sequences and report unreachable states, dead transitions, traps, nondeterminism and "
         "more, each with a witness input script. Exit 0 without errors, 1 with an error "
-        "finding, 2 for an invalid file, 4 if check itself failed (a bug).")
+        "finding (with --strict: or a warning), 2 for an invalid file, 4 if check itself failed "
+        "(a bug).")
     parser.add_argument("files", nargs="+", metavar="FILE", help="machine YAML files")
     parser.add_argument("--rng", choices=("enabled", "disabled"), default="enabled",
                         help="enabled (default): every random value is possible; disabled: each "
@@ -49,6 +50,9 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--limit", type=_count, default=DEFAULT_LIMIT, metavar="N",
                         help=f"text: show at most N findings of each code (default "
                         f"{DEFAULT_LIMIT}; 0 shows all); JSON always lists every finding")
+    parser.add_argument("--strict", action="store_true",
+                        help="a warning fails too: exit 1 when any finding is a warning or an "
+                        "error (info never fails; an internal failure stays exit 4)")
     parser.set_defaults(handler=handle)
 
 
@@ -131,7 +135,8 @@ class _Progress:
 
 def _check_one(machine: Machine, args: argparse.Namespace, console: Console,
                documents: list[dict[str, Any]], progress: _Progress) -> bool:
-    """Analyse one machine and print (or collect) its report; whether it has an error."""
+    """Analyse one machine and print (or collect) its report; whether it fails the check:
+    an error finding, or with ``--strict`` a warning."""
     from pathlib import Path
 
     from ..analysis import analyse
@@ -155,7 +160,7 @@ def _check_one(machine: Machine, args: argparse.Namespace, console: Console,
     else:
         progress.clear()
         _print_text(report, paths, console, args.limit)
-    return report.has_errors
+    return report.has_errors or (args.strict and report.has_warnings)
 
 
 def _write_witnesses(report: Report, directory: Path) -> dict[int, str]:
@@ -186,11 +191,11 @@ def _print_text(report: Report, paths: dict[int, str], console: Console, limit: 
     """The summary line, the first ``limit`` findings of each code (0: all), then counts."""
     machine = report.machine
     out = console.out
-    deterministic = report.deterministic
     out.write(f"{machine.source}: {machine.name} (rng {report.mode}): {len(report.reachable)} of "
               f"{len(machine.states)} states reachable, {len(report.dead)} dead transitions, "
-              f"deterministic with the RNG disabled: {_yes(deterministic['disabled'])}, "
-              f"enabled: {_yes(deterministic['enabled'])}\n")
+              f"deterministic with the RNG disabled: {_determinism(report, 'disabled')}, "
+              f"enabled: {_determinism(report, 'enabled')}; guards exclusive: "
+              f"{_exclusive(report)}\n")
     shown: dict[str, int] = {}
     for position, finding in enumerate(report.findings):
         shown[finding.code] = shown.get(finding.code, 0) + 1
@@ -234,5 +239,18 @@ def _print_github(report: Report, paths: dict[int, str], console: Console) -> No
     console.out.write(f"{source}: {len(report.findings)} findings\n")
 
 
-def _yes(flag: bool) -> str:
-    return "yes" if flag else "no"
+def _determinism(report: Report, mode: str) -> str:
+    """``yes``, or ``no`` and where random values decide (the run depends on the draws)."""
+    if report.deterministic[mode]:
+        return "yes"
+    return f"no (random values decide in {', '.join(report.random_states[mode])})"
+
+
+def _exclusive(report: Report) -> str:
+    """Whether no two guards of a state ever hold at once, in the mode checked."""
+    count = report.overlap_count[report.mode]
+    declared = " (declared)" if report.machine.exclusive_guards else ""
+    if not count:
+        return "yes" + declared
+    pairs = "1 overlap" if count == 1 else f"{count:,} overlaps"
+    return f"no{declared}, the declared order decides {pairs}"
