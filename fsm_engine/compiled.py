@@ -84,14 +84,23 @@ class CompiledMachine:
             state's rule gives the same answer until time in state reaches the next one.
         last_step: one slot for the pure ``step()``: the raw inputs it last returned in a
             snapshot (a read-only view nothing else can change) and their values.
-        threshold_ticks: ``thresholds`` in ticks in state: each the first whole number of
-            ticks whose time reaches the threshold, distinct, ascending.
+        threshold_ticks: per state index, its guards' ``after`` thresholds in ticks in state
+            (random sources or not): each the first whole number of ticks whose time reaches
+            the threshold, distinct, ascending. A rule evaluation that drew nothing gives the
+            same answer, drawing nothing, until the next one (with the same inputs).
         decode_known: the common case of :meth:`decode`, generated: raises ``KeyError`` or
             ``TypeError`` for anything it does not decode.
         edges: per state index, whether a guard of the state reads ``rose()`` / ``fell()``:
             its rule's answer can change at the tick after the inputs changed, with the same
             inputs (S31).
         has_edges: whether any guard of the machine reads ``rose()`` / ``fell()``.
+        entry_wait: per state index, the ticks in state from which a rule that says no at
+            one tick in state (drawing nothing) may say otherwise: its first ``after``
+            threshold past one tick, or ``None`` if none is.
+        fires: per transition position, what firing it needs, in one tuple: the target's
+            index, whether it is final, its rule, its ``entry_wait``, the transition.
+        pulled_step: the :class:`~fsm_engine.interpreter.Interpreter`'s ``step`` for a
+            provider read on every tick, generated (see :meth:`_Generator.pulled_step`).
     """
 
     machine: Machine
@@ -110,11 +119,14 @@ class CompiledMachine:
     same_answer: Callable[[object, dict[str, RawValue]], bool]
     thresholds: tuple[tuple[int, ...] | None, ...]
     last_step: list[tuple[Mapping[str, RawValue], tuple[Value, ...]] | None]
-    threshold_ticks: tuple[tuple[int, ...] | None, ...]
+    threshold_ticks: tuple[tuple[int, ...], ...]
     decode_known: Callable[[Mapping[str, RawValue], object],
                            tuple[dict[str, RawValue], tuple[Value, ...]]]
     edges: tuple[bool, ...] = ()
     has_edges: bool = False
+    pulled_step: Callable[[Any], Transition | None] | None = None
+    entry_wait: tuple[int | None, ...] = ()
+    fires: tuple[tuple[int, bool, Rule | None, int | None, Transition], ...] = ()
 
     def decode(
         self, previous: Mapping[str, RawValue], got: object, tick: int
@@ -282,16 +294,24 @@ def _build(machine: Machine) -> CompiledMachine:
     default_raw = MappingProxyType({item.name: item.default for item in machine.inputs})
     decode_known = generator.decoder(machine, decoders)
     same_answer = generator.same_answer(machine)
+    pulled_step = generator.pulled_step(machine, decode_known)
     thresholds = tuple(_thresholds(machine.transitions_from(name), generator.random_names)
                        for name in state_names)
     edges = tuple(any(edge_names(t.guard) for t in machine.transitions_from(name))
                   for name in state_names)
+    threshold_ticks = tuple(
+        tuple(sorted({-(-ms // machine.tick_ms) for t in machine.transitions_from(name)
+                      for ms in after_thresholds(t.guard)}))
+        for name in state_names)
+    entry_wait = tuple(next((t for t in ticks if t > 1), None) for ticks in threshold_ticks)
+    targets = tuple(state_index[t.target] for t in machine.transitions)
+    states = machine.states
     return CompiledMachine(
         machine=machine,
         state_names=state_names,
         state_index=MappingProxyType(state_index),
         rules=rules,
-        targets=tuple(state_index[t.target] for t in machine.transitions),
+        targets=targets,
         outputs=tuple(state.outputs for state in machine.states),
         final=tuple(state.final for state in machine.states),
         input_names=tuple(item.name for item in machine.inputs),
@@ -304,15 +324,16 @@ def _build(machine: Machine) -> CompiledMachine:
         default_raw=default_raw,
         decode_known=decode_known,
         same_answer=same_answer,
+        pulled_step=pulled_step,
         default_values=decode_known(default_raw, {})[1],
         thresholds=thresholds,
         last_step=[None],
-        threshold_ticks=tuple(
-            None if found is None
-            else tuple(sorted({-(-ms // machine.tick_ms) for ms in found}))
-            for found in thresholds),
+        threshold_ticks=threshold_ticks,
         edges=edges,
         has_edges=any(edges),
+        entry_wait=entry_wait,
+        fires=tuple((target, states[target].final, rules[target], entry_wait[target], transition)
+                    for target, transition in zip(targets, machine.transitions, strict=True)),
     )
 
 
@@ -359,15 +380,25 @@ class _Generator:
 
     def decoder(self, machine: Machine,
                 decoders: Mapping[str, _Decoder]) -> Callable[..., Any]:
-        """``decode_known(previous, got)``: merge, check every input is there, decode each."""
-        self.constants = {"_dict": dict, "_len": len, "_type": type, "_KeyError": KeyError}
-        lines = ["def decode_known(previous, got):", "    raw = _dict(previous)",
-                 "    raw.update(got)", f"    if _len(raw) != {len(machine.inputs)}:",
-                 "        raise _KeyError(raw)"]
-        values = []
-        for i, item in enumerate(machine.inputs):
-            lines.append(f"    r{i} = raw[{self.constant(item.name)}]")
-            values.append(f"{self.constant(decoders[item.name])}[(_type(r{i}), r{i})]")
+        """``decode_known(previous, got)``: merge, check every input is there, decode each.
+
+        An answer with as many names as there are inputs is read name by name into a new
+        dict (when one is missing, it names something else: ``KeyError``); any other is
+        merged into a copy of ``previous`` (``copy()``: a read-only view copies its dict in
+        C, where ``dict(view)`` goes key by key, several times slower).
+        """
+        self.constants = {"_len": len, "_type": type, "_KeyError": KeyError}
+        count = len(machine.inputs)
+        names = [self.constant(item.name) for item in machine.inputs]
+        lines = ["def decode_known(previous, got):", f"    if _len(got) == {count}:"]
+        lines += [f"        r{i} = got[{name}]" for i, name in enumerate(names)]
+        lines.append("        raw = {" + "".join(f"{name}: r{i}, " for i, name in enumerate(names))
+                     + "}")
+        lines += ["    else:", "        raw = previous.copy()", "        raw.update(got)",
+                  f"        if _len(raw) != {count}:", "            raise _KeyError(raw)"]
+        lines += [f"        r{i} = raw[{name}]" for i, name in enumerate(names)]
+        values = [f"{self.constant(decoders[item.name])}[(_type(r{i}), r{i})]"
+                  for i, item in enumerate(machine.inputs)]
         lines.append(f"    return raw, ({''.join(v + ', ' for v in values)})")
         return self.function(lines, "decoder")
 
@@ -387,6 +418,59 @@ class _Generator:
         lines = ["def same_answer(got, last):",
                  f"    return _len(got) == {count}{checks}"]
         return self.function(lines, "comparison")
+
+    def pulled_step(self, machine: Machine, decode_known: Callable[..., Any]
+                    ) -> Callable[[Any], Transition | None]:
+        """``step(interpreter)`` for a provider read on every tick: read, check, decode.
+
+        The common ticks of a plain callable in one function. Read the provider; an answer
+        that is a dict naming every input, each value the very object of the answer decoded
+        last, is the same answer (S4: decoded only on change): if no guard of the state can
+        change its result yet, the tick is counted and that is all, else the rule runs
+        (``_evaluate``). A new such answer is decoded here, to be committed with the tick.
+        Anything else — a partial answer, not a dict, a value outside its domain, a provider
+        whose rows are decoded once each — goes on in the interpreter's ``_pulled_answer``,
+        which also names what is wrong. Reads and writes the interpreter's own fields, by
+        name: ``_tick``, ``_state``, ``_read``, ``_last``, ``_next_eval``, ``_raw``,
+        ``_incoming``, ``_trust_identity``.
+        """
+        self.constants = {"_dict": dict, "_len": len, "_Exception": Exception,
+                          "_final": tuple(state.final for state in machine.states),
+                          "_decode": decode_known, "_view": MappingProxyType}
+        checks = " and ".join(f"got[{self.constant(item.name)}] is last[{self.constant(item.name)}]"
+                              for item in machine.inputs) or "True"
+        lines = [
+            "def step(self):",
+            "    tick = self._tick + 1",
+            "    if _final[self._state]:",
+            "        return self._step_pulled()",  # raises: the run has ended (S16)
+            "    try:",
+            f"        got = self._read(tick * {self.constant(machine.tick_ms)})",
+            "    except _Exception as exc:",
+            "        return self._read_failed(exc, tick)",
+            f"    if got.__class__ is _dict and _len(got) == {len(machine.inputs)}:",
+            "        try:",
+            "            last = self._last",
+            f"            same = {checks}",
+            "        except _Exception:",  # another name, or no complete answer before
+            "            same = False",
+            "        if same:",
+            "            if tick < self._next_eval:",
+            "                self._tick = tick",
+            "                return None",
+            "            return self._evaluate(tick, tick + 1)",
+            "        if not self._trust_identity:",  # S4: a new answer, decoded on change
+            "            try:",
+            "                raw, values = _decode(self._raw, got)",
+            "            except _Exception:",  # the full decode (in _take) names the problem
+            "                raw = None",
+            "            if raw is not None:",
+            # The merged row is the copy to compare the next answer with: it names every input.
+            "                self._incoming = (_view(raw), values, raw)",
+            "                return self._evaluate(tick, tick + 1)",
+            "    return self._pulled_answer(got, tick)",  # partial, not a dict, or refused
+        ]
+        return self.function(lines, "pulled step")
 
     def function(self, lines: list[str], what: str) -> Callable[..., Any]:
         """Compile the generated ``lines`` (one function) over the constants collected."""

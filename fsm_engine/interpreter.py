@@ -12,7 +12,7 @@ from __future__ import annotations
 from bisect import bisect_right
 from collections.abc import Callable, Iterator, Mapping
 from operator import is_
-from types import MappingProxyType
+from types import MappingProxyType, MethodType
 
 from .compiled import CompiledMachine, compile_machine
 from .errors import ProviderError, RunError
@@ -174,10 +174,8 @@ class Interpreter:
         compiled = self._compiled = compile_machine(machine)
         self._rules = compiled.rules
         self._state_names = compiled.state_names
-        self._targets = compiled.targets
         self._state_outputs = compiled.outputs
         self._final = compiled.final
-        self._transitions = machine.transitions
         self._sources = compiled.sources
         self._domains = compiled.domains
         self._period = machine.tick_ms
@@ -198,6 +196,7 @@ class Interpreter:
         self._values = compiled.default_values
         self._thresholds = compiled.threshold_ticks
         self._edges = compiled.edges
+        self._fires = compiled.fires
         self._next_read = 1  # the first tick at which the provider is read again
         self._next_eval = 1  # the first tick at which the current state's rule runs again
         self._quiet_until = 1  # min(_next_read, _next_eval)
@@ -212,8 +211,9 @@ class Interpreter:
         self._same_answer = compiled.same_answer
         if self._read_held is None and type(self).step is Interpreter.step:
             # A provider read on every tick skips step()'s first checks, which never pass for
-            # it: one Python call less per tick. (A subclass's own step() is left alone.)
-            self.step = self._step_pulled  # type: ignore[method-assign]
+            # it: the machine's generated pulled step (read, check, quiet tick in one
+            # function). A subclass's own step() is left alone.
+            self.step = MethodType(compiled.pulled_step, self)  # type: ignore[method-assign,arg-type]
         self._decode_known = compiled.decode_known
 
     @property
@@ -336,8 +336,17 @@ class Interpreter:
         try:
             got = self._read(tick * self._period)
         except Exception as exc:
-            raise ProviderError(f"reading inputs raised {exc!r}", provider="inputs",
-                                tick=tick) from exc
+            return self._read_failed(exc, tick)
+        return self._pulled_answer(got, tick)
+
+    def _read_failed(self, exc: Exception, tick: int) -> Transition | None:
+        """S12: a provider that raised stops the tick with a ProviderError, chained."""
+        raise ProviderError(f"reading inputs raised {exc!r}", provider="inputs",
+                            tick=tick) from exc
+
+    def _pulled_answer(self, got: object, tick: int) -> Transition | None:
+        """The rest of a pulled tick whose answer ``got`` the quick check did not take for
+        the one before (:meth:`CompiledMachine.pulled_step`)."""
         last = self._last
         if got is not last or not self._trust_identity:
             try:
@@ -345,7 +354,7 @@ class Interpreter:
                 # time (an equal value of another type, 1 for True, is decoded and refused).
                 # The generated check first; it knows complete answers only.
                 same = self._same_answer(got, last) or (  # type: ignore[arg-type]
-                    got == last and all(map(is_, got.values(), last.values())))
+                    got == last and all(map(is_, got.values(), last.values())))  # type: ignore[attr-defined]
             except Exception:  # not a mapping, or a strange one: the decode judges it
                 same = False
             if not same:
@@ -418,9 +427,11 @@ class Interpreter:
         if position is None:
             # The first tick at which the rule, having said no, could say yes with the same
             # inputs: guards compare time in state only with the state's `after` thresholds,
-            # so their results stay the same until it reaches the next one.
+            # so their results stay the same until it reaches the next one. That holds for a
+            # rule that reads a random source too, as long as it drew nothing: it took the
+            # same path through its guards, decided by the inputs and the time alone.
             thresholds = self._thresholds[self._state]
-            if thresholds is None:  # its guards read a random source: each tick draws (S10)
+            if self._drawing_tick == tick:  # it drew: each tick draws afresh (S10)
                 next_eval = tick + 1
             elif incoming is not None and self._edges[self._state]:
                 # New inputs: rose() / fell() may say otherwise at the next tick with the same
@@ -435,28 +446,26 @@ class Interpreter:
             self._next_eval = next_eval
             self._quiet_until = next_read if next_read < next_eval else next_eval
             return None
-        state = self._state = self._targets[position]
+        state, final, rule, wait, fired = self._fires[position]  # see CompiledMachine.fires
+        self._state = state
         self._entry = self._fired_tick = tick
         # A new state: its rule runs next tick, unless that can be decided now. With these
-        # inputs, a rule that reads no random source says at time in state one tick what it
-        # says until the state's next `after` threshold past it: one call of the rule here
-        # instead of a tick through this method.
+        # inputs, a rule that draws nothing says at time in state one tick what it says until
+        # the state's next `after` threshold past it: one call of the rule here instead of a
+        # tick through this method (a rule that would draw is left to that tick, S10).
         next_eval = tick + 1
-        thresholds = self._thresholds[state]
-        if thresholds is not None and not self._final[state]:  # a final state's tick raises
-            rule = self._rules[state]
+        if not final:  # a final state's tick raises
+            values = self._values
             try:
                 # The next tick with the same inputs: the tick before it has them too.
-                says = None if rule is None else rule(self._period, self._values, _no_draw,
-                                                      self._values)
+                says = None if rule is None else rule(self._period, values, _no_draw, values)
             except Exception:  # the tick through this method decides it, and raises
                 says = -1
             if says is None:
-                index = bisect_right(thresholds, 1)
-                next_eval = _NEVER if index == len(thresholds) else tick + thresholds[index]
+                next_eval = _NEVER if wait is None else tick + wait
         self._next_eval = next_eval
         self._quiet_until = next_read if next_read < next_eval else next_eval
-        fired = self._fired = self._transitions[position]
+        self._fired = fired
         return fired
 
     def _unchanged(self, got: object, trusted: bool = True) -> bool:

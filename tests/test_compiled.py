@@ -261,6 +261,7 @@ transitions:
   - {from: class, to: def, guard: "import == _x or Straße == None or Straße == _k0"}
   - {from: rule, to: class, guard: "not lambda and import != 1 and after 200ms and v"}
   - {from: def, to: class, guard: "Straße == True or import == __class__"}
+  - {from: def, to: rule, guard: "fell(v) or rose(lambda)"}
 '''
 
 
@@ -272,6 +273,13 @@ def test_hostile_but_valid_names_run_like_the_reference(data: st.DataObject) -> 
     pushed = Interpreter(machine, rng=Draws(script.draws))
     assert_same(expected, interpreter_run(pushed, len(script.rows), lambda i, k: i.step_with(
         script.rows[k - 1])), "hostile")  # type: ignore[arg-type]
+
+    def answer(time_ms: int) -> Mapping[str, RawValue]:
+        return script.rows[time_ms // machine.tick_ms - 1]  # type: ignore[return-value]
+
+    pulled = Interpreter(machine, inputs=answer, rng=Draws(script.draws))
+    assert_same(expected, interpreter_run(pulled, len(script.rows), lambda i, k: i.step()),
+                "hostile, pulled")
 
 
 def _code_strings(code: object) -> Iterator[str]:
@@ -288,11 +296,13 @@ def test_no_user_text_reaches_the_generated_code() -> None:
     compiled = compile_machine(machine)
     user_text = {machine.name, machine.description, "lambda", "Straße", "日本", "None", "True",
                  "import", "class", "rule", "def"}
-    for rule in compiled.rules:
-        assert rule is not None
-        assert not set(_code_strings(rule.__code__)) & user_text
+    generated = [*compiled.rules, compiled.decode_known, compiled.same_answer,
+                 compiled.pulled_step]
+    for function in generated:
+        assert function is not None
+        assert not set(_code_strings(function.__code__)) & user_text
         # Every value came in as a constant bound beside the code, and no builtins at all.
-        assert rule.__globals__["__builtins__"] == {}
+        assert function.__globals__["__builtins__"] == {}
 
 
 def test_the_hostile_machine_takes_its_transitions() -> None:

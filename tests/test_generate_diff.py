@@ -207,3 +207,35 @@ def test_s17_s18_short_presses_and_fractional_readings_run_like_the_interpreter(
     machine = load_machine_text(SHORT_PRESSES_AND_FRACTIONS.yaml, "presses.yaml")
     assert machine.inputs[0].latched
     _run_batch([SHORT_PRESSES_AND_FRACTIONS])
+
+
+EDGES_AND_SHORT_PRESSES = Case(
+    yaml="""format: 1
+name: toggle
+tick: 100ms
+initial: Off
+inputs:
+  Button: {type: bool, latched: true, default: 0}
+  Dark: {type: bool, default: 1, encoding: [{raw: 0, value: true}, {raw: 1, value: false}]}
+outputs:
+  Lamp: {values: [Off, On]}
+states:
+  Off: {outputs: {Lamp: Off}}
+  On: {outputs: {Lamp: On}}
+  Night: {outputs: {Lamp: On}}
+transitions:
+  - {from: Off, to: On, guard: rose(Button)}
+  - {from: Off, to: Night, guard: rose(Dark)}
+  - {from: On, to: Off, guard: rose(Button) or fell(Dark)}
+  - {from: Night, to: Off, guard: "fell(Dark) and not Button"}
+""",
+    csv="t,Button,Dark\n0,1,1\n0.15,0,\n0.23,1,\n0.26,0,\n0.5,1,0\n0.8,0,\n0.85,1,1\n1.2,0,0\n"
+        "1.5,,1\n",
+    rng="disabled", ticks=20)
+
+
+def test_s30_s32_edges_and_latched_presses_run_like_the_interpreter() -> None:
+    """rose() / fell() in both generators: the inputs of the tick before kept by the
+    generated machine (from the defaults at tick 1), a latched short press rising and
+    falling, an active-low input's logical edges (S30-S32)."""
+    _run_batch([EDGES_AND_SHORT_PRESSES])

@@ -22,6 +22,7 @@ from .plan import (
     GeneratedFile,
     UnsupportedError,
     guard_code,
+    has_edges,
     provenance,
     random_reads,
     refuse,
@@ -110,6 +111,11 @@ class _Guards:
         read = f"{self.p}_RANDOM({index}, {len(source.values)})"
         constant = f"{self.p}_rnd_{mangle_c(source.name)}__{mangle_value(source.values[value])}"
         return f"{read} {'==' if equal else '!='} {constant}"
+
+    def edge(self, item: Input, index: int, rose: bool) -> str:
+        name = mangle_c(item.name)
+        return (f"in->{name} && !m->previous.{name}" if rose
+                else f"!in->{name} && m->previous.{name}")
 
     def number_input(self, item: Input, index: int, op: str, value: int | float) -> str:
         return f"in->{mangle_c(item.name)} {op} {_number_literal(value)}"
@@ -255,6 +261,8 @@ def _header(machine: Machine, p: str, ctime: str, head: Sequence[str],
               f"    {ctime} time_in_state_ms;  /* 0 on entry; saturates instead of wrapping */",
               "    int32_t fired;  /* index of the transition that fired at the last step, "
               "or -1 */", f"    {p}_outputs outputs;  /* the Moore outputs of `state` */",
+              *([f"    {p}_inputs previous;  /* the inputs of the last step, for rose() / "
+                 "fell() (S30) */"] if has_edges(machine) else []),
               f"}} {p}_machine;", "",
               "/* A transition as the machine file declares it, for logging. */",
               "typedef struct {", f"    {p}_state from;", f"    {p}_state to;",
@@ -346,9 +354,19 @@ def _source(machine: Machine, p: str, time: str, ctime: str, codes: dict[int, st
                   "     : (drawn_##K = draw(ctx, K)) >= 0 && drawn_##K < (COUNT) ? drawn_##K \\",
                   "     : (failed = true, drawn_##K = -1))"]
     initial = f"{p}_state_{mangle_c(machine.initial)}"
+    edges = has_edges(machine)
     lines += ["", f"void {p}_init({p}_machine *m)", "{", f"    m->state = {initial};",
               "    m->time_in_state_ms = 0;", "    m->fired = -1;",
-              f"    m->outputs = {p}_outputs_of_states[{initial}];", "}", ""]
+              f"    m->outputs = {p}_outputs_of_states[{initial}];"]
+    if edges:
+        # At tick 1 the tick before is tick 0, whose inputs are the defaults (S2, S30); only
+        # the bool inputs are read from it.
+        zero = f"{p}_inputs zero = {{0}};"
+        lines += [f"    {zero}", "    m->previous = zero;"]
+        lines += [f"    m->previous.{mangle_c(item.name)} = "
+                  f"{'true' if item.decode(item.default) is True else 'false'};"
+                  for item in machine.inputs if item.type == "bool"]
+    lines += ["}", ""]
     lines += [] if not machine.transitions else [
               "/* Fire transition `fired`: enter `next` with time in state 0 and its outputs. "
               "Every", " * transition returns through here, so that no variable merges "
@@ -357,7 +375,11 @@ def _source(machine: Machine, p: str, time: str, ctime: str, codes: dict[int, st
               "{", "    m->state = next;", "    m->time_in_state_ms = 0;", "    m->fired = fired;",
               f"    m->outputs = {p}_outputs_of_states[next];", f"    return {p}_OK;", "}", ""]
     params = f"{p}_machine *m, const {p}_inputs *in, {p}_draw_fn draw, void *ctx"
-    step = [f"{p}_status {p}_step({params})", "{", f"    {ctime} t = m->time_in_state_ms;",
+    # With edges, the step is the tick and then, if it was taken, its inputs kept for the
+    # next tick's rose() / fell(); a refused or ended step keeps the machine as it was.
+    core = f"{p}_tick" if edges else f"{p}_step"
+    step = [f"{'static ' if edges else ''}{p}_status {core}({params})", "{",
+            f"    {ctime} t = m->time_in_state_ms;",
             f"    t = t <= {time}_MAX - {p}_TICK_MS ? t + {p}_TICK_MS : {time}_MAX;"]
     states = machine.states
     if len(states) <= _BLOCK:
@@ -373,6 +395,10 @@ def _source(machine: Machine, p: str, time: str, ctime: str, codes: dict[int, st
         lines += [f"    case {k}: return {p}_step_block_{k}(m, in, draw, ctx, t);"
                   for k in range(len(blocks))]
         lines += [f"    default: return {p}_OK;", "    }", "}", ""]
+    if edges:
+        lines += [f"{p}_status {p}_step({params})", "{",
+                  f"    {p}_status status = {core}(m, in, draw, ctx);",
+                  f"    if (status == {p}_OK) m->previous = *in;", "    return status;", "}", ""]
     lines += [f"int32_t {p}_draw_disabled(void *ctx, int32_t source)", "{", "    (void)ctx;",
               f"    return source >= 0 && source < {p}_RANDOM_COUNT ? "
               f"{p}_random_disabled[source] : -1;", "}"]

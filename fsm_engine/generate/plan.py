@@ -35,6 +35,7 @@ __all__ = [
     "GuardTarget",
     "UnsupportedError",
     "guard_code",
+    "has_edges",
     "position",
     "provenance",
     "random_reads",
@@ -94,6 +95,11 @@ class GuardTarget(Protocol):
         """A random source (drawn lazily) equals or differs from its ``value``-th value."""
         ...
 
+    def edge(self, item: Input, index: int, rose: bool) -> str:
+        """``rose(X)`` (``rose``) or ``fell(X)`` of bool input ``item``: its value this tick
+        against the one the tick before (docs/semantics.md S30)."""
+        ...
+
     def number_input(self, item: Input, index: int, op: str, value: int | float) -> str:
         """A number input compared (``op``: ``==`` ``!=`` ``<`` ``<=`` ``>`` ``>=``) with a
         number constant, in plain arithmetic (S17)."""
@@ -133,7 +139,11 @@ def guard_code(node: Guard, machine: Machine, target: GuardTarget) -> str:
             return target.const(node.op == "and")
         return target.join(node.op, [guard_code(o, machine, target) for o in node.operands])
     if isinstance(node, Edge):
-        raise UnsupportedError(f"the edge {node.op}({node.name})")
+        names = [item.name for item in machine.inputs]
+        if node.name not in names or machine.inputs[names.index(node.name)].type != "bool":
+            raise UnsupportedError(f"the edge {node.op}({node.name}) of no bool input")
+        index = names.index(node.name)
+        return target.edge(machine.inputs[index], index, node.op == "rose")
     raise UnsupportedError(f"the guard construct {type(node).__name__}")
 
 
@@ -178,6 +188,12 @@ def _number(node: Name | Compare | Order, machine: Machine, target: GuardTarget)
             not isinstance(node.value, int | float):
         raise UnsupportedError(f"number input {item.name} used other than with a number")
     return target.number_input(item, index, node.op, node.value)
+
+
+def has_edges(machine: Machine) -> bool:
+    """Whether a guard of ``machine`` reads ``rose()`` / ``fell()``: its generated code then
+    keeps the inputs of the tick before (only then, so other machines' code is unchanged)."""
+    return any(isinstance(node, Edge) for t in machine.transitions for node in walk(t.guard))
 
 
 def random_reads(guard: Guard, machine: Machine) -> tuple[int, ...]:

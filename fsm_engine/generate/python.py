@@ -13,7 +13,14 @@ from collections.abc import Sequence
 
 from ..model import Input, Machine, RandomSource
 from .mangle import mangle_python
-from .plan import GeneratedFile, guard_code, provenance, random_reads, translate_guards
+from .plan import (
+    GeneratedFile,
+    guard_code,
+    has_edges,
+    provenance,
+    random_reads,
+    translate_guards,
+)
 
 __all__ = ["generate_python"]
 
@@ -36,6 +43,11 @@ class _Guards:
     def random(self, source: RandomSource, index: int, value: int, equal: bool) -> str:
         read = f"(r{index} if r{index} is not None else (r{index} := _draw(draw, {index})))"
         return f"{read} {'==' if equal else '!='} {source.values[value]!r}"
+
+    def edge(self, item: Input, index: int, rose: bool) -> str:
+        now, before = (f"i[{index}]", f"not m.previous[{index}]") if rose else (
+            f"not i[{index}]", f"m.previous[{index}]")
+        return f"{now} and {before}"
 
     def number_input(self, item: Input, index: int, op: str, value: int | float) -> str:
         return f"i[{index}] {op} {value!r}"  # Python compares an int with a float exactly
@@ -112,7 +124,14 @@ def generate_python(
               "# (from state, to state, guard) of each transition, in file order.",
               "TRANSITIONS = " + _tuple([(state_index[t.source], state_index[t.target],
                                           t.guard_text) for t in machine.transitions]), ""]
-    lines += _RUNTIME.format(initial=state_index[machine.initial]).splitlines()
+    edges = has_edges(machine)
+    # rose() / fell() compare with the tick before's logical inputs (S30): a machine with
+    # edges keeps them, from the decoded defaults; without edges nothing of it is written.
+    defaults = _tuple([item.decode(item.default) for item in machine.inputs])
+    lines += _RUNTIME.format(
+        initial=state_index[machine.initial], slots=', "previous"' if edges else "",
+        previous=f"\n        self.previous = {defaults}  # the inputs of the tick before"
+        if edges else "").splitlines()
     names = []
     for index, state in enumerate(machine.states):
         transitions = machine.transitions_from(state.name)
@@ -139,7 +158,9 @@ def generate_python(
               "    file order and fire the first whose guard holds. ``inputs`` holds the logical",
               "    values in INPUTS order. A bad draw raises ValueError, a step in a final state",
               '    RuntimeError (the run has ended); both leave ``m`` as it was."""',
-              "    _STEP[m.state](m, inputs, draw, m.time_in_state_ms + TICK_MS)", ""]
+              "    _STEP[m.state](m, inputs, draw, m.time_in_state_ms + TICK_MS)",
+              *(["    m.previous = tuple(inputs)  # for the next tick's rose() / fell()"]
+                if edges else []), ""]
     return (GeneratedFile(f"{module}.py", "\n".join(lines)),)
 
 
@@ -148,13 +169,13 @@ class Machine:
     """The running machine: state index, time in state (ms), the transition that fired at the
     last step (index, or None) and the current state's outputs (values in OUTPUTS order)."""
 
-    __slots__ = ("state", "time_in_state_ms", "fired", "outputs")
+    __slots__ = ("state", "time_in_state_ms", "fired", "outputs"{slots})
 
     def __init__(self):
         self.state = {initial}
         self.time_in_state_ms = 0
         self.fired = None
-        self.outputs = OUTPUTS_OF_STATE[{initial}]
+        self.outputs = OUTPUTS_OF_STATE[{initial}]{previous}
 
 
 def init():

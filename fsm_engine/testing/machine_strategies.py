@@ -2,8 +2,9 @@
 
 A generated machine has 1-4 states, one output, up to two bool inputs (active high or low), an
 optional enum input, an optional random source, and up to six transitions whose guards mix
-``after`` (on and off the tick), inputs, random comparisons, ``and`` / ``or`` / ``not`` and
-``true`` / ``false``; a state without transitions may be final. They hold what real files hold:
+``after`` (on and off the tick), inputs, their edges (``rose(b0)``, ``fell(b1)``; leave them
+out with ``edges=False``), random comparisons, ``and`` / ``or`` / ``not`` and ``true`` /
+``false``; a state without transitions may be final. They hold what real files hold:
 enum encodings that cover only some values, several raw values per logical value, text raws
 (``HIGH``, ``lo``), names that look like keywords or YAML 1.1 booleans (``notX``, ``AND``,
 ``On``), and self-loops. Sizes are small on purpose: fsm-engine's own analysis tests compare
