@@ -39,7 +39,8 @@ def load_machine(path: str | os.PathLike[str], *, max_bytes: int | None = None) 
         MachineError: the file cannot be read or is not a valid machine; ``diagnostics`` has
             every problem found.
     """
-    return _load(read_yaml_file(path, "machine", max_bytes=max_bytes))
+    with paused_gc():  # one pause for reading and checking: each resume costs a collection
+        return _checked(read_yaml_file(path, "machine", max_bytes=max_bytes))
 
 
 def load_machine_text(text: str, source: str = "<string>", *,
@@ -49,7 +50,8 @@ def load_machine_text(text: str, source: str = "<string>", *,
     Raises:
         MachineError: the text is not a valid machine; ``diagnostics`` has every problem.
     """
-    return _load(read_yaml_text(text, source, "machine", max_bytes=max_bytes))
+    with paused_gc():
+        return _checked(read_yaml_text(text, source, "machine", max_bytes=max_bytes))
 
 
 def load_document(doc: YamlDocument) -> Machine:

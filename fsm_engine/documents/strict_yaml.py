@@ -6,24 +6,23 @@ duplicate keys, anchors and aliases (no alias bombs), nesting deeper than :data:
 non-text keys, explicit tags, several documents. Plain scalars resolve by the YAML 1.2 core
 schema, so ``on``/``off``/``yes``/``no`` stay text.
 
-Events come from LibYAML's C parser when PyYAML has it (about 25 times faster), else from the
-pure-Python parser. Positions are computed here from each mark's character offset
-(:class:`LineIndex`), so they are the same for both and count lines as editors do. The fast
-path is taken only where the two are known to agree: a file with any problem is read again
-with the pure-Python parser (whose wording the plain-words translation below knows), and so is
-a file with a tab or a character PyYAML's reader refuses, an empty plain value, or a plain
-scalar in a flow collection holding one of ``,:?[]{}`` (LibYAML reads ``a?b`` as one scalar,
-PyYAML does not). ``tests/test_loader_fuzz.py`` proves the two paths equal on its corpus.
+A clean file is read by LibYAML's C parser when PyYAML has it
+(:mod:`~fsm_engine.documents.fast_yaml`, about ten times faster), which gives up on the first
+thing to report or the first construct the two parsers are not known to read alike; every
+other file is read here with the pure-Python parser, whose wording the plain-words translation
+below knows. Positions are computed from each mark's character offset (:class:`LineIndex`), so
+they are the same for both and count lines as editors do. ``tests/test_loader_fuzz.py`` proves
+the two paths equal on its corpus. The document types are in
+:mod:`~fsm_engine.documents.yaml_document`.
 
-Imports only :mod:`fsm_engine.errors`, :mod:`fsm_engine.codes` and the source reader.
+Imports only :mod:`fsm_engine.errors`, :mod:`fsm_engine.codes`, the source reader and the
+document types.
 """
 
 from __future__ import annotations
 
 import math
 import os
-import re
-from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -31,6 +30,7 @@ import yaml
 
 from ..codes import E004, E005, E006, E007, E008, E009, E010, E011, E012
 from ..errors import Diagnostic, Location, clip, document_error, file_order, lone_surrogate
+from .fast_yaml import read_clean
 from .source import (
     KINDS,
     LineIndex,
@@ -39,6 +39,14 @@ from .source import (
     paused_gc,
     read_source,
     text_source,
+)
+from .yaml_document import (
+    MAX_DEPTH,
+    DataPath,
+    Positions,
+    ScalarInfo,
+    YamlDocument,
+    resolve_scalar,
 )
 
 __all__ = [
@@ -56,29 +64,8 @@ __all__ = [
 HAVE_LIBYAML: bool = bool(getattr(yaml, "__with_libyaml__", False))
 """PyYAML was built with LibYAML, so the fast C parser is used."""
 
-MAX_DEPTH = 20
-"""Deepest nesting of mappings and sequences accepted (E007); the format needs four."""
-
 _MAX_DIAGNOSTICS = 100
 """Stop collecting after this many problems: a garbled file would otherwise bury the first one."""
-
-DataPath = tuple[str | int, ...]
-"""Keys and indices from the document root to a value: ``("transitions", 3, "guard")``."""
-
-# Texts the C parser does not see: characters PyYAML's reader refuses (its NON_PRINTABLE; LibYAML
-# checks differently), and tabs, which LibYAML accepts in places PyYAML refuses (a plain scalar
-# like "f<TAB>ormat" at the start of a line). Both are rare in real files, so this costs nothing.
-_PURE_ONLY = re.compile("[^\x0a\x0d\x20-\x7e\x85\xa0-\ud7ff\ue000-\ufffd"
-                        "\U00010000-\U0010ffff]")
-_INT_DEC = re.compile(r"[-+]?[0-9]+")
-_INT_OCT = re.compile(r"0o[0-7]+")
-_INT_HEX = re.compile(r"0x[0-9a-fA-F]+")
-_FLOAT = re.compile(r"[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?")
-_INF = re.compile(r"[-+]?\.(inf|Inf|INF)")
-_NAN = re.compile(r"\.(nan|NaN|NAN)")
-_NULLS = frozenset({"", "~", "null", "Null", "NULL"})
-_TRUES = frozenset({"true", "True", "TRUE"})
-_FALSES = frozenset({"false", "False", "FALSE"})
 
 
 class _Mark(Protocol):
@@ -89,113 +76,6 @@ class _Mark(Protocol):
     index: int
 
 
-@dataclass(frozen=True, slots=True)
-class ScalarInfo:
-    """How a scalar was written, so positions inside it (a guard's columns) can be mapped back.
-
-    Attributes:
-        style: ``None`` for plain, ``"'"`` or ``'"'`` for quoted, ``"|"`` or ``">"`` for block.
-        verbatim: the value is exactly the characters of one source line (inside the quotes,
-            if any): no folding, no escapes. Only then is ``column + offset`` exact.
-    """
-
-    style: str | None
-    verbatim: bool
-
-    @property
-    def value_offset(self) -> int | None:
-        """Columns from the scalar's first character to the value's first, when ``verbatim``."""
-        if not self.verbatim:
-            return None
-        return 1 if self.style in ("'", '"') else 0
-
-
-class _Positions(Mapping[DataPath, Location]):
-    """Locations by data path, made on lookup from the character offsets the reader kept: a
-    large file has hundreds of thousands of them, and only a few are ever shown."""
-
-    __slots__ = ("_lines", "_offsets", "_source")
-
-    def __init__(self, offsets: dict[DataPath, int], source: str, lines: LineIndex) -> None:
-        self._offsets, self._source, self._lines = offsets, source, lines
-
-    def __getitem__(self, path: DataPath) -> Location:
-        offset = self._offsets[path]
-        if offset < 0:
-            return Location(self._source, path=path)
-        line, col = self._lines.position(offset)
-        return Location(self._source, line, col, path)
-
-    def __iter__(self) -> Iterator[DataPath]:
-        return iter(self._offsets)
-
-    def __len__(self) -> int:
-        return len(self._offsets)
-
-    def __contains__(self, path: object) -> bool:
-        return path in self._offsets
-
-
-@dataclass(frozen=True, slots=True)
-class YamlDocument:
-    """A document read strictly: the data and where each part of it was written.
-
-    Attributes:
-        data: the top-level mapping (``dict``/``list``/``str``/``int``/``float``/``bool``/``None``).
-        source: the file name as the caller gave it, used in every Location.
-        values: Location of every value, by data path (the root is ``()``).
-        keys: Location of every mapping key, by the data path of its value.
-        scalars: how every scalar value was written, by data path.
-    """
-
-    data: dict[str, Any]
-    source: str
-    values: Mapping[DataPath, Location] = field(default_factory=dict)
-    keys: Mapping[DataPath, Location] = field(default_factory=dict)
-    scalars: Mapping[DataPath, ScalarInfo] = field(default_factory=dict)
-
-    def value_location(self, path: DataPath) -> Location:
-        """Where the value at ``path`` is, or its nearest written ancestor for a missing one."""
-        for cut in range(len(path), -1, -1):
-            found = self.values.get(path[:cut])
-            if found is not None:
-                return Location(self.source, found.line, found.col, tuple(path))
-        return Location(self.source, path=tuple(path))
-
-    def key_location(self, path: DataPath) -> Location:
-        """Where the key of the value at ``path`` is; the value's location if it has no key."""
-        found = self.keys.get(path)
-        return found if found is not None else self.value_location(path)
-
-
-def resolve_scalar(text: str) -> str | int | float | bool | None:
-    """Resolve a *plain* scalar by the YAML 1.2 core schema.
-
-    Only ``true``/``True``/``TRUE`` and the ``false`` forms are booleans; ``on``, ``yes``, ``n``
-    and the like stay text. Integers too long to convert stay text as well.
-    """
-    if text in _NULLS:
-        return None
-    if text in _TRUES:
-        return True
-    if text in _FALSES:
-        return False
-    try:
-        if _INT_DEC.fullmatch(text):
-            return int(text, 10)
-        if _INT_OCT.fullmatch(text):
-            return int(text[2:], 8)
-        if _INT_HEX.fullmatch(text):
-            return int(text[2:], 16)
-    except ValueError:  # beyond Python's int-from-text digit limit
-        return text
-    if _FLOAT.fullmatch(text):
-        return float(text)
-    if _INF.fullmatch(text):
-        return -math.inf if text.startswith("-") else math.inf
-    if _NAN.fullmatch(text):
-        return math.nan
-    return text
 
 
 def read_yaml_file(path: str | os.PathLike[str], kind: str = "machine", *,
@@ -237,15 +117,12 @@ def read_yaml_source(source: Source, *, fast: bool | None = None) -> YamlDocumen
 
 
 def _read(source: Source, use_c: bool) -> YamlDocument:
-    if use_c and _PURE_ONLY.search(source.text) is None:
-        builder = _Builder(source)
-        try:
-            _feed(builder, yaml.CSafeLoader(source.text), fast=True)
-        except (yaml.YAMLError, _DivergesError):
-            pass  # read it again below, for the pure-Python parser's positions and words
-        else:
-            if not builder.diagnostics:
-                return _finish(builder)
+    if use_c:
+        clean = read_clean(source)
+        if clean is not None:
+            return clean
+        # Not a clean file, or not one both parsers read alike: read it below with the
+        # pure-Python parser, for its positions and words.
     builder = _Builder(source)
     try:
         _feed(builder, yaml.SafeLoader(source.text))
@@ -258,29 +135,10 @@ def _read(source: Source, use_c: bool) -> YamlDocument:
     return _finish(builder)
 
 
-class _DivergesError(Exception):
-    """LibYAML accepted what PyYAML would read otherwise: use the pure-Python parser."""
-
-
-# In a flow collection PyYAML ends a plain scalar at any of these; LibYAML reads on ("a?b").
-_FLOW_STOPS = frozenset(",:?[]{}")
-
-
-def _feed(builder: _Builder, loader: Any, *, fast: bool = False) -> None:
-    flows: list[bool] = []  # for the fast parser: is each open collection a flow one?
+def _feed(builder: _Builder, loader: Any) -> None:
     try:
         while loader.check_event():
-            event = loader.get_event()
-            if fast:
-                if isinstance(event, yaml.CollectionStartEvent):
-                    flows.append(bool(event.flow_style) or bool(flows and flows[-1]))
-                elif isinstance(event, yaml.CollectionEndEvent):
-                    flows.pop()
-                elif isinstance(event, yaml.ScalarEvent) and not event.style and (
-                        not event.value  # an empty value: the two place it differently
-                        or (flows and flows[-1] and not _FLOW_STOPS.isdisjoint(event.value))):
-                    raise _DivergesError
-            builder.feed(event)
+            builder.feed(loader.get_event())
             if builder.fatal:
                 break
     finally:
@@ -292,8 +150,8 @@ def _finish(builder: _Builder) -> YamlDocument:
         raise document_error(builder.kind, sorted(builder.diagnostics, key=file_order))
     positions = builder.lines
     return YamlDocument(builder.root, builder.name,
-                        _Positions(builder.values, builder.name, positions),
-                        _Positions(builder.keys, builder.name, positions), builder.scalars)
+                        Positions(builder.values, builder.name, positions),
+                        Positions(builder.keys, builder.name, positions), builder.scalars)
 
 
 @dataclass(slots=True)
@@ -323,7 +181,7 @@ class _Builder:
         self.kind = source.kind
         self.lines: LineIndex = source.lines
         self.root: dict[str, Any] = {}
-        self.values: dict[DataPath, int] = {}  # character offsets; see _Positions
+        self.values: dict[DataPath, int] = {}  # character offsets; see Positions
         self.keys: dict[DataPath, int] = {}
         self.scalars: dict[DataPath, ScalarInfo] = {}
         self.diagnostics: list[Diagnostic] = []
