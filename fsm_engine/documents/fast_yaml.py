@@ -39,8 +39,9 @@ FLOW_STOPS = frozenset(",:?[]{}")
 (``a?b``). A plain scalar in a flow collection holding one is left to the pure parser."""
 
 # One ScalarInfo per (style, verbatim): there are ten, and a large file has 300,000 scalars.
-_INFO = {(style, verbatim): ScalarInfo(style, verbatim)
-         for style in (None, "'", '"', "|", ">") for verbatim in (False, True)}
+_STYLES = (None, "'", '"', "|", ">")
+_VERBATIM = {style: ScalarInfo(style, True) for style in _STYLES}
+_REWRITTEN = {style: ScalarInfo(style, False) for style in _STYLES}
 
 
 class _GiveUpError(Exception):
@@ -118,26 +119,26 @@ def _read(parser: Any, source: Source) -> YamlDocument:
                 if type(value) is not str or value in container:
                     raise _GiveUpError
                 key = value
-                where = (*path, value)
+                where = path + (value,)  # noqa: RUF005 - faster than (*path, x) in this loop
                 keys[where] = start.index
                 continue
             end = event.end_mark
-            verbatim = False
+            infos = _REWRITTEN
             if start.line == end.line:
-                piece = text[start.index:end.index]
                 if style is None:
-                    verbatim = piece == raw
-                elif style == "'" or style == '"':
-                    verbatim = piece[1:-1] == raw
+                    if text[start.index:end.index] == raw:
+                        infos = _VERBATIM
+                elif (style == "'" or style == '"') and text[start.index + 1:end.index - 1] == raw:
+                    infos = _VERBATIM
             if is_map:
-                where = (*path, key)
+                where = path + (key,)  # noqa: RUF005 - faster than (*path, x) in this loop
                 container[key] = value
                 key = None
             else:
-                where = (*path, len(container))
+                where = path + (len(container),)  # noqa: RUF005 - faster than (*path, x) in this loop
                 container.append(value)
             values[where] = start.index
-            scalars[where] = _INFO[style, verbatim]
+            scalars[where] = infos[style]
         elif kind is mapping or kind is sequence:
             if event.anchor is not None or event.tag is not None or len(stack) + 1 >= MAX_DEPTH:
                 raise _GiveUpError
@@ -145,10 +146,10 @@ def _read(parser: Any, source: Source) -> YamlDocument:
             if is_map:
                 if key is None:
                     raise _GiveUpError  # a collection as a mapping key
-                where = (*path, key)
+                where = path + (key,)  # noqa: RUF005 - faster than (*path, x) in this loop
                 container[key] = new
             else:
-                where = (*path, len(container))
+                where = path + (len(container),)  # noqa: RUF005 - faster than (*path, x) in this loop
                 container.append(new)
             values[where] = event.start_mark.index
             stack.append((container, path, is_map, flow))

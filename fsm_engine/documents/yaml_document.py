@@ -86,16 +86,6 @@ class Positions(Mapping[DataPath, Location]):
     def __contains__(self, path: object) -> bool:
         return path in self._offsets
 
-    def line_col(self, path: DataPath) -> tuple[int | None, int | None] | None:
-        """The ``(line, col)`` of ``path`` (``(None, None)`` if it has no mark), or ``None`` if
-        nothing was written there; makes no :class:`Location`."""
-        offset = self._offsets.get(path)
-        if offset is None:
-            return None
-        if offset < 0:
-            return None, None
-        return self._lines.position(offset)
-
 
 @dataclass(frozen=True, slots=True)
 class YamlDocument:
@@ -118,11 +108,15 @@ class YamlDocument:
     def value_location(self, path: DataPath) -> Location:
         """Where the value at ``path`` is, or its nearest written ancestor for a missing one."""
         values = self.values
-        if isinstance(values, Positions):  # the readers' (the loader asks for 90,000 at scale)
+        if type(values) is Positions:  # the readers' (the loader asks for 90,000 at scale)
+            offsets, lines = values._offsets, values._lines
             for cut in range(len(path), -1, -1):
-                where = values.line_col(path[:cut])
-                if where is not None:
-                    return Location(self.source, where[0], where[1], tuple(path))
+                offset = offsets.get(path[:cut])
+                if offset is not None:
+                    if offset < 0:
+                        break
+                    line, col = lines.position(offset)
+                    return Location(self.source, line, col, tuple(path))
             return Location(self.source, path=tuple(path))
         for cut in range(len(path), -1, -1):
             found = self.values.get(path[:cut])
