@@ -116,6 +116,13 @@ class _Compiler:
     def keywords(self, node: Mapping[str, Any]) -> list[Check] | None:
         """A check per constraining keyword of ``node``, or ``None`` if one is not modelled."""
         checks: list[Check] = []
+        if _folds(node):  # one pass for an object's type, required keys and properties
+            check = self.object_keys(node.get("properties", {}), node)
+            if check is None:
+                return None
+            checks.append(check)
+            node = {k: v for k, v in node.items()
+                    if k not in ("type", "required", "properties", "additionalProperties")}
         if "type" in node:
             check = self.type(node["type"])
             if check is None:
@@ -158,32 +165,29 @@ class _Compiler:
         return lambda v: cell[0](v)  # still being compiled: look it up when called
 
     def object_keys(self, value: object, node: Mapping[str, Any]) -> Check | None:
-        """``properties`` and ``additionalProperties`` of ``node`` as one pass over the keys."""
+        """``properties`` and ``additionalProperties`` of ``node`` as one pass over the keys;
+        with its ``type: object`` and ``required`` too, when :func:`_folds` says so."""
         if "patternProperties" in node:
             return None
         properties = node.get("properties", {})
-        if not isinstance(properties, Mapping):
+        required = node.get("required", []) if _folds(node) else []
+        if not isinstance(properties, Mapping) or not isinstance(required, list) \
+                or not all(isinstance(name, str) for name in required):
             return None
         known = {key: self.compile(sub) for key, sub in properties.items()}
         extra = self.compile(node.get("additionalProperties", True))
-        if extra is _always:
-            def check(v: object) -> bool:
-                if not isinstance(v, dict):
-                    return True
-                for key, item in v.items():
-                    test = known.get(key)
-                    if test is not None and not test(item):
-                        return False
-                return True
-        else:
-            def check(v: object) -> bool:
-                if not isinstance(v, dict):
-                    return True
-                for key, item in v.items():
-                    test = known.get(key, extra)
-                    if not test(item):
-                        return False
-                return True
+        other = not _folds(node)  # what a value that is not a mapping gets
+        need = frozenset(required)
+
+        def check(v: object) -> bool:
+            if not isinstance(v, dict):
+                return other
+            if need and not v.keys() >= need:
+                return False
+            for key, item in v.items():  # noqa: SIM110 - a loop: all(genexpr) is twice as slow
+                if not known.get(key, extra)(item):
+                    return False
+            return True
         return check
 
     def properties(self, value: object, node: Mapping[str, Any]) -> Check | None:
@@ -200,7 +204,14 @@ class _Compiler:
         item = self.compile(value)
         if item is _always:
             return _always
-        return lambda v: not isinstance(v, list) or all(item(x) for x in v)
+
+        def check(v: object) -> bool:
+            if isinstance(v, list):
+                for x in v:
+                    if not item(x):
+                        return False
+            return True
+        return check
 
     def all_of(self, value: object, node: Mapping[str, Any]) -> Check | None:
         if not isinstance(value, list) or not value:
@@ -218,8 +229,24 @@ class _Compiler:
 _DRAFT = "https://json-schema.org/draft/2020-12/schema"
 
 
+def _folds(node: Mapping[str, Any]) -> bool:
+    """Whether ``node`` is a plain object schema: ``type: object`` with properties or
+    additionalProperties and no patternProperties."""
+    return node.get("type") == "object" and "patternProperties" not in node and (
+        "properties" in node or "additionalProperties" in node)
+
+
 def _all(checks: tuple[Check, ...]) -> Check:
-    return lambda v: all(check(v) for check in checks)
+    if len(checks) == 2:
+        first, second = checks
+        return lambda v: first(v) and second(v)
+
+    def check(v: object) -> bool:
+        for each in checks:  # noqa: SIM110 - a loop: all(genexpr) is twice as slow
+            if not each(v):
+                return False
+        return True
+    return check
 
 
 def _texts(value: object) -> frozenset[str] | None:
@@ -252,8 +279,8 @@ def _const(compiler: _Compiler, value: object, node: Mapping[str, Any]) -> Check
 def _required(compiler: _Compiler, value: object, node: Mapping[str, Any]) -> Check | None:
     if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
         return None
-    names = tuple(value)
-    return lambda v: not isinstance(v, dict) or all(name in v for name in names)
+    names = frozenset(value)
+    return lambda v: not isinstance(v, dict) or v.keys() >= names
 
 
 def _count(kind: str, compare: Callable[[int, int], bool]) -> Callable[..., Check | None]:
