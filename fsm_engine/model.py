@@ -39,6 +39,7 @@ Value = bool | int | float | str
 number itself for a number input."""
 
 InputType = Literal["bool", "enum", "number"]
+"""An input's ``type`` in the machine file: a bool, an enumeration of names, or a number."""
 
 Number = int | float
 """A number input's value: an int or a finite float, never a bool."""

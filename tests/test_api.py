@@ -6,6 +6,7 @@ each concrete provider is assignable to its Protocol.
 
 from __future__ import annotations
 
+import ast
 import builtins
 import importlib
 import importlib.resources
@@ -104,3 +105,34 @@ def test_docs_api_md_writes_bare_only_names_that_are_exported() -> None:
     bare = set(re.findall(r"`([A-Z][A-Za-z0-9_]*)[`(.\[]", page))
     unknown = sorted(name for name in bare if name not in public and not hasattr(builtins, name))
     assert unknown == [], f"docs/api.md names {unknown}, which no documented module exports"
+
+
+def _module_level_names() -> tuple[set[str], set[str]]:
+    """Names assigned at module level anywhere in the package, and those of them followed by
+    an attribute docstring (the string literal on the next statement)."""
+    assigned: set[str] = set()
+    documented: set[str] = set()
+    package = Path(fsm_engine.__file__).parent
+    for path in package.rglob("*.py"):
+        body = ast.parse(path.read_text(encoding="utf-8")).body
+        for statement, following in zip(body, [*body[1:], None], strict=True):
+            targets = (statement.targets if isinstance(statement, ast.Assign) else
+                       [statement.target] if isinstance(statement, ast.AnnAssign) else [])
+            names = {target.id for target in targets if isinstance(target, ast.Name)}
+            assigned |= names
+            if (isinstance(following, ast.Expr) and isinstance(following.value, ast.Constant)
+                    and isinstance(following.value.value, str)):
+                documented |= names
+    return assigned, documented
+
+
+def test_every_public_constant_and_type_alias_has_a_docstring() -> None:
+    """Issue #9: `analysis.Mode` had none. Classes and functions: the test above."""
+    assigned, documented = _module_level_names()
+    public = {name: getattr(module, name) for module in map(
+        importlib.import_module, [*DOCUMENTED_MODULES, *PUBLIC_MODULES]) for name in module.__all__}
+    data = {name for name, value in public.items() if name in assigned
+            and not inspect.isclass(value) and not callable(getattr(value, "__wrapped__", None))
+            and not inspect.isroutine(value)}
+    assert {"Mode", "RawValue", "DEFAULT_ARENA"} <= data  # the scan sees them
+    assert sorted(data - documented) == []
