@@ -18,12 +18,14 @@ Per machine it prints wall and CPU seconds (CPU: ``time.thread_time_ns``, this t
 - ``cli``: ``fsm-engine check FILE`` in this process (``main``): load, analysis and the text
   report (the first 10 findings per code, with their witnesses);
 - ``json``: the JSON report, every finding with its witness;
-- ``check``: ``fsm-engine check FILE`` end to end in a child process (start-up, load, analysis,
-  text): wall seconds and peak resident memory (MB, from ``wait4``).
+- ``check``: ``python -m fsm_engine check FILE`` end to end in a child process (start-up, load,
+  analysis, text): wall and CPU seconds (user + system, from ``wait4``) and peak resident
+  memory (MB).
 
-The 1 MiB machine-file bound refuses the 10,000-state grid (2 MB): this benchmark raises
-``fsm_engine.yamlread.MAX_FILE_BYTES`` to 64 MiB for itself and its child processes, so that it
-measures the time whatever the bound is.
+Before the machines it prints the load average and a reference measured in the same run:
+``python -c pass`` in a child process (wall and CPU seconds), so that numbers from a shared
+machine can be compared with a quiet one. The 10,000-state grid (2.6 MB) fits the 8 MiB machine
+file limit.
 """
 
 from __future__ import annotations
@@ -44,16 +46,13 @@ from typing import TypeVar
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
-from fsm_engine import Interpreter, Machine, load_machine, yamlread  # noqa: E402
+from fsm_engine import Interpreter, Machine, load_machine  # noqa: E402
 from fsm_engine.analysis import analyse  # noqa: E402
 from fsm_engine.cli import main  # noqa: E402
 from fsm_engine.providers import ScriptedInputs  # noqa: E402
 
-BOUND = 64 * 1024 * 1024
 DISJOINT = ["a and not b", "b and not a and after 300ms", "c and not a and not b",
             "a and b and after 250ms"]
-CHILD = ("import sys; import fsm_engine.yamlread as y; y.MAX_FILE_BYTES = {bound}; "
-         "from fsm_engine.cli import main; raise SystemExit(main(sys.argv[1:]))")
 T = TypeVar("T")
 
 
@@ -101,15 +100,21 @@ def tick_us(machine: Machine, ticks: int) -> tuple[float, float]:
     return wall / ticks * 1e6, cpu / ticks * 1e6
 
 
-def child_check(path: Path) -> tuple[float, float, int]:
-    """``fsm-engine check path`` in a child process: wall seconds, peak RSS in MB, status."""
+def child(arguments: list[str]) -> tuple[float, float, float, int]:
+    """Run ``python ARGUMENTS`` in a child process: wall seconds, CPU seconds (user + system),
+    peak RSS in MB, exit status."""
     start = time.perf_counter()
-    process = subprocess.Popen(
-        [sys.executable, "-c", CHILD.format(bound=BOUND), "check", str(path)],
-        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    process = subprocess.Popen([sys.executable, *arguments],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     _, status, usage = os.wait4(process.pid, 0)
     process.returncode = os.waitstatus_to_exitcode(status)
-    return time.perf_counter() - start, usage.ru_maxrss / 1024, process.returncode
+    return (time.perf_counter() - start, usage.ru_utime + usage.ru_stime,
+            usage.ru_maxrss / 1024, process.returncode)
+
+
+def child_check(path: Path) -> tuple[float, float, float, int]:
+    """``fsm-engine check path`` in a child process (see :func:`child`)."""
+    return child(["-m", "fsm_engine", "check", str(path)])
 
 
 def measure(kind: str, text: str, ticks: int, directory: Path) -> None:
@@ -122,12 +127,13 @@ def measure(kind: str, text: str, ticks: int, directory: Path) -> None:
     _, text_wall, text_cpu = timed(lambda: main(["check", str(path)], io.StringIO(),
                                                 io.StringIO()))
     _, json_wall, json_cpu = timed(lambda: json.dumps(report.to_json()))
-    check_wall, check_mb, status = child_check(path)
+    check_wall, check_cpu, check_mb, status = child_check(path)
     print(f"{kind:>11} {len(machine.states):>6} {len(machine.transitions):>6} "
           f"{len(report.configurations):>7} {len(report.findings):>6} "
           f"{load_wall:>6.2f}/{load_cpu:<5.2f} {tick_wall:>6.2f}/{tick_cpu:<5.2f} "
           f"{analyse_wall:>6.2f}/{analyse_cpu:<5.2f} {text_wall:>5.2f}/{text_cpu:<5.2f} "
-          f"{json_wall:>5.2f}/{json_cpu:<5.2f} {check_wall:>6.2f} {check_mb:>6.0f} {status:>3}")
+          f"{json_wall:>5.2f}/{json_cpu:<5.2f} {check_wall:>5.2f}/{check_cpu:<5.2f} "
+          f"{check_mb:>6.0f} {status:>3}")
 
 
 def main_() -> None:
@@ -137,17 +143,21 @@ def main_() -> None:
     parser.add_argument("--ring", type=int, default=10000, help="ring states (0: no ring)")
     parser.add_argument("--ticks", type=int, default=20000)
     args = parser.parse_args()
-    yamlread.MAX_FILE_BYTES = BOUND
-    print("times: wall/CPU seconds (tick: wall/CPU microseconds); check: child process wall s, "
-          "peak RSS MB, exit status")
+    print(f"load average {' '.join(f'{n:.1f}' for n in os.getloadavg())}; "
+          f"Python {sys.version.split()[0]}")
+    wall, cpu, _, _ = min(child(["-c", "pass"]) for _ in range(5))
+    print(f"reference: python -c pass, best of 5: {wall:.3f} s wall, {cpu:.3f} s CPU")
+    print("times: wall/CPU seconds (tick: wall/CPU microseconds); check: child process wall/CPU "
+          "s, peak RSS MB, exit status")
     print(f"{'machine':>11} {'states':>6} {'trans':>6} {'configs':>7} {'finds':>6} "
           f"{'load':>12} {'tick us':>12} {'analyse':>12} {'cli':>11} {'json':>11} "
-          f"{'check':>6} {'MB':>6} {'rc':>3}")
+          f"{'check':>11} {'MB':>6} {'rc':>3}")
     with tempfile.TemporaryDirectory() as directory:
         for size in (int(s) for s in args.sizes.split(",")):
             measure(f"grid_{size}", grid_text(size), args.ticks, Path(directory))
         if args.ring:
             measure(f"ring_{args.ring}", ring_text(args.ring), args.ticks, Path(directory))
+    print(f"load average {' '.join(f'{n:.1f}' for n in os.getloadavg())}")
 
 
 if __name__ == "__main__":
