@@ -28,9 +28,10 @@ from fsm_engine.cli._tickwriters import JsonlWriter
 from fsm_engine.generate import generate_c, generate_python, mangle_c
 from fsm_engine.generate.c import number_type
 from fsm_engine.providers import ScriptedInputs, random_from_spec
+from tests.paths import ROOT
 
-HARNESS = Path(__file__).parent / "c" / "harness.h"
-ROBOT = Path(__file__).resolve().parents[1] / "machines" / "obstacle_avoider.yaml"
+HARNESS = ROOT / "tests" / "c" / "harness.h"
+ROBOT = ROOT / "machines" / "obstacle_avoider.yaml"
 CFLAGS = ("-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic")
 
 

@@ -12,7 +12,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-ROOT = Path(__file__).resolve().parents[1]
+from tests.paths import ROOT
+
 YAML_LANGUAGE_SERVER = ROOT / "tests/js/node_modules/yaml-language-server/bin/yaml-language-server"
 
 Message = dict[str, Any]

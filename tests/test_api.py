@@ -31,6 +31,7 @@ from fsm_engine.providers import (
     SequenceRandom,
     VirtualClock,
 )
+from tests.paths import ROOT
 
 PUBLIC_MODULES = ["fsm_engine", "fsm_engine.providers", "fsm_engine.errors", "fsm_engine.model",
                   "fsm_engine.interpreter", "fsm_engine.testing"]
@@ -90,7 +91,7 @@ DOCUMENTED_MODULES = ["fsm_engine", "fsm_engine.providers", "fsm_engine.analysis
 
 @pytest.mark.parametrize("module_name", DOCUMENTED_MODULES)
 def test_docs_api_md_names_every_public_name(module_name: str) -> None:
-    page = (Path(__file__).resolve().parents[1] / "docs" / "api.md").read_text(encoding="utf-8")
+    page = (ROOT / "docs" / "api.md").read_text(encoding="utf-8")
     module = importlib.import_module(module_name)
     missing = [name for name in module.__all__ if not re.search(rf"\b{name}\b", page)]
     assert missing == [], f"docs/api.md does not mention {module_name}: {missing}"
@@ -99,7 +100,7 @@ def test_docs_api_md_names_every_public_name(module_name: str) -> None:
 def test_docs_api_md_writes_bare_only_names_that_are_exported() -> None:
     """A class-like name written bare (`Table`) must be public somewhere; others are written
     qualified (`fsm_engine.export.markdown.Table`), so readers know where to import it from."""
-    page = (Path(__file__).resolve().parents[1] / "docs" / "api.md").read_text(encoding="utf-8")
+    page = (ROOT / "docs" / "api.md").read_text(encoding="utf-8")
     public = {name for module_name in [*DOCUMENTED_MODULES, *PUBLIC_MODULES]
               for name in importlib.import_module(module_name).__all__}
     bare = set(re.findall(r"`([A-Z][A-Za-z0-9_]*)[`(.\[]", page))

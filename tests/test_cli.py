@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 
 from fsm_engine.cli import main
+from tests.paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 ROBOT = str(ROOT / "machines" / "obstacle_avoider.yaml")
 
 

@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 
 from fsm_engine.cli import EXIT_CODES, main
+from tests.paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 ROBOT = str(ROOT / "machines" / "obstacle_avoider.yaml")
 
 

@@ -11,6 +11,7 @@ import pytest
 from fsm_engine.cli import main
 from fsm_engine.export import render_with_dot
 from tests.export_tools import require, svg_texts
+from tests.paths import ROOT
 
 STATES = ("Start", "Move_forward", "Move_back", "Obstacle", "Turn_left", "Turn_right")
 
@@ -156,7 +157,7 @@ def test_two_machines_with_one_page_name_are_refused(obstacle_avoider_path: Path
 
 def test_committed_machine_pages_are_up_to_date(monkeypatch: pytest.MonkeyPatch) -> None:
     """What CI runs: docs/machines matches machines/*.yaml."""
-    root = Path(__file__).resolve().parents[1]
+    root = ROOT
     files = sorted(str(p.relative_to(root)) for p in (root / "machines").glob("*.yaml"))
     monkeypatch.chdir(root)
     status, report, _ = run("docs", "--check", *files, "-o", "docs/machines")

@@ -8,8 +8,8 @@ from pathlib import Path
 from fsm_engine.cli import main
 from fsm_engine.cli._github import github_annotation
 from fsm_engine.errors import Location, Severity
+from tests.paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 BROKEN = "format: 1\nname: broken\ntick: 100ms\ninitial: Nowhere\nstates: {}\n"
 UNREACHABLE = """\
 format: 1

@@ -15,8 +15,8 @@ import yaml
 from fsm_engine.cli import main
 from fsm_engine.schema import load_schema
 from tests.export_tools import require
+from tests.paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 KINDS = ("machine", "wiring", "arena", "robot")
 STARTER = ["machines/obstacle_avoider.yaml", "machines/scenarios/obstacle_avoider.csv",
            "schemas/machine.schema.json", ".vscode/settings.json", ".pre-commit-config.yaml"]

@@ -19,8 +19,8 @@ from typing import Any
 import pytest
 
 from fsm_engine.cli import main
+from tests.paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 ROBOT = ROOT / "machines" / "obstacle_avoider.yaml"
 SCENARIO = ROOT / "machines" / "scenarios" / "obstacle_avoider.csv"
 WIRING = ROOT / "machines" / "wiring" / "obstacle_avoider.wiring.yaml"

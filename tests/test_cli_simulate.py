@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from fsm_engine.cli import main
+from tests.paths import ROOT
 
 
 def _run(*argv: str) -> tuple[int, str, str]:
@@ -29,7 +30,7 @@ def test_no_arguments_writes_simulation_svg_and_prints_a_summary(
                   "Move_forward", "collisions", "time stuck", "obstacle encounters"):
         assert words in out
     # The picture in the README and docs is exactly what this command draws today.
-    committed = Path(__file__).resolve().parents[1] / "docs" / "img" / "simulation.svg"
+    committed = ROOT / "docs" / "img" / "simulation.svg"
     assert (tmp_path / "simulation.svg").read_bytes() == committed.read_bytes()
 
 

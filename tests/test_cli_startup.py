@@ -14,7 +14,8 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+from tests.paths import ROOT
+
 CLI = ROOT / "fsm_engine" / "cli"
 HEAVY = ("jsonschema", "urllib", "yaml", "xml", "http", "email", "ssl", "referencing")
 

@@ -20,8 +20,8 @@ import pytest
 
 from fsm_engine import codes
 from fsm_engine.cli import main
+from tests.paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 PAGE = ROOT / "docs" / "errors.md"
 PACKAGE = ROOT / "fsm_engine"
 CODE = re.compile(r"[EWI][0-9]{3}")

@@ -23,8 +23,7 @@ from fsm_engine.documents import (
     text_source,
 )
 from fsm_engine.errors import DocumentError, MachineError, ScriptError
-
-ROOT = Path(__file__).resolve().parents[1]
+from tests.paths import ROOT
 
 
 def codes_of(exc: DocumentError) -> list[str]:

@@ -26,6 +26,7 @@ from fsm_engine.expr.parser import (
 )
 from fsm_engine.expr.render import to_text
 from tests.expr_strategies import NO_SPAN, guards, orders, shape
+from tests.paths import ROOT
 
 
 def problem(text: str) -> GuardProblem:
@@ -174,7 +175,7 @@ def test_example_guard_from_the_obstacle_avoider() -> None:
     )
 
 
-MACHINES = sorted((Path(__file__).parent.parent / "machines").glob("*.yaml"))
+MACHINES = sorted((ROOT / "machines").glob("*.yaml"))
 
 
 @pytest.mark.parametrize("path", MACHINES, ids=lambda p: p.name)

@@ -15,11 +15,11 @@ from fsm_engine import Interpreter, load_machine
 from fsm_engine.cli import main
 from fsm_engine.providers import FixedRandom
 from tests.generate_tools import compiler
+from tests.paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 ROBOT = ROOT / "machines" / "obstacle_avoider.yaml"
 EXAMPLE = ROOT / "examples" / "arduino" / "obstacle_avoider"
-STUB = Path(__file__).parent / "c" / "arduino"
+STUB = ROOT / "tests" / "c" / "arduino"
 STRICT = ("-Wall", "-Wextra", "-Werror", "-pedantic")
 
 # The sketch's pins, as its comment documents: IN1 high = forward, IN2 high = reverse.

@@ -11,8 +11,8 @@ from gpiozero.pins.mock import MockFactory
 from fsm_engine import Machine, ScriptError, load_machine
 from fsm_engine.realtime import FaultKind, RealtimeRunner, TickRecord
 from fsm_engine.wiring import MotorWiring, load_wiring
+from tests.paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 ROBOT = ROOT / "machines" / "obstacle_avoider.yaml"
 WIRING = ROOT / "machines" / "wiring" / "obstacle_avoider.wiring.yaml"
 MS = 1_000_000

@@ -13,8 +13,8 @@ from pathlib import Path
 import pytest
 
 from tests.export_tools import require
+from tests.paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 BROKEN = "format: 1\nname: broken\ntick: 100ms\ninitial: Nowhere\nstates: {}\n"
 
 

@@ -23,8 +23,8 @@ from fsm_engine.cli import main
 from fsm_engine.loader import load_machine
 from fsm_engine.providers.inputs import MAX_SECONDS, ScriptedInputs, seconds_to_ms
 from fsm_engine.wiring import pin_problem
+from tests.paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 MACHINE = ROOT / "machines" / "obstacle_avoider.yaml"
 WIRING = ROOT / "machines" / "wiring" / "obstacle_avoider.wiring.yaml"
 ROBOT = ROOT / "fsm_engine" / "sim" / "robots" / "obstacle_avoider.yaml"

@@ -22,7 +22,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-ROOT = Path(__file__).resolve().parents[1]
+from tests.paths import ROOT
+
 MACHINE = ROOT / "machines" / "obstacle_avoider.yaml"
 SCRIPT = ROOT / "machines" / "scenarios" / "obstacle_avoider.csv"
 WIRING = ROOT / "machines" / "wiring" / "obstacle_avoider.wiring.yaml"

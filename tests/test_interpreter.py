@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from pathlib import Path
 
 from hypothesis import given
 from hypothesis import strategies as st
@@ -20,8 +19,9 @@ from fsm_engine import (
 from fsm_engine.model import RandomSource
 from fsm_engine.providers import DisabledRandom, ScriptedInputs, SeededRandom, SequenceRandom
 from fsm_engine.reference import reference_initial_snapshot, reference_step
+from tests.paths import ROOT
 
-ROBOT = load_machine(Path(__file__).resolve().parents[1] / "machines" / "obstacle_avoider.yaml")
+ROBOT = load_machine(ROOT / "machines" / "obstacle_avoider.yaml")
 OBSTACLE, CLEAR = 0, 1
 
 

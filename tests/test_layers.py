@@ -16,7 +16,8 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parent.parent
+from tests.paths import ROOT
+
 PACKAGE = ROOT / "fsm_engine"
 ARCHITECTURE = ROOT / "docs" / "architecture.md"
 

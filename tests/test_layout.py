@@ -170,6 +170,8 @@ def _bad_imports(path: Path, local: set[str]) -> Iterator[str]:
             if target.split(".")[-1] == "conftest":
                 yield f"line {node.lineno}: import {target} (conftest holds fixtures: ask for " \
                       "them by parameter name; paths are in tests.paths)"
+        if isinstance(node, ast.Name) and node.id == "__file__" and path.name != "paths.py":
+            yield f"line {node.lineno}: __file__ (the root and the machines are in tests.paths)"
         if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
                 and isinstance(node.func.value, ast.Attribute)
                 and node.func.value.attr == "path" and node.func.attr in {"insert", "append"}):
@@ -189,7 +191,8 @@ def test_the_import_rule_catches_each_other_style(tmp_path: Path) -> None:
     sample = tmp_path / "test_sample.py"
     sample.write_text("import sys\nfrom strategies import machines\nfrom tests.conftest import "
                       "ROOT\nfrom . import paths\nimport machine_texts\nsys.path.insert(0, '.')\n"
-                      "from tests.strategies import machines as fine\n", encoding="utf-8")
+                      "from tests.strategies import machines as fine\n"
+                      "ROOT = Path(__file__).parent\n", encoding="utf-8")
     found = list(_bad_imports(sample, {"strategies", "machine_texts", "conftest"}))
     assert [problem.split(":")[0] for problem in found] == [
-        "line 2", "line 3", "line 4", "line 5", "line 6"]
+        "line 2", "line 3", "line 4", "line 5", "line 6", "line 8"]

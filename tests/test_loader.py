@@ -10,6 +10,7 @@ from fsm_engine.errors import Diagnostic, MachineError
 from fsm_engine.expr.ast import After, BoolOp
 from fsm_engine.expr.parser import parse_guard
 from fsm_engine.loader import load_machine, load_machine_text
+from tests.paths import ROOT
 
 # Small valid machine; tests break one thing at a time with `replace`.
 BASE = """\
@@ -449,7 +450,7 @@ def test_constructs_of_other_tools_are_refused_as_not_supported_with_how_to_mode
     assert says in (diagnostic.hint or "")
 
 
-ROBOT_TEXT = (Path(__file__).resolve().parents[1] / "machines" / "obstacle_avoider.yaml"
+ROBOT_TEXT = (ROOT / "machines" / "obstacle_avoider.yaml"
               ).read_text(encoding="utf-8")
 
 

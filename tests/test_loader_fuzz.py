@@ -24,8 +24,9 @@ from fsm_engine.documents import HAVE_LIBYAML, read_yaml_source, read_yaml_text,
 from fsm_engine.errors import DocumentError, MachineError
 from fsm_engine.loader import load_machine, load_machine_text
 from fsm_engine.model import Machine
+from tests.paths import ROOT
 
-SHIPPED = Path(__file__).resolve().parents[1] / "machines" / "obstacle_avoider.yaml"
+SHIPPED = ROOT / "machines" / "obstacle_avoider.yaml"
 SHIPPED_BYTES = SHIPPED.read_bytes()
 SHIPPED_TEXT = SHIPPED_BYTES.decode("utf-8")
 SHIPPED_DATA: dict[str, Any] = read_yaml_text(SHIPPED_TEXT, "shipped").data

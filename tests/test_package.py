@@ -18,8 +18,8 @@ import pytest
 
 import fsm_engine
 from tests.export_tools import require
+from tests.paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 DATA_DIRS = ("schemas", "machines")
 
 

@@ -5,7 +5,6 @@ from __future__ import annotations
 import threading
 import time
 from collections.abc import Mapping
-from pathlib import Path
 from types import MappingProxyType
 
 import pytest
@@ -21,8 +20,9 @@ from fsm_engine.realtime import (
     TickRecord,
     TimingLog,
 )
+from tests.paths import ROOT
 
-ROBOT = Path(__file__).resolve().parents[1] / "machines" / "obstacle_avoider.yaml"
+ROBOT = ROOT / "machines" / "obstacle_avoider.yaml"
 MS = 1_000_000
 SAFE = {"Left_motor": "Stop", "Right_motor": "Stop"}
 FORWARD = {"Left_motor": "Forward", "Right_motor": "Forward"}

@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 
 from fsm_engine.cli import main
+from tests.paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 ROBOT = ROOT / "machines" / "obstacle_avoider.yaml"
 WIRING = ROOT / "machines" / "wiring" / "obstacle_avoider.wiring.yaml"
 

@@ -13,8 +13,8 @@ from pathlib import Path
 from fsm_engine import load_machine
 from fsm_engine.realtime import RealtimeRunner
 from fsm_engine.trace import read_trace
+from tests.paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 ROBOT = ROOT / "machines" / "obstacle_avoider.yaml"
 
 

@@ -9,8 +9,9 @@ from fsm_engine import load_machine
 from fsm_engine.cli import main
 from fsm_engine.replay import replay
 from fsm_engine.trace import read_trace
+from tests.paths import ROOT
 
-ROBOT = Path(__file__).resolve().parents[1] / "machines" / "obstacle_avoider.yaml"
+ROBOT = ROOT / "machines" / "obstacle_avoider.yaml"
 
 
 def cli(*argv: str) -> tuple[int, str, str]:

@@ -15,8 +15,6 @@ from fsm_engine.checks import _DURATION, check_document
 from fsm_engine.schema import SCHEMA_FILE, load_schema, schema_validator, shipped_file
 from fsm_engine.yamlread import DataPath, YamlDocument, read_yaml_file, read_yaml_text
 
-ROOT = Path(__file__).resolve().parents[1]
-
 # A machine that writes every key the format has, so the loader reads every one of them.
 FULL_MACHINE = """\
 format: 1

@@ -12,8 +12,9 @@ from fsm_engine.analysis import analyse
 from fsm_engine.errors import Severity
 from fsm_engine.providers import ScriptedInputs
 from fsm_engine.wiring import load_wiring
+from tests.paths import ROOT
 
-MACHINES = Path(__file__).resolve().parents[1] / "machines"
+MACHINES = ROOT / "machines"
 
 
 def _run(name: str, seconds: int) -> list[tuple[float, str]]:

@@ -17,8 +17,9 @@ from fsm_engine.sim import (
     shipped_arenas,
 )
 from fsm_engine.sim.world import Box, Circle
+from tests.paths import ROOT
 
-MACHINE = Path(__file__).resolve().parents[1] / "machines" / "obstacle_avoider.yaml"
+MACHINE = ROOT / "machines" / "obstacle_avoider.yaml"
 
 ROBOT = """\
 format: 1

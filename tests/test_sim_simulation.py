@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from itertools import pairwise
-from pathlib import Path
 
 import pytest
 
@@ -16,8 +15,9 @@ from fsm_engine.sim.robot_io import SimMotors, SimSensors
 from fsm_engine.sim.scene import PALETTE, build_scene
 from fsm_engine.sim.svg import render_svg
 from fsm_engine.sim.world import clearance
+from tests.paths import ROOT
 
-MACHINE = Path(__file__).resolve().parents[1] / "machines" / "obstacle_avoider.yaml"
+MACHINE = ROOT / "machines" / "obstacle_avoider.yaml"
 
 
 @pytest.fixture(scope="module")

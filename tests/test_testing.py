@@ -25,8 +25,8 @@ from fsm_engine.testing import (
     machines,
     run_script,
 )
+from tests.paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 ROBOT = load_machine(ROOT / "machines" / "obstacle_avoider.yaml")
 
 

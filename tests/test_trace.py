@@ -12,8 +12,9 @@ import pytest
 from fsm_engine import Interpreter, ScriptError, load_machine
 from fsm_engine.cli import main
 from fsm_engine.trace import TraceWriter, read_trace
+from tests.paths import ROOT
 
-ROBOT = Path(__file__).resolve().parents[1] / "machines" / "obstacle_avoider.yaml"
+ROBOT = ROOT / "machines" / "obstacle_avoider.yaml"
 
 
 def cli(*argv: str) -> tuple[int, str, str]:

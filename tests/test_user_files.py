@@ -19,8 +19,7 @@ from fsm_engine import FsmError, load_machine_text
 from fsm_engine.cli import main
 from fsm_engine.documents import KINDS, load_schema, schema_validator
 from fsm_engine.sim import load_arena_text, load_robot_text
-
-ROOT = Path(__file__).resolve().parents[1]
+from tests.paths import ROOT
 
 
 @pytest.mark.parametrize("name", ["machine", "wiring", "arena", "robot"])

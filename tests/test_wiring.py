@@ -13,8 +13,8 @@ import pytest
 from fsm_engine import Machine, ScriptError, load_machine
 from fsm_engine import wiring as wiring_module
 from fsm_engine.wiring import load_wiring, pin_key, pin_problem
+from tests.paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 ACTIONS = "actions: {Forward: forward, Reverse: backward, Stop: stop}"
 
 
