@@ -9,6 +9,7 @@ from fsm_engine.expr.ast import (
     BoolOp,
     Compare,
     Const,
+    Edge,
     Guard,
     LiteralValue,
     Name,
@@ -32,12 +33,15 @@ values: st.SearchStrategy[LiteralValue] = st.one_of(
 
 
 def _leaves(
-    names: st.SearchStrategy[str], vals: st.SearchStrategy[LiteralValue]
+    names: st.SearchStrategy[str], vals: st.SearchStrategy[LiteralValue],
+    edge_names: st.SearchStrategy[str],
 ) -> st.SearchStrategy[Guard]:
     return st.one_of(
         st.builds(After, st.integers(0, 10**9), st.just(NO_SPAN)),
         st.builds(Const, st.booleans(), st.just(NO_SPAN)),
         st.builds(Name, names, st.just(NO_SPAN)),
+        st.builds(Edge, edge_names, st.sampled_from(["rose", "fell"]), st.just(NO_SPAN),
+                  st.just(NO_SPAN)),
         st.builds(
             Compare,
             names,
@@ -72,8 +76,10 @@ def guards(
     names: st.SearchStrategy[str] = identifiers,
     vals: st.SearchStrategy[LiteralValue] = values,
     max_leaves: int = 10,
+    edge_names: st.SearchStrategy[str] | None = None,
 ) -> st.SearchStrategy[Guard]:
-    """Random guard ASTs (spans zeroed) that the parser can represent: BoolOps of 2+ operands."""
+    """Random guard ASTs (spans zeroed) that the parser can represent: BoolOps of 2+ operands;
+    ``rose()`` / ``fell()`` of ``edge_names`` (default: ``names``)."""
 
     def extend(inner: st.SearchStrategy[Guard]) -> st.SearchStrategy[Guard]:
         return st.one_of(
@@ -86,7 +92,8 @@ def guards(
             ),
         )
 
-    return st.recursive(_leaves(names, vals), extend, max_leaves=max_leaves).filter(
+    leaves = _leaves(names, vals, names if edge_names is None else edge_names)
+    return st.recursive(leaves, extend, max_leaves=max_leaves).filter(
         lambda g: depth(g) <= 12
     )
 
@@ -99,6 +106,8 @@ def shape(node: Guard) -> object:
         return ("const", node.value)
     if isinstance(node, Name):
         return ("name", node.name)
+    if isinstance(node, Edge):
+        return ("edge", node.op, node.name)
     if isinstance(node, Compare | Order):
         # type() keeps 1 and True apart, which plain tuple equality would not.
         return ("compare", node.name, node.op, type(node.value).__name__, node.value)

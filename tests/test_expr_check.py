@@ -145,4 +145,22 @@ def test_problem_offsets_are_inside_the_guard_text(guard: Guard) -> None:
     text = to_text(guard)
     for got in check_guard(parse_guard(text), SYMBOLS):
         assert 0 <= got.offset < len(text)
-        assert got.code in {"E302", "E303", "E304"}
+        assert got.code in {"E302", "E303", "E304", "E315", "E316", "E317"}
+
+
+@pytest.mark.parametrize(("text", "code", "hint"), [
+    ("rose(Mode)", "E315", "compare it, e.g. 'Mode == Idle'; to react to a change, use a state "
+                           "for each value"),
+    ("fell(Coin)", "E316", "fell() reads bool inputs; compare the source instead, e.g. "
+                           "'Coin == Heads'"),
+    ("rose(Obstacle_detecter)", "E317", "did you mean 'Obstacle_detector'?"),
+    ("rose(Zz)", "E317", "the bool inputs are: Obstacle_detector, Turn_left"),
+])
+def test_an_edge_of_anything_but_a_bool_input_is_refused(text: str, code: str,
+                                                         hint: str) -> None:
+    (got,) = check(text)
+    assert (got.code, got.offset, got.hint) == (code, 5, hint)
+
+
+def test_an_edge_of_a_bool_input_is_fine() -> None:
+    assert check("rose(Obstacle_detector) or fell(Turn_left)") == []

@@ -14,6 +14,7 @@ from fsm_engine.expr.ast import (
     BoolOp,
     Compare,
     Const,
+    Edge,
     Guard,
     LiteralValue,
     Name,
@@ -37,6 +38,7 @@ class FakeView:
     inputs: Mapping[str, bool | int | str] = field(default_factory=dict)
     draws: Mapping[str, bool | int | str] = field(default_factory=dict)
     log: list[str] = field(default_factory=list)
+    previous: Mapping[str, bool | int | str] = field(default_factory=dict)
 
     def draw(self, name: str) -> bool | int | str:
         self.log.append(name)
@@ -191,6 +193,10 @@ def oracle(node: Guard, view: FakeView) -> bool:
             return value is True
         equal = type(value) is type(node.value) and value == node.value
         return equal if node.op == "==" else not equal
+    if isinstance(node, Edge):  # S30: true now, false before (rose); the other way (fell)
+        now, before = view.inputs[node.name], view.previous[node.name]
+        return (now is True and before is False) if node.op == "rose" else (
+            now is False and before is True)
     if isinstance(node, Not):
         return not oracle(node.operand, view)
     for operand in node.operands:
@@ -205,8 +211,10 @@ views = st.builds(
     time_in_state_ms=st.integers(0, 4000),
     inputs=st.fixed_dictionaries({n: st.sampled_from(POOL) for n in INPUTS}),
     draws=st.fixed_dictionaries({n: st.sampled_from(POOL) for n in sorted(RANDOM)}),
+    previous=st.fixed_dictionaries({n: st.sampled_from(POOL) for n in INPUTS}),
 )
-small_guards = guards(names=names, vals=st.sampled_from(POOL), max_leaves=12).map(
+small_guards = guards(names=names, vals=st.sampled_from(POOL), max_leaves=12,
+                      edge_names=st.sampled_from(INPUTS)).map(
     # Keep thresholds near the view's times so both outcomes of 'after' happen.
     lambda g: parse_guard(_small_times(g))
 )
@@ -229,7 +237,8 @@ def _clamp(node: Guard) -> Guard:
 
 
 def _copy(view: FakeView) -> FakeView:
-    return FakeView(view.time_in_state_ms, dict(view.inputs), dict(view.draws))
+    return FakeView(view.time_in_state_ms, dict(view.inputs), dict(view.draws),
+                    previous=dict(view.previous))
 
 
 @given(small_guards, views)

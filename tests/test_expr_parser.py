@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 from fsm_engine.errors import FsmError
 from fsm_engine.expr import parser as parser_module
-from fsm_engine.expr.ast import After, BoolOp, Compare, Const, Guard, Name, Not, Span, walk
+from fsm_engine.expr.ast import After, BoolOp, Compare, Const, Edge, Guard, Name, Not, Span, walk
 from fsm_engine.expr.parser import (
     KEYWORDS,
     MAX_GUARD_DEPTH,
@@ -619,3 +619,42 @@ def test_orderings_and_decimals_render_and_parse_back(parts: list[Guard], op: st
     guard: Guard = parts[0] if len(parts) == 1 else BoolOp(
         op, tuple(parts), NO_SPAN)  # type: ignore[arg-type]
     assert shape(parse_guard(to_text(guard))) == shape(guard)
+
+
+# -- edges: rose(X) / fell(X) --------------------------------------------------------------
+
+
+def test_rose_and_fell_parse_to_edge_nodes_with_the_spans_of_what_was_written() -> None:
+    guard = parse_guard("rose( Button ) and not fell(Dark)")
+    assert isinstance(guard, BoolOp)
+    rose, negated = guard.operands
+    assert rose == Edge("Button", "rose", Span(0, 14), Span(6, 12))
+    assert isinstance(negated, Not)
+    assert negated.operand == Edge("Dark", "fell", Span(23, 33), Span(28, 32))
+
+
+def test_a_bare_rose_is_still_a_name() -> None:
+    assert parse_guard("rose") == Name("rose", Span(0, 4))
+    assert isinstance(parse_guard("rose == true"), Compare)
+
+
+@pytest.mark.parametrize(
+    ("text", "offset", "hint"),
+    [
+        ("rose()", 5, "write the input in the parentheses, e.g. 'rose(Button)'"),
+        ("rose(not B)", 5, "for the opposite edge write fell(X), not rose(not X)"),
+        ("fell(not B)", 5, "for the opposite edge write rose(X), not fell(not X)"),
+        ("rose(a and b)", 7, "rose() takes one input's name only: write 'rose(a)' and combine "
+                             "it with 'and' / 'or' outside the parentheses"),
+        ("rose(B", 6, "rose() takes one input's name only: write 'rose(B)' and combine it with "
+                      "'and' / 'or' outside the parentheses"),
+        ("rose B", 5, "write the input in parentheses: 'rose(B)'"),
+        ("rose(1)", 5, "rose() takes the name of a bool input, e.g. 'rose(Button)'"),
+        ("Rose(B)", 4, "function names are lower-case: did you mean 'rose'?"),
+        ("rising(B)", 6, "for an edge of a bool input write rose(X); did you mean 'rose'?"),
+        ("released(B)", 8, "for an edge of a bool input write fell(X); did you mean 'fell'?"),
+    ],
+)
+def test_edge_slips_get_a_hint(text: str, offset: int, hint: str) -> None:
+    got = problem(text)
+    assert (got.code, got.offset, got.hint) == ("E301", offset, hint)

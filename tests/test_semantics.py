@@ -784,3 +784,15 @@ def test_s33_check_is_exact_with_edges_and_its_witnesses_replay() -> None:
     witness = analyse(held).witness("C")
     buttons = [row[0] for row in witness.rows]
     assert buttons == [1, 0, 1]
+
+
+def test_s30_diagrams_and_tables_show_edges_as_written() -> None:
+    from fsm_engine.export import from_machine, render_dot, render_mermaid, render_plantuml
+    from fsm_engine.export.markdown import render_markdown, transition_table
+
+    machine = _edge_machine()
+    graph = from_machine(machine)
+    for text in (render_mermaid(graph), render_dot(graph), render_plantuml(graph)):
+        assert "rose(Button)" in text
+        assert "rose(Button) or fell(Dark)" in text
+    assert "rose(Button) or fell(Dark)" in render_markdown(transition_table(machine))
