@@ -29,6 +29,10 @@ from .codes import (
     E212,
     E213,
     E214,
+    E220,
+    E221,
+    E222,
+    E223,
 )
 from .documents.strict_yaml import DataPath, YamlDocument
 from .errors import Diagnostic, Location, clip, did_you_mean
@@ -137,8 +141,11 @@ class _Checker:
         self.tick()
         self.state_references()
         self.final_states()
+        self.kind()
         self.outputs("states")
         self.outputs("safe_outputs")
+        self.outputs("initial_outputs")
+        self.outputs("transitions")
         self.duplicate_transitions()
         for name, entry in _mapping(self.data.get("inputs")).items():
             self.encoding(name, _mapping(entry))
@@ -271,17 +278,66 @@ class _Checker:
                     "'final: true' to keep the machine running",
                 )
 
+    def is_mealy(self) -> bool:
+        return self.data.get("kind") == "mealy"
+
+    def kind(self) -> None:
+        """A Mealy machine's outputs belong to its transitions, a Moore machine's to its
+        states (S25): each key in the place of the other kind is refused, with the way out."""
+        mealy = self.is_mealy()
+        if mealy and "initial_outputs" not in self.data:
+            self.at_key(E222, ("kind",), "a Mealy machine must declare initial_outputs",
+                        "add initial_outputs: with a value for every output; they are the "
+                        "outputs at tick 0, held until a transition sets them")
+        if not mealy and "initial_outputs" in self.data:
+            self.at_key(E223, ("initial_outputs",),
+                        "initial_outputs is only for a Mealy machine",
+                        "add kind: mealy, or remove initial_outputs: a Moore machine starts "
+                        "with the initial state's outputs")
+        for name, state in _mapping(self.data.get("states")).items():
+            if mealy and isinstance(state, dict) and "outputs" in state:
+                self.at_key(E220, ("states", name, "outputs"),
+                            f"state '{name}' has outputs, but a Mealy machine's outputs "
+                            "belong to its transitions",
+                            "move them to the outputs: of the transitions that enter "
+                            f"'{name}', or remove kind: mealy")
+        for i, item in enumerate(_items(self.data.get("transitions"))):
+            if not mealy and isinstance(item, dict) and "outputs" in item:
+                source, target = item.get("from"), item.get("to")
+                label = (f"transition {source} -> {target}"
+                         if isinstance(source, str) and isinstance(target, str)
+                         else f"transitions[{i}]")
+                self.at_key(E221, ("transitions", i, "outputs"),
+                            f"{label} has outputs, but in a Moore machine outputs belong "
+                            "to states",
+                            "add kind: mealy and initial_outputs to make outputs products "
+                            "of transitions, or set them in the target state's outputs")
+
     def outputs(self, section: str) -> None:
         declared = _mapping(self.data.get("outputs"))
         owners: list[tuple[DataPath, str, object]]
+        complete = True  # every output must be given a value
         if section == "states":
+            if self.is_mealy():
+                return  # E220 reports any outputs a Mealy state has
             owners = [
                 (("states", name, "outputs"), f"state '{name}'", state.get("outputs", {}))
                 for name, state in _mapping(self.data.get("states")).items()
                 if isinstance(state, dict)
             ]
-        elif "safe_outputs" in self.data:
-            owners = [(("safe_outputs",), "safe_outputs", self.data["safe_outputs"])]
+        elif section == "transitions":
+            if not self.is_mealy():
+                return  # E221 reports any outputs a Moore transition has
+            complete = False  # a Mealy transition sets some outputs; the others hold (S27)
+            owners = [
+                (("transitions", i, "outputs"), f"transitions[{i}]", item["outputs"])
+                for i, item in enumerate(_items(self.data.get("transitions")))
+                if isinstance(item, dict) and "outputs" in item
+            ]
+        elif section in self.data:
+            if section == "initial_outputs" and not self.is_mealy():
+                return  # E223
+            owners = [((section,), section, self.data[section])]
         else:
             return
         for path, owner, given in owners:
@@ -300,7 +356,7 @@ class _Checker:
                         f"output '{signal}' has no value '{value}'",
                         did_you_mean(value, values),
                     )
-            missing = [signal for signal in declared if signal not in given]
+            missing = [signal for signal in declared if signal not in given] if complete else []
             where = path if path in self.doc.values else path[:-1]
             for signal in missing:
                 values = _items(_mapping(declared[signal]).get("values"))

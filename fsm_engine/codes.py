@@ -90,7 +90,7 @@ E106 = _code("E106", "a value breaks another schema rule (empty, too long, repea
 E201 = _code("E201", "unknown state")
 E202 = _code("E202", "unknown output")
 E203 = _code("E203", "an output value that the output does not have")
-E204 = _code("E204", "a state (or safe_outputs) sets no value for an output")
+E204 = _code("E204", "a state (or safe_outputs, initial_outputs) sets no value for an output")
 E205 = _code("E205", "a transition is written twice, or can never fire")
 E206 = _code("E206", "an input's encoding or default is inconsistent")
 E207 = _code("E207", "a random source's values or disabled value are inconsistent")
@@ -101,6 +101,10 @@ E211 = _code("E211", "an input, output or random source has a name CSV files res
 E212 = _code("E212", "two names are the same after Unicode normalisation (NFKC)")
 E213 = _code("E213", "a final state has transitions")
 E214 = _code("E214", "a number input's range or default is inconsistent")
+E220 = _code("E220", "a state of a Mealy machine has outputs")
+E221 = _code("E221", "a transition of a Moore machine has outputs")
+E222 = _code("E222", "a Mealy machine does not declare initial_outputs")
+E223 = _code("E223", "a Moore machine declares initial_outputs")
 
 # -- E3xx: guards -----------------------------------------------------------------------------
 E301 = _code("E301", "guard syntax error")

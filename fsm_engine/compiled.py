@@ -37,7 +37,15 @@ from .expr.ast import (
     referenced_names,
 )
 from .expr.evaluate import evaluate
-from .model import Machine, RandomSource, RawValue, Transition, Value, is_number_in
+from .model import (
+    Machine,
+    RandomSource,
+    RawValue,
+    Transition,
+    Value,
+    held_after,
+    is_number_in,
+)
 
 __all__ = ["CompiledMachine", "Draw", "Rule", "compile_machine", "decode_error"]
 
@@ -54,6 +62,7 @@ Rule = Callable[[int, tuple[Value, ...], Draw], int | None]
 # limits in generated source; they are decided by the guard evaluator instead.
 _MAX_INLINE_DEPTH = 48
 _CACHE_SIZE = 64
+_AFTER_CACHE_SIZE = 4096
 
 
 @dataclass(frozen=True, slots=True)
@@ -65,7 +74,10 @@ class CompiledMachine:
         state_index: state name -> index.
         rules: per state index, its :data:`Rule`, or ``None`` for a state with no transitions.
         targets: per transition position, the index of its target state.
-        outputs: per state index, its Moore outputs.
+        outputs: per state index, its Moore outputs (empty in a Mealy machine).
+        mealy: the machine's outputs are products of its transitions (S25).
+        start_outputs: the outputs at tick 0 (S2, S26).
+        sets: per transition position, the outputs it sets (Mealy; empty for Moore).
         final: per state index, whether it is a final state (S16).
         input_names: input names in declared order (the order of ``values``).
         decoders: per input name, ``{(type(raw), raw): logical value}``.
@@ -106,6 +118,27 @@ class CompiledMachine:
     threshold_ticks: tuple[tuple[int, ...] | None, ...]
     decode_known: Callable[[Mapping[str, RawValue], object],
                            tuple[dict[str, RawValue], tuple[Value, ...]]]
+    mealy: bool
+    start_outputs: Mapping[str, str]
+    sets: tuple[Mapping[str, str], ...]
+    after_cache: dict[tuple[int, tuple[str, ...]], Mapping[str, str]]
+
+    def outputs_after(self, position: int, held: Mapping[str, str]) -> Mapping[str, str]:
+        """The outputs once transition ``position`` has fired with ``held`` before (S7, S27).
+
+        A Mealy machine's results are interned: the same held outputs come back as the same
+        read-only mapping, so a run hands out only as many mappings as it meets combinations.
+        """
+        if not self.mealy:
+            return self.outputs[self.targets[position]]
+        key = (position, tuple(held.values()))
+        found = self.after_cache.get(key)
+        if found is None:
+            found = held_after(held, self.sets[position])
+            if len(self.after_cache) >= _AFTER_CACHE_SIZE:
+                self.after_cache.clear()
+            self.after_cache[key] = found
+        return found
 
     def decode(
         self, previous: Mapping[str, RawValue], got: object, tick: int
@@ -300,6 +333,10 @@ def _build(machine: Machine) -> CompiledMachine:
             None if found is None
             else tuple(sorted({-(-ms // machine.tick_ms) for ms in found}))
             for found in thresholds),
+        mealy=machine.is_mealy,
+        start_outputs=machine.start_outputs,
+        sets=tuple(t.outputs for t in machine.transitions),
+        after_cache={},
     )
 
 

@@ -42,10 +42,11 @@ _Incoming = tuple[Mapping[str, RawValue], tuple[Value, ...], object]
 
 
 def initial_snapshot(machine: Machine) -> Snapshot:
-    """Tick 0: the initial state, time in state 0, its outputs, inputs at their defaults."""
+    """Tick 0: the initial state, time in state 0, its outputs (a Mealy machine's initial
+    outputs, S26), inputs at their defaults."""
     compiled = compile_machine(machine)
     index = compiled.state_index[machine.initial]
-    return Snapshot(0, 0, machine.initial, 0, compiled.outputs[index],
+    return Snapshot(0, 0, machine.initial, 0, compiled.start_outputs,
                     compiled.default_raw, _EMPTY, None, compiled.final[index])
 
 
@@ -122,11 +123,15 @@ def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snaps
             compiled, tick_inputs.draw, tick)
         position = rule(time_in_state, values, _no_draw if draws is None else draws)
     fired = None
+    outputs = snapshot.outputs
     if position is not None:
         fired = machine.transitions[position]
         state, time_in_state = compiled.targets[position], 0
+        outputs = compiled.outputs_after(position, outputs)
+    elif not compiled.mealy:
+        outputs = compiled.outputs[state]
     return make_snapshot(tick, tick * machine.tick_ms, compiled.state_names[state],
-                         time_in_state, compiled.outputs[state], raw_inputs,
+                         time_in_state, outputs, raw_inputs,
                          MappingProxyType(draws.drawn) if draws is not None and draws.drawn
                          else _EMPTY, fired, compiled.final[state])
 
@@ -170,7 +175,8 @@ class Interpreter:
         self._rules = compiled.rules
         self._state_names = compiled.state_names
         self._targets = compiled.targets
-        self._state_outputs = compiled.outputs
+        self._mealy = compiled.mealy
+        self._held = compiled.start_outputs  # the outputs now (S7, S27)
         self._final = compiled.final
         self._transitions = machine.transitions
         self._sources = compiled.sources
@@ -232,8 +238,8 @@ class Interpreter:
 
     @property
     def outputs(self) -> Mapping[str, str]:
-        """The current state's Moore outputs."""
-        return self._state_outputs[self._state]
+        """The outputs now: the current state's (Moore), or those held (Mealy, S27)."""
+        return self._held
 
     @property
     def time_in_state_ms(self) -> int:
@@ -272,7 +278,7 @@ class Interpreter:
         """The current tick as a :class:`Snapshot`."""
         tick, state = self._tick, self._state
         return make_snapshot(tick, tick * self._period, self._state_names[state],
-                             (tick - self._entry) * self._period, self._state_outputs[state],
+                             (tick - self._entry) * self._period, self._held,
                              self._raw, self.draws if self._drawing_tick == tick
                              or self._drawn_tick == tick else _EMPTY,
                              self._fired if self._fired_tick == tick else None,
@@ -426,6 +432,8 @@ class Interpreter:
             return None
         state = self._state = self._targets[position]
         self._entry = self._fired_tick = tick
+        self._held = self._compiled.outputs_after(position, self._held) if self._mealy \
+            else self._compiled.outputs[state]
         # A new state: its rule runs next tick, unless that can be decided now. With these
         # inputs, a rule that reads no random source says at time in state one tick what it
         # says until the state's next `after` threshold past it: one call of the rule here

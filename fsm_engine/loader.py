@@ -22,7 +22,17 @@ from .documents import (
 from .errors import MachineError, file_order
 from .expr.ast import Guard
 from .expr.parser import parse_duration_ms
-from .model import Input, Machine, Output, RandomSource, State, Transition, Value, frozen_mapping
+from .model import (
+    EMPTY_OUTPUTS,
+    Input,
+    Machine,
+    Output,
+    RandomSource,
+    State,
+    Transition,
+    Value,
+    frozen_mapping,
+)
 
 __all__ = ["load_document", "load_machine", "load_machine_text", "schema_diagnostics"]
 
@@ -149,9 +159,18 @@ def _build(doc: YamlDocument, guards: dict[int, Guard]) -> Machine:
         for name, entry in data.get("outputs", {}).items()
     )
     order = [o.name for o in outputs]
+    mealy = data.get("kind") == "mealy"
+
+    def sets(given: dict[str, str] | None) -> Any:
+        # In declared output order, whatever order the file wrote them in.
+        if not given:
+            return EMPTY_OUTPUTS
+        return frozen_mapping({o: given[o] for o in order if o in given})
+
     states = tuple(
         State(
             name,
+            EMPTY_OUTPUTS if mealy else
             frozen_mapping({o: entry.get("outputs", {})[o] for o in order}),
             entry.get("description", ""),
             doc.key_location(("states", name)),
@@ -169,10 +188,12 @@ def _build(doc: YamlDocument, guards: dict[int, Guard]) -> Machine:
             item.get("description", ""),
             doc.value_location(("transitions", i)),
             doc.value_location(("transitions", i, "guard")),
+            sets(item.get("outputs")),
         )
         for i, item in enumerate(data["transitions"])
     )
     safe = data.get("safe_outputs")
+    first = data.get("initial_outputs") or {}
     return Machine(
         name=data["name"],
         description=data.get("description", ""),
@@ -185,4 +206,6 @@ def _build(doc: YamlDocument, guards: dict[int, Guard]) -> Machine:
         transitions=transitions,
         safe_outputs=None if safe is None else frozen_mapping({o: safe[o] for o in order}),
         source=doc.source,
+        kind="mealy" if mealy else "moore",
+        initial_outputs=frozen_mapping({o: first[o] for o in order}) if mealy else None,
     )

@@ -1,4 +1,4 @@
-"""The machine model: frozen, plain data describing a Moore machine. No I/O, no execution.
+"""The machine model: frozen, plain data describing a Moore or Mealy machine. No I/O, no execution.
 
 A :class:`Machine` is what the loader builds from a YAML file and what the interpreter,
 the analysis and the exporters read. Imports only :mod:`fsm_engine.errors` and
@@ -16,9 +16,11 @@ from .errors import Location
 from .expr.ast import Guard
 
 __all__ = [
+    "EMPTY_OUTPUTS",
     "Input",
     "InputType",
     "Machine",
+    "MachineKind",
     "Number",
     "Output",
     "RandomSource",
@@ -27,6 +29,7 @@ __all__ = [
     "Transition",
     "Value",
     "frozen_mapping",
+    "held_after",
     "is_number_in",
 ]
 
@@ -39,6 +42,9 @@ Value = bool | int | float | str
 number itself for a number input."""
 
 InputType = Literal["bool", "enum", "number"]
+
+MachineKind = Literal["moore", "mealy"]
+"""``moore``: outputs are products of states; ``mealy``: products of transitions (S25)."""
 
 Number = int | float
 """A number input's value: an int or a finite float, never a bool."""
@@ -55,6 +61,18 @@ def is_number_in(value: object, low: Number, high: Number) -> bool:
 def frozen_mapping(items: Mapping[str, str]) -> Mapping[str, str]:
     """A read-only copy of ``items`` that keeps its order."""
     return MappingProxyType(dict(items))
+
+
+EMPTY_OUTPUTS: Mapping[str, str] = MappingProxyType({})
+"""The outputs of a Mealy state, and of a transition that sets none."""
+
+
+def held_after(held: Mapping[str, str], sets: Mapping[str, str]) -> Mapping[str, str]:
+    """``held`` with the signals in ``sets`` replaced, in ``held``'s order (S27); ``held``
+    itself when that changes nothing."""
+    if all(held.get(name) == value for name, value in sets.items()):
+        return held
+    return MappingProxyType({name: sets.get(name, value) for name, value in held.items()})
 
 
 @dataclass(frozen=True, slots=True)
@@ -131,7 +149,8 @@ class Output:
 
 @dataclass(frozen=True, slots=True)
 class State:
-    """A state and its Moore outputs: one value for every output signal, in declared order.
+    """A state and its Moore outputs: one value for every output signal, in declared order
+    (empty in a Mealy machine, whose outputs belong to its transitions).
 
     Attributes:
         final: entering the state ends the run (docs/semantics.md S16); it has no transitions.
@@ -155,6 +174,8 @@ class Transition:
     Attributes:
         guard_text: the guard exactly as written in the file.
         guard: the parsed guard.
+        outputs: a Mealy transition's outputs: the signals it sets, in declared output order
+            (the others hold their value, S27); empty in a Moore machine.
     """
 
     index: int
@@ -165,6 +186,12 @@ class Transition:
     description: str = ""
     location: Location | None = field(default=None, compare=False)
     guard_location: Location | None = field(default=None, compare=False)
+    outputs: Mapping[str, str] = field(default_factory=lambda: EMPTY_OUTPUTS)
+
+    def __hash__(self) -> int:
+        # Consistent with the generated ``__eq__``: the outputs mapping hashed as its items.
+        return hash((self.index, self.source, self.target, self.guard_text, self.guard,
+                     self.description, tuple(self.outputs.items())))
 
     @property
     def label(self) -> str:
@@ -174,7 +201,7 @@ class Transition:
 
 @dataclass(frozen=True, slots=True)
 class Machine:
-    """A complete Moore machine declaration.
+    """A complete machine declaration, Moore or Mealy.
 
     Attributes:
         tick_ms: the tick period in milliseconds.
@@ -182,6 +209,9 @@ class Machine:
         transitions: every transition in declared (priority) order.
         safe_outputs: outputs to drive when something goes wrong, if declared.
         source: the file the machine was loaded from (``"<string>"`` for text).
+        kind: ``"moore"`` (outputs of states) or ``"mealy"`` (outputs of transitions, S25).
+        initial_outputs: a Mealy machine's outputs at tick 0 (S26), every output in declared
+            order; ``None`` for a Moore machine.
     """
 
     name: str
@@ -195,6 +225,8 @@ class Machine:
     transitions: tuple[Transition, ...]
     safe_outputs: Mapping[str, str] | None = None
     source: str = "<string>"
+    kind: MachineKind = "moore"
+    initial_outputs: Mapping[str, str] | None = None
     # Lookups built once, so that asking per state stays cheap on machines of 10,000 states.
     _states_by_name: Mapping[str, State] = field(init=False, repr=False, compare=False)
     _transitions_by_source: Mapping[str, tuple[Transition, ...]] = field(
@@ -223,9 +255,10 @@ class Machine:
         cached = self._hash
         if cached is None:
             safe = None if self.safe_outputs is None else tuple(self.safe_outputs.items())
+            first = None if self.initial_outputs is None else tuple(self.initial_outputs.items())
             cached = hash((self.name, self.description, self.tick_ms, self.initial, self.inputs,
                            self.random_sources, self.outputs, self.states, self.transitions,
-                           safe, self.source))
+                           safe, self.source, self.kind, first))
             object.__setattr__(self, "_hash", cached)
         return cached
 
@@ -257,6 +290,26 @@ class Machine:
     def transitions_from(self, state: str) -> tuple[Transition, ...]:
         """Transitions leaving ``state``, in priority order."""
         return self._transitions_by_source.get(state, ())
+
+    @property
+    def is_mealy(self) -> bool:
+        """Whether the outputs are products of transitions (``kind: mealy``, S25)."""
+        return self.kind == "mealy"
+
+    @property
+    def start_outputs(self) -> Mapping[str, str]:
+        """The outputs at tick 0: the initial state's (S2), or a Mealy machine's
+        ``initial_outputs`` (S26)."""
+        if self.initial_outputs is not None:
+            return self.initial_outputs
+        return self.state(self.initial).outputs
+
+    def outputs_after(self, held: Mapping[str, str], fired: Transition) -> Mapping[str, str]:
+        """The outputs once ``fired`` has fired with ``held`` before: the target state's
+        (Moore, S7), or ``held`` with what the transition sets replaced (Mealy, S27)."""
+        if self.kind == "moore":
+            return self.state(fired.target).outputs
+        return held_after(held, fired.outputs)
 
     @property
     def final_states(self) -> tuple[str, ...]:

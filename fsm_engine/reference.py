@@ -20,10 +20,12 @@ __all__ = ["reference_initial_snapshot", "reference_step"]
 
 
 def reference_initial_snapshot(machine: Machine) -> Snapshot:
-    """Tick 0 (S2): the initial state, time in state 0, its outputs, inputs at their defaults."""
+    """Tick 0 (S2): the initial state, time in state 0, its outputs (a Mealy machine's
+    ``initial_outputs``, S26), inputs at their defaults."""
     defaults = {item.name: item.default for item in machine.inputs}
     initial = machine.state(machine.initial)
-    return Snapshot(0, 0, machine.initial, 0, initial.outputs,
+    outputs = initial.outputs if machine.initial_outputs is None else machine.initial_outputs
+    return Snapshot(0, 0, machine.initial, 0, outputs,
                     MappingProxyType(defaults), MappingProxyType({}), None, initial.final)
 
 
@@ -100,9 +102,14 @@ def reference_step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs
             fired = transition  # S6: the first that holds, and only one
             break
     state = snapshot.state
+    outputs = dict(snapshot.outputs)  # S28: with no transition, every output holds (Mealy)
     if fired is not None:
         state, time_in_state = fired.target, 0
+        for name, value in fired.outputs.items():  # S27: what the transition sets; the rest hold
+            outputs[name] = value
+    if machine.kind == "moore":
+        outputs = dict(machine.state(state).outputs)  # S7: Moore outputs of the current state
     return Snapshot(tick, tick * machine.tick_ms, state, time_in_state,
-                    machine.state(state).outputs,  # S7: Moore outputs of the current state
+                    MappingProxyType(outputs),
                     MappingProxyType(raw), MappingProxyType(view.draws), fired,
                     machine.state(state).final)  # S16

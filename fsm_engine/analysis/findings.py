@@ -365,9 +365,13 @@ def _declarations(checked: Exploration) -> Iterator[Finding]:
         if source.name not in used_names:
             yield Finding(WARNING, W410, f"random source '{source.name}' is never read by a "
                           "guard", _where(machine, source.location))
-    used_values = {(o, v) for s in machine.states for o, v in s.outputs.items()}
+    # A Mealy machine drives its initial outputs and what its transitions set (S26, S27).
+    owners = ([machine.start_outputs, *(t.outputs for t in machine.transitions)]
+              if machine.is_mealy else [s.outputs for s in machine.states])
+    used_values = {(o, v) for outputs in owners for o, v in outputs.items()}
+    driver = "transition nor by initial_outputs" if machine.is_mealy else "state"
     for output in machine.outputs:
         for value in output.values:
             if (output.name, value) not in used_values:
                 yield Finding(WARNING, W411, f"output value {output.name}={value} is never "
-                              "driven by any state", _where(machine, output.location))
+                              f"driven by any {driver}", _where(machine, output.location))

@@ -40,9 +40,10 @@ def _safe_outputs(machine: Machine, wired: bool, console: Console) -> Mapping[st
             E620, f"machine {machine.name!r} declares no safe_outputs; refusing to drive "
             "hardware without them", Location(machine.source),
             hint="add e.g. safe_outputs: {Left_motor: Stop, Right_motor: Stop}")])
-    initial = machine.state(machine.initial).outputs
+    initial = machine.start_outputs  # a Mealy machine's initial_outputs (S26)
+    what = "initial_outputs" if machine.is_mealy else "initial state's outputs"
     console.err.write(f"fsm-engine: warning: {machine.name} declares no safe_outputs; using the "
-                      f"initial state's outputs ({', '.join(initial.values())}) as safe\n")
+                      f"{what} ({', '.join(initial.values())}) as safe\n")
     return initial
 
 

@@ -3,7 +3,9 @@
 A generated machine has 1-4 states, one output, up to two bool inputs (active high or low), an
 optional enum input, an optional random source, and up to six transitions whose guards mix
 ``after`` (on and off the tick), inputs, random comparisons, ``and`` / ``or`` / ``not`` and
-``true`` / ``false``; a state without transitions may be final. They hold what real files hold:
+``true`` / ``false``; a state without transitions may be final. A Mealy machine (``mealy=True``,
+or either kind with ``mealy=None``) has two outputs, ``Motor`` and ``Lamp``, initial outputs, and
+transitions that set some, all or none of them. They hold what real files hold:
 enum encodings that cover only some values, several raw values per logical value, text raws
 (``HIGH``, ``lo``), names that look like keywords or YAML 1.1 booleans (``notX``, ``AND``,
 ``On``), and self-loops. Sizes are small on purpose: fsm-engine's own analysis tests compare
@@ -40,11 +42,22 @@ class MachineSpec:
     transitions: tuple[tuple[str, str, str], ...]  # (from, to, guard)
     finals: tuple[str, ...] = ()  # final states (each without transitions)
     number_default: int | float | None = None  # a number input n0 in [0, 6]; None: no n0
+    # kind: mealy: initial (Motor, Lamp) values, and per transition the outputs it sets
+    mealy_initial: tuple[str, str] | None = None
+    transition_outputs: tuple[tuple[tuple[str, str], ...], ...] = ()
+
+    @property
+    def mealy(self) -> bool:
+        """Whether the machine is a Mealy machine (outputs on transitions)."""
+        return self.mealy_initial is not None
 
     def yaml(self) -> str:
         """The machine as a YAML document the loader accepts."""
         lines = ["format: 1", "name: generated", f"tick: {self.tick_ms}ms",
                  f"initial: {self.states[0][0]}"]
+        if self.mealy_initial is not None:
+            motor, lamp = self.mealy_initial
+            lines += ["kind: mealy", f"initial_outputs: {{Motor: {motor}, Lamp: {lamp}}}"]
         if self.bools or self.enum_values or self.number_default is not None:
             lines.append("inputs:")
         if self.number_default is not None:
@@ -65,12 +78,21 @@ class MachineSpec:
         if self.random_values:
             values = ", ".join(str(v) for v in self.random_values)
             lines += ["random:", f"  r0: {{values: [{values}], disabled: {self.random_disabled}}}"]
-        lines += ["outputs:", "  Motor: {values: [Stop, Go]}", "states:"]
-        lines += [f"  {name}: {{{'final: true, ' if name in self.finals else ''}"
-                  f"outputs: {{Motor: {value}}}}}" for name, value in self.states]
+        lines += ["outputs:", "  Motor: {values: [Stop, Go]}"]
+        if self.mealy:
+            lines += ["  Lamp: {values: [Off, 'On']}", "states:"]
+            lines += [f"  {name}: {{{'final: true' if name in self.finals else ''}}}"
+                      for name, _ in self.states]
+        else:
+            lines += ["states:"]
+            lines += [f"  {name}: {{{'final: true, ' if name in self.finals else ''}"
+                      f"outputs: {{Motor: {value}}}}}" for name, value in self.states]
         lines.append("transitions:" if self.transitions else "transitions: []")
-        lines += [f"  - {{from: {a}, to: {b}, guard: {json.dumps(g)}}}"
-                  for a, b, g in self.transitions]
+        for i, (a, b, g) in enumerate(self.transitions):
+            sets = self.transition_outputs[i] if self.mealy else ()
+            outputs = (", outputs: {" + ", ".join(f"{o}: '{v}'" for o, v in sets) + "}"
+                       if sets else "")
+            lines.append(f"  - {{from: {a}, to: {b}, guard: {json.dumps(g)}{outputs}}}")
         return "\n".join(lines) + "\n"
 
 
@@ -132,8 +154,14 @@ def _encodings(draw: st.DrawFn, values: tuple[str, ...]) -> tuple[tuple[int | st
 
 
 @st.composite
-def machine_specs(draw: st.DrawFn, max_states: int = 4) -> MachineSpec:
-    """A :class:`MachineSpec` for a small random valid machine."""
+def machine_specs(draw: st.DrawFn, max_states: int = 4,
+                  mealy: bool | None = False) -> MachineSpec:
+    """A :class:`MachineSpec` for a small random valid machine.
+
+    Args:
+        max_states: at most this many states.
+        mealy: a Mealy machine (``True``), a Moore machine (``False``) or either (``None``).
+    """
     tick_ms = draw(st.sampled_from([50, 100]))
     bool_count = draw(st.integers(0, 2))
     bool_names = draw(st.lists(st.sampled_from(BOOL_NAMES), min_size=bool_count,
@@ -160,15 +188,30 @@ def machine_specs(draw: st.DrawFn, max_states: int = 4) -> MachineSpec:
     # A state without transitions may be final (S16); a final state may have none.
     quiet = [name for name in names if all(t[0] != name for t in transitions)]
     finals = tuple(name for name in quiet if draw(st.booleans()))
+    if mealy is None:
+        mealy = draw(st.booleans())
+    mealy_initial = None
+    transition_outputs: tuple[tuple[tuple[str, str], ...], ...] = ()
+    if mealy:
+        mealy_initial = (draw(st.sampled_from(["Stop", "Go"])),
+                         draw(st.sampled_from(["Off", "On"])))
+        sets = st.tuples(st.sampled_from([None, "Stop", "Go"]),
+                         st.sampled_from([None, "Off", "On"]))
+        transition_outputs = tuple(
+            tuple((o, v) for o, v in zip(("Motor", "Lamp"), draw(sets), strict=True) if v)
+            for _ in transitions)
     return MachineSpec(tick_ms, bools, enum_values, enum_encoding, random_values,
-                       random_disabled, states, transitions, finals, number_default)
+                       random_disabled, states, transitions, finals, number_default,
+                       mealy_initial, transition_outputs)
 
 
-def machine_texts(max_states: int = 4) -> st.SearchStrategy[str]:
-    """YAML text of small random valid machines."""
-    return machine_specs(max_states).map(MachineSpec.yaml)
+def machine_texts(max_states: int = 4, mealy: bool | None = False) -> st.SearchStrategy[str]:
+    """YAML text of small random valid machines (``mealy`` as :func:`machine_specs`)."""
+    return machine_specs(max_states, mealy).map(MachineSpec.yaml)
 
 
-def machines(max_states: int = 4) -> st.SearchStrategy[Machine]:
-    """Small random valid machines, loaded through the real loader."""
-    return machine_texts(max_states).map(lambda text: load_machine_text(text, "<generated>"))
+def machines(max_states: int = 4, mealy: bool | None = False) -> st.SearchStrategy[Machine]:
+    """Small random valid machines, loaded through the real loader (``mealy`` as
+    :func:`machine_specs`)."""
+    return machine_texts(max_states, mealy).map(
+        lambda text: load_machine_text(text, "<generated>"))
