@@ -2,6 +2,12 @@
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+from typing import Any
+
+import yaml
+
 from fsm_engine import Machine, load_machine_text
 
 TEMPLATE = """\
@@ -49,3 +55,47 @@ def small_machine(
     if not transitions:
         text = text.replace("transitions:\n  []", "transitions: []")
     return load_machine_text(text, source=f"<{name}>")
+
+
+# A Mealy machine (docs/semantics.md S25-S28): two motors; Go drives, every 300 ms in Drive the
+# self-loop reverses Left only (Right holds), releasing Go stops both.
+PULSE = """\
+format: 1
+name: pulse
+kind: mealy
+tick: 100ms
+initial: Wait
+inputs:
+  Go: {type: bool, default: 0}
+outputs:
+  Left: {values: [Stop, Fwd, Rev]}
+  Right: {values: [Stop, Fwd, Rev]}
+initial_outputs: {Left: Stop, Right: Stop}
+states:
+  Wait: {}
+  Drive: {}
+transitions:
+  - {from: Wait, to: Drive, guard: Go, outputs: {Left: Fwd, Right: Fwd}}
+  - {from: Drive, to: Drive, guard: after 300ms, outputs: {Left: Rev}}
+  - {from: Drive, to: Wait, guard: not Go, outputs: {Right: Stop, Left: Stop}}
+"""
+
+
+def pulse() -> Machine:
+    """The Mealy machine :data:`PULSE`, loaded."""
+    return load_machine_text(PULSE, "<pulse>")
+
+
+def mealy_text_of(path: Path) -> str:
+    """A Moore machine file rewritten as the Mealy machine that behaves the same: each
+    transition sets every output of its target, and the initial outputs are the initial
+    state's (S26, S27). JSON, which is YAML."""
+    data: dict[str, Any] = yaml.safe_load(path.read_text(encoding="utf-8"))
+    states = data["states"]
+    data["kind"] = "mealy"
+    data["initial_outputs"] = states[data["initial"]]["outputs"]
+    for transition in data["transitions"]:
+        transition["outputs"] = states[transition["to"]]["outputs"]
+    data["states"] = {name: {k: v for k, v in state.items() if k != "outputs"}
+                      for name, state in states.items()}
+    return json.dumps(data, indent=1)

@@ -20,6 +20,8 @@ from fsm_engine.export.markdown import (
     transition_table,
 )
 from tests.export_tools import labels
+from tests.machine_texts import pulse
+from tests.paths import MACHINES
 
 
 class _Cells(HTMLParser):
@@ -72,3 +74,28 @@ def test_markdown_cells_round_trip_through_python_markdown(rows: list[tuple[str,
 def test_csv_round_trips(rows: list[tuple[str, str]]) -> None:
     table = Table(("A", "B"), tuple(rows))
     assert [tuple(r) for r in csv.reader(io.StringIO(render_csv(table)))] == [("A", "B"), *rows]
+
+
+def test_a_mealy_machine_has_no_output_columns_on_states_and_one_per_output_on_transitions(
+        ) -> None:
+    machine = pulse()
+    assert state_table(machine).header == ("State",)
+    table = transition_table(machine)
+    assert table.header == ("From state", "To state", "Rule", "Left", "Right")
+    assert table.rows == (("Wait", "Drive", "Go", "Fwd", "Fwd"),
+                          ("Drive", "Drive", "after 300ms", "Rev", ""),  # Right holds
+                          ("Drive", "Wait", "not Go", "Stop", "Stop"))
+
+
+def test_a_mealy_machine_page_explains_the_edge_labels_and_shows_the_initial_outputs() -> None:
+    from fsm_engine.export.page import build_page
+
+    page = build_page(pulse(), "pulse", "machines/pulse.yaml").markdown
+    assert "Outputs are set by transitions (Mealy machine)" in page
+    assert "a blank cell holds the output's value" in page
+    assert "Initial outputs (at tick 0): Left=Stop, Right=Stop" in page
+    assert "s1 --> s1 : 1. after 300ms / Left=Rev" in page  # the Mermaid block
+    assert "| Drive | Drive | after 300ms | Rev |  |" in page
+    moore = build_page(load_machine(MACHINES / "obstacle_avoider.yaml"), "o", "o.yaml").markdown
+    assert "Outputs depend on the state only (Moore machine)" in moore
+    assert "Initial outputs" not in moore

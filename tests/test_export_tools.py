@@ -23,7 +23,7 @@ from tests.export_tools import (
     require_mermaid,
     svg_texts,
 )
-from tests.machine_texts import small_machine
+from tests.machine_texts import pulse, small_machine
 
 
 @pytest.fixture(scope="module")
@@ -38,6 +38,7 @@ def mermaid() -> Iterator[MermaidParser]:
 def _expected_texts(graph: Graph) -> list[str]:
     texts = [node.name for node in graph.nodes]
     texts += [line for node in graph.nodes for line in node.output_lines]
+    texts += [graph.initial_label] if graph.initial_label else []
     return texts + [edge.label for edge in graph.edges]
 
 
@@ -83,7 +84,7 @@ def _assert_mermaid_matches(graph: Graph, result: dict[str, object]) -> None:
         assert states[node.key] == [node.name, *node.output_lines]
     transitions = result["transitions"]
     assert isinstance(transitions, list)
-    assert transitions[0] == ["root_start", graph.initial.key, ""]
+    assert transitions[0] == ["root_start", graph.initial.key, graph.initial_label]
     assert transitions[1:] == [[e.source.key, e.target.key, e.label] for e in graph.edges]
 
 
@@ -172,3 +173,22 @@ def test_a_final_state_is_drawn_as_an_end_by_every_tool(mermaid: MermaidParser) 
     plantuml = render_plantuml(graph)
     assert "s1 --> [*]" in plantuml
     assert render_plantuml_svgs([plantuml])
+
+
+def test_a_mealy_machine_labels_each_edge_guard_slash_outputs_in_every_tool(
+        mermaid: MermaidParser) -> None:
+    graph = from_machine(pulse())
+    assert [e.label for e in graph.edges] == ["Go / Left=Fwd, Right=Fwd",
+                                              "1. after 300ms / Left=Rev",
+                                              "2. not Go / Left=Stop, Right=Stop"]
+    assert graph.initial_label == "/ Left=Stop, Right=Stop"
+    assert all(not node.outputs for node in graph.nodes)
+    expected = [*(e.label for e in graph.edges), graph.initial_label]
+    dot_texts = svg_texts(render_dot_svg(render_dot(graph)))
+    result = mermaid.parse(render_mermaid(graph))
+    assert result["ok"], result.get("error")
+    _assert_mermaid_matches(graph, result)
+    (plantuml_texts,) = render_plantuml_svgs([render_plantuml(graph)])
+    for text in expected:
+        assert text in dot_texts
+        assert text in plantuml_texts

@@ -8,10 +8,8 @@ import math
 import re
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
 
 import pytest
-import yaml
 from gpiozero.pins.mock import MockFactory
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -36,7 +34,7 @@ from fsm_engine.model import RandomSource
 from fsm_engine.providers import ScriptedInputs, SeededRandom, SequenceRandom, VirtualClock
 from fsm_engine.realtime import RealtimeRunner, TickRecord
 from fsm_engine.reference import reference_initial_snapshot, reference_step
-from tests.machine_texts import TEMPLATE, small_machine
+from tests.machine_texts import PULSE, TEMPLATE, mealy_text_of, pulse, small_machine
 from tests.paths import MACHINES, ROOT
 
 
@@ -625,47 +623,6 @@ def test_s18_a_latched_tick_reads_true_when_any_row_since_the_tick_before_was_tr
 # -- S25-S29: Mealy outputs ---------------------------------------------------------------------
 
 MEALY_AVOIDER_SOURCE = MACHINES / "obstacle_avoider.yaml"
-
-PULSE = """\
-format: 1
-name: pulse
-kind: mealy
-tick: 100ms
-initial: Wait
-inputs:
-  Go: {type: bool, default: 0}
-outputs:
-  Left: {values: [Stop, Fwd, Rev]}
-  Right: {values: [Stop, Fwd, Rev]}
-initial_outputs: {Left: Stop, Right: Stop}
-states:
-  Wait: {}
-  Drive: {}
-transitions:
-  - {from: Wait, to: Drive, guard: Go, outputs: {Left: Fwd, Right: Fwd}}
-  - {from: Drive, to: Drive, guard: after 300ms, outputs: {Left: Rev}}
-  - {from: Drive, to: Wait, guard: not Go, outputs: {Right: Stop, Left: Stop}}
-"""
-
-
-def pulse() -> Machine:
-    return load_machine_text(PULSE, "<pulse>")
-
-
-def mealy_text_of(path: Path) -> str:
-    """A Moore machine file rewritten as the Mealy machine that behaves the same: each
-    transition sets every output of its target, and the initial outputs are the initial
-    state's (S26, S27). JSON, which is YAML."""
-    data: dict[str, Any] = yaml.safe_load(path.read_text(encoding="utf-8"))
-    states = data["states"]
-    data["kind"] = "mealy"
-    data["initial_outputs"] = states[data["initial"]]["outputs"]
-    for transition in data["transitions"]:
-        transition["outputs"] = states[transition["to"]]["outputs"]
-    data["states"] = {name: {k: v for k, v in state.items() if k != "outputs"}
-                      for name, state in states.items()}
-    return json.dumps(data, indent=1)
-
 
 def codes_of(text: str) -> list[tuple[str, tuple[object, ...] | None]]:
     with pytest.raises(MachineError) as caught:

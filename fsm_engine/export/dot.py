@@ -67,7 +67,9 @@ def render_dot(graph: Graph) -> str:
         '  __initial [shape=point width="0.15" label=""];',
     ]
     lines += [_node_line(node) for node in graph.nodes]
-    lines.append(f"  __initial -> {graph.initial.key};")
+    start = graph.initial_label
+    lines.append(f"  __initial -> {graph.initial.key}"
+                 + (f" [label=<{escape_html_label(start)}>];" if start else ";"))
     lines += [_edge_line(edge) for edge in graph.edges]
     lines.append("}")
     return "\n".join(lines) + "\n"

@@ -1,7 +1,8 @@
 """The neutral diagram graph: what every renderer draws, extracted once from a machine.
 
 A :class:`Graph` is plain, frozen data — states with their Moore outputs, guarded edges in
-priority order, the initial state — with labels already flattened to one line. Renderers
+priority order (with a Mealy machine's transition outputs), the initial state — with labels
+already flattened to one line. Renderers
 (:mod:`.mermaid`, :mod:`.dot`, :mod:`.plantuml`) only escape and lay out text; they never look
 at the machine. Imports only :mod:`fsm_engine.model`; no I/O, no rendering.
 """
@@ -14,7 +15,7 @@ from dataclasses import dataclass
 
 from ..model import Machine
 
-__all__ = ["Edge", "Graph", "Node", "from_machine", "one_line"]
+__all__ = ["Edge", "Graph", "Node", "from_machine", "one_line", "output_text"]
 
 _SPACE = re.compile(r"\s+")
 
@@ -22,6 +23,11 @@ _SPACE = re.compile(r"\s+")
 def one_line(text: str) -> str:
     """``text`` with every run of whitespace (newlines too) as one space, stripped."""
     return _SPACE.sub(" ", text).strip()
+
+
+def output_text(outputs: tuple[tuple[str, str], ...]) -> str:
+    """``Left=Fwd, Right=Fwd``: output assignments on one line."""
+    return ", ".join(f"{output}={value}" for output, value in outputs)
 
 
 @dataclass(frozen=True, slots=True)
@@ -65,11 +71,14 @@ class Edge:
     priority: int
     siblings: int
     description: str
+    outputs: tuple[tuple[str, str], ...] = ()
 
     @property
     def label(self) -> str:
-        """The guard, prefixed by its priority (``2. …``) when its state has several edges."""
-        return f"{self.priority}. {self.guard}" if self.siblings > 1 else self.guard
+        """The guard, prefixed by its priority (``2. …``) when its state has several edges,
+        then ``/ Left=Fwd, Right=Fwd``: the outputs a Mealy transition sets."""
+        label = f"{self.priority}. {self.guard}" if self.siblings > 1 else self.guard
+        return f"{label} / {output_text(self.outputs)}" if self.outputs else label
 
 
 @dataclass(frozen=True, slots=True)
@@ -80,6 +89,13 @@ class Graph:
     description: str
     nodes: tuple[Node, ...]
     edges: tuple[Edge, ...]
+    initial_outputs: tuple[tuple[str, str], ...] = ()
+
+    @property
+    def initial_label(self) -> str:
+        """The label of the arrow into the initial state: ``/ Left=Stop, Right=Stop`` for a
+        Mealy machine's initial outputs, else empty."""
+        return f"/ {output_text(self.initial_outputs)}" if self.initial_outputs else ""
 
     @property
     def initial(self) -> Node:
@@ -109,6 +125,9 @@ def from_machine(machine: Machine) -> Graph:
         seen[t.source] += 1
         edges.append(Edge(source=nodes[t.source], target=nodes[t.target],
                           guard=one_line(t.guard_text), priority=seen[t.source],
-                          siblings=counts[t.source], description=one_line(t.description)))
+                          siblings=counts[t.source], description=one_line(t.description),
+                          outputs=tuple(t.outputs.items())))
+    first = machine.initial_outputs
     return Graph(name=machine.name, description=one_line(machine.description),
-                 nodes=tuple(nodes.values()), edges=tuple(edges))
+                 nodes=tuple(nodes.values()), edges=tuple(edges),
+                 initial_outputs=() if first is None else tuple(first.items()))

@@ -35,20 +35,26 @@ class Table:
 
 
 def state_table(machine: Machine) -> Table:
-    """State → one column per output (→ description, when any state has one)."""
-    header = ("State", *(o.name for o in machine.outputs))
+    """State → one column per output (→ description, when any state has one); a Mealy
+    machine's states have no outputs, so its table has no output columns."""
+    outputs = () if machine.is_mealy else machine.outputs
+    header = ("State", *(o.name for o in outputs))
     rows = [(f"{s.name} (final)" if s.final else s.name,
-             *(s.outputs.get(o.name, "") for o in machine.outputs),
+             *(s.outputs.get(o.name, "") for o in outputs),
              one_line(s.description)) for s in machine.states]
     return drop_empty_last_column(Table((*header, "Description"), tuple(rows)))
 
 
 def transition_table(machine: Machine) -> Table:
-    """From state → to state → rule (the guard as written) (→ description, when any)."""
-    rows = [(t.source, t.target, one_line(t.guard_text), one_line(t.description))
+    """From state → to state → rule (the guard as written) (→ one column per output for a
+    Mealy machine: the value the transition sets, blank where the output holds) (→
+    description, when any)."""
+    outputs = machine.outputs if machine.is_mealy else ()
+    rows = [(t.source, t.target, one_line(t.guard_text),
+             *(t.outputs.get(o.name, "") for o in outputs), one_line(t.description))
             for t in machine.transitions]
-    return drop_empty_last_column(Table(("From state", "To state", "Rule", "Description"),
-                                        tuple(rows)))
+    header = ("From state", "To state", "Rule", *(o.name for o in outputs), "Description")
+    return drop_empty_last_column(Table(header, tuple(rows)))
 
 
 def drop_empty_last_column(table: Table) -> Table:

@@ -71,10 +71,11 @@ def build_page(machine: Machine, slug: str, source: str,
     sections = [
         _header(machine, source, command),
         _diagram(machine, slug, render_mermaid(graph)),
-        "## States and outputs\n\nOutputs depend on the state only (Moore machine).\n\n"
+        "## States and outputs\n\n" + (_MEALY_STATES if machine.is_mealy else _MOORE_STATES)
         + render_markdown(state_table(machine)),
         "## Transitions\n\nA state's transitions are tried top to bottom; the first whose rule "
-        "holds fires, at most one per tick.\n\n" + render_markdown(transition_table(machine)),
+        "holds fires, at most one per tick." + (_MEALY_TRANSITIONS if machine.is_mealy else "")
+        + "\n\n" + render_markdown(transition_table(machine)),
         _interface(machine),
     ]
     if findings is not None:
@@ -93,14 +94,23 @@ def _header(machine: Machine, source: str, command: str | None) -> str:
 
 
 _FINAL_NOTE = "; a final state, where the run ends, has a double border"
+_MOORE_STATES = "Outputs depend on the state only (Moore machine).\n\n"
+_MEALY_STATES = ("Outputs are set by transitions (Mealy machine): a state has none of its own, "
+                 "and an output holds its value until a transition sets it.\n\n")
+_MEALY_TRANSITIONS = (" The output columns give the value a transition sets when it fires; "
+                      "a blank cell holds the output's value.")
 
 
 def _diagram(machine: Machine, slug: str, mermaid: str) -> str:
     # The image links to itself: a large machine shrinks to the column, the link shows it whole.
     image = f"![State diagram of {escape_markdown(machine.name)}]({slug}.svg)"
     return (f"## Diagram\n\n[{image}]({slug}.svg)\n\n"
-            "Each box is a state with its outputs; the arrow from the dot enters the initial "
-            f"state (drawn bold){_FINAL_NOTE if machine.final_states else ''}. Where a state "
+            + ("Each box is a state; each arrow is labelled with its rule, then `/` and the "
+               "outputs it sets; the arrow from the dot enters the initial state (drawn bold) "
+               "with the initial outputs" if machine.is_mealy else
+               "Each box is a state with its outputs; the arrow from the dot enters the initial "
+               "state (drawn bold)")
+            + f"{_FINAL_NOTE if machine.final_states else ''}. Where a state "
             "has several transitions, their rules are numbered in the order they are tried. "
             "Select the diagram to open it full size.\n\n"
             "The same diagram as Mermaid (GitHub draws it):\n\n"
@@ -129,6 +139,9 @@ def _interface(machine: Machine) -> str:
     parts.append(render_markdown(Table(
         ("Output", "Values", "Description"),
         tuple((o.name, ", ".join(o.values), one_line(o.description)) for o in machine.outputs))))
+    if machine.initial_outputs is not None:
+        first = ", ".join(f"{k}={v}" for k, v in machine.initial_outputs.items())
+        parts.append(f"Initial outputs (at tick 0): {escape_markdown(first)}\n")
     if machine.safe_outputs:
         safe = ", ".join(f"{k}={v}" for k, v in machine.safe_outputs.items())
         parts.append(f"Safe outputs (driven when something goes wrong): {escape_markdown(safe)}\n")

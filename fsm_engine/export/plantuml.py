@@ -46,7 +46,9 @@ def render_plantuml(graph: Graph) -> str:
     for node in graph.nodes:
         lines.append(f'state "{escape_plantuml(node.name)}" as {node.key}')
         lines.extend(f"{node.key} : {escape_plantuml(text)}" for text in node.output_lines)
-    lines.append(f"[*] --> {graph.initial.key}")
+    start = graph.initial_label
+    lines.append(f"[*] --> {graph.initial.key}"
+                 + (f" : {escape_plantuml(start)}" if start else ""))
     lines.extend(f"{edge.source.key} --> {edge.target.key} : {escape_plantuml(edge.label)}"
                  for edge in graph.edges)
     lines.extend(f"{node.key} --> [*]" for node in graph.nodes if node.final)
