@@ -76,7 +76,7 @@ states:
   Drive: {}
 transitions:
   - {from: Wait, to: Drive, guard: Go, outputs: {Left: Fwd, Right: Fwd}}
-  - {from: Drive, to: Drive, guard: after 300ms, outputs: {Left: Rev}}
+  - {from: Drive, to: Drive, guard: after 300ms and Go, outputs: {Left: Rev}}
   - {from: Drive, to: Wait, guard: not Go, outputs: {Right: Stop, Left: Stop}}
 """
 

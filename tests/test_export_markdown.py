@@ -83,7 +83,7 @@ def test_a_mealy_machine_has_no_output_columns_on_states_and_one_per_output_on_t
     table = transition_table(machine)
     assert table.header == ("From state", "To state", "Rule", "Left", "Right")
     assert table.rows == (("Wait", "Drive", "Go", "Fwd", "Fwd"),
-                          ("Drive", "Drive", "after 300ms", "Rev", ""),  # Right holds
+                          ("Drive", "Drive", "after 300ms and Go", "Rev", ""),  # Right holds
                           ("Drive", "Wait", "not Go", "Stop", "Stop"))
 
 
@@ -94,8 +94,8 @@ def test_a_mealy_machine_page_explains_the_edge_labels_and_shows_the_initial_out
     assert "Outputs are set by transitions (Mealy machine)" in page
     assert "a blank cell holds the output's value" in page
     assert "Initial outputs (at tick 0): Left=Stop, Right=Stop" in page
-    assert "s1 --> s1 : 1. after 300ms / Left=Rev" in page  # the Mermaid block
-    assert "| Drive | Drive | after 300ms | Rev |  |" in page
+    assert "s1 --> s1 : 1. after 300ms and Go / Left=Rev" in page  # the Mermaid block
+    assert "| Drive | Drive | after 300ms and Go | Rev |  |" in page
     moore = build_page(load_machine(MACHINES / "obstacle_avoider.yaml"), "o", "o.yaml").markdown
     assert "Outputs depend on the state only (Moore machine)" in moore
     assert "Initial outputs" not in moore

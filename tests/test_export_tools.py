@@ -179,7 +179,7 @@ def test_a_mealy_machine_labels_each_edge_guard_slash_outputs_in_every_tool(
         mermaid: MermaidParser) -> None:
     graph = from_machine(pulse())
     assert [e.label for e in graph.edges] == ["Go / Left=Fwd, Right=Fwd",
-                                              "1. after 300ms / Left=Rev",
+                                              "1. after 300ms and Go / Left=Rev",
                                               "2. not Go / Left=Stop, Right=Stop"]
     assert graph.initial_label == "/ Left=Stop, Right=Stop"
     assert all(not node.outputs for node in graph.nodes)

@@ -902,3 +902,26 @@ def test_the_mealy_example_of_docs_format_md_loads_and_turns_as_described() -> N
     snapshots = list(Interpreter(machine, inputs={"Go": 1}).run(21))
     assert dict(snapshots[1].outputs) == {"Left_motor": "Forward", "Right_motor": "Forward"}
     assert dict(snapshots[21].outputs) == {"Left_motor": "Reverse", "Right_motor": "Forward"}
+
+
+def test_s29_convert_to_moore_splits_states_and_keeps_every_tick() -> None:
+    from fsm_engine.convert import split_to_moore
+    from fsm_engine.documents import read_yaml_text
+    from fsm_engine.loader import load_document
+
+    document = read_yaml_text(PULSE, "pulse.yaml", "machine")
+    mealy = load_document(document)
+    split = split_to_moore(mealy, document.data, "pulse.yaml")
+    moore = load_machine_text(split.text, "<moore>")
+    assert [s.name for s in moore.states] == ["Wait__Stop_Stop", "Drive__Fwd_Fwd",
+                                              "Drive__Rev_Fwd"]
+    go = [1, 1, 1, 1, 1, 0, 1, 1, 1, 1, 1, 1]
+
+    def run(machine: Machine) -> list[tuple[str, dict[str, str], int | None]]:
+        def inputs(time_ms: int) -> dict[str, int]:
+            return {"Go": go[time_ms // 100 - 1]}
+
+        return [(s.state.split("__")[0], dict(s.outputs), s.tick if s.fired else None)
+                for s in Interpreter(machine, inputs=inputs).run(len(go))]
+
+    assert run(moore) == run(mealy)

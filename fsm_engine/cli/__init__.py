@@ -27,6 +27,7 @@ from ..errors import DocumentError, FsmError, RunError
 from . import (
     check,
     completion,
+    convert,
     diagram,
     docs,
     generate,
@@ -43,7 +44,7 @@ from ._console import EXIT_INVALID, EXIT_OK, EXIT_RUN_FAILED, Console
 __all__ = ["EXIT_CODES", "build_parser", "main"]
 
 COMMANDS = (validate, run, diagram, table, docs, check, simulate, replay, schema, init,
-            completion, generate)
+            completion, generate, convert)
 
 EXIT_CODES = (
     (0, "success"),
