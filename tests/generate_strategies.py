@@ -1,10 +1,10 @@
 """Hypothesis strategies for the generator tests: feature-rich machines with hostile names,
 input scripts and draw sequences.
 
-A machine from :func:`rich_specs` uses every construct of today's format: bool inputs with
-integer or text raw values (several raws may mean one value), latched (S18) or not, enum inputs
-with and without an encoding, number inputs (S17) with integer, negative, fractional and wide
-ranges compared by ``== != < <= > >=``, random sources with integer (negative too) or name
+A machine from :func:`rich_specs` uses every construct of today's format, Moore or Mealy: bool
+inputs with integer or text raw values (several raws may mean one value), latched (S18) or not,
+enum inputs with and without an encoding, number inputs (S17) with integer, negative, fractional
+and wide ranges compared by ``== != < <= > >=``, random sources with integer (negative too) or name
 values, several outputs, ``after`` on and off the tick (``after 0ms`` too), ``==`` / ``!=`` on
 every kind of name, ``and`` / ``or`` / ``not``, ``true`` / ``false``, and final states. Its
 names are drawn from C and Python keywords, names differing only in case, unicode and names
@@ -62,6 +62,9 @@ class RichSpec:
     states: tuple[tuple[str, tuple[str, ...]], ...]
     transitions: tuple[tuple[str, str, str], ...]
     finals: tuple[str, ...] = ()  # final states (S16), each without transitions
+    # A Mealy machine (S25-S27): per transition, the value it sets for each output, or None
+    # (the output holds); the first state's chosen values are the initial outputs. None: Moore.
+    transition_outputs: tuple[tuple[str | None, ...], ...] | None = None
 
     def yaml(self) -> str:
         """The machine as a YAML document the loader accepts."""
@@ -96,15 +99,28 @@ class RichSpec:
             lines.append(f"  {_q(name)}: {{values: [{', '.join(_q(v) for v in values)}]}}")
         lines.append("safe_outputs: {" + ", ".join(
             f"{_q(name)}: {_q(values[0])}" for name, values in self.outputs) + "}")
+        mealy = self.transition_outputs is not None
+        if mealy:
+            first = zip(self.outputs, self.states[0][1], strict=True)
+            lines += ["kind: mealy", "initial_outputs: {" + ", ".join(
+                f"{_q(o)}: {_q(v)}" for (o, _), v in first) + "}"]
         lines.append("states:")
         for name, chosen in self.states:
             pairs = zip(self.outputs, chosen, strict=True)
             outs = ", ".join(f"{_q(o)}: {_q(v)}" for (o, _), v in pairs)
-            final = "final: true, " if name in self.finals else ""
-            lines.append(f"  {_q(name)}: {{{final}outputs: {{{outs}}}}}")
+            final = "final: true" if name in self.finals else ""
+            if mealy:
+                lines.append(f"  {_q(name)}: {{{final}}}")
+            else:
+                lines.append(f"  {_q(name)}: {{{final + ', ' if final else ''}outputs: "
+                             f"{{{outs}}}}}")
         lines.append("transitions:" if self.transitions else "transitions: []")
-        lines += [f"  - {{from: {_q(a)}, to: {_q(b)}, guard: {_q(g)}}}"
-                  for a, b, g in self.transitions]
+        for i, (a, b, g) in enumerate(self.transitions):
+            sets = "" if self.transition_outputs is None else ", ".join(
+                f"{_q(o)}: {_q(v)}" for (o, _), v in zip(
+                    self.outputs, self.transition_outputs[i], strict=True) if v is not None)
+            outs = f", outputs: {{{sets}}}" if sets else ""
+            lines.append(f"  - {{from: {_q(a)}, to: {_q(b)}, guard: {_q(g)}{outs}}}")
         return "\n".join(lines) + "\n"
 
 
@@ -174,8 +190,12 @@ def rich_specs(draw: st.DrawFn) -> RichSpec:
         max_size=8, unique_by=lambda t: (t[0], t[2]))))
     quiet = [name for name in state_names if name not in {t[0] for t in transitions}]
     finals = tuple(name for name in quiet if draw(st.booleans()))
+    sets = None
+    if draw(st.booleans()):  # a Mealy machine: each transition sets some, all or no outputs
+        sets = tuple(tuple(draw(st.one_of(st.none(), st.sampled_from(values)))
+                           for _, values in outputs) for _ in transitions)
     return RichSpec(draw(st.sampled_from([50, 100])), tuple(inputs), tuple(random),
-                    tuple(outputs), states, transitions, finals)
+                    tuple(outputs), states, transitions, finals, sets)
 
 
 # (low, high, constants strictly inside): whole, negative, fractional, tiny, wide, 2^53.
@@ -220,7 +240,7 @@ class Case:
 @st.composite
 def cases(draw: st.DrawFn) -> Case:
     """A machine (from tests/strategies.py or :func:`rich_specs`) with a script and draws."""
-    spec: RichSpec | MachineSpec = draw(st.one_of(machine_specs(), rich_specs()))
+    spec: RichSpec | MachineSpec = draw(st.one_of(machine_specs(mealy=None), rich_specs()))
     # Raw values and random values as the loaded machine has them, whatever the spec's shape.
     machine = load_machine_text(spec.yaml(), "<case>")
     cell = {item.name: st.one_of(st.just(""), number_cells(item)) if item.range is not None

@@ -207,3 +207,37 @@ def test_s17_s18_short_presses_and_fractional_readings_run_like_the_interpreter(
     machine = load_machine_text(SHORT_PRESSES_AND_FRACTIONS.yaml, "presses.yaml")
     assert machine.inputs[0].latched
     _run_batch([SHORT_PRESSES_AND_FRACTIONS])
+
+
+MEALY_TURNS = Case(
+    yaml="""format: 1
+name: mealy_turns
+kind: mealy
+tick: 100ms
+initial: Wait
+inputs:
+  Go: {type: bool, default: 0}
+random:
+  Coin: {values: [0, 1], disabled: 0}
+outputs:
+  Left: {values: [Stop, Fwd, Rev]}
+  Right: {values: [Stop, Fwd, Rev]}
+  Lamp: {values: ['Off', 'On']}
+initial_outputs: {Left: Stop, Right: Stop, Lamp: 'Off'}
+states:
+  Wait: {}
+  Drive: {}
+transitions:
+  - {from: Wait, to: Drive, guard: Go, outputs: {Left: Fwd, Right: Fwd}}
+  - {from: Drive, to: Drive, guard: "after 300ms and Go and Coin == 1", outputs: {Left: Rev}}
+  - {from: Drive, to: Drive, guard: "after 300ms and Go", outputs: {Right: Rev, Lamp: 'On'}}
+  - {from: Drive, to: Wait, guard: not Go, outputs: {Left: Stop, Right: Stop}}
+""", csv="t,Go\n0,0\n0.2,1\n1.9,0\n2.3,1\n3.5,0\n", rng="sequence:1,0,0,1", ticks=45)
+
+
+def test_s27_mealy_outputs_run_like_the_interpreter() -> None:
+    """A Mealy machine (S25-S27): transitions set some outputs and the others hold, a
+    self-loop sets outputs each time it fires, a transition may set none."""
+    machine = load_machine_text(MEALY_TURNS.yaml, "mealy_turns.yaml")
+    assert machine.is_mealy
+    _run_batch([MEALY_TURNS])

@@ -254,7 +254,9 @@ def _header(machine: Machine, p: str, ctime: str, head: Sequence[str],
               "typedef struct {", f"    {p}_state state;",
               f"    {ctime} time_in_state_ms;  /* 0 on entry; saturates instead of wrapping */",
               "    int32_t fired;  /* index of the transition that fired at the last step, "
-              "or -1 */", f"    {p}_outputs outputs;  /* the Moore outputs of `state` */",
+              "or -1 */", f"    {p}_outputs outputs;  /* "
+              + ("the outputs held: set by the transitions that fired (Mealy)"
+                 if machine.is_mealy else "the Moore outputs of `state`") + " */",
               f"}} {p}_machine;", "",
               "/* A transition as the machine file declares it, for logging. */",
               "typedef struct {", f"    {p}_state from;", f"    {p}_state to;",
@@ -298,7 +300,8 @@ def _header(machine: Machine, p: str, ctime: str, head: Sequence[str],
               f"extern const char *const {p}_names_inputs[];",
               f"extern const char *const {p}_names_random[];",
               f"extern const {p}_transition {p}_transitions[];",
-              f"extern const {p}_outputs {p}_outputs_of_states[];",
+              f"extern const {p}_outputs {p}_initial_outputs;" if machine.is_mealy
+              else f"extern const {p}_outputs {p}_outputs_of_states[];",
               "/* Whether each state is final: entering it ends the run (S16). */",
               f"extern const bool {p}_final_states[];",
               "/* Raw values of each input (none for a number input), its default, values of "
@@ -346,16 +349,21 @@ def _source(machine: Machine, p: str, time: str, ctime: str, codes: dict[int, st
                   "     : (drawn_##K = draw(ctx, K)) >= 0 && drawn_##K < (COUNT) ? drawn_##K \\",
                   "     : (failed = true, drawn_##K = -1))"]
     initial = f"{p}_state_{mangle_c(machine.initial)}"
+    start = f"{p}_initial_outputs" if machine.is_mealy else f"{p}_outputs_of_states[{initial}]"
     lines += ["", f"void {p}_init({p}_machine *m)", "{", f"    m->state = {initial};",
               "    m->time_in_state_ms = 0;", "    m->fired = -1;",
-              f"    m->outputs = {p}_outputs_of_states[{initial}];", "}", ""]
+              f"    m->outputs = {start};", "}", ""]
+    if machine.is_mealy and machine.transitions:
+        lines += _mealy_outputs(machine, p)
     lines += [] if not machine.transitions else [
               "/* Fire transition `fired`: enter `next` with time in state 0 and its outputs. "
               "Every", " * transition returns through here, so that no variable merges "
               "thousands of paths", " * (compilers are slow on that). */",
               f"static {p}_status {p}_enter({p}_machine *m, {p}_state next, int32_t fired)",
               "{", "    m->state = next;", "    m->time_in_state_ms = 0;", "    m->fired = fired;",
-              f"    m->outputs = {p}_outputs_of_states[next];", f"    return {p}_OK;", "}", ""]
+              f"    {p}_set_outputs(&m->outputs, fired);" if machine.is_mealy
+              else f"    m->outputs = {p}_outputs_of_states[next];", f"    return {p}_OK;", "}",
+              ""]
     params = f"{p}_machine *m, const {p}_inputs *in, {p}_draw_fn draw, void *ctx"
     step = [f"{p}_status {p}_step({params})", "{", f"    {ctime} t = m->time_in_state_ms;",
             f"    t = t <= {time}_MAX - {p}_TICK_MS ? t + {p}_TICK_MS : {time}_MAX;"]
@@ -380,6 +388,19 @@ def _source(machine: Machine, p: str, time: str, ctime: str, codes: dict[int, st
         lines += _number_decoder(item, p, types[item.name]) if item.range is not None else \
             _decoder(item, p)
     return "\n".join(lines) + "\n"
+
+
+def _mealy_outputs(machine: Machine, p: str) -> list[str]:
+    """``set_outputs(o, fired)``: what transition ``fired`` sets (S27); the others hold."""
+    cases = []
+    for t in machine.transitions:
+        if t.outputs:
+            sets = " ".join(f"o->{mangle_c(name)} = {p}_out_{mangle_c(name)}__{mangle_c(value)};"
+                            for name, value in t.outputs.items())
+            cases.append(f"    case {t.index}: {sets} break;")
+    return ["/* The outputs transition `fired` sets (a Mealy machine, S27); the others hold. */",
+            f"static void {p}_set_outputs({p}_outputs *o, int32_t fired)", "{",
+            "    (void)o;", "    switch (fired) {", *cases, "    default: break;", "    }", "}", ""]
 
 
 def _switch(machine: Machine, p: str, states: Sequence[State], codes: dict[int, str]
@@ -471,9 +492,13 @@ def _tables(machine: Machine, p: str) -> list[str]:
                     f"{p}_TRANSITION_COUNT")
     lines += _array("bool", f"{p}_final_states",
                     ["true" if s.final else "false" for s in machine.states], f"{p}_STATE_COUNT")
-    lines += _array(f"{p}_outputs", f"{p}_outputs_of_states",
-                    [_outputs_init(machine, p, dict(s.outputs)) for s in machine.states],
-                    f"{p}_STATE_COUNT")
+    if machine.initial_outputs is not None:  # Mealy (S26): states have no outputs
+        lines.append(f"const {p}_outputs {p}_initial_outputs = "
+                     f"{_outputs_init(machine, p, dict(machine.initial_outputs))};")
+    else:
+        lines += _array(f"{p}_outputs", f"{p}_outputs_of_states",
+                        [_outputs_init(machine, p, dict(s.outputs)) for s in machine.states],
+                        f"{p}_STATE_COUNT")
     for index, item in enumerate(machine.inputs):
         if item.range is not None:
             continue  # a number input has no raw values: its reading is its value

@@ -219,8 +219,6 @@ def _declarations(machine: Machine) -> list[tuple[Transition | Location | None, 
                   "(only integers and names are translated)")
                  for source in machine.random_sources for value in source.values
                  if not isinstance(value, int | str) or isinstance(value, bool)]
-    if machine.is_mealy:  # S25-S27: outputs on transitions, not translated yet
-        problems.append((None, "Mealy outputs (kind: mealy)"))
     return problems
 
 
