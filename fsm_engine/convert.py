@@ -38,7 +38,7 @@ Held = tuple[str, ...]
 # later) is refused by name rather than copied without being understood (E524).
 _TOP_KEYS = frozenset({"format", "name", "description", "kind", "tick", "initial", "inputs",
                        "random", "outputs", "initial_outputs", "safe_outputs", "states",
-                       "transitions"})
+                       "transitions", "exclusive_guards"})
 _STATE_KEYS = frozenset({"description", "final", "outputs"})
 _TRANSITION_KEYS = frozenset({"from", "to", "guard", "description", "outputs"})
 _GUARD_NODES = (After, BoolOp, Compare, Const, Name, Not, Order)
@@ -265,8 +265,9 @@ def _head(machine: Machine, data: Mapping[str, Any], source: str, initial: str) 
         if entries:
             lines.append(f"{section}:")
             lines += [f"  {_key(name)}: {_flow(entry)}" for name, entry in entries.items()]
-    if "safe_outputs" in data:
-        lines.append(f"safe_outputs: {_flow(data['safe_outputs'])}")
+    for key in ("safe_outputs", "exclusive_guards"):
+        if key in data:
+            lines.append(f"{key}: {_flow(data[key])}")
     return lines
 
 

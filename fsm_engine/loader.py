@@ -208,4 +208,5 @@ def _build(doc: YamlDocument, guards: dict[int, Guard]) -> Machine:
         source=doc.source,
         kind="mealy" if mealy else "moore",
         initial_outputs=frozen_mapping({o: first[o] for o in order}) if mealy else None,
+        exclusive_guards=data.get("exclusive_guards", False) is True,
     )

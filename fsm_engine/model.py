@@ -212,6 +212,8 @@ class Machine:
         kind: ``"moore"`` (outputs of states) or ``"mealy"`` (outputs of transitions, S25).
         initial_outputs: a Mealy machine's outputs at tick 0 (S26), every output in declared
             order; ``None`` for a Moore machine.
+        exclusive_guards: the file declares that no two transitions of a state hold at once;
+            ``check`` then reports an overlap as an error (E404), not a warning (W415).
     """
 
     name: str
@@ -227,6 +229,7 @@ class Machine:
     source: str = "<string>"
     kind: MachineKind = "moore"
     initial_outputs: Mapping[str, str] | None = None
+    exclusive_guards: bool = False
     # Lookups built once, so that asking per state stays cheap on machines of 10,000 states.
     _states_by_name: Mapping[str, State] = field(init=False, repr=False, compare=False)
     _transitions_by_source: Mapping[str, tuple[Transition, ...]] = field(
@@ -258,7 +261,7 @@ class Machine:
             first = None if self.initial_outputs is None else tuple(self.initial_outputs.items())
             cached = hash((self.name, self.description, self.tick_ms, self.initial, self.inputs,
                            self.random_sources, self.outputs, self.states, self.transitions,
-                           safe, self.source, self.kind, first))
+                           safe, self.source, self.kind, first, self.exclusive_guards))
             object.__setattr__(self, "_hash", cached)
         return cached
 

@@ -123,3 +123,11 @@ def test_s29_a_mealy_machine_and_its_moore_conversion_produce_the_same_trace(
         if a.fired is not None and b.fired is not None:
             assert split.transitions[b.fired.index] == a.fired.index
         assert origin.reachable
+
+
+def test_s29_exclusive_guards_and_safe_outputs_are_carried_over() -> None:
+    text = PULSE.replace("initial: Wait\n", "initial: Wait\nexclusive_guards: true\n"
+                         "safe_outputs: {Left: Stop, Right: Stop}\n")
+    _, _, moore = converted(text)
+    assert moore.exclusive_guards
+    assert dict(moore.safe_outputs or {}) == {"Left": "Stop", "Right": "Stop"}

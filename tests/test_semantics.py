@@ -888,8 +888,8 @@ def test_s28_the_mealy_avoider_simulates_like_the_moore_one() -> None:
 def test_s28_check_counts_transition_and_initial_outputs_as_driven_w411() -> None:
     findings = analyse(pulse()).findings
     unused = sorted(f.message for f in findings if f.code == "W411")
-    assert unused == ["output value Right=Rev is never driven by any transition nor by "
-                      "initial_outputs"]
+    assert unused == ["output value Right=Rev is never driven by any transition, by "
+                      "initial_outputs nor by safe_outputs"]
     mealy_avoider = load_machine_text(mealy_text_of(MEALY_AVOIDER_SOURCE), "<mealy>")
     assert not [f for f in analyse(mealy_avoider).findings if f.code == "W411"]
 
