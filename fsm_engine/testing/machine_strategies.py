@@ -155,12 +155,13 @@ def _encodings(draw: st.DrawFn, values: tuple[str, ...]) -> tuple[tuple[int | st
 
 @st.composite
 def machine_specs(draw: st.DrawFn, max_states: int = 4,
-                  mealy: bool | None = False) -> MachineSpec:
+                  mealy: bool | None = None) -> MachineSpec:
     """A :class:`MachineSpec` for a small random valid machine.
 
     Args:
         max_states: at most this many states.
-        mealy: a Mealy machine (``True``), a Moore machine (``False``) or either (``None``).
+        mealy: a Mealy machine (``True``), a Moore machine (``False``) or either (``None``,
+            the default).
     """
     tick_ms = draw(st.sampled_from([50, 100]))
     bool_count = draw(st.integers(0, 2))
@@ -205,12 +206,12 @@ def machine_specs(draw: st.DrawFn, max_states: int = 4,
                        mealy_initial, transition_outputs)
 
 
-def machine_texts(max_states: int = 4, mealy: bool | None = False) -> st.SearchStrategy[str]:
+def machine_texts(max_states: int = 4, mealy: bool | None = None) -> st.SearchStrategy[str]:
     """YAML text of small random valid machines (``mealy`` as :func:`machine_specs`)."""
     return machine_specs(max_states, mealy).map(MachineSpec.yaml)
 
 
-def machines(max_states: int = 4, mealy: bool | None = False) -> st.SearchStrategy[Machine]:
+def machines(max_states: int = 4, mealy: bool | None = None) -> st.SearchStrategy[Machine]:
     """Small random valid machines, loaded through the real loader (``mealy`` as
     :func:`machine_specs`)."""
     return machine_texts(max_states, mealy).map(
