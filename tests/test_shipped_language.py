@@ -1,5 +1,6 @@
-"""The shipped machines that use number inputs and latched inputs: they validate, check clean,
-run their scenarios as documented, and the wiring says clearly what it cannot do yet."""
+"""The shipped machines that use number inputs, latched inputs and Mealy outputs: they validate,
+check clean, run their scenarios as documented, and the wiring says clearly what it cannot do
+yet."""
 
 from __future__ import annotations
 
@@ -7,10 +8,10 @@ from pathlib import Path
 
 import pytest
 
-from fsm_engine import Interpreter, ScriptError, load_machine
+from fsm_engine import Interpreter, Machine, ScriptError, load_machine, load_machine_text
 from fsm_engine.analysis import analyse
 from fsm_engine.errors import Severity
-from fsm_engine.providers import ScriptedInputs
+from fsm_engine.providers import ScriptedInputs, SeededRandom, SequenceRandom
 from fsm_engine.wiring import load_wiring
 
 MACHINES = Path(__file__).resolve().parents[1] / "machines"
@@ -27,7 +28,7 @@ def _run(name: str, seconds: int) -> list[tuple[float, str]]:
     return changes
 
 
-@pytest.mark.parametrize("name", ["sonar_avoider", "traffic_light"])
+@pytest.mark.parametrize("name", ["sonar_avoider", "traffic_light", "mealy_avoider"])
 def test_the_machine_checks_without_errors_and_is_deterministic(name: str) -> None:
     report = analyse(load_machine(MACHINES / f"{name}.yaml"))
     assert not [f for f in report.findings if f.severity is Severity.ERROR]
@@ -63,3 +64,51 @@ def test_a_number_input_cannot_be_wired_yet(tmp_path: Path) -> None:
         load_wiring(wiring, machine)
     (problem,) = caught.value.diagnostics
     assert "is a number input; wiring a number sensor" in problem.message
+
+
+def _spec_and_mealy() -> tuple[Machine, Machine]:
+    return (load_machine(MACHINES / "obstacle_avoider.yaml"),
+            load_machine(MACHINES / "mealy_avoider.yaml"))
+
+
+def test_the_mealy_avoider_drives_the_motors_as_the_spec_machine_does() -> None:
+    """One Turn state, its direction an output of the transition into it (S27): on the
+    scenario and on draws that turn both ways, the motors follow the spec's machine."""
+    spec, mealy = _spec_and_mealy()
+    assert len(mealy.states) == len(spec.states) - 1
+    for draws in ([0], [1], [1, 0, 0, 1]):
+        runs = []
+        for machine in (spec, mealy):
+            script = ScriptedInputs.from_csv(MACHINES / "scenarios" / "obstacle_avoider.csv",
+                                             machine)
+            runs.append([dict(s.outputs) for s in Interpreter(
+                machine, inputs=script, rng=SequenceRandom(draws)).run(400)])
+        assert runs[1] == runs[0]
+        assert {"Left_motor": "Reverse", "Right_motor": "Forward"} in runs[1] or draws == [0]
+
+
+def test_the_mealy_avoider_converts_back_to_the_spec_machines_states() -> None:
+    from fsm_engine.convert import split_to_moore
+    from fsm_engine.documents import read_yaml_file
+    from fsm_engine.loader import load_document
+
+    document = read_yaml_file(MACHINES / "mealy_avoider.yaml", "machine")
+    split = split_to_moore(load_document(document), document.data, "machines/mealy_avoider.yaml")
+    spec = load_machine(MACHINES / "obstacle_avoider.yaml")
+    moore = load_machine_text(split.text, "<converted>")
+    # The spec's six states, each with its outputs: Turn split into the two turns.
+    assert sorted(tuple(s.outputs.values()) for s in moore.states) == sorted(
+        tuple(s.outputs.values()) for s in spec.states)
+    assert len(moore.states) == len(spec.states)
+    assert {s.name for s in moore.states} >= {"Turn__Reverse_Forward", "Turn__Forward_Reverse"}
+
+
+def test_the_mealy_avoider_simulates_like_the_spec_machine() -> None:
+    from fsm_engine.sim import DEFAULT_ARENA, load_arena, robot_for, simulate
+
+    spec, mealy = _spec_and_mealy()
+    arena = load_arena(DEFAULT_ARENA)
+    first = simulate(spec, arena, robot_for(spec), seconds=60, rng=SeededRandom(1))
+    second = simulate(mealy, arena, robot_for(mealy), seconds=60, rng=SeededRandom(1))
+    assert [(s.x, s.y, s.heading) for s in second.samples] == [
+        (s.x, s.y, s.heading) for s in first.samples]
