@@ -416,7 +416,8 @@ int H(harness)(const char *csv, long ticks, const char *spec)
     H(harness_print)(&m, 0, raw, numbers, &rng);
     for (tick = 1; tick <= ticks && !H(final_states)[m.state]; tick++) {
         long now = tick * (long)H(TICK_MS);
-        int32_t seen[H(INPUT_COUNT) + 1];  /* S18: a latched input's true reading since the last tick */
+        /* S18: a latched input's last true reading since the last tick (as ScriptedInputs) */
+        int32_t seen[H(INPUT_COUNT) + 1];
         for (k = 0; k < H(INPUT_COUNT); k++) seen[k] = -1;
         while (next_row < script.row_count && script.rows[next_row].ms <= now) {
             h_row *row = &script.rows[next_row++];
@@ -424,7 +425,7 @@ int H(harness)(const char *csv, long ticks, const char *spec)
                 k = column_input[c];
                 if (k < 0 || !row->cells[c][0]) continue;
                 raw[k] = H(harness_cell)(k, row->cells[c], &numbers[k], &in);
-                if (seen[k] < 0 && H(harness_latched)(k) && H(input_raw_values)[k][raw[k]].value)
+                if (H(harness_latched)(k) && H(input_raw_values)[k][raw[k]].value)
                     seen[k] = raw[k];
             }
         }
