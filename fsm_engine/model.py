@@ -42,6 +42,7 @@ Value = bool | int | float | str
 number itself for a number input."""
 
 InputType = Literal["bool", "enum", "number"]
+"""An input's ``type`` in the machine file: a bool, an enumeration of names, or a number."""
 
 MachineKind = Literal["moore", "mealy"]
 """``moore``: outputs are products of states; ``mealy``: products of transitions (S25)."""
