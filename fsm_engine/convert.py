@@ -6,8 +6,8 @@ configuration (outputs never decide a guard, so they only ride along); each tran
 state is copied to every split of that state, in the same order, with the same guard (so the
 same random sources are drawn in the same order, S10), entering the split of its target that
 holds what it leaves behind (docs/semantics.md S29). Pure text: the CLI writes the file.
-Imports the model, the errors, the code registry, the guard AST and the analysis; never the
-loader, the interpreter or the CLI.
+Imports the model, the errors, the code registry, the checks' name limit, the guard AST, the
+analysis and the diagram graph's ``one_line``; never the loader, the interpreter or the CLI.
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ from .analysis.explore import Guards
 from .checks import MAX_NAME_LENGTH
 from .codes import E524, E525
 from .errors import Diagnostic, Location, MachineError
+from .export.graph import one_line
 from .expr.ast import After, BoolOp, Compare, Const, Name, Not, Order, walk
 from .model import Machine, Transition, held_after
 
@@ -98,7 +99,7 @@ def split_to_moore(machine: Machine, data: Mapping[str, Any], source: str, *,
     """
     _refuse_unknown(machine, data)
     outputs = [o.name for o in machine.outputs]
-    pairs, fired = _explore(machine, outputs, max_states)
+    pairs, reachable = _explore(machine, outputs, max_states)
     order = {state.name: i for i, state in enumerate(machine.states)}
     # Grouped by state in declared order; within a state, in the order the search met them.
     pairs = dict.fromkeys(sorted(_closed(machine, outputs, pairs), key=lambda p: order[p[0]]))
@@ -119,7 +120,7 @@ def split_to_moore(machine: Machine, data: Mapping[str, Any], source: str, *,
         if state.description:
             entry["description"] = state.description
         lines.append(f"  {_key(names[pair])}: {_flow(entry)}")
-        states.append(SplitState(names[pair], pair[0], held, pair in fired))
+        states.append(SplitState(names[pair], pair[0], held, pair in reachable))
     copies: list[int] = []
     lines.append("transitions:" if any(machine.transitions_from(p[0]) for p in pairs)
                  else "transitions: []")
@@ -269,11 +270,6 @@ def _head(machine: Machine, data: Mapping[str, Any], source: str, initial: str) 
         if key in data:
             lines.append(f"{key}: {_flow(data[key])}")
     return lines
-
-
-def one_line(text: str) -> str:
-    """``text`` with every run of whitespace as one space (a comment is one line)."""
-    return " ".join(text.split())
 
 
 def _key(name: str) -> str:
