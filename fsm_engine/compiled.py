@@ -39,7 +39,15 @@ from .expr.ast import (
     referenced_names,
 )
 from .expr.evaluate import evaluate
-from .model import Machine, RandomSource, RawValue, Transition, Value, is_number_in
+from .model import (
+    Machine,
+    RandomSource,
+    RawValue,
+    Transition,
+    Value,
+    held_after,
+    is_number_in,
+)
 
 __all__ = ["CompiledMachine", "Draw", "Rule", "compile_machine", "decode_error"]
 
@@ -57,6 +65,7 @@ of the tick before (read only by ``rose()`` / ``fell()``, S30)."""
 # limits in generated source; they are decided by the guard evaluator instead.
 _MAX_INLINE_DEPTH = 48
 _CACHE_SIZE = 64
+_AFTER_CACHE_SIZE = 4096
 
 
 @dataclass(frozen=True, slots=True)
@@ -68,7 +77,10 @@ class CompiledMachine:
         state_index: state name -> index.
         rules: per state index, its :data:`Rule`, or ``None`` for a state with no transitions.
         targets: per transition position, the index of its target state.
-        outputs: per state index, its Moore outputs.
+        outputs: per state index, its Moore outputs (empty in a Mealy machine).
+        mealy: the machine's outputs are products of its transitions (S25).
+        start_outputs: the outputs at tick 0 (S2, S26).
+        sets: per transition position, the outputs it sets (Mealy; empty for Moore).
         final: per state index, whether it is a final state (S16).
         input_names: input names in declared order (the order of ``values``).
         decoders: per input name, ``{(type(raw), raw): logical value}``.
@@ -98,7 +110,8 @@ class CompiledMachine:
             one tick in state (drawing nothing) may say otherwise: its first ``after``
             threshold past one tick, or ``None`` if none is.
         fires: per transition position, what firing it needs, in one tuple: the target's
-            index, whether it is final, its rule, its ``entry_wait``, the transition.
+            index, whether it is final, its rule, its ``entry_wait``, the transition, and the
+            target's outputs (``None`` in a Mealy machine: see :meth:`outputs_after`).
         pulled_step: the :class:`~fsm_engine.interpreter.Interpreter`'s ``step`` for a
             provider read on every tick, generated (see :meth:`_Generator.pulled_step`).
     """
@@ -122,11 +135,33 @@ class CompiledMachine:
     threshold_ticks: tuple[tuple[int, ...], ...]
     decode_known: Callable[[Mapping[str, RawValue], object],
                            tuple[dict[str, RawValue], tuple[Value, ...]]]
+    mealy: bool
+    start_outputs: Mapping[str, str]
+    sets: tuple[Mapping[str, str], ...]
+    after_cache: dict[tuple[int, tuple[str, ...]], Mapping[str, str]]
     edges: tuple[bool, ...] = ()
     has_edges: bool = False
     pulled_step: Callable[[Any], Transition | None] | None = None
     entry_wait: tuple[int | None, ...] = ()
-    fires: tuple[tuple[int, bool, Rule | None, int | None, Transition], ...] = ()
+    fires: tuple[tuple[int, bool, Rule | None, int | None, Transition,
+                       Mapping[str, str] | None], ...] = ()
+
+    def outputs_after(self, position: int, held: Mapping[str, str]) -> Mapping[str, str]:
+        """The outputs once transition ``position`` has fired with ``held`` before (S7, S27).
+
+        A Mealy machine's results are interned: the same held outputs come back as the same
+        read-only mapping, so a run hands out only as many mappings as it meets combinations.
+        """
+        if not self.mealy:
+            return self.outputs[self.targets[position]]
+        key = (position, tuple(held.values()))
+        found = self.after_cache.get(key)
+        if found is None:
+            found = held_after(held, self.sets[position])
+            if len(self.after_cache) >= _AFTER_CACHE_SIZE:
+                self.after_cache.clear()
+            self.after_cache[key] = found
+        return found
 
     def decode(
         self, previous: Mapping[str, RawValue], got: object, tick: int
@@ -332,8 +367,13 @@ def _build(machine: Machine) -> CompiledMachine:
         edges=edges,
         has_edges=any(edges),
         entry_wait=entry_wait,
-        fires=tuple((target, states[target].final, rules[target], entry_wait[target], transition)
+        fires=tuple((target, states[target].final, rules[target], entry_wait[target], transition,
+                     None if machine.is_mealy else states[target].outputs)
                     for target, transition in zip(targets, machine.transitions, strict=True)),
+        mealy=machine.is_mealy,
+        start_outputs=machine.start_outputs,
+        sets=tuple(t.outputs for t in machine.transitions),
+        after_cache={},
     )
 
 
