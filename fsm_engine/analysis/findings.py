@@ -314,6 +314,10 @@ def _overlap_text(checked: Exploration, config: Configuration, case: Assignment)
     # The witness reaches ``config`` by a shortest path, so the ticks in state are exact.
     ms = (config.ticks + 1) * checked.machine.tick_ms
     parts.append(f"{seconds_text(ms)} s in state")
+    if config.memory:  # what rose() / fell() compare with (S30)
+        parts.append("the tick before " + ", ".join(
+            f"{n}={value_text(v)}"
+            for n, v in zip(checked.guards.edge_inputs, config.memory, strict=True)))
     return ", ".join(parts)
 
 

@@ -152,7 +152,8 @@ _ENTRY_ACTIONS = ("entry and exit actions are not supported: a state's outputs a
 _NESTED = ("nested (hierarchical or parallel) states are not supported: flatten them into one "
            "state per combination, with a transition for each way out")
 _EVENTS = ("events by name are not supported: an event is an input; declare a bool input and "
-           "write its name as the guard, e.g. guard: Button_pressed")
+           "write its name as the guard (guard: Button, while it is true) or its edge "
+           "(guard: rose(Button), at the tick it becomes true)")
 # Keys people bring from other state-machine tools, by where they write them: each says it is
 # not supported and how to model it with what exists.
 _UNSUPPORTED: dict[tuple[str, int], dict[str, str]] = {
