@@ -174,6 +174,40 @@ def test_docs_show_the_generated_step_of_the_golden_file() -> None:
     assert "```c\n" + step[0] + "```" in (ROOT / "docs" / "generate.md").read_text("utf-8")
 
 
+def test_docs_show_the_robots_outputs_of_states_row_by_row_beside_the_spec() -> None:
+    """docs/generate.md's table of the spec's outputs: each generated row as in the file."""
+    source = (GOLDEN / "obstacle_avoider.c").read_text("utf-8")
+    table = re.search(r"outputs_of_states\[[^]]*\] = \{\n(.*?)\n\};", source, flags=re.DOTALL)
+    assert table is not None
+    rows = [line.strip() for line in table[1].splitlines()]
+    page = (ROOT / "docs" / "generate.md").read_text("utf-8")
+    machine = load_machine(str(ROOT / "machines" / "obstacle_avoider.yaml"))
+    for state, row in zip(machine.states, rows, strict=True):
+        left, right = state.outputs["Left_motor"], state.outputs["Right_motor"]
+        assert f"| {state.name} | {left} | {right} | `{row}` |" in page
+
+
+def test_docs_main_loop_compiles_against_the_generated_header(tmp_path: Path) -> None:
+    """The 100 ms main loop of docs/generate.md compiles with the strict flags, given
+    declarations of the board functions it calls."""
+    page = (ROOT / "docs" / "generate.md").read_text("utf-8")
+    section = page[page.index("### Calling it from a microcontroller main loop"):]
+    loop = re.search(r"```c\n(.*?)```", section, flags=re.DOTALL)
+    assert loop is not None
+    assert "obstacle_avoider_step(&robot" in loop[1]
+    board = ("#include <stdint.h>\nvoid board_init(void);\nint32_t read_ir_pin(void);\n"
+             "uint32_t hardware_random(void);\n")
+    code = loop[1].replace('#include "obstacle_avoider.h"\n',
+                           '#include "obstacle_avoider.h"\n'
+                           "void drive_motors(const obstacle_avoider_outputs *outputs);\n")
+    (tmp_path / "main.c").write_text(board + code, "utf-8")
+    result = subprocess.run([compiler(), *CFLAGS, "-I", str(GOLDEN), "-c",
+                             str(tmp_path / "main.c"), "-o", str(tmp_path / "main.o")],
+                            capture_output=True, text=True, check=False)
+    assert result.returncode == 0, result.stderr
+    assert result.stderr == ""
+
+
 NUMBER_MACHINE = """format: 1
 name: ranger
 tick: 100ms
