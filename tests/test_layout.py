@@ -81,6 +81,23 @@ def has_tests(path: Path) -> bool:
                and node.name.startswith("test_") for node in ast.walk(tree))
 
 
+def test_every_module_with_behaviour_has_its_test_file() -> None:
+    missing = []
+    for module in modules():
+        if module in NO_BEHAVIOUR:
+            continue
+        package = whole_package(module)
+        if package is not None:
+            if any(has_tests(path) for path in TESTS.glob(f"test_{package}*.py")):
+                continue
+            missing.append(f"{module or 'fsm_engine'}: tests/test_{package}*.py")
+            continue
+        if not any(has_tests(TESTS / name) for name in mirrors(module)):
+            missing.append(f"{module or 'fsm_engine'}: tests/{mirrors(module)[0]}")
+    assert not missing, "modules without their test file (name: the file to write):\n" + \
+        "\n".join(missing)
+
+
 def _source(module: str) -> Path:
     relative = Path(*module.split(".")) if module else Path()
     path = PACKAGE / relative.with_suffix(".py") if module else PACKAGE / "__init__.py"
@@ -153,6 +170,8 @@ def _bad_imports(path: Path, local: set[str]) -> Iterator[str]:
             if target.split(".")[-1] == "conftest":
                 yield f"line {node.lineno}: import {target} (conftest holds fixtures: ask for " \
                       "them by parameter name; paths are in tests.paths)"
+        if isinstance(node, ast.Name) and node.id == "__file__" and path.name != "paths.py":
+            yield f"line {node.lineno}: __file__ (the root and the machines are in tests.paths)"
         if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
                 and isinstance(node.func.value, ast.Attribute)
                 and node.func.value.attr == "path" and node.func.attr in {"insert", "append"}):
@@ -172,7 +191,8 @@ def test_the_import_rule_catches_each_other_style(tmp_path: Path) -> None:
     sample = tmp_path / "test_sample.py"
     sample.write_text("import sys\nfrom strategies import machines\nfrom tests.conftest import "
                       "ROOT\nfrom . import paths\nimport machine_texts\nsys.path.insert(0, '.')\n"
-                      "from tests.strategies import machines as fine\n", encoding="utf-8")
+                      "from tests.strategies import machines as fine\n"
+                      "ROOT = Path(__file__).parent\n", encoding="utf-8")
     found = list(_bad_imports(sample, {"strategies", "machine_texts", "conftest"}))
     assert [problem.split(":")[0] for problem in found] == [
-        "line 2", "line 3", "line 4", "line 5", "line 6"]
+        "line 2", "line 3", "line 4", "line 5", "line 6", "line 8"]

@@ -15,8 +15,6 @@ from fsm_engine.checks import _DURATION, check_document
 from fsm_engine.schema import SCHEMA_FILE, load_schema, schema_validator, shipped_file
 from fsm_engine.yamlread import DataPath, YamlDocument, read_yaml_file, read_yaml_text
 
-ROOT = Path(__file__).resolve().parents[1]
-
 # A machine that writes every key the format has, so the loader reads every one of them.
 FULL_MACHINE = """\
 format: 1
@@ -35,6 +33,7 @@ random:
 outputs:
   Lamp: {description: l, values: [Dark, Lit]}
 safe_outputs: {Lamp: Dark}
+exclusive_guards: true
 states:
   Idle: {description: i, outputs: {Lamp: Dark}}
   Busy: {outputs: {Lamp: Lit}}
@@ -130,6 +129,7 @@ def test_shipped_machines_validate(shipped_machine_path: Path) -> None:
 def test_full_machine_validates_and_loads() -> None:
     machine = loader.load_machine_text(FULL_MACHINE)
     assert machine.input("Mode").encoding == (("S", "Slow"), ("F", "Fast"))
+    assert machine.exclusive_guards is True
 
 
 class RecordingDict(dict[str, Any]):
