@@ -125,7 +125,8 @@ E404 = _code("E404", "two transitions of a state can hold at once in a machine t
 I404 = _code("I404", "two transitions overlap only with the random generator enabled")
 E405 = _code("E405", "the machine is too large to check exactly (past a limit of the analysis)")
 W405 = _code("W405", "a set of states, once entered, is never left")
-W406 = _code("W406", "the machine may stay in a state forever (a cycle of ticks never leaves it)")
+W406 = _code("W406", "the machine may get stuck in a state: from some time in it on, no input "
+             "and no random value leads out")
 W407 = _code("W407", "a guard is always true or always false")
 W408 = _code("W408", "an 'after' duration is not a multiple of the tick")
 W409 = _code("W409", "an input is never read by a guard")
@@ -133,6 +134,8 @@ W410 = _code("W410", "a random source is never read by a guard")
 W411 = _code("W411", "an output value is never set by any state")
 W412 = _code("W412", "an enum input value that no raw reading of its encoding gives")
 W415 = _code("W415", "two transitions of a state can hold at once: the declared order decides")
+I416 = _code("I416", "the machine waits in a state as long as its inputs keep every way out "
+             "false")
 
 # -- E5xx: runs, command-line options, input scripts, output files ----------------------------
 E501 = _code("E501", "a --rng random provider cannot be read")

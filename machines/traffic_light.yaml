@@ -40,7 +40,9 @@ states:
   Clear:       {outputs: {Cars: Red,    Walkers: Dont_walk}, description: walkers clear the road}
   Fault:       {outputs: {Cars: Flashing_yellow, Walkers: Dark}}
 
-# Every state's guards exclude each other: no order is needed to decide.
+# Every state's guards exclude each other: no order is needed to decide (and check proves it:
+# with exclusive_guards an overlap would be an error, E404).
+exclusive_guards: true
 transitions:
   - {from: Green_min,   to: Fault,       guard: Lamp_fault}
   - {from: Green_min,   to: Green_asked, guard: not Lamp_fault and Button and not after 5s}

@@ -39,9 +39,9 @@ def test_obstacle_avoider_checks_clean(obstacle_avoider_path: Path) -> None:
     assert report.random_states == {"enabled": ("Move_back",), "disabled": ()}
     assert report.overlap_count == {"enabled": 0, "disabled": 0}
     assert not report.has_errors
-    stalls = sorted(f.message.split("'")[1] for f in report.findings if f.code == "W406")
-    assert stalls == ["Move_forward", "Turn_left", "Turn_right"]
-    assert set(codes(report)) == {"W406"}
+    waits = sorted(f.message.split("'")[1] for f in report.findings if f.code == "I416")
+    assert waits == ["Move_forward", "Turn_left", "Turn_right"]
+    assert set(codes(report)) == {"I416"}  # waiting for the obstacle sensor is the design
 
 
 def test_obstacle_avoider_rng_disabled_turn_left_is_info(obstacle_avoider_path: Path) -> None:
@@ -49,7 +49,7 @@ def test_obstacle_avoider_rng_disabled_turn_left_is_info(obstacle_avoider_path: 
     report = analyse(load_machine(obstacle_avoider_path), "disabled")
     assert report.unreachable == ("Turn_left",)
     assert not report.has_errors
-    info = [f for f in report.findings if f.severity is Severity.INFO]
+    info = [f for f in report.findings if f.severity is Severity.INFO and f.code != "I416"]
     assert [f.code for f in info] == ["I401", "I402", "I402"]
     assert info[0].witness is not None
     assert info[0].witness.rng == (1,)
@@ -66,7 +66,7 @@ def test_obstacle_avoider_witness_reaches_turn_left(obstacle_avoider_path: Path)
 def test_witness_scripts_change_an_input_only_when_it_matters(obstacle_avoider_path: Path) -> None:
     """Turn_left stalls while the obstacle stays: the script sets it once and keeps it."""
     report = analyse(load_machine(obstacle_avoider_path))
-    (stall,) = (f for f in report.findings if f.code == "W406" and "Turn_left" in f.message)
+    (stall,) = (f for f in report.findings if f.code == "I416" and "Turn_left" in f.message)
     assert stall.witness is not None
     assert stall.witness.csv_text() == "t,Obstacle_detector\n0,1\n3.1,0\n"
 
@@ -305,7 +305,7 @@ transitions:
   - {from: A, to: B, guard: not go}
   - {from: B, to: A, guard: go}
 """, "m.yaml")
-    (stall,) = (f for f in analyse(m).findings if f.code == "W406" and "'A'" in f.message)
+    (stall,) = (f for f in analyse(m).findings if f.code == "I416" and "'A'" in f.message)
     assert "while go=true, no transition leaves it; its self-loop A -> A" in stall.message
     witness = stall.witness
     assert witness is not None
@@ -362,3 +362,29 @@ transitions:
 """, "m.yaml")
     with pytest.raises(TooLargeError, match="state 'B' is too large to check exactly"):
         analyse(m)
+
+
+def test_a_state_no_input_can_leave_after_a_while_is_stuck_w406_with_a_witness() -> None:
+    """Before 2 s, go leaves A; from 2 s on nothing can: W406, naming when, and its witness
+    stays in A for ever. B only waits for go to fall (I416), which is design."""
+    m = load_machine_text(HEAD + """states:
+  A: {outputs: {Motor: Stop}}
+  B: {outputs: {Motor: Go}}
+transitions:
+  - {from: A, to: B, guard: go and not after 2s}
+  - {from: B, to: A, guard: not go}
+""", "m.yaml")
+    report = analyse(m)
+    (stuck,) = (f for f in report.findings if f.code == "W406")
+    assert stuck.severity is Severity.WARNING
+    assert stuck.message == ("the machine may stay in 'A' forever (rng enabled): from 2 s in it "
+                             "on, no input and no random value leads out")
+    assert stuck.location.line == 11
+    witness = stuck.witness
+    assert witness is not None
+    assert witness.cycle == 1
+    for extra in (0, 50):
+        assert replay(m, witness, witness.ticks + extra).state == "A"
+    (waits,) = (f for f in report.findings if f.code == "I416")
+    assert "waits in 'B' as long as its inputs keep it there" in waits.message
+    assert "while go=true" in waits.message

@@ -17,6 +17,7 @@ from fsm_engine import (
     Interpreter,
     Machine,
     RandomSource,
+    Snapshot,
     TickInputs,
     initial_snapshot,
     load_machine_text,
@@ -220,15 +221,44 @@ def test_check_agrees_with_brute_force_on_reachable_states_and_dead_transitions(
 
 @given(machines(), MODES)
 def test_every_stall_witness_repeats_its_cycle_for_ever(machine: Machine, mode: Mode) -> None:
-    """Replaying a W406 witness with its cycle repeated three more times never leaves the
-    state, and comes back to the cycle's start after each round."""
+    """Replaying a W406 or I416 witness with its cycle repeated three more times never leaves
+    the state, and comes back to the cycle's start after each round. From the cycle's start,
+    brute force over every raw reading and draw never leaves a W406 state (stuck), and can
+    leave an I416 state (it only waits for its inputs)."""
     for finding in analyse(machine, mode).findings:
-        if finding.code != "W406":
+        if finding.code not in ("W406", "I416"):
             continue
         witness = finding.witness
         assert witness is not None
         assert witness.cycle >= 1
         state_stall(machine, witness, rounds=3)
+        start = replay(machine, witness, witness.ticks - witness.cycle).snapshot
+        assert _can_leave(machine, start, mode) is (finding.code == "I416")
+
+
+def _can_leave(machine: Machine, start: Snapshot, mode: Mode) -> bool:
+    """Whether some inputs and draws, tick after tick, take ``start``'s state elsewhere."""
+    raw_rows = [dict(zip([i.name for i in machine.inputs], combo, strict=True))
+                for combo in itertools.product(*(brute_raws(i) for i in machine.inputs))]
+    domains = [r.values if mode == "enabled" else (r.disabled,) for r in machine.random_sources]
+    draws = [dict(zip([r.name for r in machine.random_sources], combo, strict=True))
+             for combo in itertools.product(*domains)]
+    # Within a state only the time in it matters, capped where its last 'after' holds.
+    seen = {configuration_of(machine, start.state, start.time_in_state_ms)}
+    frontier = [start]
+    while frontier:
+        following = []
+        for snapshot in frontier:
+            for raw, values in itertools.product(raw_rows, draws):
+                after = step(machine, snapshot, TickInputs(raw, lambda s, v=values: v[s.name]))
+                if after.state != start.state:
+                    return True
+                config = configuration_of(machine, after.state, after.time_in_state_ms)
+                if config not in seen:
+                    seen.add(config)
+                    following.append(after)
+        frontier = following
+    return False
 
 
 def state_stall(machine: Machine, witness: Witness, rounds: int) -> None:

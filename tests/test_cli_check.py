@@ -51,7 +51,7 @@ def test_obstacle_avoider_json_is_clean(obstacle_avoider_path: Path) -> None:
     assert report["random_decides"] == {"rng_disabled": [], "rng_enabled": ["Move_back"]}
     assert report["overlaps"] == {"rng_disabled": 0, "rng_enabled": 0}
     assert report["exclusive_guards"] is False
-    assert {f["severity"] for f in report["findings"]} == {"warning"}
+    assert {f["code"] for f in report["findings"]} == {"I416"}  # it waits for its sensor
     assert set(report["findings"][0]) >= {"severity", "code", "message", "location", "witness"}
 
 
@@ -180,7 +180,7 @@ def test_internal_failure_is_exit_4_with_a_message_not_1(
 
 
 def _ring(states: int) -> str:
-    """A ring S0 -> S1 -> ... -> S0 on `go`: every state may stall (W406) while go is false."""
+    """A ring S0 -> S1 -> ... -> S0 on `go`: every state waits (I416) while go is false."""
     lines = [HEAD.replace("initial: A", "initial: S0"), "states:"]
     lines += [f"  S{i}: {{outputs: {{Motor: Stop}}}}" for i in range(states)]
     lines.append("transitions:")
@@ -189,20 +189,20 @@ def _ring(states: int) -> str:
 
 
 def test_text_shows_the_first_findings_of_a_code_and_counts_the_rest(tmp_path: Path) -> None:
-    """25 similar W406: the first 10 in full, one line for the other 15; JSON lists all 25."""
+    """25 similar I416: the first 10 in full, one line for the other 15; JSON lists all 25."""
     path = tmp_path / "ring.yaml"
     path.write_text(_ring(25))
     status, out, _ = run("check", str(path))
     assert status == 0
-    assert out.count("warning W406") == 10
+    assert out.count("info I416") == 10
     assert out.count("    witness: ") == 10
-    assert f"{path}: 15 more W406 findings not shown (25 in all;" in out
+    assert f"{path}: 15 more I416 findings not shown (25 in all;" in out
     _, everything, _ = run("check", str(path), "--limit", "0")
-    assert everything.count("warning W406") == 25
+    assert everything.count("info I416") == 25
     _, three, _ = run("check", str(path), "--limit", "3")
-    assert three.count("warning W406") == 3
+    assert three.count("info I416") == 3
     _, document, _ = run("check", str(path), "--format", "json")
-    findings = [f for f in json.loads(document)["findings"] if f["code"] == "W406"]
+    findings = [f for f in json.loads(document)["findings"] if f["code"] == "I416"]
     assert len(findings) == 25
     assert all(f["witness"]["cycle_ticks"] == 1 for f in findings)
 

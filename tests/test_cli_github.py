@@ -71,8 +71,8 @@ def test_check_prints_findings_with_their_severity(tmp_path: Path) -> None:
 def test_check_names_the_witness_file_only_when_one_is_written(tmp_path: Path) -> None:
     robot = str(ROOT / "machines/obstacle_avoider.yaml")
     _, without, _ = cli("check", "--format", "github", robot)
-    warnings = [line for line in without.splitlines() if line.startswith("::warning ")]
-    assert len(warnings) == 3
+    notices = [line for line in without.splitlines() if line.startswith("::notice ")]
+    assert len(notices) == 3  # I416: it waits for its sensor in three states
     assert "witness" not in without
     _, written, _ = cli("check", "--format", "github", "--witness-dir", str(tmp_path), robot)
     assert written.count("; witness: fsm-engine run ") == 3

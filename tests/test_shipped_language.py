@@ -3,12 +3,14 @@ run their scenarios as documented, and the wiring says clearly what it cannot do
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import pytest
 
 from fsm_engine import Interpreter, ScriptError, load_machine
 from fsm_engine.analysis import analyse
+from fsm_engine.cli import main
 from fsm_engine.errors import Severity
 from fsm_engine.providers import ScriptedInputs
 from fsm_engine.wiring import load_wiring
@@ -25,6 +27,27 @@ def _run(name: str, seconds: int) -> list[tuple[float, str]]:
             changes.append((snapshot.time_ms / 1000, snapshot.state))
             last = snapshot.state
     return changes
+
+
+@pytest.mark.parametrize("mode", ["enabled", "disabled"])
+@pytest.mark.parametrize("path", sorted(MACHINES.glob("*.yaml")), ids=lambda p: p.stem)
+def test_every_shipped_machine_checks_clean_without_a_warning(path: Path, mode: str) -> None:
+    """Every machines/*.yaml: no error, no warning (`check --strict` exits 0), nothing
+    disabled; with the RNG disabled a pure function of its inputs."""
+    assert "exclusive_guards: false" not in path.read_text(encoding="utf-8")
+    report = analyse(load_machine(path), mode)  # type: ignore[arg-type]
+    assert [f for f in report.findings if f.severity is not Severity.INFO] == []
+    assert report.deterministic["disabled"] is True
+    out, err = io.StringIO(), io.StringIO()
+    assert main(["check", str(path), "--strict", "--rng", mode], out, err) == 0, out.getvalue()
+
+
+def test_the_traffic_light_declares_and_keeps_exclusive_guards() -> None:
+    machine = load_machine(MACHINES / "traffic_light.yaml")
+    assert machine.exclusive_guards is True
+    assert analyse(machine).overlap_count == {"enabled": 0, "disabled": 0}
+    page = (MACHINES.parent / "docs" / "machines" / "traffic_light.md").read_text(encoding="utf-8")
+    assert "Guards: declared exclusive (`exclusive_guards: true`)" in page
 
 
 @pytest.mark.parametrize("name", ["sonar_avoider", "traffic_light"])

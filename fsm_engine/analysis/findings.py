@@ -23,6 +23,7 @@ from ..codes import (
     I402,
     I403,
     I404,
+    I416,
     W405,
     W406,
     W407,
@@ -368,6 +369,8 @@ def _state_graph(exploration: Exploration) -> dict[str, set[str]]:
 
 
 def _may_stall(checked: Exploration) -> Iterator[Finding]:
+    """W406 where the machine can get stuck in a state whatever the inputs do; I416 where it
+    only waits there for as long as its inputs (or random values) keep every way out false."""
     machine = checked.machine
     # A state no transition leaves is a trap, reported as E403.
     found = stalls(checked, (s for s in checked.reachable_states if s in checked.leaving))
@@ -384,9 +387,20 @@ def _may_stall(checked: Exploration) -> Iterator[Finding]:
         loop = next((t for _, case in stall.ticks if case.fired is not None
                      for t in [checked.tables[state].transitions[case.fired]]), None)
         also = "" if loop is None else f"; its self-loop {loop.label} [{loop.guard_text}] fires"
-        yield Finding(WARNING, W406, f"the machine may stay in '{state}' forever "
-                      f"{_mode_note(checked)}: {how}, no transition leaves it{also}",
-                      _where(machine, machine.state(state).location),
+        if stall.stuck_from is not None:
+            # The first tick that cannot leave; a state stuck from its entry is a trap (E403).
+            ms = (stall.stuck_from + 1) * machine.tick_ms
+            code, severity = W406, WARNING
+            message = (f"the machine may stay in '{state}' forever {_mode_note(checked)}: "
+                       f"from {seconds_text(ms)} s in it on, no input and no random value "
+                       f"leads out{also}")
+        else:
+            code, severity = I416, INFO
+            held = ("inputs and random values" if any(case.randoms for _, case in stall.ticks)
+                    else "inputs")
+            message = (f"the machine waits in '{state}' as long as its {held} keep it there "
+                       f"{_mode_note(checked)}: {how}, no transition leaves it{also}")
+        yield Finding(severity, code, message, _where(machine, machine.state(state).location),
                       _witness(checked, stall.start, cycle=stall.ticks))
 
 

@@ -1,4 +1,4 @@
-"""Stalls: cycles of ticks in which the machine stays in one state for ever (W406).
+"""Stalls: cycles of ticks in which the machine stays in one state for ever (W406, I416).
 
 Staying means no transition to another state fires: every guard is false, or a self-loop
 fires (time in state back to 0). A stall is a cycle of such ticks among the reachable
@@ -6,13 +6,19 @@ configurations of the state. The cycle named is, when there is one, a cycle that
 values held constant keeps repeating (its cases agree on every name they fix); only when no
 such cycle exists is it a cycle whose values change from tick to tick.
 
+A stall is *stuck* when the machine reaches a configuration of the state from which no
+input and no random value ever leads out (W406: a design fault, like a trap that opens only
+early); otherwise the machine only *waits*: it stays as long as its inputs (or random values)
+keep every way out false, and other values would let it leave (I416: reactive design, e.g. a
+crossing that shows green until the button is pressed).
+
 Imports the model and :mod:`.explore`; never the CLI.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from ..model import Value
 from .explore import Assignment, Configuration, Exploration
@@ -34,17 +40,21 @@ class Stall:
         ticks: each tick of the cycle: the configuration before it and its case.
         constant: the values that, held constant, repeat the cycle; ``None`` when the values
             must change from tick to tick.
+        stuck_from: for a stuck stall, the fewest ticks in the state from which no input and
+            no random value ever leads out (the tick after it is the first that cannot
+            leave); ``None`` when some values at every time in the state would leave it.
     """
 
     start: Configuration
     ticks: tuple[tuple[Configuration, Assignment], ...]
     constant: dict[str, Value] | None
+    stuck_from: int | None = None
 
     def moved(self, state: str) -> Stall:
         """The same stall in another state with the same guards and self-loops."""
         return Stall(self.start._replace(state=state),
                      tuple((c._replace(state=state), case) for c, case in self.ticks),
-                     self.constant)
+                     self.constant, self.stuck_from)
 
 
 def stalls(exploration: Exploration, states: Iterable[str]) -> dict[str, Stall]:
@@ -69,28 +79,59 @@ def stalls(exploration: Exploration, states: Iterable[str]) -> dict[str, Stall]:
 
 
 def _search(exploration: Exploration, state: str) -> Stall | None:
-    """The stall of ``state``: every configuration of it is reached from time in state 0."""
+    """The stall of ``state``: every configuration of it is reached from time in state 0.
+
+    A stuck stall is named first: it is the one worth a warning.
+    """
     start = Configuration(state, 0)
     edges: dict[Configuration, list[Edge]] = {}
+    exits: set[Configuration] = set()
     pending = [start]
     while pending:
         config = pending.pop()
         if config in edges:
             continue
-        edges[config] = _stays(exploration, config)
+        edges[config], leaves = _stays(exploration, config)
+        if leaves:
+            exits.add(config)
         pending.extend(succ for _, succ in edges[config] if succ not in edges)
+    # Every case of a stuck configuration stays, and leads to a stuck one: a cycle for ever.
+    stuck = set(edges) - _escapable(edges, exits)
+    if stuck:
+        return replace(_cycle(edges, stuck), stuck_from=min(c.ticks for c in stuck))
     forever = _forever(edges)
     return _cycle(edges, forever) if forever else None
 
 
-def _stays(exploration: Exploration, config: Configuration) -> list[Edge]:
-    """The cases of the tick after ``config`` that stay in its state, with where they lead."""
+def _stays(exploration: Exploration, config: Configuration) -> tuple[list[Edge], bool]:
+    """The cases of the tick after ``config`` that stay in its state, with where they lead,
+    and whether some other case leaves the state."""
     table = exploration.tables[config.state]
     out = []
+    leaves = False
     for case in table.cases(exploration.next_class(config)):
         if case.fired is None or table.targets[case.fired] == config.state:
             out.append((case, exploration.successor(config, case.fired)))
-    return out
+        else:
+            leaves = True
+    return out, leaves
+
+
+def _escapable(edges: dict[Configuration, list[Edge]],
+               exits: set[Configuration]) -> set[Configuration]:
+    """Configurations from which some values, tick after tick, lead out of the state."""
+    before: dict[Configuration, set[Configuration]] = {}
+    for config, out in edges.items():
+        for _, succ in out:
+            before.setdefault(succ, set()).add(config)
+    found = set(exits)
+    pending = list(exits)
+    while pending:
+        for config in before.get(pending.pop(), ()):
+            if config not in found:
+                found.add(config)
+                pending.append(config)
+    return found
 
 
 def _forever(edges: dict[Configuration, list[Edge]]) -> set[Configuration]:

@@ -132,6 +132,10 @@ def _interface(machine: Machine) -> str:
     if machine.safe_outputs:
         safe = ", ".join(f"{k}={v}" for k, v in machine.safe_outputs.items())
         parts.append(f"Safe outputs (driven when something goes wrong): {escape_markdown(safe)}\n")
+    if machine.exclusive_guards:
+        parts.append("Guards: declared exclusive (`exclusive_guards: true`): no two transitions "
+                     "of a state hold at once, and `fsm-engine check` reports any overlap as an "
+                     "error (E404).\n")
     return "\n".join(parts)
 
 

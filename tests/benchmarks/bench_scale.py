@@ -7,7 +7,8 @@ The machine texts are generated here and written to a temporary directory. A *gr
 has N states, 4 transitions each (4N in all), 3 bool inputs and guards with ``after`` on and off
 the tick (disjoint, as a careful author writes them); its first transition per state makes a
 ring, so every state is reachable. The *ring* has N states and ``S_i -> S_i+1 on go``: every
-state may stall (W406), the case that cost 234-313 s when each witness was its own path.
+state waits (I416, a stall witness each), the case that cost 234-313 s when each witness was
+its own path.
 
 Per machine it prints wall and CPU seconds (CPU: ``time.thread_time_ns``, this thread only) of:
 
