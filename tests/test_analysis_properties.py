@@ -298,3 +298,16 @@ class _Draws:
         value = self.values[self.used]
         self.used += 1
         return value
+
+
+@given(machines(), MODES)
+def test_w411_names_the_output_values_neither_a_state_nor_safe_outputs_drives(
+        machine: Machine, mode: Mode) -> None:
+    """A value safe_outputs drives is used (issue #12), one no state and no safe_outputs
+    drives is W411, in declaration order."""
+    driven = {(o, v) for state in machine.states for o, v in state.outputs.items()}
+    driven |= set((machine.safe_outputs or {}).items())
+    unused = [f"{o.name}={v}" for o in machine.outputs for v in o.values
+              if (o.name, v) not in driven]
+    found = [f.message.split()[2] for f in analyse(machine, mode).findings if f.code == "W411"]
+    assert found == unused

@@ -207,6 +207,19 @@ def test_text_shows_the_first_findings_of_a_code_and_counts_the_rest(tmp_path: P
     assert all(f["witness"]["cycle_ticks"] == 1 for f in findings)
 
 
+def test_many_similar_overlaps_are_summarised_like_any_code(tmp_path: Path) -> None:
+    """25 states that each prefer the sensor to a time-out: 25 W415, the first 10 in full."""
+    path = tmp_path / "ring.yaml"
+    path.write_text(_ring(25) + "".join(f"  - {{from: S{i}, to: S0, guard: after 100ms}}\n"
+                                        for i in range(25)))
+    status, out, _ = run("check", str(path))
+    assert status == 0
+    assert out.count("warning W415") == 10
+    assert f"{path}: 15 more W415 findings not shown (25 in all;" in out
+    assert "guards exclusive: no, the declared order decides 25 overlaps" in out
+    assert run("check", str(path), "--strict")[0] == 1
+
+
 def test_limit_must_be_a_whole_number(tmp_path: Path) -> None:
     status, _, err = run("check", "x.yaml", "--limit", "-1")
     assert status == 2

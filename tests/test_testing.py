@@ -15,13 +15,16 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fsm_engine import Interpreter, Machine, load_machine
+from fsm_engine import Interpreter, Machine, load_machine, load_machine_text
+from fsm_engine.analysis import analyse
 from fsm_engine.providers import ScriptedInputs
 from fsm_engine.testing import (
     DrawSequence,
     InputScript,
+    MachineSpec,
     draw_sequences,
     input_scripts,
+    machine_specs,
     machines,
     run_script,
 )
@@ -139,3 +142,44 @@ def test_without_hypothesis_the_testing_package_names_the_extra() -> None:
     result = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
                             check=True, cwd=ROOT)
     assert "pip install 'robot-fsm-engine[testing]'" in result.stdout
+
+
+_KINDS: dict[str, Callable[[MachineSpec], bool]] = {
+    "an enum encoding that covers only some values":
+        lambda s: bool(s.enum_encoding) and {v for _, v in s.enum_encoding} < set(s.enum_values),
+    "several raw values for one enum value":
+        lambda s: len(s.enum_encoding) > len({v for _, v in s.enum_encoding}),
+    "text raw values of an enum": lambda s: any(isinstance(r, str) for r, _ in s.enum_encoding),
+    "text raw values of a bool":
+        lambda s: any(isinstance(r, str) for _, rows in s.bool_encodings for r, _ in rows),
+    "several raw values for one bool value":
+        lambda s: any(len(rows) > 2 for _, rows in s.bool_encodings),
+    "input names like keywords": lambda s: any(n in ("notX", "AND", "On") for n, _ in s.bools),
+    "enum values like keywords": lambda s: bool({"notX", "On", "NOT"} & set(s.enum_values)),
+    "state names like keywords": lambda s: any(n in ("On", "yes", "AND") for n, _ in s.states),
+    "random values that are names": lambda s: any(isinstance(v, str) for v in s.random_values),
+    "self-loops": lambda s: any(a == b for a, b, _ in s.transitions),
+    "a value only safe_outputs drives": lambda s: s.safe_motor == "Slow",
+    "exclusive_guards": lambda s: s.exclusive_guards,
+}
+
+# What the cross-checks against brute force (tests/test_analysis_properties.py) must meet.
+_FINDINGS = ("W415", "E404", "W406", "I416", "W412", "W411")
+
+
+def test_the_machine_strategies_generate_what_real_files_hold() -> None:
+    """Among 400 generated machines of at most 3 states (what the brute-force checks run on)
+    each thing real files hold occurs, and so does every finding those checks compare: issue
+    #12's enum bug lived where the strategies never went. Every one of them loads."""
+    kinds: set[str] = set()
+    codes: set[str] = set()
+
+    @settings(max_examples=400, database=None, derandomize=True)
+    @given(machine_specs(max_states=3))
+    def sweep(spec: MachineSpec) -> None:
+        kinds.update(kind for kind, holds in _KINDS.items() if holds(spec))
+        codes.update(f.code for f in analyse(load_machine_text(spec.yaml(), "m.yaml")).findings)
+
+    sweep()
+    assert sorted(set(_KINDS) - kinds) == []
+    assert sorted(set(_FINDINGS) - codes) == []

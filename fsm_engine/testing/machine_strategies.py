@@ -1,13 +1,16 @@
 """Hypothesis strategies for random valid machines, as YAML text and as loaded Machines.
 
-A generated machine has 1-4 states, one output, up to two bool inputs (active high or low), an
-optional enum input, an optional random source, and up to six transitions whose guards mix
-``after`` (on and off the tick), inputs, random comparisons, ``and`` / ``or`` / ``not`` and
-``true`` / ``false``; a state without transitions may be final. They hold what real files hold:
-enum encodings that cover only some values, several raw values per logical value, text raws
-(``HIGH``, ``lo``), names that look like keywords or YAML 1.1 booleans (``notX``, ``AND``,
-``On``), and self-loops. Sizes are small on purpose: fsm-engine's own analysis tests compare
-against brute force. Import them from :mod:`fsm_engine.testing`.
+A generated machine has 1-4 states, one output, up to two bool inputs (active high or low, or
+encoded with text raws or several raws per value), an optional enum input, an optional number
+input, an optional random source (integer or name values), maybe ``safe_outputs`` and
+``exclusive_guards: true``, and up to six transitions whose guards mix ``after`` (on and off
+the tick, and ``not after``: a way out that closes), inputs, random comparisons, ``and`` /
+``or`` / ``not`` and ``true`` / ``false``; a state without transitions may be final. They hold
+what real files hold: enum encodings that cover only some values, several raw values per
+logical value, text raws (``HIGH``, ``lo``), input, value and state names that look like
+keywords or YAML 1.1 booleans (``notX``, ``AND``, ``On``, ``yes``), overlapping guards the
+declared order decides, and self-loops. Sizes are small on purpose: fsm-engine's own analysis
+tests compare against brute force. Import them from :mod:`fsm_engine.testing`.
 
 Imports Hypothesis and the loader; nothing imports this module but :mod:`fsm_engine.testing`.
 """
@@ -34,12 +37,17 @@ class MachineSpec:
     enum_values: tuple[str, ...]  # empty: no enum input
     # (raw, value) pairs, the first one's raw is the default; empty: the default encoding
     enum_encoding: tuple[tuple[int | str, str], ...]
-    random_values: tuple[int, ...]  # empty: no random source
-    random_disabled: int
+    random_values: tuple[int | str, ...]  # empty: no random source
+    random_disabled: int | str
     states: tuple[tuple[str, str], ...]  # (name, Motor value)
     transitions: tuple[tuple[str, str, str], ...]  # (from, to, guard)
     finals: tuple[str, ...] = ()  # final states (each without transitions)
     number_default: int | float | None = None  # a number input n0 in [0, 6]; None: no n0
+    # (name, (raw, value) rows) for bools with their own encoding, which then replaces
+    # active_low; the first row's raw is the default
+    bool_encodings: tuple[tuple[str, tuple[tuple[int | str, bool], ...]], ...] = ()
+    safe_motor: str | None = None  # safe_outputs' Motor value; then Motor also has Slow
+    exclusive_guards: bool = False
 
     def yaml(self) -> str:
         """The machine as a YAML document the loader accepts."""
@@ -50,7 +58,14 @@ class MachineSpec:
         if self.number_default is not None:
             lines.append(f"  n0: {{type: number, unit: cm, range: [{NUMBER_RANGE[0]}, "
                          f"{NUMBER_RANGE[1]}], default: {self.number_default}}}")
+        own = dict(self.bool_encodings)
         for name, active_low in self.bools:
+            if name in own:
+                rows = ", ".join(f"{{raw: {json.dumps(raw)}, value: {json.dumps(value)}}}"
+                                 for raw, value in own[name])
+                lines.append(f"  {name}: {{type: bool, default: {json.dumps(own[name][0][0])}, "
+                             f"encoding: [{rows}]}}")
+                continue
             encoding = (", encoding: [{raw: 0, value: true}, {raw: 1, value: false}]"
                         if active_low else "")
             lines.append(f"  {name}: {{type: bool, default: 0{encoding}}}")
@@ -65,7 +80,14 @@ class MachineSpec:
         if self.random_values:
             values = ", ".join(str(v) for v in self.random_values)
             lines += ["random:", f"  r0: {{values: [{values}], disabled: {self.random_disabled}}}"]
-        lines += ["outputs:", "  Motor: {values: [Stop, Go]}", "states:"]
+        if self.safe_motor is None:
+            lines += ["outputs:", "  Motor: {values: [Stop, Go]}"]
+        else:  # Slow is driven by safe_outputs at most: W411 only when it is not
+            lines += ["outputs:", "  Motor: {values: [Stop, Go, Slow]}",
+                      f"safe_outputs: {{Motor: {self.safe_motor}}}"]
+        if self.exclusive_guards:
+            lines.append("exclusive_guards: true")
+        lines.append("states:")
         lines += [f"  {name}: {{{'final: true, ' if name in self.finals else ''}"
                   f"outputs: {{Motor: {value}}}}}" for name, value in self.states]
         lines.append("transitions:" if self.transitions else "transitions: []")
@@ -75,7 +97,8 @@ class MachineSpec:
 
 
 def _atoms(spec_bools: tuple[str, ...], enum_values: tuple[str, ...],
-           random_values: tuple[int, ...], number: bool = False) -> st.SearchStrategy[str]:
+           random_values: tuple[int | str, ...], number: bool = False,
+           ) -> st.SearchStrategy[str]:
     options: list[st.SearchStrategy[str]] = [
         st.sampled_from(["after 100ms", "after 200ms", "after 250ms", "after 300ms", "true",
                          "false"]),
@@ -114,7 +137,15 @@ NUMBER_CONSTANTS = ("1", "2", "2.5", "3", "4", "5")
 # Names a tokenizer or a YAML 1.1 reader could take for something else.
 BOOL_NAMES = ("b0", "b1", "notX", "AND", "On", "or_", "true_")
 ENUM_VALUES = ("A", "B", "On", "notX", "Off", "NOT")
+STATE_NAMES = ("On", "Off", "yes", "notX", "AND", "after_", "S")
+RANDOM_NAMES = ("Left", "Right", "On", "no")
 RAWS: tuple[int | str, ...] = (0, 1, 2, 7, "HIGH", "lo", "Off")
+# Bool encodings real files hold besides 0/1: text raws, several raws per value.
+BOOL_ENCODINGS: tuple[tuple[tuple[int | str, bool], ...], ...] = (
+    (("LOW", False), ("HIGH", True)),
+    ((0, False), (1, True), (2, True)),
+    (("on", True), ("off", False), (7, False)),
+)
 
 
 @st.composite
@@ -139,29 +170,51 @@ def machine_specs(draw: st.DrawFn, max_states: int = 4) -> MachineSpec:
     bool_names = draw(st.lists(st.sampled_from(BOOL_NAMES), min_size=bool_count,
                                max_size=bool_count, unique=True))
     bools = tuple((name, draw(st.booleans())) for name in bool_names)
+    bool_encodings = tuple((name, draw(st.sampled_from(BOOL_ENCODINGS))) for name in bool_names
+                           if draw(st.integers(0, 2)) == 0)
     enum_count = draw(st.sampled_from([0, 2, 2, 3]))
     enum_values = tuple(draw(st.lists(st.sampled_from(ENUM_VALUES), min_size=enum_count,
                                       max_size=enum_count, unique=True)))
     enum_encoding = draw(_encodings(enum_values))
-    random_values = draw(st.sampled_from([(), (0, 1), (0, 1, 2)]))
+    random_values: tuple[int | str, ...] = draw(st.sampled_from(
+        [(), (0, 1), (0, 1, 2), (RANDOM_NAMES[0], RANDOM_NAMES[1]), RANDOM_NAMES[1:]]))
     random_disabled = draw(st.sampled_from(random_values)) if random_values else 0
     count = draw(st.integers(1, max_states))
-    names = [f"S{i}" for i in range(count)]
+    # S0, S1, ... or, for some, names that look like keywords or YAML 1.1 booleans.
+    names = [draw(st.sampled_from([f"S{i}", f"S{i}", *STATE_NAMES])) for i in range(count)]
+    names = [name if names.index(name) == i else f"S{i}" for i, name in enumerate(names)]
     states = tuple((name, draw(st.sampled_from(["Stop", "Go"]))) for name in names)
     number_default = draw(st.sampled_from([None, None, 0, 6, 2.5]))
     guards = _guards(_atoms(tuple(n for n, _ in bools), enum_values, random_values,
                             number_default is not None))
+    if bools:
+        # Whole guards of two shapes real files hold: a way out that closes after a while
+        # (the machine can get stuck, W406) and the sensor beside a time-out (an overlap the
+        # declared order decides, W415).
+        sensors = st.sampled_from([n for n, _ in bools])
+        guards = st.one_of(guards, st.builds(lambda b, ms: f"{b} and not after {ms}ms", sensors,
+                                             st.sampled_from([100, 200, 250])),
+                           sensors, st.just("after 200ms"))
     # Self-loops are drawn on purpose, not only when the two names happen to match.
+    # So are edges to the next state: a ring, as real machines cycle through their states.
     edge = st.one_of(st.tuples(st.sampled_from(names), st.sampled_from(names)),
-                     st.sampled_from(names).map(lambda n: (n, n)))
+                     st.sampled_from(names).map(lambda n: (n, n)),
+                     st.sampled_from([(n, names[(i + 1) % count]) for i, n in enumerate(names)]))
     transitions = tuple(draw(st.lists(
         st.builds(lambda e, g: (*e, g), edge, guards), max_size=6,
         unique_by=lambda t: (t[0], t[2]))))
+    if draw(st.integers(0, 3)) == 0:
+        # Every way out of the initial state closes after 200 ms: it can get stuck (W406).
+        transitions = tuple((a, b, f"({g}) and not after 200ms" if a == names[0] else g)
+                            for a, b, g in transitions)
     # A state without transitions may be final (S16); a final state may have none.
     quiet = [name for name in names if all(t[0] != name for t in transitions)]
     finals = tuple(name for name in quiet if draw(st.booleans()))
+    safe_motor = draw(st.sampled_from([None, None, "Stop", "Slow"]))
+    exclusive = draw(st.integers(0, 4)) == 0
     return MachineSpec(tick_ms, bools, enum_values, enum_encoding, random_values,
-                       random_disabled, states, transitions, finals, number_default)
+                       random_disabled, states, transitions, finals, number_default,
+                       bool_encodings, safe_motor, exclusive)
 
 
 def machine_texts(max_states: int = 4) -> st.SearchStrategy[str]:
