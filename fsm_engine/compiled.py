@@ -78,6 +78,8 @@ class CompiledMachine:
         mealy: the machine's outputs are products of its transitions (S25).
         start_outputs: the outputs at tick 0 (S2, S26).
         sets: per transition position, the outputs it sets (Mealy; empty for Moore).
+        full_sets: per transition position, the outputs after it when it sets every output
+            (the same whatever was held), else ``None``.
         final: per state index, whether it is a final state (S16).
         input_names: input names in declared order (the order of ``values``).
         decoders: per input name, ``{(type(raw), raw): logical value}``.
@@ -121,6 +123,7 @@ class CompiledMachine:
     mealy: bool
     start_outputs: Mapping[str, str]
     sets: tuple[Mapping[str, str], ...]
+    full_sets: tuple[Mapping[str, str] | None, ...]
     after_cache: dict[tuple[int, tuple[str, ...]], Mapping[str, str]]
 
     def outputs_after(self, position: int, held: Mapping[str, str]) -> Mapping[str, str]:
@@ -131,6 +134,9 @@ class CompiledMachine:
         """
         if not self.mealy:
             return self.outputs[self.targets[position]]
+        full = self.full_sets[position]
+        if full is not None:  # it sets every output: nothing held matters
+            return full
         key = (position, tuple(held.values()))
         found = self.after_cache.get(key)
         if found is None:
@@ -336,6 +342,8 @@ def _build(machine: Machine) -> CompiledMachine:
         mealy=machine.is_mealy,
         start_outputs=machine.start_outputs,
         sets=tuple(t.outputs for t in machine.transitions),
+        full_sets=tuple(t.outputs if len(t.outputs) == len(machine.outputs) else None
+                        for t in machine.transitions),
         after_cache={},
     )
 

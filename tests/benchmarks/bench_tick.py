@@ -14,6 +14,9 @@ printed beside wall time: on a shared machine CPU time is the steadier of the tw
 - the pure ``step()``, which builds a ``Snapshot`` every tick;
 - ``Interpreter`` + ``ScriptedInputs`` on a 10,000-state machine (1,667 copies of the robot in
   a ring), as a ratio to the robot's row too;
+- ``Interpreter`` + ``ScriptedInputs`` and the pure ``step()`` on ``machines/mealy_avoider.yaml``,
+  the same robot as a Mealy machine (outputs set by transitions, S27), as ratios to the
+  robot's rows;
 - ``transitions``, ``python-statemachine`` and ``sismic`` where installed.
 
 Every implementation reads the same scenario and draws the turn direction from an equally
@@ -49,6 +52,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import peers  # noqa: E402
 
 MACHINE = ROOT / "machines" / "obstacle_avoider.yaml"
+MEALY = ROOT / "machines" / "mealy_avoider.yaml"
 SEED = 7
 BIG_STATES = 10_000
 
@@ -283,7 +287,10 @@ def main() -> int:
     }
     runners.update(peers.available(lambda ticks: scenario(ticks, machine.tick_ms), SEED))
     big_row = f"{len(big.states)} states+Scripted"
-    results: dict[str, list[tuple[float, float]]] = {name: [] for name in [*runners, big_row]}
+    mealy = load_machine(MEALY)
+    mealy_rows = {"Mealy avoider+Scripted": run_scripted, "Mealy avoider pure step()": run_pure}
+    results: dict[str, list[tuple[float, float]]] = {
+        name: [] for name in [*runners, big_row, *mealy_rows]}
     outcomes: dict[str, tuple[str, int]] = {}
     for _ in range(args.repeat):
         for name, runner in runners.items():
@@ -293,7 +300,16 @@ def main() -> int:
         cpu, wall, state, fired = run_scripted(big, args.ticks)
         results[big_row].append((cpu, wall))
         outcomes[big_row] = (state.rsplit("_", 1)[0], fired)
+        for name, runner in mealy_rows.items():
+            cpu, wall, state, fired = runner(mealy, args.ticks)
+            results[name].append((cpu, wall))
+            # One Turn state where the spec's machine has Turn_left and Turn_right.
+            outcomes[name] = (state, fired)
     reference = outcomes[baseline]
+    for name in mealy_rows:
+        turn = reference[0].split("_")[0]
+        if outcomes[name] == (turn, reference[1]):
+            outcomes[name] = reference
     for name, outcome in outcomes.items():
         if outcome != reference:
             print(f"{name} disagrees: ends {outcome}, the minimal switch ends {reference}")
@@ -312,6 +328,11 @@ def main() -> int:
               f"{wall / base_wall:>7.2f}")
     big_cpu = statistics.median(c for c, _ in results[big_row])
     print(f"{len(big.states)}-state tick / robot tick (CPU): {big_cpu / robot_cpu:.2f}")
+    for name, robot_row in zip(mealy_rows, ("Interpreter+ScriptedInputs", "pure step()"),
+                               strict=True):
+        mealy_cpu = statistics.median(c for c, _ in results[name])
+        robot_row_cpu = statistics.median(c for c, _ in results[robot_row])
+        print(f"{name} / {robot_row} (CPU): {mealy_cpu / robot_row_cpu:.2f}")
     # The pure step() is handed its inputs and returns a Snapshot: like for like, that is
     # step_with() plus the .snapshot it builds; beside it, against the bare pulled step().
     pure_cpu = statistics.median(c for c, _ in results["pure step()"])
