@@ -251,8 +251,12 @@ class _Checker:
         states = _mapping(self.data.get("states"))
         refs: list[tuple[DataPath, object]] = [(("initial",), self.data.get("initial"))]
         for i, item in enumerate(_items(self.data.get("transitions"))):
-            for key in ("from", "to"):
-                refs.append((("transitions", i, key), _mapping(item).get(key)))
+            entry = _mapping(item)
+            source, target = entry.get("from"), entry.get("to")
+            if isinstance(source, str) and source in states \
+                    and isinstance(target, str) and target in states:
+                continue  # the common case, without building a path (40,000 at scale)
+            refs += [(("transitions", i, "from"), source), (("transitions", i, "to"), target)]
         for path, name in refs:
             if isinstance(name, str) and name not in states:
                 self.at_value(E201, path, f"unknown state '{name}'", did_you_mean(name, states))
@@ -311,22 +315,28 @@ class _Checker:
     def duplicate_transitions(self) -> None:
         exact: dict[tuple[str, str, str], int] = {}
         by_guard: dict[tuple[str, str], int] = {}
+        spaced: dict[str, str] = {}  # guard text -> with its blanks normalised (texts repeat)
         for i, item in enumerate(_items(self.data.get("transitions"))):
             entry = _mapping(item)
             source, target, guard = entry.get("from"), entry.get("to"), entry.get("guard")
             if not (isinstance(source, str) and isinstance(target, str) and isinstance(guard, str)):
                 continue
-            text = " ".join(guard.split())
-            if (source, target, text) in exact:
-                first = exact[(source, target, text)]
+            text = spaced.get(guard)
+            if text is None:
+                text = spaced[guard] = " ".join(guard.split())
+            key, pair = (source, target, text), (source, text)
+            first = exact.get(key)
+            if first is not None:
                 self.at_value(
                     E205,
                     ("transitions", i),
                     f"transition {source} -> {target} is written twice",
                     f"same as transitions[{first}] at line {self.line(('transitions', first))}",
                 )
-            elif (source, text) in by_guard:
-                first = by_guard[(source, text)]
+                continue  # the same pair is in by_guard already
+            exact[key] = i
+            first = by_guard.get(pair)
+            if first is not None:
                 self.at_value(
                     E205,
                     ("transitions", i),
@@ -334,8 +344,8 @@ class _Checker:
                     f"leaves {source} on the same guard first",
                     f"see line {self.line(('transitions', first))}; change or remove one guard",
                 )
-            exact.setdefault((source, target, text), i)
-            by_guard.setdefault((source, text), i)
+            else:
+                by_guard[pair] = i
 
     def line(self, path: DataPath) -> int:
         return self.doc.value_location(path).line or 0

@@ -314,6 +314,29 @@ def test_e205_same_source_and_guard_different_target() -> None:
     assert at(one(text)) == ("E205", 18, 5)
 
 
+def test_e205_each_repeat_names_the_first_transition() -> None:
+    """A repeat of a repeat still points at the first of them; a same-guard one at the first
+    transition that left on that guard (each text is normalised once, however often used)."""
+    text = (BASE + "  - {from: Off, to: Off, guard: Switch and Mode != off}\n"
+            "  - {from: Off, to: Off, guard: Switch  and  Mode != off}\n"
+            "  - {from: Off, to: On, guard: Switch and Mode != off}\n")
+    found = diagnostics(text)
+    assert [at(d) for d in found] == [("E205", 18, 5), ("E205", 19, 5), ("E205", 20, 5)]
+    assert "can never fire: transitions[0]" in found[0].message
+    assert "written twice" in found[1].message
+    assert "same as transitions[2] at line 18" in (found[1].hint or "")
+    assert "written twice" in found[2].message
+    assert "line 16" in (found[2].hint or "")
+
+
+def test_a_transition_from_a_list_is_a_schema_error_only() -> None:
+    """A malformed from/to (a list, not hashable) does not stop the reference checks."""
+    text = BASE.replace("{from: Off, to: On,", "{from: [Off], to: Nowhere,", 1)
+    found = diagnostics(text)
+    assert [d.code for d in found] == ["E103", "E201"]
+    assert "'Nowhere'" in found[1].message
+
+
 BOOL_INPUT = "{type: bool, default: 0}"
 ENUM_INPUT = "{type: enum, values: [on, off, auto], default: auto}"
 
