@@ -305,7 +305,9 @@ def test_w411_names_the_output_values_neither_a_state_nor_safe_outputs_drives(
         machine: Machine, mode: Mode) -> None:
     """A value safe_outputs drives is used (issue #12), one no state and no safe_outputs
     drives is W411, in declaration order."""
-    driven = {(o, v) for state in machine.states for o, v in state.outputs.items()}
+    owners = ([machine.start_outputs, *(t.outputs for t in machine.transitions)]
+              if machine.is_mealy else [state.outputs for state in machine.states])
+    driven = {(o, v) for outputs in owners for o, v in outputs.items()}
     driven |= set((machine.safe_outputs or {}).items())
     unused = [f"{o.name}={v}" for o in machine.outputs for v in o.values
               if (o.name, v) not in driven]

@@ -10,6 +10,7 @@ from fsm_engine.errors import Diagnostic, MachineError
 from fsm_engine.expr.ast import After, BoolOp
 from fsm_engine.expr.parser import parse_guard
 from fsm_engine.loader import load_machine, load_machine_text
+from tests.paths import ROOT
 
 # Small valid machine; tests break one thing at a time with `replace`.
 BASE = """\
@@ -313,6 +314,29 @@ def test_e205_same_source_and_guard_different_target() -> None:
     assert at(one(text)) == ("E205", 18, 5)
 
 
+def test_e205_each_repeat_names_the_first_transition() -> None:
+    """A repeat of a repeat still points at the first of them; a same-guard one at the first
+    transition that left on that guard (each text is normalised once, however often used)."""
+    text = (BASE + "  - {from: Off, to: Off, guard: Switch and Mode != off}\n"
+            "  - {from: Off, to: Off, guard: Switch  and  Mode != off}\n"
+            "  - {from: Off, to: On, guard: Switch and Mode != off}\n")
+    found = diagnostics(text)
+    assert [at(d) for d in found] == [("E205", 18, 5), ("E205", 19, 5), ("E205", 20, 5)]
+    assert "can never fire: transitions[0]" in found[0].message
+    assert "written twice" in found[1].message
+    assert "same as transitions[2] at line 18" in (found[1].hint or "")
+    assert "written twice" in found[2].message
+    assert "line 16" in (found[2].hint or "")
+
+
+def test_a_transition_from_a_list_is_a_schema_error_only() -> None:
+    """A malformed from/to (a list, not hashable) does not stop the reference checks."""
+    text = BASE.replace("{from: Off, to: On,", "{from: [Off], to: Nowhere,", 1)
+    found = diagnostics(text)
+    assert [d.code for d in found] == ["E103", "E201"]
+    assert "'Nowhere'" in found[1].message
+
+
 BOOL_INPUT = "{type: bool, default: 0}"
 ENUM_INPUT = "{type: enum, values: [on, off, auto], default: auto}"
 
@@ -449,7 +473,7 @@ def test_constructs_of_other_tools_are_refused_as_not_supported_with_how_to_mode
     assert says in (diagnostic.hint or "")
 
 
-ROBOT_TEXT = (Path(__file__).resolve().parents[1] / "machines" / "obstacle_avoider.yaml"
+ROBOT_TEXT = (ROOT / "machines" / "obstacle_avoider.yaml"
               ).read_text(encoding="utf-8")
 
 
