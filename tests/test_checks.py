@@ -54,8 +54,12 @@ def test_the_checks_run_on_a_document_the_schema_refuses() -> None:
     """`tick: 5` and `states: 3` are the schema's to report; the unknown state is still found."""
     text = GOOD.replace("tick: 100ms", "tick: 5").replace("to: On_state", "to: Onn_state")
     assert codes(text) == ["E201"]
+    # `states: 3` is no mapping: no state exists, so both ends are unknown, and `x` names
+    # no input; each is reported at its own column.
     broken = "format: 1\nstates: 3\ntransitions: [{from: A, to: B, guard: x}]\n"
-    assert isinstance(check_document(read_yaml_text(broken, "m.yaml")).diagnostics, list)
+    assert [str(d) for d in check_document(read_yaml_text(broken, "m.yaml")).diagnostics] == [
+        "m.yaml:3:22: E201 unknown state 'A'", "m.yaml:3:29: E201 unknown state 'B'",
+        "m.yaml:3:39: E302 unknown name 'x'"]
 
 
 def test_every_problem_is_reported_in_one_run() -> None:
