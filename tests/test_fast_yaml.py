@@ -94,6 +94,22 @@ def test_a_clean_file_is_read_fast_and_as_the_pure_reader_reads_it(text: str) ->
     assert got == pure(text)
 
 
+@pytest.mark.parametrize("text", CLEAN)
+def test_scalar_styles_answer_lookups_as_the_pure_readers_dict(text: str) -> None:
+    """The fast reader keeps scalar styles compactly (only those not plain and verbatim);
+    lookups, membership and length are still those of the pure reader's dict, for every
+    value path (collections have no style) and for a path that is not in the file."""
+    source = text_source(text, "t.yaml", "machine")
+    fast_doc = read_clean(source)
+    pure_doc = read_yaml_source(source, fast=False)
+    assert fast_doc is not None
+    assert len(fast_doc.scalars) == len(pure_doc.scalars)
+    for path in [*pure_doc.values, ("no", "such", 0)]:
+        assert (path in fast_doc.scalars) is (path in pure_doc.scalars)
+        assert fast_doc.scalars.get(path) == pure_doc.scalars.get(path)
+    assert list(fast_doc.scalars) == list(pure_doc.scalars)
+
+
 @pytest.mark.parametrize("path", SHIPPED_MACHINES, ids=lambda p: p.stem)
 def test_the_shipped_machines_are_read_fast(path: object) -> None:
     text = path.read_text(encoding="utf-8")  # type: ignore[attr-defined]

@@ -24,7 +24,15 @@ import yaml
 
 from ..errors import lone_surrogate
 from .source import Source
-from .yaml_document import MAX_DEPTH, DataPath, Positions, ScalarInfo, YamlDocument, resolve_scalar
+from .yaml_document import (
+    MAX_DEPTH,
+    DataPath,
+    Positions,
+    ScalarInfo,
+    Scalars,
+    YamlDocument,
+    resolve_scalar,
+)
 
 __all__ = ["FLOW_STOPS", "PURE_ONLY", "read_clean"]
 
@@ -73,7 +81,8 @@ def _read(parser: Any, source: Source) -> YamlDocument:
     get = parser.get_event
     values: dict[DataPath, int] = {}
     keys: dict[DataPath, int] = {}
-    scalars: dict[DataPath, ScalarInfo] = {}
+    others: dict[DataPath, ScalarInfo] = {}  # the scalars not plain and verbatim (Scalars)
+    collections: set[DataPath] = {()}
     resolved: dict[str, Any] = {}  # plain scalar text -> its value, for this file
     scalar, mapping, sequence = yaml.ScalarEvent, yaml.MappingStartEvent, yaml.SequenceStartEvent
     ends = (yaml.MappingEndEvent, yaml.SequenceEndEvent)
@@ -138,7 +147,8 @@ def _read(parser: Any, source: Source) -> YamlDocument:
                 where = path + (len(container),)  # noqa: RUF005 - faster than (*path, x) in this loop
                 container.append(value)
             values[where] = start.index
-            scalars[where] = infos[style]
+            if style is not None or infos is _REWRITTEN:
+                others[where] = infos[style]
         elif kind is mapping or kind is sequence:
             if event.anchor is not None or event.tag is not None or len(stack) + 1 >= MAX_DEPTH:
                 raise _GiveUpError
@@ -152,6 +162,7 @@ def _read(parser: Any, source: Source) -> YamlDocument:
                 where = path + (len(container),)  # noqa: RUF005 - faster than (*path, x) in this loop
                 container.append(new)
             values[where] = event.start_mark.index
+            collections.add(where)
             stack.append((container, path, is_map, flow))
             container, path, is_map, key = new, where, kind is mapping, None
             flow = flow or bool(event.flow_style)
@@ -166,4 +177,4 @@ def _read(parser: Any, source: Source) -> YamlDocument:
         raise _GiveUpError  # a second document
     name, lines = source.name, source.lines
     return YamlDocument(root, name, Positions(values, name, lines), Positions(keys, name, lines),
-                        scalars)
+                        Scalars(values, collections, others))

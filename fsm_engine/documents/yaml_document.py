@@ -21,7 +21,8 @@ from typing import Any
 from ..errors import Location
 from .source import LineIndex
 
-__all__ = ["MAX_DEPTH", "DataPath", "Positions", "ScalarInfo", "YamlDocument", "resolve_scalar"]
+__all__ = ["MAX_DEPTH", "DataPath", "Positions", "ScalarInfo", "Scalars", "YamlDocument",
+           "resolve_scalar"]
 
 MAX_DEPTH = 20
 """Deepest nesting of mappings and sequences accepted (E007); the format needs four."""
@@ -61,6 +62,10 @@ class ScalarInfo:
         return 1 if self.style in ("'", '"') else 0
 
 
+PLAIN_VERBATIM = ScalarInfo(None, True)
+"""A plain scalar written on one line: nearly every scalar of a machine file."""
+
+
 class Positions(Mapping[DataPath, Location]):
     """Locations by data path, made on lookup from the character offsets the reader kept: a
     large file has hundreds of thousands of them, and only a few are ever shown."""
@@ -85,6 +90,42 @@ class Positions(Mapping[DataPath, Location]):
 
     def __contains__(self, path: object) -> bool:
         return path in self._offsets
+
+
+class Scalars(Mapping[DataPath, ScalarInfo]):
+    """How every scalar value was written, by data path, kept compactly: a large file's
+    scalars are nearly all plain and verbatim, so only the others are stored, and a scalar is
+    any value path that is not a collection's.
+
+    Args:
+        values: the character offset of every value, by data path (as :class:`Positions`).
+        collections: the data paths of the mappings and sequences among them.
+        others: the :class:`ScalarInfo` of every scalar that is not plain and verbatim.
+    """
+
+    __slots__ = ("_collections", "_others", "_values")
+
+    def __init__(self, values: Mapping[DataPath, int], collections: set[DataPath],
+                 others: dict[DataPath, ScalarInfo]) -> None:
+        self._values, self._collections, self._others = values, collections, others
+
+    def __getitem__(self, path: DataPath) -> ScalarInfo:
+        found = self._others.get(path)
+        if found is not None:
+            return found
+        if path in self._values and path not in self._collections:
+            return PLAIN_VERBATIM
+        raise KeyError(path)
+
+    def __iter__(self) -> Iterator[DataPath]:
+        collections = self._collections
+        return (path for path in self._values if path not in collections)
+
+    def __len__(self) -> int:
+        return len(self._values) - len(self._collections)
+
+    def __contains__(self, path: object) -> bool:
+        return path in self._others or (path in self._values and path not in self._collections)
 
 
 @dataclass(frozen=True, slots=True)
