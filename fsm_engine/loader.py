@@ -180,6 +180,9 @@ def _build(doc: YamlDocument, guards: dict[int, Guard]) -> Machine:
         )
         for name, entry in data["states"].items()
     )
+    rows = range(len(data["transitions"]))
+    where = doc.value_locations([("transitions", i) for i in rows])
+    guard_where = doc.value_locations([("transitions", i, "guard") for i in rows])
     transitions = tuple(
         Transition(
             i,
@@ -188,8 +191,8 @@ def _build(doc: YamlDocument, guards: dict[int, Guard]) -> Machine:
             item["guard"],
             guards[i],
             item.get("description", ""),
-            doc.value_location(("transitions", i)),
-            doc.value_location(("transitions", i, "guard")),
+            where[i],
+            guard_where[i],
             sets(item.get("outputs")),
         )
         for i, item in enumerate(data["transitions"])

@@ -194,3 +194,15 @@ def test_no_module_but_the_lookup_uses_importlib_resources() -> None:
     users = [p.relative_to(ROOT).as_posix() for p in (ROOT / "fsm_engine").rglob("*.py")
              if "importlib.resources" in p.read_text(encoding="utf-8")]
     assert users == ["fsm_engine/documents/shipped.py"]
+
+
+@pytest.mark.parametrize("fast", [True, False])
+def test_value_locations_are_value_location_of_each_path(fast: bool) -> None:
+    """The loader's one-pass lookup gives what one call per path gives: for written paths,
+    missing ones (their nearest written ancestor) and the root, with either reader."""
+    source = documents.read_source(ROOT / "machines" / "obstacle_avoider.yaml", "machine")
+    doc = documents.read_yaml_source(source, fast=fast)
+    paths = [*doc.values, ("transitions", 0, "nothing"), ("no", "such"), ()]
+    assert doc.value_locations(paths) == [doc.value_location(p) for p in paths]
+    plain = documents.YamlDocument(doc.data, doc.source, dict(doc.values), dict(doc.keys))
+    assert plain.value_locations(paths) == doc.value_locations(paths)

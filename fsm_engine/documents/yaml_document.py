@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -164,6 +164,23 @@ class YamlDocument:
             if found is not None:
                 return Location(self.source, found.line, found.col, tuple(path))
         return Location(self.source, path=tuple(path))
+
+    def value_locations(self, paths: Iterable[DataPath]) -> list[Location]:
+        """:meth:`value_location` of each of ``paths``, in one pass: for a path that was written
+        (the loader asks for 80,000 transitions and guards at scale), no per-path call."""
+        values = self.values
+        if type(values) is not Positions:
+            return [self.value_location(path) for path in paths]
+        offsets, position, source = values._offsets, values._lines.position, self.source
+        found: list[Location] = []
+        for path in paths:
+            offset = offsets.get(path, -1)
+            if offset < 0:
+                found.append(self.value_location(path))
+                continue
+            line, col = position(offset)
+            found.append(Location(source, line, col, path))
+        return found
 
     def key_location(self, path: DataPath) -> Location:
         """Where the key of the value at ``path`` is; the value's location if it has no key."""
