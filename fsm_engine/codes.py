@@ -166,6 +166,11 @@ E611 = _code("E611", "the pins of a wiring file cannot be opened")
 E612 = _code("E612", "no shipped arena has this name")
 E613 = _code("E613", "a robot too small for its speed: a tick would need too many sub-steps")
 E614 = _code("E614", "a wiring pin is not a GPIO pin of the 40-pin header")
+E615 = _code("E615", "a distance sensor feeds a number input whose unit is not a length")
+E616 = _code("E616", "a distance sensor's readings do not all fit its input's range")
+E617 = _code("E617", "a sensor or device cannot give the values of the input it is wired to")
+E618 = _code("E618", "a motor speed names a value that is not the output's or that stops it")
+E619 = _code("E619", "an MCP3008 channel is wired to two inputs")
 E620 = _code("E620", "a machine without safe_outputs cannot drive hardware")
 
 # -- E7xx: traces and replay ---------------------------------------------------------------------

@@ -3,7 +3,10 @@
 gpiozero (the optional extra ``robot-fsm-engine[gpio]``) is imported only when devices are opened,
 so the rest of fsm-engine works without it. Inputs read the raw pin level (0 low, 1 high) of a
 ``DigitalInputDevice``; the machine's ``encoding`` says what a level means (an FC-51 IR module
-reads 0 when it sees something). Outputs call ``forward()`` / ``backward()`` / ``stop()`` on a
+reads 0 when it sees something). A latched input also listens for the pin's edges, so a press
+between two ticks is read at the next one (docs/semantics.md S34). A number input reads a
+``DistanceSensor`` (metres, in the input's unit) or an ``MCP3008`` channel (scaled to the
+input's range). Outputs call ``forward(speed)`` / ``backward(speed)`` / ``stop()`` on a
 ``Motor``, or ``on()`` / ``off()`` on a ``DigitalOutputDevice``, as the wiring's actions say.
 Never imports the interpreter or the CLI.
 """
@@ -12,6 +15,7 @@ from __future__ import annotations
 
 import functools
 import importlib
+import threading
 from collections.abc import Callable, Mapping
 from types import ModuleType
 from typing import Any
@@ -19,9 +23,18 @@ from typing import Any
 from .codes import E610, E611
 from .errors import Diagnostic, Location, ScriptError
 from .model import RawValue
-from .wiring import DigitalOutputWiring, MotorWiring, Wiring
+from .units import scale_to_range
+from .wiring import (
+    AnalogWiring,
+    AnyInputWiring,
+    DigitalOutputWiring,
+    DistanceWiring,
+    InputWiring,
+    MotorWiring,
+    Wiring,
+)
 
-__all__ = ["GpioInputs", "GpioOutputs", "import_gpiozero"]
+__all__ = ["FIRST_READING_S", "GpioInputs", "GpioOutputs", "import_gpiozero"]
 
 
 def import_gpiozero(source: str = "gpiozero") -> ModuleType:
@@ -51,8 +64,127 @@ def _opened(wiring: Wiring, name: str, make: Callable[[], Any]) -> Any:
                                       "uses them")]) from exc
 
 
+FIRST_READING_S = 2.0
+"""How long opening a ``DistanceSensor`` waits for its first full set of echoes (gpiozero
+needs 9, 60 ms apart) before it calls the sensor unwired."""
+
+
+class _Latch:
+    """Remembers an edge to a latched input's true level until the next tick takes it (S34).
+
+    gpiozero calls :meth:`saw` from its own thread on the edge; the lock makes take-and-clear
+    one step, so an edge is counted for exactly one tick.
+    """
+
+    def __init__(self, level: int) -> None:
+        self.level = level
+        self._seen = False
+        self._lock = threading.Lock()
+
+    def saw(self) -> None:
+        with self._lock:
+            self._seen = True
+
+    def take(self) -> bool:
+        with self._lock:
+            seen, self._seen = self._seen, False
+        return seen
+
+
+class _Pin:
+    """A digital input: the pin's level, or the latched level when an edge came since."""
+
+    def __init__(self, gpiozero: ModuleType, item: InputWiring, pin_factory: Any) -> None:
+        self.device = gpiozero.DigitalInputDevice(item.pin, pull_up=item.pull_up,
+                                                  pin_factory=pin_factory)
+        self.latch = None if item.latched is None else _Latch(item.latched)
+        if self.latch is not None:
+            # gpiozero's "active" is the high level, or the low one with a pull-up.
+            active = 0 if item.pull_up else 1
+            if item.latched == active:
+                self.device.when_activated = self.latch.saw
+            else:
+                self.device.when_deactivated = self.latch.saw
+
+    def read(self) -> RawValue:
+        device = self.device
+        # A closed device has no pin; asking for its value then raises GPIODeviceClosed.
+        level = int(device.pin.state) if device.pin is not None else device.value
+        # The level first, then the edge: an edge between the two still counts for this tick.
+        if self.latch is not None and self.latch.take():
+            return self.latch.level
+        return level
+
+    def close(self) -> None:
+        self.device.close()
+
+
+class _Distance:
+    """A ``DistanceSensor``: gpiozero's 0-1 value (distance / max_distance) in the unit."""
+
+    def __init__(self, gpiozero: ModuleType, item: DistanceWiring, pin_factory: Any) -> None:
+        self.item = item
+        self.device = gpiozero.DistanceSensor(echo=item.echo, trigger=item.trigger,
+                                              max_distance=item.max_distance,
+                                              pin_factory=pin_factory)
+        # gpiozero's value waits for the first full queue of echoes, and for ever without
+        # them: wait here, bounded, so an unwired sensor fails at open, not at tick 1.
+        first = threading.Thread(target=lambda: self.device.value, daemon=True)
+        first.start()
+        first.join(FIRST_READING_S)
+        if first.is_alive():
+            self.device.close()
+            raise OSError(f"no echo within {FIRST_READING_S:g} s on echo pin {item.echo} "
+                          f"(trigger pin {item.trigger})")
+
+    def read(self) -> RawValue:
+        return _reading(self.item.name, self.device.value, 0.0, self.item.top)
+
+    def close(self) -> None:
+        self.device.close()
+
+
+class _Analog:
+    """An ``MCP3008`` channel: its raw code (0 to 1023) scaled to the input's range.
+
+    The raw code, not gpiozero's ``value``: that one is ``(2 * (raw + 1024) / 2047) - 1``, so
+    0 V would read a little above the bottom of the range.
+    """
+
+    def __init__(self, gpiozero: ModuleType, item: AnalogWiring, pin_factory: Any) -> None:
+        self.item = item
+        self.device = gpiozero.MCP3008(channel=item.channel, port=0, device=item.device,
+                                       pin_factory=pin_factory)
+
+    def read(self) -> RawValue:
+        device = self.device
+        fraction = device.raw_value / (2 ** device.bits - 1)
+        return _reading(self.item.name, fraction, self.item.low, self.item.high)
+
+    def close(self) -> None:
+        self.device.close()
+
+
+def _reading(name: str, fraction: object, low: float, high: float) -> RawValue:
+    """``fraction`` of the way from ``low`` to ``high``; anything but a number from 0 to 1 is
+    refused (the interpreter then stops with a ProviderError, S17), never guessed."""
+    # NaN fails 0 <= NaN, so it is refused with the rest.
+    if isinstance(fraction, bool) or not isinstance(fraction, int | float) \
+            or not 0 <= fraction <= 1:
+        raise ValueError(f"{name}: the sensor gave {fraction!r}, not a reading from 0 to 1")
+    return scale_to_range(fraction, low, high)
+
+
+def _device(gpiozero: ModuleType, item: AnyInputWiring, pin_factory: Any) -> Any:
+    if isinstance(item, DistanceWiring):
+        return _Distance(gpiozero, item, pin_factory)
+    if isinstance(item, AnalogWiring):
+        return _Analog(gpiozero, item, pin_factory)
+    return _Pin(gpiozero, item, pin_factory)
+
+
 class GpioInputs:
-    """Input provider: the level of each wired input pin.
+    """Input provider: the level of each wired input pin, the reading of each number sensor.
 
     Args:
         wiring: the checked wiring.
@@ -66,22 +198,20 @@ class GpioInputs:
         try:
             for item in wiring.inputs:
                 self._devices[item.name] = _opened(
-                    wiring, item.name, functools.partial(
-                        gpiozero.DigitalInputDevice, item.pin, pull_up=item.pull_up,
-                        pin_factory=pin_factory))
+                    wiring, item.name, functools.partial(_device, gpiozero, item, pin_factory))
         except ScriptError:
             self.close()
             raise
 
     def read(self, time_ms: int) -> Mapping[str, RawValue]:
-        """``{input: 0 or 1}``: the raw level of each pin now.
+        """``{input: raw value}``: each pin's level (0 or 1; for a latched input, its true
+        level if an edge to it came since the last read) and each number sensor's reading.
 
         Raises:
             gpiozero.GPIODeviceClosed: the pins were released (or lost).
+            ValueError: a number sensor gave no reading from 0 to 1.
         """
-        # A closed device has no pin; asking for its value then raises GPIODeviceClosed.
-        return {name: int(device.pin.state) if device.pin is not None else device.value
-                for name, device in self._devices.items()}
+        return {name: device.read() for name, device in self._devices.items()}
 
     def close(self) -> None:
         """Release the pins; reading them afterwards raises."""
@@ -120,13 +250,14 @@ class GpioOutputs:
                 gpiozero.DigitalOutputDevice, item.pin, pin_factory=pin_factory))
         self._devices.append(device)
         # The schema limits actions to forward/backward/stop/on/off: gpiozero's method names.
-        return {value: (functools.partial(getattr(device, action), item.speed)
+        return {value: (functools.partial(getattr(device, action), item.speed(value))
                         if isinstance(item, MotorWiring) and action != "stop"
                         else getattr(device, action))
                 for value, action in item.actions.items()}
 
     def write(self, outputs: Mapping[str, str]) -> None:
-        """Call each device's method for its output's value (``Motor.forward(speed)`` …)."""
+        """Call each device's method for its output's value (``Motor.forward(speed)`` …, the
+        speed of that value)."""
         for name, calls in self._calls.items():
             calls[outputs[name]]()
 

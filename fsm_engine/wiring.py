@@ -2,9 +2,10 @@
 
 A wiring file is YAML (read by :mod:`fsm_engine.documents`, so positions are exact and YAML 1.1
 booleans stay text), validated by ``schemas/wiring.schema.json``, then checked against the
-machine: every pin a GPIO pin, every input and output wired, every output value given an
-action, no pin used twice. All problems come at once in one
-:class:`~fsm_engine.errors.ScriptError`.
+machine: every pin a GPIO pin, every input and output wired to a device that can give its
+values (a digital pin for a bool or enum input, a ``DistanceSensor`` or an ``MCP3008`` channel
+for a number input), every output value given an action, no pin used twice. All problems come
+at once in one :class:`~fsm_engine.errors.ScriptError`.
 
 Pin names are gpiozero's. With gpiozero installed (the ``gpio`` extra) each pin is looked up
 by its ``board_info.to_gpio()`` for the 40-pin header, so a pin is refused exactly when gpiozero
@@ -23,16 +24,18 @@ import importlib
 import os
 import re
 from collections.abc import Iterator, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from types import MappingProxyType
 from typing import Any
 
-from .codes import E602, E614
+from .codes import E602, E614, E615, E616, E617, E618, E619
 from .documents import YamlDocument, read_document
 from .errors import Diagnostic, Location, clip, did_you_mean, document_error, file_order
-from .model import Machine, frozen_mapping
+from .model import Input, Machine, frozen_mapping
+from .units import LENGTH_UNITS, distance_problem, distance_top
 
-__all__ = ["WIRING_SCHEMA_FILE", "DigitalOutputWiring", "InputWiring", "MotorWiring", "Wiring",
-           "load_wiring"]
+__all__ = ["SPI_PINS", "WIRING_SCHEMA_FILE", "AnalogWiring", "DigitalOutputWiring",
+           "DistanceWiring", "InputWiring", "MotorWiring", "Wiring", "load_wiring"]
 
 WIRING_SCHEMA_FILE = "schemas/wiring.schema.json"
 """Where the wiring schema is, relative to the shipped data root."""
@@ -43,11 +46,58 @@ Pin = int | str
 
 @dataclass(frozen=True, slots=True)
 class InputWiring:
-    """A machine input read from a digital input pin; the pin level (0/1) is the raw value."""
+    """A machine input read from a digital input pin; the pin level (0/1) is the raw value.
+
+    Attributes:
+        latched: the raw level (0 or 1) that a latched input's true value reads, or ``None``
+            for an input that is not latched (docs/semantics.md S34).
+    """
 
     name: str
     pin: Pin
     pull_up: bool = False
+    latched: int | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class DistanceWiring:
+    """A number input read from a gpiozero ``DistanceSensor`` (HC-SR04).
+
+    Attributes:
+        max_distance: metres, gpiozero's ``max_distance``: readings are capped there.
+        top: ``max_distance`` in the input's unit; a reading of ``max_distance`` is ``top``.
+    """
+
+    name: str
+    echo: Pin
+    trigger: Pin
+    max_distance: float
+    top: float
+
+
+@dataclass(frozen=True, slots=True)
+class AnalogWiring:
+    """A number input read from a channel of a gpiozero ``MCP3008`` on SPI port 0.
+
+    Attributes:
+        device: the chip select, 0 (CE0) or 1 (CE1).
+        low: the input's range bottom, which 0 V reads.
+        high: the input's range top, which full scale reads.
+    """
+
+    name: str
+    channel: int
+    device: int
+    low: float
+    high: float
+
+
+AnyInputWiring = InputWiring | DistanceWiring | AnalogWiring
+
+SPI_PINS = {"clock": 11, "mosi": 10, "miso": 9}
+"""The BCM pins of SPI port 0, which every MCP3008 channel shares; chip select 0 is GPIO8 and
+chip select 1 GPIO7."""
+_CHIP_SELECT = (8, 7)
 
 
 @dataclass(frozen=True, slots=True)
@@ -56,6 +106,8 @@ class MotorWiring:
 
     Attributes:
         actions: output value → ``"forward"``, ``"backward"`` or ``"stop"``.
+        speeds: output value → speed (0 to 1) passed to ``forward()`` / ``backward()``; a
+            moving value not listed runs at 1.
     """
 
     name: str
@@ -63,7 +115,11 @@ class MotorWiring:
     backward_pin: Pin
     actions: Mapping[str, str]
     pwm: bool = True
-    speed: float = 1.0
+    speeds: Mapping[str, float] = field(default_factory=dict)
+
+    def speed(self, value: str) -> float:
+        """The speed of output value ``value``: its entry in ``speeds``, else 1 (full)."""
+        return self.speeds.get(value, 1.0)
 
 
 @dataclass(frozen=True, slots=True)
@@ -83,7 +139,7 @@ class Wiring:
     """A checked wiring file."""
 
     source: str
-    inputs: tuple[InputWiring, ...]
+    inputs: tuple[AnyInputWiring, ...]
     outputs: tuple[OutputWiring, ...]
 
 
@@ -101,7 +157,7 @@ def load_wiring(path: str | os.PathLike[str], machine: Machine) -> Wiring:
     problems.sort(key=file_order)
     if problems:
         raise document_error("wiring", problems)
-    return _build(doc)
+    return _build(doc, machine)
 
 
 def _problem(doc: YamlDocument, path: tuple[str | int, ...], message: str,
@@ -119,26 +175,57 @@ def _machine_problems(doc: YamlDocument, machine: Machine) -> Iterator[Diagnosti
     outputs = {item.name: item for item in machine.outputs}
     yield from _wired_names(doc, "inputs", list(inputs))
     yield from _wired_names(doc, "outputs", list(outputs))
-    for name in data["inputs"]:
-        if name in inputs and inputs[name].range is not None:
-            yield _problem(doc, ("inputs", name), f"input {name} is a number input; wiring a "
-                           "number sensor (a DistanceSensor, an analog channel) is not supported "
-                           "yet", hint="read it in Python and hand the readings to "
-                           "Interpreter.step_with, or run with --inputs from a CSV script")
-        elif name in inputs and inputs[name].latched:
-            yield _problem(doc, ("inputs", name), f"input {name} is latched; the GPIO wiring "
-                           "does not latch presses between ticks yet (only CSV scripts do)",
-                           hint="drop 'latched: true' to run it on hardware, or use a tick "
-                                "shorter than the shortest press")
-        elif name in inputs:
-            raw = set(inputs[name].raw_values)
-            if raw != {0, 1} or not all(isinstance(r, int) for r in raw):
-                yield _problem(doc, ("inputs", name), f"input {name} has raw values "
-                               f"{sorted(raw, key=str)!r}; a digital pin reads 0 or 1")
+    for name, entry in data["inputs"].items():
+        if name in inputs:
+            yield from _input_problems(doc, inputs[name], entry)
+    yield from _channel_reuse(doc)
     for name, entry in data["outputs"].items():
         if name in outputs:
             yield from _action_problems(doc, name, entry, outputs[name].values)
+            yield from _speed_problems(doc, name, entry, outputs[name].values)
     yield from _pin_reuse(doc)
+
+
+def _input_problems(doc: YamlDocument, item: Input,
+                    entry: Mapping[str, Any]) -> Iterator[Diagnostic]:
+    path = ("inputs", item.name)
+    if "distance" in entry:
+        problem = distance_problem(item, entry["distance"].get("max_distance"))
+        if problem is not None:
+            message, hint = problem
+            code = E617 if item.range is None else \
+                E615 if item.unit not in LENGTH_UNITS else E616
+            yield Diagnostic(code, message, doc.key_location((*path, "distance")), hint=hint)
+    elif "analog" in entry:
+        if item.range is None:
+            yield Diagnostic(E617, f"input {item.name} is a {item.type} input; an analog "
+                             "channel feeds a number input", doc.key_location((*path, "analog")),
+                             hint="declare it as type: number with a range, or wire it to a "
+                                  "digital pin: {pin: N}")
+    elif item.range is not None:
+        yield Diagnostic(E617, f"input {item.name} is a number input; a digital pin reads 0 "
+                         "or 1", doc.key_location((*path, "pin")),
+                         hint="wire it to a DistanceSensor (distance: {echo: N, trigger: N}) "
+                              "or an MCP3008 channel (analog: {channel: N})")
+    else:
+        raw = set(item.raw_values)
+        if raw != {0, 1} or not all(isinstance(r, int) for r in raw):
+            yield _problem(doc, path, f"input {item.name} has raw values "
+                           f"{sorted(raw, key=str)!r}; a digital pin reads 0 or 1")
+
+
+def _channel_reuse(doc: YamlDocument) -> Iterator[Diagnostic]:
+    seen: dict[tuple[int, int], str] = {}
+    for name, entry in doc.data["inputs"].items():
+        if "analog" not in entry:
+            continue
+        key = (entry["analog"].get("device", 0), entry["analog"]["channel"])
+        if key in seen:
+            yield Diagnostic(E619, f"channel {key[1]} of the MCP3008 on CE{key[0]} is already "
+                             f"read by {seen[key]}", doc.value_location(("inputs", name, "analog")),
+                             hint="each channel carries one input; use another channel")
+        else:
+            seen[key] = name
 
 
 def _wired_names(doc: YamlDocument, section: str, declared: list[str]) -> Iterator[Diagnostic]:
@@ -167,9 +254,37 @@ def _action_problems(doc: YamlDocument, name: str, entry: Mapping[str, Any],
                            "every output value needs one")
 
 
+def _speed_problems(doc: YamlDocument, name: str, entry: Mapping[str, Any],
+                    values: tuple[str, ...]) -> Iterator[Diagnostic]:
+    actions = entry["actions"]
+    for value in entry.get("speeds", {}):
+        where = doc.key_location(("outputs", name, "speeds", value))
+        if value not in values:
+            yield Diagnostic(E618, f"{name} has no value {value!r}", where,
+                             hint=did_you_mean(value, values) or f"values: {', '.join(values)}")
+        elif actions.get(value) == "stop":
+            yield Diagnostic(E618, f"{name}={value} stops the motor; a speed for it means "
+                             "nothing", where, hint=f"leave {value} out of speeds")
+
+
 def _pins(doc: YamlDocument) -> Iterator[tuple[tuple[str | int, ...], object]]:
+    chips: set[int] = set()
     for name, entry in doc.data["inputs"].items():
-        yield ("inputs", name, "pin"), entry["pin"]
+        if "distance" in entry:
+            for end in ("echo", "trigger"):
+                yield ("inputs", name, "distance", end), entry["distance"][end]
+        elif "analog" in entry:
+            # Every channel shares the SPI bus, and a chip's channels its select pin: only the
+            # first channel claims them.
+            where = ("inputs", name, "analog")
+            if not chips:
+                yield from ((where, pin) for pin in SPI_PINS.values())
+            device = entry["analog"].get("device", 0)
+            if device not in chips:
+                chips.add(device)
+                yield where, _CHIP_SELECT[device]
+        else:
+            yield ("inputs", name, "pin"), entry["pin"]
     for name, entry in doc.data["outputs"].items():
         if "digital" in entry:
             yield ("outputs", name, "digital", "pin"), entry["digital"]["pin"]
@@ -238,11 +353,13 @@ def _pin_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
 
 def _pwm_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
     for name, entry in doc.data["outputs"].items():
-        speed = entry.get("speed", 1.0)
-        if entry.get("pwm", True) is False and speed != 1:
-            yield Diagnostic(E602, f"{name}: speed {speed} needs PWM, but pwm is false",
-                             doc.value_location(("outputs", name, "speed")),
-                             hint="set pwm: true, or leave speed out (full speed)")
+        if entry.get("pwm", True) is not False:
+            continue
+        for value, speed in entry.get("speeds", {}).items():
+            if speed != 1:
+                yield Diagnostic(E602, f"{name}: speed {speed} needs PWM, but pwm is false",
+                                 doc.value_location(("outputs", name, "speeds", value)),
+                                 hint="set pwm: true, or leave the speed out (full speed)")
 
 
 def pin_key(pin: object) -> object:
@@ -274,12 +391,32 @@ def _output(name: str, entry: Mapping[str, Any]) -> OutputWiring:
     actions = frozen_mapping(entry["actions"])
     if "digital" in entry:
         return DigitalOutputWiring(name, entry["digital"]["pin"], actions)
+    speeds = MappingProxyType({v: float(s) for v, s in entry.get("speeds", {}).items()})
     return MotorWiring(name, entry["motor"]["forward"], entry["motor"]["backward"], actions,
-                       entry.get("pwm", True), float(entry.get("speed", 1.0)))
+                       entry.get("pwm", True), speeds)
 
 
-def _build(doc: YamlDocument) -> Wiring:
-    inputs = tuple(InputWiring(name, entry["pin"], entry.get("pull_up", False))
+def _input(item: Input, entry: Mapping[str, Any]) -> AnyInputWiring:
+    if "distance" in entry:
+        sensor = entry["distance"]
+        given = sensor.get("max_distance")
+        top = distance_top(item, given)
+        metres = float(given) if given is not None else top / LENGTH_UNITS[item.unit]
+        return DistanceWiring(item.name, sensor["echo"], sensor["trigger"], metres, top)
+    if "analog" in entry:
+        assert item.range is not None  # checked: an analog channel feeds a number input
+        low, high = item.range
+        return AnalogWiring(item.name, entry["analog"]["channel"],
+                            entry["analog"].get("device", 0), low, high)
+    latched = None
+    if item.latched:
+        # Checked: a digital input's raw values are the ints 0 and 1.
+        latched = next(int(raw) for raw, value in item.encoding if value is True)
+    return InputWiring(item.name, entry["pin"], entry.get("pull_up", False), latched)
+
+
+def _build(doc: YamlDocument, machine: Machine) -> Wiring:
+    inputs = tuple(_input(machine.input(name), entry)
                    for name, entry in doc.data["inputs"].items())
     outputs = tuple(_output(name, entry) for name, entry in doc.data["outputs"].items())
     return Wiring(doc.source, inputs, outputs)

@@ -123,7 +123,8 @@ def test_a_pwm_motor_runs_at_its_speed_and_a_digital_output_switches(
 
     path = tmp_path / "w.yaml"
     path.write_text("format: 1\ninputs: {Obstacle_detector: {pin: 17}}\noutputs:\n"
-                    "  Left_motor: {motor: {forward: 5, backward: 6}, speed: 0.5, actions: "
+                    "  Left_motor: {motor: {forward: 5, backward: 6}, speeds: {Forward: 0.5, "
+                    "Reverse: 0.5}, actions: "
                     "{Forward: forward, Reverse: backward, Stop: stop}}\n"
                     "  Right_motor: {digital: {pin: 4}, actions: {Forward: on, Reverse: on, "
                     "Stop: off}}\n")

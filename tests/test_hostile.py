@@ -98,7 +98,7 @@ NON_FINITE = [
     ("machine", "tick: 100ms", "tick: .nan"),
     ("machine", "default: 1", "default: .inf"),
     ("machine", "disabled: 0", "disabled: -.inf"),
-    ("wiring", "pwm: false                                   #", "speed: .nan\n    #"),
+    ("wiring", "pwm: false                                   #", "speeds: {Forward: .nan}\n    #"),
     ("arena", "start: {x: 0.5, y: 0.5, heading: 20}", "start: {x: .nan, y: 0.5}"),
     ("arena", "heading: 20", "heading: .inf"),
     ("arena", "size: {width: 4.0", "size: {width: .NaN"),
@@ -175,7 +175,7 @@ def test_every_pin_the_wiring_accepts_opens_on_gpiozero_and_the_others_do_not() 
 
 def test_pwm_false_with_a_speed_below_one_is_refused_at_the_speed(tmp_path: Path) -> None:
     path = edit(tmp_path, WIRING, "pwm: false                                   #",
-                "pwm: false\n    speed: 0.5\n    #")
+                "pwm: false\n    speeds: {Forward: 0.5}\n    #")
     err = refused(_wiring_argv(path), "E602", path)
     assert "speed 0.5 needs PWM" in err
 

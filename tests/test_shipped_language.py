@@ -49,7 +49,7 @@ def test_the_traffic_light_remembers_a_press_shorter_than_a_tick() -> None:
     assert (23.0, "All_red") in changes
 
 
-def test_a_number_input_cannot_be_wired_yet(tmp_path: Path) -> None:
+def test_a_number_input_cannot_be_wired_to_a_digital_pin(tmp_path: Path) -> None:
     wiring = tmp_path / "w.yaml"
     actions = ("pwm: false, actions: {Forward: forward, Slow: forward, Reverse: backward, "
                "Stop: stop}")
@@ -61,4 +61,5 @@ def test_a_number_input_cannot_be_wired_yet(tmp_path: Path) -> None:
     with pytest.raises(ScriptError) as caught:
         load_wiring(wiring, machine)
     (problem,) = caught.value.diagnostics
-    assert "is a number input; wiring a number sensor" in problem.message
+    assert problem.code == "E617"
+    assert "is a number input; a digital pin reads 0 or 1" in problem.message

@@ -141,10 +141,6 @@ def _sensor_problems(robot: Robot, sensor: SensorBinding, machine: Machine) -> l
         return [Diagnostic(E607, f"machine {machine.name!r} has no input {sensor.input!r}",
                            where, hint=did_you_mean(sensor.input, names)
                            or f"inputs: {', '.join(names) or 'none'}")]
-    if machine.input(sensor.input).latched:
-        return [Diagnostic(E608, f"input {sensor.input!r} is latched; the simulated sensors do "
-                           "not latch between ticks yet (only CSV scripts do)", where,
-                           hint="drop 'latched: true' to simulate the machine")]
     if machine.input(sensor.input).range is not None:
         return [Diagnostic(E608, f"input {sensor.input!r} is a number input; the simulated "
                            "sensors report obstacle or clear, and a range sensor is not "

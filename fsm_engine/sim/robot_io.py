@@ -11,8 +11,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from types import MappingProxyType
 
-from ..model import RawValue
-from .binding import Robot
+from ..model import Machine, RawValue
+from .binding import Robot, SensorBinding
 from .sensor import nearest_hit
 from .world import World
 
@@ -22,27 +22,62 @@ __all__ = ["SimMotors", "SimSensors"]
 class SimSensors:
     """Reads every bound sensor from the robot's current pose in ``world``.
 
-    The world must already be at the time asked for: the simulation advances it first.
+    The world must already be at the time asked for: the simulation advances it first, and
+    calls :meth:`observe` after each of its sub-steps so that a latched input sees a true
+    reading at any sub-step since the previous tick (docs/semantics.md S35).
+
+    Args:
+        machine: the machine ``robot`` is bound to (:func:`check_binding` passed): it says
+            which inputs are latched. Without it nothing latches.
     """
 
     returns_immutable_rows = True
 
-    def __init__(self, world: World, robot: Robot) -> None:
+    def __init__(self, world: World, robot: Robot, machine: Machine | None = None) -> None:
         self.world = world
         self.robot = robot
         self.seen = False
         """Whether any sensor saw an obstacle at the last reading."""
         self._rows: dict[tuple[RawValue, ...], Mapping[str, RawValue]] = {}
+        inputs = {item.name: item for item in machine.inputs} if machine is not None else {}
+        # Per latched sensor: its index and its raw value that reads true.
+        self._latched = tuple(
+            (index, next(raw for raw, value in inputs[sensor.input].encoding if value is True))
+            for index, sensor in enumerate(robot.sensors)
+            if sensor.input in inputs and inputs[sensor.input].latched)
+        self._caught: list[bool] = [False] * len(robot.sensors)
+
+    @property
+    def latching(self) -> bool:
+        """Whether any sensor is latched, so :meth:`observe` has work to do."""
+        return bool(self._latched)
+
+    def _raw(self, sensor: SensorBinding) -> tuple[RawValue, bool]:
+        """The sensor's raw value at the current pose, and whether it sees an obstacle."""
+        hit = nearest_hit(self.world.arena, self.world.pose, self.robot.body.radius,
+                          sensor.cone) is not None
+        return (sensor.obstacle if hit else sensor.clear), hit
+
+    def observe(self) -> None:
+        """Look with each latched sensor at the current pose (a sub-step of the world)."""
+        sensors, caught = self.robot.sensors, self._caught
+        for index, true_raw in self._latched:
+            if not caught[index]:
+                caught[index] = self._raw(sensors[index])[0] == true_raw
 
     def read(self, time_ms: int) -> Mapping[str, RawValue]:
-        """Raw values for the current pose (``time_ms`` is the world's time)."""
-        world, radius = self.world, self.robot.body.radius
+        """Raw values for the current pose (``time_ms`` is the world's time); a latched input
+        reads true if it did at any sub-step since the last read."""
         raws: list[RawValue] = []
         seen = False
         for sensor in self.robot.sensors:
-            hit = nearest_hit(world.arena, world.pose, radius, sensor.cone) is not None
+            raw, hit = self._raw(sensor)
             seen |= hit
-            raws.append(sensor.obstacle if hit else sensor.clear)
+            raws.append(raw)
+        for index, true_raw in self._latched:
+            if self._caught[index]:
+                raws[index] = true_raw
+                self._caught[index] = False
         self.seen = seen
         key = tuple(raws)
         row = self._rows.get(key)

@@ -2,7 +2,8 @@
 
 Order within tick k >= 1 (time k x tick):
 
-1. the world integrates from (k-1) x tick to k x tick at the wheel speeds set at tick k-1;
+1. the world integrates from (k-1) x tick to k x tick at the wheel speeds set at tick k-1
+   (latched sensors look after every sub-step, docs/semantics.md S35);
 2. the sensors are read at the pose at k x tick and handed to the interpreter, which steps
    (``docs/semantics.md``) and takes at most one transition;
 3. the new state's outputs set the wheel speeds for the next period.
@@ -90,7 +91,8 @@ def simulate(machine: Machine, arena: Arena, robot: Robot, *, seconds: float,
         raise ValueError(f"seconds must be from 0 to {MAX_SIMULATED_SECONDS}, not {seconds}")
     check_binding(robot, machine)
     world = World(arena, robot.body)
-    sensors, motors = SimSensors(world, robot), SimMotors(world, robot)
+    sensors, motors = SimSensors(world, robot, machine), SimMotors(world, robot)
+    observe = sensors.observe if sensors.latching else None
     interpreter = Interpreter(machine, rng=rng)
     period_ms = machine.tick_ms
     period_s = period_ms / 1000
@@ -103,7 +105,7 @@ def simulate(machine: Machine, arena: Arena, robot: Robot, *, seconds: float,
     for tick in range(1, last + 1):
         if interpreter.finished:
             break  # S16: a final state ends the run; the summary covers the ticks run
-        moved = world.advance(period_s)
+        moved = world.advance(period_s, observe)
         interpreter.step_with(sensors.read(tick * period_ms))
         motors.write(interpreter.outputs)
         pose = world.pose

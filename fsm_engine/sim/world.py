@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 __all__ = [
@@ -217,11 +218,13 @@ class World:
         """Set the wheels' ground speeds in metres per second (negative drives backwards)."""
         self.left, self.right = left, right
 
-    def advance(self, seconds: float) -> Advance:
+    def advance(self, seconds: float,
+                on_substep: Callable[[], None] | None = None) -> Advance:
         """Drive for ``seconds`` at the current wheel speeds, resolving every contact.
 
         Sub-steps keep each straight move under a quarter of the robot's radius, so the robot
-        cannot tunnel through a thin obstacle.
+        cannot tunnel through a thin obstacle. ``on_substep`` is called after each one, at its
+        pose (latched sensors look there, docs/semantics.md S35).
         """
         linear = (self.left + self.right) / 2
         angular = (self.right - self.left) / self.body.wheel_base
@@ -232,6 +235,8 @@ class World:
         distance, contact = 0.0, None
         for _ in range(steps):
             moved, touched = self._substep(linear, angular, dt)
+            if on_substep is not None:
+                on_substep()
             distance += moved
             if touched and contact is None:
                 contact = (self.pose.x, self.pose.y)

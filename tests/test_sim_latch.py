@@ -1,0 +1,102 @@
+"""S35: a latched input in the simulation sees a true reading at any sub-step of the world
+since the previous tick, so an obstacle glimpsed between two ticks is not lost."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from fsm_engine import load_machine_text
+from fsm_engine.sim import World, load_arena_text, load_robot_text, simulate
+from fsm_engine.sim.robot_io import SimSensors
+from fsm_engine.sim.sensor import Cone, nearest_hit
+from fsm_engine.sim.world import Pose
+
+MACHINE = """\
+format: 1
+name: glimpse
+tick: 100ms
+initial: Go
+inputs:
+  Post: {type: bool, latched: LATCH, default: 1, encoding: [{raw: 0, value: true},
+                                                          {raw: 1, value: false}]}
+outputs:
+  Wheels: {values: [Fast, Stop]}
+states:
+  Go: {outputs: {Wheels: Fast}}
+  Seen: {outputs: {Wheels: Stop}, final: true}
+transitions:
+  - {from: Go, to: Seen, guard: Post}
+"""
+# A thin post beside the path: at 2 m/s the cone's edge ray crosses it in about 40 ms, between
+# the ticks at 0.3 s and 0.4 s (the premise is checked below, not assumed).
+ARENA = """\
+format: 1
+name: post
+size: {width: 3.0, height: 1.0}
+start: {x: 0.3, y: 0.5}
+obstacles:
+  - {circle: {x: 1.15, y: 0.65, radius: 0.03}}
+"""
+ROBOT = """\
+format: 1
+body: {radius: 0.1, wheel_base: 0.16}
+wheels:
+  left: {output: Wheels, speeds: {Fast: 2.0, Stop: 0.0}}
+  right: {output: Wheels, speeds: {Fast: 2.0, Stop: 0.0}}
+sensors:
+  Post: {type: obstacle_cone, range: 0.15, cone: 90, rays: 5, obstacle: 0, clear: 1}
+"""
+
+
+def run(latched: bool) -> list[tuple[str, float]]:
+    machine = load_machine_text(MACHINE.replace("LATCH", str(latched).lower()), "g.yaml")
+    done = simulate(machine, load_arena_text(ARENA), load_robot_text(ROBOT), seconds=1.0)
+    return [(s.state, round(s.x, 3)) for s in done.samples]
+
+
+def test_the_post_is_seen_only_between_two_ticks() -> None:
+    arena, cone = load_arena_text(ARENA), Cone(0.15, math.radians(90), 5)
+
+    def sees(x: float) -> bool:
+        return nearest_hit(arena, Pose(x, 0.5, 0.0), 0.1, cone) is not None
+
+    assert not any(sees(0.3 + 0.2 * tick) for tick in range(11))  # never at a tick's pose
+    assert any(sees(0.9 + 0.2 * step / 8) for step in range(8))  # at a sub-step after 0.3 s
+
+
+def test_s35_a_latched_sensor_catches_what_a_sub_step_saw() -> None:
+    samples = run(latched=True)
+    assert [state for state, _ in samples[:4]] == ["Go"] * 4
+    assert samples[4] == ("Seen", 1.1)  # tick 4 reads what a sub-step after tick 3 saw
+    assert len(samples) == 5  # Seen is final
+
+
+def test_s35_without_latching_the_glimpse_is_lost() -> None:
+    samples = run(latched=False)
+    assert [state for state, _ in samples] == ["Go"] * 11
+
+
+def test_s35_a_latched_reading_counts_for_one_tick_only() -> None:
+    machine = load_machine_text(MACHINE.replace("LATCH", "true"), "g.yaml")
+    robot = load_robot_text(ROBOT)
+    world = World(load_arena_text(ARENA), robot.body)
+    sensors = SimSensors(world, robot, machine)
+    assert sensors.latching
+    world.set_wheels(2.0, 2.0)
+    rows = []
+    for tick in range(1, 7):
+        world.advance(0.1, sensors.observe)
+        rows.append(sensors.read(tick * 100)["Post"])
+    assert rows == [1, 1, 1, 0, 1, 1]
+
+
+@pytest.mark.parametrize("latched", [True, False])
+def test_the_simulated_trace_records_what_the_tick_read(latched: bool) -> None:
+    machine = load_machine_text(MACHINE.replace("LATCH", str(latched).lower()), "g.yaml")
+    seen: list[object] = []
+    simulate(machine, load_arena_text(ARENA), load_robot_text(ROBOT), seconds=0.5,
+             on_tick=lambda snap, tick, last: seen.append(
+                 None if snap is None else snap.raw_inputs["Post"]), snapshots=True)
+    assert seen == ([1, 1, 1, 1, 0] if latched else [1, 1, 1, 1, 1, 1])
