@@ -49,3 +49,13 @@ def small_machine(
     if not transitions:
         text = text.replace("transitions:\n  []", "transitions: []")
     return load_machine_text(text, source=f"<{name}>")
+
+
+def sonar_with_range(unit: str = "cm", low: int = 0, high: int = 400) -> Machine:
+    """The shipped sonar avoider with its Distance input in another ``unit`` and range."""
+    from tests.paths import MACHINES
+
+    text = (MACHINES / "sonar_avoider.yaml").read_text(encoding="utf-8").replace(
+        "unit: cm\n    range: [0, 400]\n    default: 400",
+        f"unit: {unit}\n    range: [{low}, {high}]\n    default: {high}")
+    return load_machine_text(text, "sonar.yaml")

@@ -1,16 +1,23 @@
-"""gpiozero wiring with MockFactory: the robot drives mock motors through the spec's sequence."""
+"""gpiozero wiring with MockFactory: the robot drives mock motors through the spec's sequence,
+a latched input keeps a press between two ticks (S34), number sensors read in the input's unit
+and range (S36), and each motor value runs at its own speed."""
 
 from __future__ import annotations
 
+import math
+import time
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 # gpiozero is in the [test] extra: a missing install fails here rather than skipping silently.
 import pytest
-from gpiozero.pins.mock import MockFactory
+from gpiozero.pins.mock import MockFactory, MockPWMPin, MockSPIDevice, MockTriggerPin
 
-from fsm_engine import Machine, ScriptError, load_machine
+from fsm_engine import Machine, ScriptError, load_machine, load_machine_text
+from fsm_engine.gpio import GpioInputs, GpioOutputs
 from fsm_engine.realtime import FaultKind, RealtimeRunner, TickRecord
-from fsm_engine.wiring import MotorWiring, load_wiring
+from fsm_engine.wiring import DistanceWiring, InputWiring, MotorWiring, Wiring, load_wiring
+from tests.machine_texts import sonar_with_range
 
 ROOT = Path(__file__).resolve().parents[1]
 ROBOT = ROOT / "machines" / "obstacle_avoider.yaml"
@@ -221,3 +228,342 @@ def test_close_without_a_write_drives_the_motor_pins_low(robot: Machine,
         pin.close = close  # type: ignore[method-assign]
     outputs.close()
     assert sorted(at_close) == [(5, False), (6, False), (13, False), (19, False)]
+
+
+# -- S34: latched inputs on the pins ------------------------------------------------------------
+
+LATCHED = """\
+format: 1
+name: crossing
+tick: 100ms
+initial: Green
+inputs:
+  Button: {type: bool, latched: true, default: 0}
+  Plain: {type: bool, default: 0}
+outputs:
+  Lamp: {values: [Green, Red]}
+safe_outputs: {Lamp: Red}
+states:
+  Green: {outputs: {Lamp: Green}}
+  Red: {outputs: {Lamp: Red}}
+transitions:
+  - {from: Green, to: Red, guard: Button or Plain}
+  - {from: Red, to: Green, guard: after 200ms}
+"""
+LATCHED_WIRING = """\
+format: 1
+inputs:
+  Button: {pin: 17}
+  Plain: {pin: 27}
+outputs:
+  Lamp: {digital: {pin: 4}, actions: {Green: off, Red: on}}
+"""
+# The same button wired active low, as a push button to ground with the pull-up on.
+ACTIVE_LOW = LATCHED.replace("latched: true, default: 0}",
+                             "latched: true, default: 1, encoding: [{raw: 0, value: true}, "
+                             "{raw: 1, value: false}]}")
+
+
+def wired(tmp_path: Path, machine_text: str = LATCHED,
+          wiring_text: str = LATCHED_WIRING) -> tuple[Machine, Wiring]:
+    machine = load_machine_text(machine_text, "crossing.yaml")
+    path = tmp_path / "w.yaml"
+    path.write_text(wiring_text, encoding="utf-8")
+    return machine, load_wiring(path, machine)
+
+
+def test_s34_a_pulse_between_two_reads_is_read_once(tmp_path: Path,
+                                                    factory: MockFactory) -> None:
+    _, wiring = wired(tmp_path)
+    assert wiring.inputs == (InputWiring("Button", 17, False, latched=1),
+                             InputWiring("Plain", 27, False))
+    inputs = GpioInputs(wiring, factory)
+    button, plain = factory.pin(17), factory.pin(27)
+    try:
+        first = inputs.read(0)
+        for pin in (button, plain):
+            pin.drive_high()
+            pin.drive_low()
+        pulsed = inputs.read(100)
+        after = inputs.read(200)
+        button.drive_high()
+        held = [inputs.read(300), inputs.read(400)]
+    finally:
+        inputs.close()
+    assert first == {"Button": 0, "Plain": 0}
+    assert pulsed == {"Button": 1, "Plain": 0}  # the latched pin saw it; the plain one did not
+    assert after == {"Button": 0, "Plain": 0}  # counted for one tick only
+    assert held == [{"Button": 1, "Plain": 0}] * 2  # a held press reads as its level
+
+
+def test_s34_an_active_low_button_latches_its_low_level(tmp_path: Path,
+                                                        factory: MockFactory) -> None:
+    text = LATCHED_WIRING.replace("Button: {pin: 17}", "Button: {pin: 17, pull_up: true}")
+    _, wiring = wired(tmp_path, ACTIVE_LOW, text)
+    assert wiring.inputs[0] == InputWiring("Button", 17, True, latched=0)
+    inputs = GpioInputs(wiring, factory)
+    button = factory.pin(17)
+    try:
+        idle = inputs.read(0)["Button"]
+        button.drive_low()
+        button.drive_high()
+        pressed = inputs.read(100)["Button"]
+        again = inputs.read(200)["Button"]
+    finally:
+        inputs.close()
+    assert (idle, pressed, again) == (1, 0, 1)
+
+
+@pytest.mark.parametrize("machine_text", [LATCHED, ACTIVE_LOW])
+def test_s34_a_press_shorter_than_a_tick_changes_the_state_on_the_robot(
+        tmp_path: Path, factory: MockFactory, machine_text: str) -> None:
+    """The real-time runner with mock pins: a press and release between ticks 4 and 5 turns
+    the lamp red at tick 5; the same pulse on the plain input between ticks 12 and 13 is lost."""
+    pull = "pull_up: true" if machine_text is ACTIVE_LOW else "pull_up: false"
+    machine, wiring = wired(tmp_path, machine_text, LATCHED_WIRING.replace(
+        "Button: {pin: 17}", f"Button: {{pin: 17, {pull}}}"))
+    inputs = GpioInputs(wiring, factory)
+    outputs = GpioOutputs(wiring, factory)
+    button, plain, lamp = factory.pin(17), factory.pin(27), factory.pin(4)
+    pressed, released = (button.drive_low, button.drive_high) if machine_text is ACTIVE_LOW \
+        else (button.drive_high, button.drive_low)
+    if machine_text is ACTIVE_LOW:
+        button.drive_high()
+    states: dict[int, tuple[str, int]] = {}
+
+    def on_tick(record: TickRecord) -> None:
+        states[record.tick] = (record.snapshot.state, int(lamp.state))
+        if record.tick == 4:
+            pressed()
+            released()
+        if record.tick == 12:
+            plain.drive_high()
+            plain.drive_low()
+
+    runner = RealtimeRunner(machine, inputs=inputs, outputs=[outputs], clock=StepTime(),
+                            threaded_providers=False, on_tick=on_tick)
+    try:
+        runner.run(16)
+    finally:
+        inputs.close()
+        outputs.close()
+    assert [states[k] for k in (4, 5, 6, 7)] == [("Green", 0), ("Red", 1), ("Red", 1),
+                                                 ("Green", 0)]
+    assert all(states[k] == ("Green", 0) for k in range(8, 17))
+
+
+# -- S36: number sensors, and per-value motor speeds ----------------------------------------------
+
+SONAR = ROOT / "machines" / "sonar_avoider.yaml"
+SONAR_WIRING = ROOT / "machines" / "wiring" / "sonar_avoider.wiring.yaml"
+SPEED_OF_SOUND = 343.26  # m/s, as gpiozero's DistanceSensor reckons
+MOTORS = ("outputs:\n"
+          "  Left_motor: {motor: {forward: 5, backward: 6}, actions: {Forward: forward, "
+          "Slow: forward, Reverse: backward, Stop: stop}}\n"
+          "  Right_motor: {motor: {forward: 13, backward: 19}, actions: {Forward: forward, "
+          "Slow: forward, Reverse: backward, Stop: stop}}\n")
+# gpiozero warns that a DistanceSensor is more accurate with the pigpio factory, and that mock
+# pins have no hardware SPI (it talks to the mock MCP3008 by software SPI on the same pins).
+_SENSOR_WARNINGS = ("PWMSoftwareFallback", "SPISoftwareFallback", "PinFactoryFallback")
+
+
+def sensor_warnings(test: Callable[..., None]) -> Callable[..., None]:
+    """``test`` with gpiozero's advice about mock sensors ignored (see above)."""
+    for name in _SENSOR_WARNINGS:
+        test = pytest.mark.filterwarnings(f"ignore::gpiozero.{name}")(test)
+    return test
+
+
+@pytest.fixture
+def pwm_factory() -> Iterator[MockFactory]:
+    """Mock pins that all do PWM, for motors running at a speed below 1."""
+    pins = MockFactory(pin_class=MockPWMPin)
+    yield pins
+    pins.reset()
+
+
+@pytest.fixture(scope="module")
+def sonar() -> Machine:
+    return load_machine(SONAR)
+
+
+class TriggerPin(MockTriggerPin, MockPWMPin):
+    """A mock HC-SR04 trigger in a factory whose pins are all PWM-capable (for the motors)."""
+
+
+class MockMCP3008(MockSPIDevice):
+    """The chip side of an MCP3008 on mock pins, as gpiozero's own tests model it: after a
+    start bit, a single-ended bit and three channel bits, it clocks out a null bit and the
+    10-bit reading of that channel's voltage."""
+
+    def __init__(self, factory: MockFactory, select_pin: int = 8) -> None:
+        super().__init__(11, 10, 9, select_pin, pin_factory=factory)
+        self.volts = [0.0] * 8
+        self.state = "idle"
+
+    def on_start(self) -> None:
+        super().on_start()
+        self.state = "idle"
+
+    def on_bit(self) -> None:
+        if self.state == "idle":
+            if self.rx_buf[-1]:
+                self.state, self.rx_buf = "mode", []
+        elif self.state == "mode":
+            self.state, self.rx_buf = "channel", []
+        elif self.state == "channel" and len(self.rx_buf) == 3:
+            code = int(min(max(self.volts[self.rx_word()], 0.0), 3.3) / 3.3 * 1023)
+            self.tx_word(code, 12)
+            self.state = "result"
+
+
+def echo_pins(pwm_factory: MockFactory, metres: float) -> None:
+    """An HC-SR04 on echo 24 / trigger 23 whose echo comes back from ``metres`` away."""
+    echo = pwm_factory.pin(24, pin_class=MockPWMPin)
+    pwm_factory.pin(23, pin_class=TriggerPin, echo_pin=echo,
+                echo_time=2 * metres / SPEED_OF_SOUND)
+
+
+@sensor_warnings
+def test_s36_a_distance_sensor_reading_beyond_its_maximum_reads_the_top_of_the_range(
+        sonar: Machine, pwm_factory: MockFactory) -> None:
+    """S36: metres become the input's unit; gpiozero caps a far echo at max_distance, which the
+    shipped wiring leaves at the top of the range (4 m = 400 cm): 400, not a guess."""
+    wiring = load_wiring(SONAR_WIRING, sonar)
+    (item,) = wiring.inputs
+    assert isinstance(item, DistanceWiring)
+    assert (item.echo, item.trigger, item.max_distance, item.top) == (24, 23, 4.0, 400)
+    echo_pins(pwm_factory, 7.0)
+    inputs = GpioInputs(wiring, pwm_factory)
+    try:
+        assert inputs.read(0) == {"Distance": 400.0}
+    finally:
+        inputs.close()
+
+
+@sensor_warnings
+def test_s36_a_distance_sensor_reads_centimetres(sonar: Machine, pwm_factory: MockFactory) -> None:
+    echo_pins(pwm_factory, 1.5)
+    inputs = GpioInputs(load_wiring(SONAR_WIRING, sonar), pwm_factory)
+    try:
+        reading = inputs.read(0)["Distance"]
+    finally:
+        inputs.close()
+    # The mock's echo is timed by sleeping threads, so it can only come back late, never early.
+    assert isinstance(reading, float)
+    assert 148 <= reading < 400
+
+
+@sensor_warnings
+def test_s36_a_distance_sensor_in_millimetres_with_its_own_maximum(
+        tmp_path: Path, pwm_factory: MockFactory) -> None:
+    machine = sonar_with_range("mm", 0, 3000)
+    path = tmp_path / "w.yaml"
+    path.write_text("format: 1\ninputs:\n  Distance: {distance: {echo: 24, trigger: 23, "
+                    "max_distance: 2.5}}\n" + MOTORS, encoding="utf-8")
+    wiring = load_wiring(path, machine)
+    assert wiring.inputs[0] == DistanceWiring("Distance", 24, 23, 2.5, 2500.0)
+    echo_pins(pwm_factory, 5.0)
+    inputs = GpioInputs(wiring, pwm_factory)
+    try:
+        assert inputs.read(0) == {"Distance": 2500.0}
+    finally:
+        inputs.close()
+
+
+@pytest.mark.filterwarnings("ignore::gpiozero.DistanceSensorNoEcho")  # from gpiozero's thread
+@sensor_warnings
+def test_a_distance_sensor_without_echo_fails_when_opened(sonar: Machine,
+                                                          pwm_factory: MockFactory) -> None:
+    pwm_factory.pin(24, pin_class=MockPWMPin)  # nothing answers the trigger
+    with pytest.raises(ScriptError) as caught:
+        GpioInputs(load_wiring(SONAR_WIRING, sonar), pwm_factory)
+    (problem,) = caught.value.diagnostics
+    assert problem.code == "E611"
+    assert "cannot open the pins of Distance: no echo within 2 s on echo pin 24" in str(problem)
+
+
+@pytest.mark.parametrize("fraction", [math.nan, 1.5, -0.1, None])
+@sensor_warnings
+def test_s36_a_reading_outside_0_to_1_is_refused_not_guessed(
+        sonar: Machine, pwm_factory: MockFactory, fraction: object) -> None:
+    echo_pins(pwm_factory, 1.0)
+    inputs = GpioInputs(load_wiring(SONAR_WIRING, sonar), pwm_factory)
+    sensor = inputs._devices["Distance"]
+    sensor.device.close()
+    sensor.device = type("Broken", (), {"value": fraction, "close": lambda self: None})()
+    with pytest.raises(ValueError, match=r"Distance: the sensor gave .*not a reading from 0 to 1"):
+        inputs.read(0)
+
+
+@sensor_warnings
+def test_the_sonar_avoider_slows_down_and_stops_on_mock_gpio(sonar: Machine,
+                                                             pwm_factory: MockFactory) -> None:
+    """The shipped sonar wiring end to end: far away it drives Forward at full speed, at
+    0.3 m it drives Slow at the wiring's half speed, at 0.1 m it stops."""
+    wiring = load_wiring(SONAR_WIRING, sonar)
+    echo_pins(pwm_factory, 3.0)
+    inputs, outputs = GpioInputs(wiring, pwm_factory), GpioOutputs(wiring, pwm_factory)
+    trigger = pwm_factory.pin(23)
+    seen: dict[int, tuple[str, float, float]] = {}
+
+    def on_tick(record: TickRecord) -> None:
+        seen[record.tick] = (record.snapshot.state, pwm_factory.pin(5).state,
+                             pwm_factory.pin(13).state)
+        if record.tick == 32:
+            trigger.echo_time = 2 * 0.3 / SPEED_OF_SOUND
+        if record.tick == 40:
+            trigger.echo_time = 2 * 0.1 / SPEED_OF_SOUND
+
+    def wait_for_echoes(record: TickRecord) -> None:
+        on_tick(record)
+        if record.tick in (32, 40):  # let gpiozero's median of 9 echoes follow the change
+            time.sleep(1.0)
+
+    runner = RealtimeRunner(sonar, inputs=inputs, outputs=[outputs], clock=StepTime(),
+                            threaded_providers=False, on_tick=wait_for_echoes)
+    try:
+        runner.run(45)
+    finally:
+        inputs.close()
+        outputs.close()
+    assert seen[31] == ("Move_forward", 1.0, 1.0)
+    assert seen[33] == ("Slow_down", 0.5, 0.5)
+    assert seen[41] == ("Obstacle", 0.0, 0.0)
+
+
+@sensor_warnings
+def test_s36_an_mcp3008_channel_is_scaled_to_the_range(tmp_path: Path,
+                                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    from gpiozero import Device
+
+    factory = MockFactory()  # plain pins: the mock chip's clock pin is not a PWM pin
+    # gpiozero's software SPI bus asks for the global pin factory even when given one.
+    monkeypatch.setattr(Device, "pin_factory", factory)
+    machine = sonar_with_range("cm", 0, 80)
+    path = tmp_path / "w.yaml"
+    path.write_text("format: 1\ninputs:\n  Distance: {analog: {channel: 3}}\n" + MOTORS,
+                    encoding="utf-8")
+    wiring = load_wiring(path, machine)
+    chip = MockMCP3008(factory)
+    inputs = GpioInputs(wiring, factory)
+    try:
+        readings = []
+        for volts in (0.0, 3.3, 1.65):
+            chip.volts[3] = volts
+            readings.append(inputs.read(0)["Distance"])
+    finally:
+        inputs.close()
+        chip.close()
+    assert readings == [0.0, 80.0, 511 / 1023 * 80]  # 1.65 V is code 511 of 1023
+
+
+@sensor_warnings
+def test_each_motor_value_runs_at_its_own_speed(sonar: Machine, pwm_factory: MockFactory) -> None:
+    outputs = GpioOutputs(load_wiring(SONAR_WIRING, sonar), pwm_factory)
+    levels = []
+    for value in ("Forward", "Slow", "Reverse", "Stop"):
+        outputs.write({"Left_motor": value, "Right_motor": value})
+        levels.append((pwm_factory.pin(5).state, pwm_factory.pin(6).state))
+    outputs.close()
+    assert levels == [(1.0, 0), (0.5, 0), (0, 1.0), (0, 0)]
