@@ -173,6 +173,7 @@ E617 = _code("E617", "a sensor or device cannot give the values of the input it 
 E618 = _code("E618", "a motor speed names a value that is not the output's or that stops it")
 E619 = _code("E619", "an MCP3008 channel is wired to two inputs")
 E620 = _code("E620", "a machine without safe_outputs cannot drive hardware")
+E621 = _code("E621", "a line drawn in an arena leaves its walls")
 
 # -- E7xx: traces and replay ---------------------------------------------------------------------
 E701 = _code("E701", "a trace file cannot be written")

@@ -4,13 +4,14 @@ A gpiozero ``DistanceSensor`` and the simulation's ``range`` sensor both measure
 machine's input says its unit (``cm``). This module converts, and says whether every reading a
 distance sensor can give fits the input it feeds (docs/semantics.md S36): the wiring and the
 robot file refuse one that does not at load time, rather than stop the run at the first far
-reading. Pure; imports only :mod:`fsm_engine.model`.
+reading. Pure; imports only :mod:`fsm_engine.model` and the code registry.
 """
 
 from __future__ import annotations
 
 from types import MappingProxyType
 
+from .codes import E615, E616, E617
 from .model import Input, Number
 
 __all__ = ["LENGTH_UNITS", "distance_problem", "distance_top", "metres_to", "scale_to_range"]
@@ -32,22 +33,24 @@ def distance_top(item: Input, max_metres: float | None) -> float:
     return item.range[1] if max_metres is None else metres_to(item.unit, max_metres)
 
 
-def distance_problem(item: Input, max_metres: float | None) -> tuple[str, str] | None:
+def distance_problem(item: Input, max_metres: float | None) -> tuple[str, str, str] | None:
     """Why a sensor reading 0 to ``max_metres`` metres (``None``: to the top of ``item``'s
-    range) cannot feed ``item``, as a message and a hint for the caller to place.
+    range) cannot feed ``item``, as a code, a message and a hint for the caller to place:
+    E617 (not a number input), E615 (not a length unit) or E616 (readings leave the range).
 
     ``None`` when every reading, converted to ``item``'s unit, lies in its range.
     """
     if item.range is None:
-        return (f"input {item.name} is a {item.type} input; a distance sensor feeds a number "
+        return (E617, f"input {item.name} is a {item.type} input; a distance sensor feeds a number "
                 "input", "declare it as type: number with a unit and a range")
     if item.unit not in LENGTH_UNITS:
-        return (f"input {item.name} has unit {item.unit!r}, which is not a length; a distance "
-                "sensor measures metres", f"declare unit: one of {', '.join(LENGTH_UNITS)}")
+        return (E615, f"input {item.name} has unit {item.unit!r}, which is not a length; a "
+                "distance sensor measures metres",
+                f"declare unit: one of {', '.join(LENGTH_UNITS)}")
     low, high = item.range
     top = distance_top(item, max_metres)
     if low > 0 or top > high:
-        return (f"the sensor reads 0 to {top:g} {item.unit}, but {item.name}'s range is "
+        return (E616, f"the sensor reads 0 to {top:g} {item.unit}, but {item.name}'s range is "
                 f"[{low:g}, {high:g}]: a reading outside it would stop the run",
                 f"declare range: [0, {_ceil(top)}] on the input, or make the sensor's "
                 "maximum shorter")

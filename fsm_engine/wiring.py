@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
-from .codes import E602, E614, E615, E616, E617, E618, E619
+from .codes import E602, E614, E617, E618, E619
 from .documents import YamlDocument, read_document
 from .errors import Diagnostic, Location, clip, did_you_mean, document_error, file_order
 from .model import Input, Machine, frozen_mapping
@@ -192,9 +192,7 @@ def _input_problems(doc: YamlDocument, item: Input,
     if "distance" in entry:
         problem = distance_problem(item, entry["distance"].get("max_distance"))
         if problem is not None:
-            message, hint = problem
-            code = E617 if item.range is None else \
-                E615 if item.unit not in LENGTH_UNITS else E616
+            code, message, hint = problem
             yield Diagnostic(code, message, doc.key_location((*path, "distance")), hint=hint)
     elif "analog" in entry:
         if item.range is None:

@@ -59,3 +59,39 @@ def sonar_with_range(unit: str = "cm", low: int = 0, high: int = 400) -> Machine
         "unit: cm\n    range: [0, 400]\n    default: 400",
         f"unit: {unit}\n    range: [{low}, {high}]\n    default: {high}")
     return load_machine_text(text, "sonar.yaml")
+
+
+LINE_FOLLOWER = """\
+format: 1
+name: line_follower
+tick: 50ms
+initial: Straight
+inputs:
+  Left_eye: {type: bool, default: 0}
+  Right_eye: {type: bool, default: 0}
+outputs:
+  Left_motor: {values: [Fast, Slow]}
+  Right_motor: {values: [Fast, Slow]}
+states:
+  Straight: {outputs: {Left_motor: Fast, Right_motor: Fast}}
+  Steer_left: {outputs: {Left_motor: Slow, Right_motor: Fast}}
+  Steer_right: {outputs: {Left_motor: Fast, Right_motor: Slow}}
+transitions:
+  - {from: Straight, to: Steer_left, guard: Left_eye and not Right_eye}
+  - {from: Straight, to: Steer_right, guard: Right_eye and not Left_eye}
+  - {from: Steer_left, to: Straight, guard: not Left_eye}
+  - {from: Steer_right, to: Straight, guard: not Right_eye}
+"""
+"""A two-eyed line follower: its eyes straddle the line, and the one that sees it steers."""
+
+LINE_ROBOT = """\
+format: 1
+body: {radius: 0.08, wheel_base: 0.12}
+wheels:
+  left: {output: Left_motor, speeds: {Fast: 0.2, Slow: 0.05}}
+  right: {output: Right_motor, speeds: {Fast: 0.2, Slow: 0.05}}
+sensors:
+  Left_eye: {type: line, forward: 0.07, left: 0.02, on_line: 1, off_line: 0}
+  Right_eye: {type: line, forward: 0.07, left: -0.02, on_line: 1, off_line: 0}
+"""
+"""The robot file for :data:`LINE_FOLLOWER`: two floor sensors 7 cm ahead, 4 cm apart."""

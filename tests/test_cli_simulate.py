@@ -33,6 +33,20 @@ def test_no_arguments_writes_simulation_svg_and_prints_a_summary(
     assert (tmp_path / "simulation.svg").read_bytes() == committed.read_bytes()
 
 
+def test_the_sonar_avoider_simulates_with_its_shipped_robot(tmp_path: Path) -> None:
+    """``fsm-engine simulate machines/sonar_avoider.yaml`` finds robots/sonar_avoider.yaml by
+    the machine's name; its picture is the one docs/simulation.md shows."""
+    root = Path(__file__).resolve().parents[1]
+    picture = tmp_path / "sonar.svg"
+    status, out, err = _run(str(root / "machines" / "sonar_avoider.yaml"), "-o", str(picture))
+    assert (status, err) == (0, "")
+    for words in ("sonar_avoider in arena clutter, 120 s, seed 1", "Slow_down",
+                  "obstacle encounters  19"):
+        assert words in out
+    committed = root / "docs" / "img" / "sonar_avoider.svg"
+    assert picture.read_bytes() == committed.read_bytes()
+
+
 def test_options_choose_arena_length_seed_output_and_trace(tmp_path: Path) -> None:
     picture, trace = tmp_path / "c.svg", tmp_path / "t.jsonl"
     status, out, _ = _run("--arena", "corridor", "--seconds", "10", "--rng", "sequence:1,0",

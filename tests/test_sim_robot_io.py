@@ -1,5 +1,6 @@
-"""S35: a latched input in the simulation sees a true reading at any sub-step of the world
-since the previous tick, so an obstacle glimpsed between two ticks is not lost."""
+"""The simulated sensors: a latched input sees a true reading at any sub-step of the world since
+the previous tick (S35), a range sensor reads a distance in its input's unit (S36), a line
+sensor sees the tape on the floor."""
 
 from __future__ import annotations
 
@@ -8,10 +9,11 @@ import math
 import pytest
 
 from fsm_engine import load_machine_text
-from fsm_engine.sim import World, load_arena_text, load_robot_text, simulate
+from fsm_engine.sim import Robot, World, load_arena_text, load_robot_text, simulate
 from fsm_engine.sim.robot_io import SimSensors
 from fsm_engine.sim.sensor import Cone, nearest_hit
 from fsm_engine.sim.world import Pose
+from tests.machine_texts import LINE_FOLLOWER, LINE_ROBOT, sonar_with_range
 
 MACHINE = """\
 format: 1
@@ -100,3 +102,54 @@ def test_the_simulated_trace_records_what_the_tick_read(latched: bool) -> None:
              on_tick=lambda snap, tick, last: seen.append(
                  None if snap is None else snap.raw_inputs["Post"]), snapshots=True)
     assert seen == ([1, 1, 1, 1, 0] if latched else [1, 1, 1, 1, 1, 1])
+
+
+# -- S36: a range sensor reads its input's unit; a line sensor sees the floor -------------------
+
+WALLED = "format: 1\nname: hall\nsize: {width: 3.0, height: 1.0}\nstart: {x: 1.0, y: 0.5}\n"
+
+
+def range_robot(most: float, near: str = "") -> Robot:
+    speeds = "speeds: {Forward: 0.2, Slow: 0.1, Reverse: -0.2, Stop: 0}"
+    return load_robot_text(
+        "format: 1\nbody: {radius: 0.1, wheel_base: 0.16}\nwheels:\n"
+        f"  left: {{output: Left_motor, {speeds}}}\n  right: {{output: Right_motor, {speeds}}}\n"
+        f"sensors:\n  Distance: {{type: range, max: {most}{near}}}\n")
+
+
+@pytest.mark.parametrize(("unit", "high", "factor"), [("cm", 400, 100), ("mm", 4000, 1000),
+                                                      ("m", 400, 1)])
+def test_s36_a_range_sensor_reads_the_distance_from_its_front_edge_in_the_unit(
+        unit: str, high: int, factor: int) -> None:
+    machine, robot = sonar_with_range(unit, 0, high), range_robot(4.0)
+    world = World(load_arena_text(WALLED), robot.body)  # facing the wall at x = 3 from x = 1
+    reading = SimSensors(world, robot, machine).read(0)["Distance"]
+    assert reading == pytest.approx((3.0 - 1.0 - 0.1) * factor)
+
+
+def test_s36_nothing_within_the_maximum_reads_exactly_the_top_of_the_range() -> None:
+    machine, robot = sonar_with_range("cm", 0, 150), range_robot(1.5)
+    world = World(load_arena_text(WALLED), robot.body)
+    assert SimSensors(world, robot, machine).read(0) == {"Distance": 150.0}
+    assert SimSensors(world, robot).read(0) == {"Distance": 1.5}  # without the machine: metres
+
+
+def test_a_range_sensor_sees_an_obstacle_for_the_summary_only_under_near() -> None:
+    machine = sonar_with_range()
+    world = World(load_arena_text(WALLED), range_robot(4.0).body)
+    sensors = SimSensors(world, range_robot(4.0, ", near: 2.0"), machine)
+    sensors.read(0)
+    assert sensors.seen  # the wall is 1.9 m ahead
+    blind = SimSensors(world, range_robot(4.0), machine)
+    blind.read(0)
+    assert not blind.seen
+
+
+def test_a_line_sensor_reports_on_line_over_the_tape() -> None:
+    machine, robot = load_machine_text(LINE_FOLLOWER), load_robot_text(LINE_ROBOT)
+    arena = load_arena_text(WALLED + "lines:\n  - {points: [[1.07, 0.2], [1.07, 0.51]]}\n")
+    world = World(arena, robot.body)
+    sensors = SimSensors(world, robot, machine)
+    # The tape ends at y = 0.51: under the right eye (y = 0.48), short of the left (y = 0.52).
+    assert sensors.read(0) == {"Left_eye": 0, "Right_eye": 1}
+    assert not sensors.seen  # a line is not an obstacle

@@ -1,11 +1,12 @@
-"""The ray-cone obstacle detector's geometry."""
+"""The sensors' geometry: the ray cone (obstacle detector, range sensor) and the line
+sensor's floor point."""
 
 from __future__ import annotations
 
 import math
 
-from fsm_engine.sim.sensor import Cone, nearest_hit, ray_directions
-from fsm_engine.sim.world import Arena, Box, Circle, Pose
+from fsm_engine.sim.sensor import Cone, nearest_hit, on_line, ray_directions
+from fsm_engine.sim.world import Arena, Box, Circle, Line, Pose
 
 CONE = Cone(range=0.3, width=math.radians(50), rays=5)
 RADIUS = 0.1
@@ -65,3 +66,26 @@ def test_an_obstacle_just_inside_the_range_is_seen_and_just_beyond_it_is_not() -
     assert abs(inside - (CONE.range - 1e-6)) < 1e-9
     beyond = _arena(Box(ROBOT.x + reach + 1e-6 + 0.05, 1.5, 0.1, 0.4))
     assert nearest_hit(beyond, ROBOT, RADIUS, CONE) is None
+
+
+# -- the line sensor's floor point -------------------------------------------------------------
+
+def test_a_line_covers_points_within_half_its_width_of_any_segment() -> None:
+    line = Line(((1.0, 1.0), (3.0, 1.0), (3.0, 2.0)), 0.02)
+    assert line.covers(2.0, 1.0)
+    assert line.covers(2.0, 1.0099)
+    assert not line.covers(2.0, 1.0101)
+    assert line.covers(3.0099, 1.5)  # on the second segment
+    assert not line.covers(0.985, 1.0)  # beyond the first point's end
+    assert not Line(((1.0, 1.0), (1.0, 1.0)), 0.02).covers(1.02, 1.0)  # a dot, not a line
+
+
+def test_the_floor_point_turns_with_the_robot() -> None:
+    arena = Arena("lines", 4.0, 3.0, (), ROBOT, lines=(Line(((2.0, 1.0), (2.0, 2.0)), 0.02),))
+    ahead, beside = (0.1, 0.0), (0.0, 0.1)
+    assert not on_line(arena, Pose(2.0, 1.5, 0.0), *ahead)  # 10 cm ahead: x = 2.1
+    assert on_line(arena, Pose(1.9, 1.5, 0.0), *ahead)
+    assert on_line(arena, Pose(2.1, 1.5, 0.0), 0.0, 0.0) is False
+    assert on_line(arena, Pose(2.1, 1.5, math.pi / 2), *beside)  # facing +y, left is -x
+    assert not on_line(arena, Pose(2.1, 1.5, -math.pi / 2), *beside)
+    assert not on_line(Arena("bare", 4.0, 3.0, (), ROBOT), Pose(2.0, 1.5, 0.0), 0.0, 0.0)

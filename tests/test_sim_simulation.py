@@ -1,7 +1,10 @@
-"""Whole simulation runs: determinism, the obstacle-avoider's behaviour, golden numbers."""
+"""Whole simulation runs: determinism, the obstacle-avoider's and the sonar avoider's behaviour,
+golden numbers, a line follower on the track, and the pictures."""
 
 from __future__ import annotations
 
+import math
+from dataclasses import replace
 from itertools import pairwise
 from pathlib import Path
 
@@ -11,11 +14,22 @@ from fsm_engine import load_machine, load_machine_text
 from fsm_engine.model import Machine
 from fsm_engine.providers import SeededRandom
 from fsm_engine.providers.base import InputProvider, OutputProvider
-from fsm_engine.sim import DEFAULT_ARENA, World, load_arena, robot_for, simulate, summarize
+from fsm_engine.sim import (
+    DEFAULT_ARENA,
+    World,
+    load_arena,
+    load_robot_text,
+    robot_for,
+    simulate,
+    summarize,
+)
+from fsm_engine.sim.png import render_png
 from fsm_engine.sim.robot_io import SimMotors, SimSensors
 from fsm_engine.sim.scene import PALETTE, build_scene
 from fsm_engine.sim.svg import render_svg
 from fsm_engine.sim.world import clearance
+from tests.machine_texts import LINE_FOLLOWER, LINE_ROBOT
+from tests.paths import MACHINES
 
 MACHINE = Path(__file__).resolve().parents[1] / "machines" / "obstacle_avoider.yaml"
 
@@ -135,3 +149,89 @@ def test_s16_a_final_state_ends_the_simulation(machine: Machine) -> None:
     states = [sample.state for sample in run.samples]
     assert states.index("Done") == len(states) - 1  # nothing after the final tick
     assert run.samples[-1].tick < 600
+
+
+# -- the sonar avoider (a range sensor) and a line follower (line sensors) ----------------------
+
+@pytest.fixture(scope="module")
+def sonar() -> Machine:
+    """The shipped sonar avoider."""
+    return load_machine(MACHINES / "sonar_avoider.yaml")
+
+
+def test_golden_summary_of_the_sonar_avoider_for_seed_1(sonar: Machine) -> None:
+    """Item 8 of issue #12: the sonar avoider simulates with its shipped robot file; these are
+    the numbers docs/simulation.md shows."""
+    run = simulate(sonar, load_arena(DEFAULT_ARENA), robot_for(sonar), seconds=120,
+                   rng=SeededRandom(1))
+    summary = summarize(run)
+    assert round(summary.distance, 2) == 15.88
+    assert dict(summary.time_in_state) == pytest.approx({
+        "Start": 3.0, "Move_forward": 51.4, "Slow_down": 39.0, "Obstacle": 8.5,
+        "Move_back": 8.5, "Turn_left": 6.1, "Turn_right": 3.5})
+    assert (summary.collisions, summary.encounters) == (1, 19)
+    assert summary.stuck_seconds == pytest.approx(11.9)
+
+
+def test_the_sonar_avoider_slows_down_before_it_stops(sonar: Machine) -> None:
+    """Every stop (Obstacle) comes from Slow_down or a turn, and the distances the trace
+    records are the sensor's centimetres that decided it."""
+    records: list[tuple[str, object]] = []
+    simulate(sonar, load_arena(DEFAULT_ARENA), robot_for(sonar), seconds=60, rng=SeededRandom(1),
+             on_tick=lambda snap, tick, last: records.append(
+                 ("", None) if snap is None else (snap.state, snap.raw_inputs["Distance"])),
+             snapshots=True)
+    for (before, _), (state, distance) in pairwise(records):
+        assert isinstance(distance, float)
+        assert 0 <= distance <= 400
+        if state == "Obstacle" and before != "Obstacle":
+            assert before in ("Slow_down", "Move_forward")
+            assert distance < 20
+        if state == "Slow_down" and before == "Move_forward":
+            assert 20 <= distance < 40
+
+
+def test_the_line_follower_keeps_to_the_track() -> None:
+    machine, robot = load_machine_text(LINE_FOLLOWER), load_robot_text(LINE_ROBOT)
+    arena = load_arena("track")
+    run = simulate(machine, arena, robot, seconds=60)
+    (loop,) = arena.lines
+    off = max(min(math.hypot(s.x - x, s.y - y) for x, y in _dense(loop.points))
+              for s in run.samples)
+    assert summarize(run).distance > sum(math.dist(a, b) for a, b in pairwise(loop.points))
+    assert off < 0.03  # the robot's centre never strays 3 cm from the tape, a lap and more
+    assert {s.state for s in run.samples} == {"Straight", "Steer_left", "Steer_right"}
+
+
+def _dense(points: tuple[tuple[float, float], ...]) -> list[tuple[float, float]]:
+    """Points every centimetre along a polyline."""
+    out = []
+    for (ax, ay), (bx, by) in pairwise(points):
+        steps = max(1, math.ceil(math.dist((ax, ay), (bx, by)) / 0.01))
+        out += [(ax + (bx - ax) * k / steps, ay + (by - ay) * k / steps) for k in range(steps)]
+    return out
+
+
+def test_the_picture_draws_the_arena_lines_under_the_path() -> None:
+    machine, robot = load_machine_text(LINE_FOLLOWER), load_robot_text(LINE_ROBOT)
+    run = simulate(machine, load_arena("track"), robot, seconds=5)
+    scene = build_scene(run, summarize(run))
+    assert scene.lines == load_arena("track").lines
+    svg = render_svg(scene)
+    assert svg.count("<polyline class='line'") == 1
+    assert svg.index("class='line'") < svg.index("<g fill='none'")  # under the path
+    plain = render_svg(build_scene(simulate(machine, load_arena("open"), robot, seconds=5),
+                                   summarize(run)))
+    assert "class='line'" not in plain
+
+
+def test_the_png_draws_the_arena_lines(tmp_path: Path) -> None:
+    machine, robot = load_machine_text(LINE_FOLLOWER), load_robot_text(LINE_ROBOT)
+    pictures = []
+    for name in ("track", "open"):
+        run = simulate(machine, load_arena(name), robot, seconds=0)
+        scene = build_scene(run, summarize(run))
+        pictures.append(render_png(replace(scene, title="", subtitle="")))
+    with_line, without = pictures
+    assert with_line[:8] == b"\x89PNG\r\n\x1a\n"
+    assert with_line != without  # the same arena and robot, but for the tape

@@ -34,15 +34,16 @@ def test_e616_is_decided_by_the_shared_rule() -> None:
     assert distance_problem(item, None) is None
     problem = distance_problem(item, 4.01)
     assert problem is not None
-    assert "401" in problem[1]
+    assert "401" in problem[2]
 
 
 def test_a_unit_that_is_not_a_length_and_a_range_above_zero_are_named() -> None:
     (lux,) = sonar_with_range("lux").inputs
     (raised,) = sonar_with_range("cm", 2, 400).inputs
     assert distance_problem(lux, None) == (
-        "input Distance has unit 'lux', which is not a length; a distance sensor measures "
+        "E615", "input Distance has unit 'lux', which is not a length; a distance sensor measures "
         "metres", "declare unit: one of m, cm, mm, in, ft")
     problem = distance_problem(raised, None)
     assert problem is not None
-    assert problem[0].startswith("the sensor reads 0 to 400 cm, but Distance's range is [2, 400]")
+    assert problem[0] == "E616"
+    assert problem[1].startswith("the sensor reads 0 to 400 cm, but Distance's range is [2, 400]")

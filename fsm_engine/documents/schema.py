@@ -260,6 +260,9 @@ def _translate(error: ValidationError, doc: YamlDocument,
 
 def _other_message(error: ValidationError, path: DataPath) -> str:
     where = _describe(path)
+    if error.validator == "minItems" and isinstance(error.validator_value, int) \
+            and error.validator_value > 1:
+        return f"{where} needs at least {error.validator_value} items"
     if error.validator in ("minItems", "minProperties", "minLength"):
         return f"{where} must not be empty"
     if error.validator == "maxLength":

@@ -10,7 +10,7 @@ from .arena import DEFAULT_ARENA, load_arena, load_arena_text, shipped_arenas
 from .binding import Robot, check_binding, load_robot, load_robot_text, robot_for
 from .simulation import MAX_SIMULATED_SECONDS, Run, Sample, simulate
 from .summary import Summary, format_summary, summarize
-from .world import Arena, Body, Box, Circle, Pose, World
+from .world import Arena, Body, Box, Circle, Line, Pose, World
 
 __all__ = [
     "DEFAULT_ARENA",
@@ -19,6 +19,7 @@ __all__ = [
     "Body",
     "Box",
     "Circle",
+    "Line",
     "Pose",
     "Robot",
     "Run",

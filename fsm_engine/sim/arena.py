@@ -9,12 +9,14 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Mapping
+from typing import Any
 
-from ..codes import E603, E612
+from ..codes import E603, E612, E621
 from ..documents import YamlDocument, shipped_names
 from ..errors import Diagnostic, Location, ScriptError, clip, did_you_mean
 from ._files import problem, read_checked, read_shipped, read_user_file
-from .world import Arena, Box, Circle, Obstacle, Pose, clearance
+from .world import Arena, Box, Circle, Line, Obstacle, Pose, clearance
 
 __all__ = ["DEFAULT_ARENA", "load_arena", "load_arena_text", "shipped_arenas"]
 
@@ -64,8 +66,36 @@ def _obstacle(entry: dict[str, dict[str, float]]) -> Obstacle:
     return Circle(float(circle["x"]), float(circle["y"]), float(circle["radius"]))
 
 
+LINE_WIDTH = 0.02
+"""Metres: a line's width when the arena leaves it out (electrical tape is 19 mm)."""
+
+
+def _line(entry: Mapping[str, Any]) -> Line:
+    points = tuple((float(x), float(y)) for x, y in entry["points"])
+    if entry.get("closed", False) is True:
+        points += points[:1]
+    return Line(points, float(entry.get("width", LINE_WIDTH)))
+
+
+def _line_problems(doc: YamlDocument) -> list[Diagnostic]:
+    data = doc.data
+    width, height = float(data["size"]["width"]), float(data["size"]["height"])
+    found = []
+    for i, entry in enumerate(data.get("lines", [])):
+        for j, (x, y) in enumerate(entry["points"]):
+            if not (0 <= x <= width and 0 <= y <= height):
+                found.append(problem(doc, E621, f"line point ({x:g}, {y:g}) is outside the "
+                                     f"walls (0 to {width:g}, 0 to {height:g})",
+                                     ("lines", i, "points", j),
+                                     hint="a line is drawn on the floor inside the arena"))
+    return found
+
+
 def _build(doc: YamlDocument) -> Arena:
     data = doc.data
+    found = _line_problems(doc)
+    if found:
+        raise ScriptError(found)
     start = data["start"]
     arena = Arena(
         name=data["name"],
@@ -76,6 +106,7 @@ def _build(doc: YamlDocument) -> Arena:
                    math.radians(float(start.get("heading", 0)))),
         description=data.get("description", ""),
         source=doc.source,
+        lines=tuple(_line(entry) for entry in data.get("lines", [])),
     )
     if clearance(arena, 0.0, arena.start.x, arena.start.y) < 0:
         raise ScriptError([problem(doc, E603, "the start point is inside an obstacle or "

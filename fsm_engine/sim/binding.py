@@ -1,8 +1,9 @@
 """Robot files: the simulated robot's size and how a machine's signals connect to it.
 
 A robot file (``schemas/robot.schema.json``) declares which output drives which wheel and the
-wheel speed of each output value, and which input is the obstacle detector with the raw values
-it reports. :func:`check_binding` holds the file against a machine, so a machine of the same
+wheel speed of each output value, and which inputs its sensors drive: an obstacle cone or a
+line sensor with the raw values it reports, or a range sensor feeding a number input.
+:func:`check_binding` holds the file against a machine, so a machine of the same
 shape with other signal names is simulated with its own robot file, and the machine file itself
 never changes. Touches files; never imports the interpreter or the cli.
 """
@@ -14,17 +15,19 @@ import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
+from typing import Any
 
-from ..codes import E604, E605, E606, E607, E608, E613
+from ..codes import E604, E605, E606, E607, E608, E613, E617
 from ..documents import YamlDocument, shipped_names
 from ..errors import Diagnostic, Location, ScriptError, did_you_mean, listed
-from ..model import Machine, RawValue
+from ..model import Input, Machine, RawValue
+from ..units import distance_problem
 from ._files import read_checked, read_shipped, read_user_file
 from .sensor import Cone
 from .world import MAX_SUBSTEPS, Body, substeps
 
-__all__ = ["Robot", "SensorBinding", "WheelBinding", "check_binding", "load_robot",
-           "load_robot_text", "robot_for"]
+__all__ = ["AnySensor", "LineBinding", "RangeBinding", "Robot", "SensorBinding", "WheelBinding",
+           "check_binding", "load_robot", "load_robot_text", "robot_for"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -48,13 +51,46 @@ class SensorBinding:
 
 
 @dataclass(frozen=True, slots=True)
+class RangeBinding:
+    """A number input driven by a range sensor: the distance from the robot's front edge to
+    the nearest surface its rays meet, capped at ``cone.range`` (its ``max``), in metres
+    before the input's unit is applied.
+
+    Attributes:
+        near: metres under which the summary counts an obstacle as seen; ``None``: never.
+    """
+
+    input: str
+    cone: Cone
+    near: float | None = None
+    location: Location | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
+class LineBinding:
+    """An input driven by a floor sensor at ``(forward, left)`` metres from the robot's centre,
+    in the robot's frame: ``on_line`` over a line of the arena, ``off_line`` elsewhere."""
+
+    input: str
+    forward: float
+    left: float
+    on_line: RawValue
+    off_line: RawValue
+    location: Location | None = field(default=None, compare=False)
+
+
+AnySensor = SensorBinding | RangeBinding | LineBinding
+"""A sensor of a robot file, by its ``type``: obstacle_cone, range or line."""
+
+
+@dataclass(frozen=True, slots=True)
 class Robot:
     """A simulated differential-drive robot and its binding to a machine's signals."""
 
     body: Body
     left: WheelBinding
     right: WheelBinding
-    sensors: tuple[SensorBinding, ...]
+    sensors: tuple[AnySensor, ...]
     description: str = ""
     source: str = "<robot>"
     body_location: Location | None = field(default=None, compare=False)
@@ -84,8 +120,8 @@ def robot_for(machine: Machine) -> Robot:
         raise ScriptError([Diagnostic(
             E604, f"no simulated robot is shipped for machine {machine.name!r}",
             Location(machine.source),
-            hint="write a robot file that binds its outputs to wheels and its obstacle input "
-            "to a sensor, and pass it with --robot (see docs/simulation.md)")])
+            hint="write a robot file that binds its outputs to wheels and its inputs to "
+            "sensors, and pass it with --robot (see docs/simulation.md)")])
     return _build(read_shipped(f"robots/{machine.name}.yaml", f"robot {machine.name}", "robot"))
 
 
@@ -96,15 +132,26 @@ def _wheel(doc: YamlDocument, side: str) -> WheelBinding:
                         doc.value_location(("wheels", side)))
 
 
+def _sensor(doc: YamlDocument, name: str, entry: Mapping[str, Any]) -> AnySensor:
+    where = doc.key_location(("sensors", name))
+    if entry["type"] == "range":
+        near = entry.get("near")
+        return RangeBinding(name, Cone(float(entry["max"]),
+                                       math.radians(float(entry.get("cone", 0))),
+                                       entry.get("rays", 1)),
+                            None if near is None else float(near), where)
+    if entry["type"] == "line":
+        return LineBinding(name, float(entry["forward"]), float(entry.get("left", 0)),
+                           entry["on_line"], entry["off_line"], where)
+    return SensorBinding(
+        name, Cone(float(entry["range"]), math.radians(float(entry["cone"])), entry["rays"]),
+        entry["obstacle"], entry["clear"], where)
+
+
 def _build(doc: YamlDocument) -> Robot:
     data = doc.data
     body = data["body"]
-    sensors = tuple(
-        SensorBinding(
-            name,
-            Cone(float(entry["range"]), math.radians(float(entry["cone"])), entry["rays"]),
-            entry["obstacle"], entry["clear"], doc.key_location(("sensors", name)))
-        for name, entry in data["sensors"].items())
+    sensors = tuple(_sensor(doc, name, entry) for name, entry in data["sensors"].items())
     return Robot(Body(float(body["radius"]), float(body["wheel_base"])),
                  _wheel(doc, "left"), _wheel(doc, "right"), sensors,
                  data.get("description", ""), doc.source, doc.value_location(("body", "radius")))
@@ -134,28 +181,41 @@ def _wheel_problems(robot: Robot, wheel: WheelBinding, machine: Machine) -> list
     return found
 
 
-def _sensor_problems(robot: Robot, sensor: SensorBinding, machine: Machine) -> list[Diagnostic]:
-    where = _where(sensor.location, robot.source)
-    names = [i.name for i in machine.inputs]
-    if sensor.input not in names:
-        return [Diagnostic(E607, f"machine {machine.name!r} has no input {sensor.input!r}",
-                           where, hint=did_you_mean(sensor.input, names)
-                           or f"inputs: {', '.join(names) or 'none'}")]
-    if machine.input(sensor.input).range is not None:
-        return [Diagnostic(E608, f"input {sensor.input!r} is a number input; the simulated "
-                           "sensors report obstacle or clear, and a range sensor is not "
-                           "supported yet", where,
-                           hint="simulate the machine with a bool input, or run it on a CSV "
-                                "script of distances with fsm-engine run --inputs")]
-    domain = machine.input(sensor.input).raw_values
+def _raw_problems(sensor: SensorBinding | LineBinding, item: Input,
+                  where: Location) -> list[Diagnostic]:
+    keys = ("obstacle", "clear") if isinstance(sensor, SensorBinding) else ("on_line",
+                                                                            "off_line")
+    domain = item.raw_values
     found = []
-    for key in ("obstacle", "clear"):
+    for key in keys:
         raw = getattr(sensor, key)
         if not any(raw == r and type(raw) is type(r) for r in domain):
             found.append(Diagnostic(
                 E608, f"{key}: {raw!r} is not a raw value of {sensor.input}", where,
                 hint=f"raw values: {listed(repr(r) for r in domain)}"))
     return found
+
+
+def _sensor_problems(robot: Robot, sensor: AnySensor, machine: Machine) -> list[Diagnostic]:
+    where = _where(sensor.location, robot.source)
+    names = [i.name for i in machine.inputs]
+    if sensor.input not in names:
+        return [Diagnostic(E607, f"machine {machine.name!r} has no input {sensor.input!r}",
+                           where, hint=did_you_mean(sensor.input, names)
+                           or f"inputs: {', '.join(names) or 'none'}")]
+    item = machine.input(sensor.input)
+    if isinstance(sensor, RangeBinding):
+        problem = distance_problem(item, sensor.cone.range)
+        if problem is None:
+            return []
+        code, message, hint = problem
+        return [Diagnostic(code, message, where, hint=hint)]
+    if item.range is not None:
+        kind = "an obstacle_cone" if isinstance(sensor, SensorBinding) else "a line"
+        return [Diagnostic(E617, f"input {sensor.input!r} is a number input; {kind} sensor "
+                           "reports one of two raw values", where,
+                           hint="feed a number input with a sensor of type: range (a distance)")]
+    return _raw_problems(sensor, item, where)
 
 
 def _substep_problems(robot: Robot, machine: Machine) -> list[Diagnostic]:

@@ -13,7 +13,7 @@ from typing import Any
 
 from ..errors import FsmError
 from ..output import write_output_file
-from .scene import Scene
+from .scene import LINE_COLOUR, Scene
 from .world import Box
 
 __all__ = ["MISSING_MATPLOTLIB", "PngUnavailableError", "render_png", "write_png"]
@@ -66,6 +66,16 @@ def render_png(scene: Scene) -> bytes:
                                    ec="#555"))
         else:
             ax.add_patch(CirclePatch((item.x, item.y), item.radius, fc="#b9b9b9", ec="#555"))
+    ax.set_xlim(-0.05, scene.width + 0.05)
+    ax.set_ylim(-0.05, scene.height + 0.05)
+    ax.set_aspect("equal")
+    ax.apply_aspect()  # so that a metre's length in points is known: a line is metres wide
+    (left, _), (right, _) = ax.transData.transform([(0.0, 0.0), (1.0, 0.0)])
+    points_per_metre = (right - left) * 72 / fig.dpi
+    for line in scene.lines:
+        xs, ys = zip(*line.points, strict=True)
+        ax.plot(xs, ys, color=LINE_COLOUR, lw=max(line.width * points_per_metre, 0.5),
+                solid_joinstyle="round", zorder=1.5)
     for stroke in scene.strokes:
         xs, ys = zip(*stroke.points, strict=True)
         ax.plot(xs, ys, color=stroke.colour, lw=1.8, alpha=0.85)
@@ -81,9 +91,6 @@ def render_png(scene: Scene) -> bytes:
         ax.plot([], [], color=entry.colour, lw=4,
                 label=f"{entry.state} {entry.seconds:.1f} s ({100 * entry.share:.0f} %)")
     ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1), title="Path by state")
-    ax.set_xlim(-0.05, scene.width + 0.05)
-    ax.set_ylim(-0.05, scene.height + 0.05)
-    ax.set_aspect("equal")
     ax.set_title(f"{scene.title}\n{scene.subtitle}", loc="left")
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", bbox_inches="tight")

@@ -12,8 +12,9 @@ from collections.abc import Mapping
 from types import MappingProxyType
 
 from ..model import Machine, RawValue
-from .binding import Robot, SensorBinding
-from .sensor import nearest_hit
+from ..units import distance_top, scale_to_range
+from .binding import AnySensor, LineBinding, RangeBinding, Robot
+from .sensor import nearest_hit, on_line
 from .world import World
 
 __all__ = ["SimMotors", "SimSensors"]
@@ -24,11 +25,13 @@ class SimSensors:
 
     The world must already be at the time asked for: the simulation advances it first, and
     calls :meth:`observe` after each of its sub-steps so that a latched input sees a true
-    reading at any sub-step since the previous tick (docs/semantics.md S35).
+    reading at any sub-step since the previous tick (docs/semantics.md S35). A range sensor
+    reads in its input's unit (S36).
 
     Args:
         machine: the machine ``robot`` is bound to (:func:`check_binding` passed): it says
-            which inputs are latched. Without it nothing latches.
+            which inputs are latched and each number input's unit. Without it nothing latches
+            and a range sensor reads metres.
     """
 
     returns_immutable_rows = True
@@ -46,17 +49,31 @@ class SimSensors:
             for index, sensor in enumerate(robot.sensors)
             if sensor.input in inputs and inputs[sensor.input].latched)
         self._caught: list[bool] = [False] * len(robot.sensors)
+        # Per range sensor, its max in the input's unit: a reading of max metres reads this.
+        self._tops = {sensor.input: (distance_top(inputs[sensor.input], sensor.cone.range)
+                                     if sensor.input in inputs else sensor.cone.range)
+                      for sensor in robot.sensors if isinstance(sensor, RangeBinding)}
+        # Distances are floats: every reading would be a row of its own, so none is kept.
+        self._keep_rows = not self._tops
 
     @property
     def latching(self) -> bool:
         """Whether any sensor is latched, so :meth:`observe` has work to do."""
         return bool(self._latched)
 
-    def _raw(self, sensor: SensorBinding) -> tuple[RawValue, bool]:
+    def _raw(self, sensor: AnySensor) -> tuple[RawValue, bool]:
         """The sensor's raw value at the current pose, and whether it sees an obstacle."""
-        hit = nearest_hit(self.world.arena, self.world.pose, self.robot.body.radius,
-                          sensor.cone) is not None
-        return (sensor.obstacle if hit else sensor.clear), hit
+        world = self.world
+        if isinstance(sensor, LineBinding):
+            over = on_line(world.arena, world.pose, sensor.forward, sensor.left)
+            return (sensor.on_line if over else sensor.off_line), False
+        hit = nearest_hit(world.arena, world.pose, self.robot.body.radius, sensor.cone)
+        if isinstance(sensor, RangeBinding):
+            most = sensor.cone.range
+            metres = most if hit is None else min(hit, most)
+            seen = sensor.near is not None and metres < sensor.near
+            return scale_to_range(metres / most, 0, self._tops[sensor.input]), seen
+        return (sensor.obstacle if hit is not None else sensor.clear), hit is not None
 
     def observe(self) -> None:
         """Look with each latched sensor at the current pose (a sub-step of the world)."""
@@ -79,11 +96,13 @@ class SimSensors:
                 raws[index] = true_raw
                 self._caught[index] = False
         self.seen = seen
+        names = (s.input for s in self.robot.sensors)
+        if not self._keep_rows:
+            return MappingProxyType(dict(zip(names, raws, strict=True)))
         key = tuple(raws)
         row = self._rows.get(key)
         if row is None:
             # One object per distinct reading, so the interpreter decodes each reading once.
-            names = (s.input for s in self.robot.sensors)
             row = self._rows[key] = MappingProxyType(dict(zip(names, raws, strict=True)))
         return row
 

@@ -11,14 +11,17 @@ from itertools import cycle, pairwise
 
 from .simulation import Run, Sample
 from .summary import Summary
-from .world import Obstacle, Pose
+from .world import Line, Obstacle, Pose
 
-__all__ = ["PALETTE", "LegendEntry", "Scene", "Stroke", "build_scene"]
+__all__ = ["LINE_COLOUR", "PALETTE", "LegendEntry", "Scene", "Stroke", "build_scene"]
 
 PALETTE = ("#2ca02c", "#d62728", "#ff7f0e", "#1f77b4", "#9467bd", "#8c564b", "#e377c2",
            "#17becf", "#bcbd22", "#7f7f7f")
 """State colours, in order of first use (repeating after ten); Move_forward-like states come
 first in most tables."""
+
+LINE_COLOUR = "#2b2b2b"
+"""The colour of a line drawn on the floor: black tape."""
 
 _IDLE_COLOUR = "#9a9a9a"
 _STILL_M = 1e-4  # a period shorter than this is "standing still" (stopped or turning on the spot)
@@ -59,6 +62,8 @@ class Scene:
     end: Pose
     robot_radius: float
     legend: tuple[LegendEntry, ...]
+    lines: tuple[Line, ...] = ()
+    """The lines drawn on the arena's floor, under the path."""
 
 
 def _colours(run: Run) -> dict[str, str]:
@@ -97,7 +102,8 @@ def _strokes(samples: tuple[Sample, ...], colours: dict[str, str]) -> tuple[
 
 
 def build_scene(run: Run, summary: Summary) -> Scene:
-    """The picture of ``run``: path coloured by state, collisions, start and end."""
+    """The picture of ``run``: the arena's lines, path coloured by state, collisions, start and
+    end."""
     colours = _colours(run)
     strokes, spots = _strokes(run.samples, colours)
     first, last = run.samples[0], run.samples[-1]
@@ -119,6 +125,7 @@ def build_scene(run: Run, summary: Summary) -> Scene:
         robot_radius=run.robot.body.radius,
         legend=tuple(LegendEntry(name, colours[name], secs, summary.share(name))
                      for name, secs in summary.time_in_state.items()),
+        lines=run.arena.lines,
     )
 
 

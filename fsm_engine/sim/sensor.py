@@ -1,8 +1,9 @@
-"""The obstacle detector: a cone of rays cast forward from the robot.
+"""The sensors' geometry: a cone of rays cast forward from the robot, and a floor point.
 
 A real IR or ultrasonic module sees a cone, not a line; a few rays spread evenly across the
-cone (the outermost exactly on its edges) catch corners a single ray would miss. Pure geometry:
-imports only :mod:`fsm_engine.sim.world`.
+cone (the outermost exactly on its edges) catch corners a single ray would miss. The obstacle
+detector and the range sensor both cast it (:func:`nearest_hit`); a line sensor looks at one
+point of the floor (:func:`on_line`). Pure geometry: imports only :mod:`fsm_engine.sim.world`.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from dataclasses import dataclass
 
 from .world import Arena, Box, Pose, gap
 
-__all__ = ["Cone", "nearest_hit", "ray_directions"]
+__all__ = ["Cone", "nearest_hit", "on_line", "ray_directions"]
 
 _MARGIN = 1e-9  # metres: skipping an obstacle must never hide one a ray meets right at range
 
@@ -113,3 +114,12 @@ def nearest_hit(arena: Arena, pose: Pose, body_radius: float, cone: Cone) -> flo
     if best > reach:
         return None
     return max(0.0, best - body_radius)
+
+
+def on_line(arena: Arena, pose: Pose, forward: float, left: float) -> bool:
+    """Whether the floor point ``forward`` metres ahead of the robot's centre and ``left``
+    metres to its left lies on one of the arena's lines."""
+    cos, sin = math.cos(pose.heading), math.sin(pose.heading)
+    x = pose.x + forward * cos - left * sin
+    y = pose.y + forward * sin + left * cos
+    return any(line.covers(x, y) for line in arena.lines)

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from html import escape
 
-from .scene import Scene
+from .scene import LINE_COLOUR, Scene
 from .world import Box, Pose
 
 __all__ = ["render_svg"]
@@ -47,6 +47,11 @@ def _arena(scene: Scene, f: _Frame) -> list[str]:
     for metre in range(1, math.ceil(scene.height)):
         out.append(f"<line x1='{_MARGIN}' y1='{f.y(metre):.1f}' x2='{_MARGIN + w:.1f}' "
                    f"y2='{f.y(metre):.1f}' stroke='#ececec'/>")
+    for line in scene.lines:
+        points = " ".join(f.point(x, y) for x, y in line.points)
+        out.append(f"<polyline class='line' points='{points}' fill='none' stroke='{LINE_COLOUR}' "
+                   f"stroke-width='{max(line.width * f.scale, 1.0):.1f}' "
+                   "stroke-linejoin='round'/>")
     for item in scene.obstacles:
         if isinstance(item, Box):
             xmin, _, _, ymax = item.bounds

@@ -11,6 +11,7 @@ import math
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from itertools import pairwise
 
 __all__ = [
     "CONTACT_EPSILON",
@@ -20,6 +21,7 @@ __all__ = [
     "Body",
     "Box",
     "Circle",
+    "Line",
     "Obstacle",
     "Pose",
     "World",
@@ -72,8 +74,35 @@ class Pose:
 
 
 @dataclass(frozen=True, slots=True)
+class Line:
+    """A line drawn on the floor (tape for a line follower): a polyline ``width`` wide.
+
+    It is no obstacle: the robot drives over it; only a ``line`` sensor sees it.
+    """
+
+    points: tuple[tuple[float, float], ...]
+    width: float
+
+    def covers(self, x: float, y: float) -> bool:
+        """Whether the point ``(x, y)`` is on the line (within half its width of it)."""
+        half = self.width / 2
+        return any(_segment_distance(x, y, a, b) <= half
+                   for a, b in pairwise(self.points))
+
+
+def _segment_distance(x: float, y: float, a: tuple[float, float],
+                      b: tuple[float, float]) -> float:
+    (ax, ay), (bx, by) = a, b
+    dx, dy = bx - ax, by - ay
+    length2 = dx * dx + dy * dy
+    t = 0.0 if length2 == 0 else min(1.0, max(0.0, ((x - ax) * dx + (y - ay) * dy) / length2))
+    return math.hypot(x - (ax + t * dx), y - (ay + t * dy))
+
+
+@dataclass(frozen=True, slots=True)
 class Arena:
-    """A rectangle ``width`` x ``height`` walled on all sides, with obstacles and a start pose."""
+    """A rectangle ``width`` x ``height`` walled on all sides, with obstacles and a start pose,
+    and lines drawn on the floor."""
 
     name: str
     width: float
@@ -82,6 +111,7 @@ class Arena:
     start: Pose
     description: str = ""
     source: str = "<arena>"
+    lines: tuple[Line, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
