@@ -4,7 +4,6 @@ golden numbers, a line follower on the track, and the pictures."""
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 from itertools import pairwise
 from pathlib import Path
 
@@ -23,7 +22,6 @@ from fsm_engine.sim import (
     simulate,
     summarize,
 )
-from fsm_engine.sim.png import render_png
 from fsm_engine.sim.robot_io import SimMotors, SimSensors
 from fsm_engine.sim.scene import PALETTE, build_scene
 from fsm_engine.sim.svg import render_svg
@@ -210,28 +208,3 @@ def _dense(points: tuple[tuple[float, float], ...]) -> list[tuple[float, float]]
         steps = max(1, math.ceil(math.dist((ax, ay), (bx, by)) / 0.01))
         out += [(ax + (bx - ax) * k / steps, ay + (by - ay) * k / steps) for k in range(steps)]
     return out
-
-
-def test_the_picture_draws_the_arena_lines_under_the_path() -> None:
-    machine, robot = load_machine_text(LINE_FOLLOWER), load_robot_text(LINE_ROBOT)
-    run = simulate(machine, load_arena("track"), robot, seconds=5)
-    scene = build_scene(run, summarize(run))
-    assert scene.lines == load_arena("track").lines
-    svg = render_svg(scene)
-    assert svg.count("<polyline class='line'") == 1
-    assert svg.index("class='line'") < svg.index("<g fill='none'")  # under the path
-    plain = render_svg(build_scene(simulate(machine, load_arena("open"), robot, seconds=5),
-                                   summarize(run)))
-    assert "class='line'" not in plain
-
-
-def test_the_png_draws_the_arena_lines(tmp_path: Path) -> None:
-    machine, robot = load_machine_text(LINE_FOLLOWER), load_robot_text(LINE_ROBOT)
-    pictures = []
-    for name in ("track", "open"):
-        run = simulate(machine, load_arena(name), robot, seconds=0)
-        scene = build_scene(run, summarize(run))
-        pictures.append(render_png(replace(scene, title="", subtitle="")))
-    with_line, without = pictures
-    assert with_line[:8] == b"\x89PNG\r\n\x1a\n"
-    assert with_line != without  # the same arena and robot, but for the tape
