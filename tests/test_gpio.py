@@ -18,8 +18,8 @@ from fsm_engine.gpio import GpioInputs, GpioOutputs
 from fsm_engine.realtime import FaultKind, RealtimeRunner, TickRecord
 from fsm_engine.wiring import DistanceWiring, InputWiring, MotorWiring, Wiring, load_wiring
 from tests.machine_texts import sonar_with_range
+from tests.paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 ROBOT = ROOT / "machines" / "obstacle_avoider.yaml"
 WIRING = ROOT / "machines" / "wiring" / "obstacle_avoider.wiring.yaml"
 MS = 1_000_000

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import math
 from itertools import pairwise
-from pathlib import Path
 
 import pytest
 
@@ -27,9 +26,9 @@ from fsm_engine.sim.scene import PALETTE, build_scene
 from fsm_engine.sim.svg import render_svg
 from fsm_engine.sim.world import clearance
 from tests.machine_texts import LINE_FOLLOWER, LINE_ROBOT
-from tests.paths import MACHINES
+from tests.paths import MACHINES, ROOT
 
-MACHINE = Path(__file__).resolve().parents[1] / "machines" / "obstacle_avoider.yaml"
+MACHINE = ROOT / "machines" / "obstacle_avoider.yaml"
 
 
 @pytest.fixture(scope="module")

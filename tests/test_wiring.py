@@ -23,8 +23,8 @@ from fsm_engine.wiring import (
     pin_problem,
 )
 from tests.machine_texts import sonar_with_range
+from tests.paths import ROOT
 
-ROOT = Path(__file__).resolve().parents[1]
 ACTIONS = "actions: {Forward: forward, Reverse: backward, Stop: stop}"
 
 
