@@ -90,7 +90,7 @@ E106 = _code("E106", "a value breaks another schema rule (empty, too long, repea
 E201 = _code("E201", "unknown state")
 E202 = _code("E202", "unknown output")
 E203 = _code("E203", "an output value that the output does not have")
-E204 = _code("E204", "a state (or safe_outputs) sets no value for an output")
+E204 = _code("E204", "a state (or safe_outputs, initial_outputs) sets no value for an output")
 E205 = _code("E205", "a transition is written twice, or can never fire")
 E206 = _code("E206", "an input's encoding or default is inconsistent")
 E207 = _code("E207", "a random source's values or disabled value are inconsistent")
@@ -101,6 +101,10 @@ E211 = _code("E211", "an input, output or random source has a name CSV files res
 E212 = _code("E212", "two names are the same after Unicode normalisation (NFKC)")
 E213 = _code("E213", "a final state has transitions")
 E214 = _code("E214", "a number input's range or default is inconsistent")
+E220 = _code("E220", "a state of a Mealy machine has outputs")
+E221 = _code("E221", "a transition of a Moore machine has outputs")
+E222 = _code("E222", "a Mealy machine does not declare initial_outputs")
+E223 = _code("E223", "a Moore machine declares initial_outputs")
 
 # -- E3xx: guards -----------------------------------------------------------------------------
 E301 = _code("E301", "guard syntax error")
@@ -125,7 +129,8 @@ E404 = _code("E404", "two transitions of a state can hold at once in a machine t
 I404 = _code("I404", "two transitions overlap only with the random generator enabled")
 E405 = _code("E405", "the machine is too large to check exactly (past a limit of the analysis)")
 W405 = _code("W405", "a set of states, once entered, is never left")
-W406 = _code("W406", "the machine may stay in a state forever (a cycle of ticks never leaves it)")
+W406 = _code("W406", "the machine may get stuck in a state: from some time in it on, no input "
+             "and no random value leads out")
 W407 = _code("W407", "a guard is always true or always false")
 W408 = _code("W408", "an 'after' duration is not a multiple of the tick")
 W409 = _code("W409", "an input is never read by a guard")
@@ -133,6 +138,8 @@ W410 = _code("W410", "a random source is never read by a guard")
 W411 = _code("W411", "an output value is never set by any state")
 W412 = _code("W412", "an enum input value that no raw reading of its encoding gives")
 W415 = _code("W415", "two transitions of a state can hold at once: the declared order decides")
+I416 = _code("I416", "the machine waits in a state as long as its inputs keep every way out "
+             "false")
 
 # -- E5xx: runs, command-line options, input scripts, output files ----------------------------
 E501 = _code("E501", "a --rng random provider cannot be read")
@@ -149,6 +156,9 @@ E516 = _code("E516", "an input script time is not a number of seconds")
 E517 = _code("E517", "an input script's times do not increase")
 E518 = _code("E518", "an input script cell is not a raw value of its input")
 E520 = _code("E520", "the witness directory cannot be created")
+E524 = _code("E524", "fsm-engine convert cannot convert the machine (not a Mealy machine, or a "
+              "construct it does not carry)")
+E525 = _code("E525", "fsm-engine convert would write more Moore states than --max-states")
 E530 = _code("E530", "fsm-engine generate cannot translate a construct for the chosen language")
 E531 = _code("E531", "a number input's range is too wide for exact arithmetic in generated C")
 E540 = _code("E540", "an output would be written over one of the command's input files")
@@ -169,7 +179,13 @@ E611 = _code("E611", "the pins of a wiring file cannot be opened")
 E612 = _code("E612", "no shipped arena has this name")
 E613 = _code("E613", "a robot too small for its speed: a tick would need too many sub-steps")
 E614 = _code("E614", "a wiring pin is not a GPIO pin of the 40-pin header")
+E615 = _code("E615", "a distance sensor feeds a number input whose unit is not a length")
+E616 = _code("E616", "a distance sensor's readings do not all fit its input's range")
+E617 = _code("E617", "a sensor or device cannot give the values of the input it is wired to")
+E618 = _code("E618", "a motor speed names a value that is not the output's or that stops it")
+E619 = _code("E619", "an MCP3008 channel is wired to two inputs")
 E620 = _code("E620", "a machine without safe_outputs cannot drive hardware")
+E621 = _code("E621", "a line drawn in an arena leaves its walls")
 
 # -- E7xx: traces and replay ---------------------------------------------------------------------
 E701 = _code("E701", "a trace file cannot be written")

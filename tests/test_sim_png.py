@@ -1,8 +1,10 @@
 """fsm_engine.sim.png: the scene as a PNG through matplotlib (an optional extra): real image
-bytes, written whole or not at all, and a clear error without matplotlib."""
+bytes, written whole or not at all, and a clear error without matplotlib; the arena's lines
+drawn."""
 
 from __future__ import annotations
 
+import dataclasses
 import struct
 import sys
 from pathlib import Path
@@ -15,6 +17,7 @@ from fsm_engine.output import OutputError
 from fsm_engine.sim.png import PngUnavailableError, render_png, write_png
 from fsm_engine.sim.scene import Scene, build_scene
 from fsm_engine.sim.summary import summarize
+from fsm_engine.sim.world import Line
 from tests.sim_runs import hand_run
 
 SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -50,3 +53,10 @@ def test_without_matplotlib_the_error_names_the_extra(monkeypatch: pytest.Monkey
             as caught:
         render_png(scene())
     assert isinstance(caught.value, FsmError)
+
+
+def test_the_arena_lines_are_drawn() -> None:
+    lined = dataclasses.replace(scene(), lines=(Line(((0.2, 0.2), (1.0, 0.2)), 0.05),))
+    with_line = render_png(lined)
+    assert with_line.startswith(SIGNATURE)
+    assert with_line != render_png(scene())  # the same picture, but for the tape
