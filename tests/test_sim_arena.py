@@ -1,6 +1,8 @@
 """fsm_engine.sim.arena: arenas by shipped name or by path, built into the world's geometry; an
 unknown name is E612 located at the name itself (never at a command-line option), a start
-inside an obstacle E603. (Reading errors common to every file kind: tests/test_sim_files.py.)"""
+inside an obstacle E603; lines drawn on the floor load as polylines (a closed one loops back),
+and one that leaves the walls is E621 at its point. (Reading errors common to every file kind:
+tests/test_sim_files.py.)"""
 
 from __future__ import annotations
 
@@ -11,8 +13,14 @@ import pytest
 
 from fsm_engine.codes import E603, E612
 from fsm_engine.errors import ScriptError
-from fsm_engine.sim.arena import DEFAULT_ARENA, load_arena, load_arena_text, shipped_arenas
-from fsm_engine.sim.world import Box, Circle
+from fsm_engine.sim.arena import (
+    DEFAULT_ARENA,
+    LINE_WIDTH,
+    load_arena,
+    load_arena_text,
+    shipped_arenas,
+)
+from fsm_engine.sim.world import Box, Circle, Line
 from tests.paths import ROOT
 
 ARENAS = ROOT / "fsm_engine" / "sim" / "arenas"
@@ -92,3 +100,48 @@ def test_a_start_inside_an_obstacle_is_e603_at_the_start() -> None:
     outside = SMALL.replace("start: {x: 0.5, y: 0.5", "start: {x: 2.5, y: 0.5")
     with pytest.raises(ScriptError, match="outside the walls"):
         load_arena_text(outside, "small.yaml")
+
+
+# -- lines drawn on the floor ------------------------------------------------------------------
+
+ROOM = "format: 1\nname: room\nsize: {width: 2, height: 1}\nstart: {x: 0.5, y: 0.5}\n"
+
+
+def test_a_line_is_a_polyline_with_a_width_and_a_closed_one_loops() -> None:
+    arena = load_arena_text(ROOM + "lines:\n  - {points: [[0.2, 0.2], [1.8, 0.2]], width: 0.05}\n"
+                            "  - {points: [[0.2, 0.8], [1.0, 0.8], [1.0, 0.5]], closed: true}\n")
+    assert arena.lines == (
+        Line(((0.2, 0.2), (1.8, 0.2)), 0.05),
+        Line(((0.2, 0.8), (1.0, 0.8), (1.0, 0.5), (0.2, 0.8)), LINE_WIDTH))
+    assert load_arena_text(ROOM).lines == ()
+
+
+def test_the_shipped_track_is_one_closed_loop() -> None:
+    (loop,) = load_arena("track").lines
+    assert loop.points[0] == loop.points[-1]
+    assert loop.width == 0.02
+
+
+def test_e621_a_line_point_outside_the_walls_is_refused_at_that_point() -> None:
+    text = ROOM + "lines:\n  - points: [[0.2, 0.2], [2.5, 0.2], [1, -0.1]]\n"
+    with pytest.raises(ScriptError) as caught:
+        load_arena_text(text, "room.yaml")
+    assert [str(d) for d in caught.value.diagnostics] == [
+        "room.yaml:6:26: E621 line point (2.5, 0.2) is outside the walls (0 to 2, 0 to 1) "
+        "(a line is drawn on the floor inside the arena)",
+        "room.yaml:6:38: E621 line point (1, -0.1) is outside the walls (0 to 2, 0 to 1) "
+        "(a line is drawn on the floor inside the arena)"]
+
+
+@pytest.mark.parametrize(("lines", "shown"), [
+    ("[{points: [[0.2, 0.2]]}]", "lines[0].points needs at least 2 items"),
+    ("[{points: [[0.2, 0.2, 3], [1, 1]]}]", "lines[0].points[0]"),
+    ("[{points: [[0.2, 0.2], [1, 1]], width: 0}]", "lines[0].width"),
+    ("[{points: [[0.2, 0.2], [1, 1]], colour: red}]", "unknown property 'colour'"),
+])
+def test_a_malformed_line_is_a_schema_error_at_its_place(lines: str, shown: str) -> None:
+    with pytest.raises(ScriptError) as caught:
+        load_arena_text(ROOM + f"lines: {lines}\n", "room.yaml")
+    shown_all = "\n".join(str(d) for d in caught.value.diagnostics)
+    assert "room.yaml:5:" in shown_all
+    assert shown in shown_all
