@@ -4,12 +4,14 @@ yet."""
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import pytest
 
 from fsm_engine import Interpreter, Machine, ScriptError, load_machine, load_machine_text
 from fsm_engine.analysis import analyse
+from fsm_engine.cli import main
 from fsm_engine.errors import Severity
 from fsm_engine.providers import ScriptedInputs, SeededRandom, SequenceRandom
 from fsm_engine.wiring import load_wiring
@@ -27,6 +29,27 @@ def _run(name: str, seconds: int) -> list[tuple[float, str]]:
             changes.append((snapshot.time_ms / 1000, snapshot.state))
             last = snapshot.state
     return changes
+
+
+@pytest.mark.parametrize("mode", ["enabled", "disabled"])
+@pytest.mark.parametrize("path", sorted(MACHINES.glob("*.yaml")), ids=lambda p: p.stem)
+def test_every_shipped_machine_checks_clean_without_a_warning(path: Path, mode: str) -> None:
+    """Every machines/*.yaml: no error, no warning (`check --strict` exits 0), nothing
+    disabled; with the RNG disabled a pure function of its inputs."""
+    assert "exclusive_guards: false" not in path.read_text(encoding="utf-8")
+    report = analyse(load_machine(path), mode)  # type: ignore[arg-type]
+    assert [f for f in report.findings if f.severity is not Severity.INFO] == []
+    assert report.deterministic["disabled"] is True
+    out, err = io.StringIO(), io.StringIO()
+    assert main(["check", str(path), "--strict", "--rng", mode], out, err) == 0, out.getvalue()
+
+
+def test_the_traffic_light_declares_and_keeps_exclusive_guards() -> None:
+    machine = load_machine(MACHINES / "traffic_light.yaml")
+    assert machine.exclusive_guards is True
+    assert analyse(machine).overlap_count == {"enabled": 0, "disabled": 0}
+    page = (ROOT / "docs" / "machines" / "traffic_light.md").read_text(encoding="utf-8")
+    assert "Guards: declared exclusive (`exclusive_guards: true`)" in page
 
 
 @pytest.mark.parametrize("name", ["sonar_avoider", "traffic_light", "mealy_avoider"])
@@ -52,7 +75,7 @@ def test_the_traffic_light_remembers_a_press_shorter_than_a_tick() -> None:
     assert (23.0, "All_red") in changes
 
 
-def test_a_number_input_cannot_be_wired_yet(tmp_path: Path) -> None:
+def test_a_number_input_cannot_be_wired_to_a_digital_pin(tmp_path: Path) -> None:
     wiring = tmp_path / "w.yaml"
     actions = ("pwm: false, actions: {Forward: forward, Slow: forward, Reverse: backward, "
                "Stop: stop}")
@@ -64,7 +87,8 @@ def test_a_number_input_cannot_be_wired_yet(tmp_path: Path) -> None:
     with pytest.raises(ScriptError) as caught:
         load_wiring(wiring, machine)
     (problem,) = caught.value.diagnostics
-    assert "is a number input; wiring a number sensor" in problem.message
+    assert problem.code == "E617"
+    assert "is a number input; a digital pin reads 0 or 1" in problem.message
 
 
 def _spec_and_mealy() -> tuple[Machine, Machine]:
