@@ -1,5 +1,5 @@
 """fsm_engine.sim.svg: the scene as a standalone SVG — well-formed, scaled to fit, y flipped,
-one polyline per stroke, markers and legend, text escaped."""
+one polyline per stroke, markers and legend, text escaped; the arena's lines under the path."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ import xml.etree.ElementTree as ET
 from fsm_engine.sim.scene import Scene, build_scene
 from fsm_engine.sim.summary import summarize
 from fsm_engine.sim.svg import render_svg
+from fsm_engine.sim.world import Line
 from tests.export_tools import SVG_NS
 from tests.sim_runs import hand_run
 
@@ -64,3 +65,14 @@ def test_titles_are_escaped() -> None:
 
 def test_the_picture_is_deterministic() -> None:
     assert render_svg(scene()) == render_svg(scene())
+
+
+def test_the_arena_lines_are_drawn_under_the_path_at_their_width() -> None:
+    lined = dataclasses.replace(scene(), lines=(Line(((0.2, 0.2), (1.0, 0.2), (1.0, 0.8)), 0.05),))
+    text = render_svg(lined)
+    root = parsed(text)
+    (tape,) = [p for p in root.iter(f"{SVG_NS}polyline") if p.get("class") == "line"]
+    assert len(tape.get("points", "").split()) == 3
+    assert float(tape.get("stroke-width", "0")) > 1
+    assert text.index("class='line'") < text.index("<g fill='none'")  # the path is on top
+    assert "class='line'" not in render_svg(scene())
