@@ -186,6 +186,9 @@ E618 = _code("E618", "a motor speed names a value that is not the output's or th
 E619 = _code("E619", "an MCP3008 channel is wired to two inputs")
 E620 = _code("E620", "a machine without safe_outputs cannot drive hardware")
 E621 = _code("E621", "a line drawn in an arena leaves its walls")
+E622 = _code("E622", "a lamps output names a value that the output does not have")
+E623 = _code("E623", "a lamp's blink is not a duration above zero")
+E624 = _code("E624", "one value of a lamps output lists the same pin twice")
 
 # -- E7xx: traces and replay ---------------------------------------------------------------------
 E701 = _code("E701", "a trace file cannot be written")

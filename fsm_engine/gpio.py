@@ -7,7 +7,8 @@ reads 0 when it sees something). A latched input also listens for the pin's edge
 between two ticks is read at the next one (docs/semantics.md S34). A number input reads a
 ``DistanceSensor`` (metres, in the input's unit) or an ``MCP3008`` channel (scaled to the
 input's range). Outputs call ``forward(speed)`` / ``backward(speed)`` / ``stop()`` on a
-``Motor``, or ``on()`` / ``off()`` on a ``DigitalOutputDevice``, as the wiring's actions say.
+``Motor``, or ``on()`` / ``off()`` on a ``DigitalOutputDevice``, as the wiring's actions say;
+a lamps output lights, blinks or switches off one ``DigitalOutputDevice`` per lamp pin.
 Never imports the interpreter or the CLI.
 """
 
@@ -27,10 +28,12 @@ from .units import scale_to_range
 from .wiring import (
     AnalogWiring,
     AnyInputWiring,
-    DigitalOutputWiring,
     DistanceWiring,
     InputWiring,
+    Lamp,
+    LampsWiring,
     MotorWiring,
+    OutputWiring,
     Wiring,
 )
 
@@ -183,6 +186,33 @@ def _device(gpiozero: ModuleType, item: AnyInputWiring, pin_factory: Any) -> Any
     return _Pin(gpiozero, item, pin_factory)
 
 
+class _Lamps:
+    """A lamps output: one ``DigitalOutputDevice`` per pin; :meth:`show` lights a value's lamps.
+
+    Only a change of value touches the pins: ``blink()`` starts its cycle again when called,
+    so calling it at every tick would hold a lamp that blinks slower than the tick on.
+    """
+
+    def __init__(self, item: LampsWiring, devices: Mapping[object, Any]) -> None:
+        self.item = item
+        self.devices = devices
+        self.shown: str | None = None
+
+    def show(self, value: str) -> None:
+        if value == self.shown:
+            return
+        lit: dict[object, Lamp] = {lamp.pin: lamp for lamp in self.item.lamps(value)}
+        for pin, device in self.devices.items():
+            lamp = lit.get(pin)
+            if lamp is None:
+                device.off()
+            elif lamp.blink_s is None:
+                device.on()
+            else:
+                device.blink(on_time=lamp.blink_s, off_time=lamp.blink_s)
+        self.shown = value
+
+
 class GpioInputs:
     """Input provider: the level of each wired input pin, the reading of each number sensor.
 
@@ -230,17 +260,25 @@ class GpioOutputs:
     def __init__(self, wiring: Wiring, pin_factory: Any = None) -> None:
         gpiozero = import_gpiozero(wiring.source)
         self._devices: list[Any] = []
-        # Per output, value -> the device call: looked up once here, not at every tick.
-        self._calls: dict[str, dict[str, Callable[[], object]]] = {}
+        # Per output, what shows a value on its device: the device calls are looked up once
+        # here, not at every tick.
+        self._shows: dict[str, Callable[[str], object]] = {}
         try:
             for item in wiring.outputs:
-                self._calls[item.name] = self._open(gpiozero, wiring, item, pin_factory)
+                self._shows[item.name] = self._open(gpiozero, wiring, item, pin_factory)
         except ScriptError:
             self.close()
             raise
 
-    def _open(self, gpiozero: ModuleType, wiring: Wiring, item: MotorWiring | DigitalOutputWiring,
-              pin_factory: Any) -> dict[str, Callable[[], object]]:
+    def _open(self, gpiozero: ModuleType, wiring: Wiring, item: OutputWiring,
+              pin_factory: Any) -> Callable[[str], object]:
+        if isinstance(item, LampsWiring):
+            devices: dict[object, Any] = {}
+            for pin in item.pins:
+                devices[pin] = _opened(wiring, item.name, functools.partial(
+                    gpiozero.DigitalOutputDevice, pin, pin_factory=pin_factory))
+                self._devices.append(devices[pin])
+            return _Lamps(item, devices).show
         if isinstance(item, MotorWiring):
             device = _opened(wiring, item.name, functools.partial(
                 gpiozero.Motor, item.forward_pin, item.backward_pin, pwm=item.pwm,
@@ -250,19 +288,22 @@ class GpioOutputs:
                 gpiozero.DigitalOutputDevice, item.pin, pin_factory=pin_factory))
         self._devices.append(device)
         # The schema limits actions to forward/backward/stop/on/off: gpiozero's method names.
-        return {value: (functools.partial(getattr(device, action), item.speed(value))
-                        if isinstance(item, MotorWiring) and action != "stop"
-                        else getattr(device, action))
-                for value, action in item.actions.items()}
+        calls: dict[str, Callable[[], object]] = {
+            value: (functools.partial(getattr(device, action), item.speed(value))
+                    if isinstance(item, MotorWiring) and action != "stop"
+                    else getattr(device, action))
+            for value, action in item.actions.items()}
+        return lambda value: calls[value]()
 
     def write(self, outputs: Mapping[str, str]) -> None:
         """Call each device's method for its output's value (``Motor.forward(speed)`` …, the
-        speed of that value)."""
-        for name, calls in self._calls.items():
-            calls[outputs[name]]()
+        speed of that value); light the value's lamps of a lamps output, the others off."""
+        for name, show in self._shows.items():
+            show(outputs[name])
 
     def close(self) -> None:
-        """Drive every output low (a Motor stopped, a digital output off), then release the pins.
+        """Drive every output low (a Motor stopped, a digital output or lamp off, a blinking
+        lamp stopped), then release the pins.
 
         Low first, whether or not anything was written: releasing a pin only makes it an input,
         which leaves a motor driver's input at whatever level it last had (or floating).
@@ -276,4 +317,4 @@ class GpioOutputs:
             finally:
                 device.close()
         self._devices.clear()
-        self._calls.clear()
+        self._shows.clear()

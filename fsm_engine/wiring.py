@@ -4,7 +4,8 @@ A wiring file is YAML (read by :mod:`fsm_engine.documents`, so positions are exa
 booleans stay text), validated by ``schemas/wiring.schema.json``, then checked against the
 machine: every pin a GPIO pin, every input and output wired to a device that can give its
 values (a digital pin for a bool or enum input, a ``DistanceSensor`` or an ``MCP3008`` channel
-for a number input), every output value given an action, no pin used twice. All problems come
+for a number input), every value of a motor or digital output given an action, every value of
+a lamps output (one pin per lamp) an output value, no pin used twice. All problems come
 at once in one :class:`~fsm_engine.errors.ScriptError`.
 
 Pin names are gpiozero's. With gpiozero installed (the ``gpio`` extra) each pin is looked up
@@ -26,16 +27,18 @@ import re
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any
+from typing import Any, cast
 
-from .codes import E602, E614, E617, E618, E619
+from .codes import E602, E614, E617, E618, E619, E622, E623, E624
 from .documents import YamlDocument, read_document
 from .errors import Diagnostic, Location, clip, did_you_mean, document_error, file_order
+from .expr.parser import DurationError, duration_hint, parse_duration_ms
 from .model import Input, Machine, frozen_mapping
 from .units import LENGTH_UNITS, distance_problem, distance_top
 
 __all__ = ["SPI_PINS", "WIRING_SCHEMA_FILE", "AnalogWiring", "DigitalOutputWiring",
-           "DistanceWiring", "InputWiring", "MotorWiring", "Wiring", "load_wiring"]
+           "DistanceWiring", "InputWiring", "Lamp", "LampsWiring", "MotorWiring", "Wiring",
+           "load_wiring"]
 
 WIRING_SCHEMA_FILE = "schemas/wiring.schema.json"
 """Where the wiring schema is, relative to the shipped data root."""
@@ -131,7 +134,38 @@ class DigitalOutputWiring:
     actions: Mapping[str, str]
 
 
-OutputWiring = MotorWiring | DigitalOutputWiring
+@dataclass(frozen=True, slots=True)
+class Lamp:
+    """One lamp that an output value lights: its pin, steady or blinking.
+
+    Attributes:
+        blink_s: seconds on, then as many off, repeated; ``None`` for a steady light.
+    """
+
+    pin: Pin
+    blink_s: float | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class LampsWiring:
+    """A machine output shown on lamps, one ``gpiozero.DigitalOutputDevice`` per pin.
+
+    Attributes:
+        pins: every pin of the output, each physical pin once, in the order written.
+        lit: output value → the lamps it lights; every other pin of the output is off. A
+            value not listed lights nothing.
+    """
+
+    name: str
+    pins: tuple[Pin, ...]
+    lit: Mapping[str, tuple[Lamp, ...]]
+
+    def lamps(self, value: str) -> tuple[Lamp, ...]:
+        """The lamps that output value ``value`` lights (none for a value not listed)."""
+        return self.lit.get(value, ())
+
+
+OutputWiring = MotorWiring | DigitalOutputWiring | LampsWiring
 
 
 @dataclass(frozen=True, slots=True)
@@ -180,7 +214,9 @@ def _machine_problems(doc: YamlDocument, machine: Machine) -> Iterator[Diagnosti
             yield from _input_problems(doc, inputs[name], entry)
     yield from _channel_reuse(doc)
     for name, entry in data["outputs"].items():
-        if name in outputs:
+        if name in outputs and "lamps" in entry:
+            yield from _lamp_problems(doc, name, entry["lamps"], outputs[name].values)
+        elif name in outputs:
             yield from _action_problems(doc, name, entry, outputs[name].values)
             yield from _speed_problems(doc, name, entry, outputs[name].values)
     yield from _pin_reuse(doc)
@@ -265,30 +301,84 @@ def _speed_problems(doc: YamlDocument, name: str, entry: Mapping[str, Any],
                              "nothing", where, hint=f"leave {value} out of speeds")
 
 
-def _pins(doc: YamlDocument) -> Iterator[tuple[tuple[str | int, ...], object]]:
+def _lamp_problems(doc: YamlDocument, name: str, lamps: Mapping[str, Any],
+                   values: tuple[str, ...]) -> Iterator[Diagnostic]:
+    for value, lamp in lamps.items():
+        path = ("outputs", name, "lamps", value)
+        if value not in values:
+            yield Diagnostic(E622, f"{name} has no value {value!r}", doc.key_location(path),
+                             hint=did_you_mean(value, values) or f"values: {', '.join(values)}")
+        if isinstance(lamp, dict) and "blink" in lamp:
+            problem = _blink_problem(lamp["blink"])
+            if problem is not None:
+                yield Diagnostic(E623, f"{name}={value}: {problem[0]}",
+                                 doc.value_location((*path, "blink")), hint=problem[1])
+        seen: dict[object, object] = {}
+        for where, pin in _lamp_pins(path, lamp):
+            key = pin_key(pin)
+            if key in seen:
+                same = "" if seen[key] == pin else f" (as {seen[key]!r}: the same pin)"
+                yield Diagnostic(E624, f"{name}={value} lists pin {pin!r} twice{same}",
+                                 doc.value_location(where), hint="list each lamp once")
+            else:
+                seen[key] = pin
+
+
+def _blink_problem(blink: object) -> tuple[str, str] | None:
+    """(why, hint) when ``blink`` is no blink period (a duration above zero), else ``None``."""
+    how = "write a duration such as 0.5s or 500ms: that long on, then that long off"
+    if not isinstance(blink, str):
+        return f"blink {clip(repr(blink))} is not a duration", duration_hint(blink) or how
+    try:
+        ms = parse_duration_ms(blink)
+    except DurationError as exc:
+        return exc.message, exc.hint
+    return (f"blink {blink} is zero: a blinking lamp needs time on", how) if ms == 0 else None
+
+
+def _lamp_pins(path: tuple[str | int, ...],
+               lamp: object) -> Iterator[tuple[tuple[str | int, ...], object]]:
+    """(data path, pin) of each pin that one value's entry under ``lamps`` lights."""
+    if isinstance(lamp, dict):
+        path, lamp = (*path, "pin"), lamp["pin"]
+    if isinstance(lamp, list):
+        yield from (((*path, i), pin) for i, pin in enumerate(lamp))
+    else:
+        yield path, lamp
+
+
+_Placed = tuple[tuple[str | int, ...], object, str | None]
+"""(data path, pin, lamps output): the lamps output that a pin belongs to, else ``None``."""
+
+
+def _pins(doc: YamlDocument) -> Iterator[_Placed]:
     chips: set[int] = set()
     for name, entry in doc.data["inputs"].items():
         if "distance" in entry:
             for end in ("echo", "trigger"):
-                yield ("inputs", name, "distance", end), entry["distance"][end]
+                yield ("inputs", name, "distance", end), entry["distance"][end], None
         elif "analog" in entry:
             # Every channel shares the SPI bus, and a chip's channels its select pin: only the
             # first channel claims them.
             where = ("inputs", name, "analog")
             if not chips:
-                yield from ((where, pin) for pin in SPI_PINS.values())
+                yield from ((where, pin, None) for pin in SPI_PINS.values())
             device = entry["analog"].get("device", 0)
             if device not in chips:
                 chips.add(device)
-                yield where, _CHIP_SELECT[device]
+                yield where, _CHIP_SELECT[device], None
         else:
-            yield ("inputs", name, "pin"), entry["pin"]
+            yield ("inputs", name, "pin"), entry["pin"], None
     for name, entry in doc.data["outputs"].items():
         if "digital" in entry:
-            yield ("outputs", name, "digital", "pin"), entry["digital"]["pin"]
+            yield ("outputs", name, "digital", "pin"), entry["digital"]["pin"], None
+        elif "lamps" in entry:
+            for value, lamp in entry["lamps"].items():
+                for at, pin in _lamp_pins(("outputs", name, "lamps", value), lamp):
+                    yield at, pin, name
         else:
             for end in ("forward", "backward"):
-                yield ("outputs", name, "motor", end), entry["motor"][end]
+                yield ("outputs", name, "motor", end), entry["motor"][end], None
 
 
 # Every Raspberry Pi with the 40-pin J8 header (the B+ onwards) numbers it the same way; the
@@ -343,7 +433,7 @@ def pin_problem(pin: object) -> str | None:
 
 
 def _pin_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
-    for path, pin in _pins(doc):
+    for path, pin, _ in _pins(doc):
         problem = pin_problem(pin)
         if problem is not None:
             yield Diagnostic(E614, f"pin {clip(repr(pin))}: {problem}", doc.value_location(path))
@@ -351,7 +441,7 @@ def _pin_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
 
 def _pwm_problems(doc: YamlDocument) -> Iterator[Diagnostic]:
     for name, entry in doc.data["outputs"].items():
-        if entry.get("pwm", True) is not False:
+        if "lamps" in entry or entry.get("pwm", True) is not False:
             continue
         for value, speed in entry.get("speeds", {}).items():
             if speed != 1:
@@ -372,20 +462,38 @@ def pin_key(pin: object) -> object:
 
 
 def _pin_reuse(doc: YamlDocument) -> Iterator[Diagnostic]:
-    seen: dict[object, tuple[tuple[str | int, ...], object]] = {}
-    for path, pin in _pins(doc):
+    seen: dict[object, _Placed] = {}
+    for path, pin, lamps in _pins(doc):
         key = pin_key(pin)
         if key in seen:
-            first_path, first_pin = seen[key]
+            first_path, first_pin, first_lamps = seen[key]
+            if lamps is not None and lamps == first_lamps:
+                continue  # one lamp lit by several values of its output (twice in one: E624)
             first = Location("", path=first_path).json_path
             same = "" if first_pin == pin else f" (as {first_pin!r}: the same pin)"
             yield _problem(doc, path, f"pin {pin!r} is already used by {first}{same}",
                            key=False)
         else:
-            seen[key] = (path, pin)
+            seen[key] = (path, pin, lamps)
+
+
+def _lamps(name: str, lamps: Mapping[str, Any]) -> LampsWiring:
+    pins: dict[object, Pin] = {}  # physical pin -> the name it is first written as
+    lit: dict[str, tuple[Lamp, ...]] = {}
+    for value, lamp in lamps.items():
+        blink = lamp.get("blink") if isinstance(lamp, dict) else None
+        blink_s = None if blink is None else parse_duration_ms(blink) / 1000
+        lit_pins = []
+        for _, pin in _lamp_pins((), lamp):
+            # Checked: a pin is an int or a str (the schema), and a GPIO pin (pin_problem).
+            lit_pins.append(pins.setdefault(pin_key(pin), cast(Pin, pin)))
+        lit[value] = tuple(Lamp(pin, blink_s) for pin in lit_pins)
+    return LampsWiring(name, tuple(pins.values()), MappingProxyType(lit))
 
 
 def _output(name: str, entry: Mapping[str, Any]) -> OutputWiring:
+    if "lamps" in entry:
+        return _lamps(name, entry["lamps"])
     actions = frozen_mapping(entry["actions"])
     if "digital" in entry:
         return DigitalOutputWiring(name, entry["digital"]["pin"], actions)
