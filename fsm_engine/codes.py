@@ -136,6 +136,8 @@ W409 = _code("W409", "an input is never read by a guard")
 W410 = _code("W410", "a random source is never read by a guard")
 W411 = _code("W411", "an output value is never set by any state")
 W412 = _code("W412", "an enum input value that no raw reading of its encoding gives")
+W414 = _code("W414", "a Mealy transition sets an output to the value it already holds "
+              "every time it fires")
 W415 = _code("W415", "two transitions of a state can hold at once: the declared order decides")
 
 # -- E5xx: runs, command-line options, input scripts, output files ----------------------------

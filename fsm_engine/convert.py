@@ -19,21 +19,19 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from .analysis.explore import Guards
+from .analysis.explore import MAX_CONFIGURATIONS, too_large
+from .analysis.held import Held, explore_held, outputs_after, start_outputs
 from .checks import MAX_NAME_LENGTH
 from .codes import E524, E525
 from .errors import Diagnostic, Location, MachineError
 from .export.graph import one_line
 from .expr.ast import After, BoolOp, Compare, Const, Name, Not, Order, walk
-from .model import Machine, Transition, held_after
+from .model import Machine, Transition
 
 __all__ = ["MAX_SPLIT_STATES", "MooreSplit", "SplitState", "split_to_moore"]
 
 MAX_SPLIT_STATES = 10_000
 """The most Moore states a conversion may write (E525 past it)."""
-
-Held = tuple[str, ...]
-"""Every output's held value, in declared output order."""
 
 # What a conversion knows how to carry; anything else (a construct added to the language
 # later) is refused by name rather than copied without being understood (E524).
@@ -99,15 +97,25 @@ def split_to_moore(machine: Machine, data: Mapping[str, Any], source: str, *,
     """
     _refuse_unknown(machine, data)
     outputs = [o.name for o in machine.outputs]
-    pairs, reachable = _explore(machine, outputs, max_states)
+    found = explore_held(machine, "enabled", max_pairs=max_states)
+    if found.stopped == "configurations":
+        raise too_large(machine, None, f"machine '{machine.name}' is too large to convert: "
+                        f"more than {MAX_CONFIGURATIONS:,} configurations (state, ticks in "
+                        "state, held outputs) are reachable", "keep it a Mealy machine")
+    reachable = set(found.pairs)
     order = {state.name: i for i, state in enumerate(machine.states)}
     # Grouped by state in declared order; within a state, in the order the search met them.
-    pairs = dict.fromkeys(sorted(_closed(machine, outputs, pairs), key=lambda p: order[p[0]]))
+    pairs = dict.fromkeys(sorted(_closed(machine, found.pairs), key=lambda p: order[p[0]]))
+    if found.stopped == "pairs" or len(pairs) > max_states:
+        raise MachineError([Diagnostic(
+            E525, f"machine '{machine.name}' would split into more than {max_states:,} Moore "
+            "states (one per reachable state and held outputs)", Location(machine.source),
+            hint="keep it a Mealy machine, or give fewer outputs fewer values")])
     names = _names(machine, pairs, outputs)
     by_state: dict[str, list[tuple[str, Held]]] = {}
     for pair in pairs:
         by_state.setdefault(pair[0], []).append(pair)
-    lines = _head(machine, data, source, names[(machine.initial, _start(machine, outputs))])
+    lines = _head(machine, data, source, names[(machine.initial, start_outputs(machine))])
     lines.append("states:")
     states = []
     for pair in pairs:
@@ -126,7 +134,7 @@ def split_to_moore(machine: Machine, data: Mapping[str, Any], source: str, *,
                  else "transitions: []")
     for pair in pairs:
         for transition in machine.transitions_from(pair[0]):
-            target = _target(transition, pair[1], outputs, pairs, by_state)
+            target = _target(machine, transition, pair[1], pairs, by_state)
             entry = {"from": names[pair], "to": names[target], "guard": transition.guard_text}
             if transition.description:
                 entry["description"] = transition.description
@@ -135,56 +143,7 @@ def split_to_moore(machine: Machine, data: Mapping[str, Any], source: str, *,
     return MooreSplit("\n".join(lines) + "\n", tuple(states), tuple(copies))
 
 
-def _start(machine: Machine, outputs: list[str]) -> Held:
-    return tuple(machine.start_outputs[o] for o in outputs)
-
-
-def _after(held: Held, transition: Transition, outputs: list[str]) -> Held:
-    if not transition.outputs:
-        return held
-    after = held_after(dict(zip(outputs, held, strict=True)), transition.outputs)
-    return tuple(after[o] for o in outputs)
-
-
-def _explore(machine: Machine, outputs: list[str],
-             max_states: int) -> tuple[dict[tuple[str, Held], None], set[tuple[str, Held]]]:
-    """Every (state, held outputs) pair reachable over all input sequences and draws (the
-    RNG enabled: every value possible), in breadth-first order; the second set is the same
-    pairs (kept apart so that :func:`_closed` can add unreachable ones)."""
-    guards = Guards(machine)
-    guards.check_limits()
-    tables = {state.name: guards.table(state.name, "enabled") for state in machine.states}
-    start = (machine.initial, 0, _start(machine, outputs))
-    seen = {start}
-    pairs: dict[tuple[str, Held], None] = {(start[0], start[2]): None}
-    queue = deque([start])
-    while queue:
-        state, ticks, held = queue.popleft()
-        table = tables[state]
-        if ticks < table.cap:
-            ticks += 1
-        time_class = table.time_class(ticks) if table.cap else 0
-        for position in table.outcomes(time_class):
-            if position is None:
-                key = (state, ticks, held)
-            else:
-                transition = table.transitions[position]
-                key = (transition.target, 0, _after(held, transition, outputs))
-            if key not in seen:
-                seen.add(key)
-                queue.append(key)
-                if (key[0], key[2]) not in pairs:
-                    pairs[(key[0], key[2])] = None
-                    if len(pairs) > max_states:
-                        raise MachineError([Diagnostic(
-                            E525, f"machine '{machine.name}' would split into more than "
-                            f"{max_states:,} Moore states (one per reachable state and "
-                            "held outputs)", Location(machine.source),
-                            hint="keep it a Mealy machine, or give fewer outputs fewer values")])
-    return pairs, set(pairs)
-
-
-def _closed(machine: Machine, outputs: list[str],
+def _closed(machine: Machine,
             pairs: dict[tuple[str, Held], None]) -> dict[tuple[str, Held], None]:
     """``pairs`` plus, for a transition into a state with no reachable split (the Mealy
     machine never enters it either), the pair it would enter: every copy needs a target."""
@@ -195,18 +154,18 @@ def _closed(machine: Machine, outputs: list[str],
         for transition in machine.transitions_from(state):
             if any(p[0] == transition.target for p in result):
                 continue
-            pair = (transition.target, _after(held, transition, outputs))
+            pair = (transition.target, outputs_after(machine, held, transition))
             result[pair] = None
             queue.append(pair)
     return result
 
 
-def _target(transition: Transition, held: Held, outputs: list[str],
+def _target(machine: Machine, transition: Transition, held: Held,
             pairs: Mapping[tuple[str, Held], None],
             by_state: Mapping[str, list[tuple[str, Held]]]) -> tuple[str, Held]:
     """The split a copy enters: its target holding what it leaves behind, or, for a copy that
     can never fire from this split (so where it leads changes nothing), the target's first."""
-    pair = (transition.target, _after(held, transition, outputs))
+    pair = (transition.target, outputs_after(machine, held, transition))
     return pair if pair in pairs else by_state[transition.target][0]
 
 

@@ -362,3 +362,31 @@ transitions:
 """, "m.yaml")
     with pytest.raises(TooLargeError, match="state 'B' is too large to check exactly"):
         analyse(m)
+
+
+def test_w414_a_mealy_transition_that_sets_what_is_always_held() -> None:
+    from tests.machine_texts import PULSE
+
+    redundant = PULSE.replace("outputs: {Left: Rev}}", "outputs: {Left: Rev, Right: Fwd}}")
+    found = [f for f in analyse(load_machine_text(redundant)).findings if f.code == "W414"]
+    assert [f.message for f in found] == [
+        "Drive -> Drive sets Right=Fwd, already held every time it fires: leaving it out "
+        "changes nothing (S27)"]
+    assert found[0].location.path == ("transitions", 1)
+    assert not found[0].has_witness
+    # Left=Rev is not redundant: the first time the self-loop fires, Left holds Fwd.
+    assert not [f for f in analyse(load_machine_text(PULSE)).findings if f.code == "W414"]
+
+
+def test_w414_needs_every_firing_to_hold_the_value_and_a_moore_machine_has_none() -> None:
+    from tests.machine_texts import PULSE
+
+    # Drive -> Wait no longer sets Right, so from the second firing on Wait -> Drive finds
+    # Right=Fwd already held; at the first it holds Stop (initial_outputs): not W414.
+    text = PULSE.replace("{Right: Stop, Left: Stop}", "{Left: Stop}")
+    codes = [f.code for f in analyse(load_machine_text(text)).findings]
+    assert "W414" not in codes
+    from tests.paths import MACHINES
+
+    robot = load_machine(MACHINES / "obstacle_avoider.yaml")
+    assert "W414" not in [f.code for f in analyse(robot).findings]

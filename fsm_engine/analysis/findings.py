@@ -31,6 +31,7 @@ from ..codes import (
     W410,
     W411,
     W412,
+    W414,
     W415,
 )
 from ..errors import Location, Severity, file_order
@@ -39,6 +40,7 @@ from ..expr.render import value_text
 from ..model import Machine, RawValue, Transition, Value
 from .explore import Assignment, Configuration, Exploration, readable_values, ticks_until
 from .graph import bottom_components
+from .held import explore_held
 from .stall import stalls
 from .witness import Witness, build_witness, seconds_text
 
@@ -116,6 +118,7 @@ def find_all(checked: Exploration, enabled: Exploration, disabled: Exploration) 
         *_may_stall(checked),
         *_always_true(checked),
         *_declarations(checked),
+        *_redundant_outputs(checked),
     ]
     return sorted(found, key=file_order)
 
@@ -416,6 +419,33 @@ def _holds_where_evaluated(cases: list[Assignment], position: int) -> bool:
     evaluated = [case.fired == position for case in cases
                  if case.fired is None or case.fired >= position]
     return bool(evaluated) and all(evaluated)
+
+
+MAX_HELD_PAIRS = 10_000
+"""W414 is looked for only while a Mealy machine reaches at most this many (state, held
+outputs) pairs (docs/analysis.md)."""
+
+
+def _redundant_outputs(checked: Exploration) -> Iterator[Finding]:
+    """W414: a Mealy transition sets an output to the value it holds every time it fires
+    (S27: leaving it out would change nothing), over the exact search with held outputs."""
+    machine = checked.machine
+    if not any(t.outputs for t in machine.transitions):
+        return
+    found = explore_held(machine, checked.mode, checked.guards, max_pairs=MAX_HELD_PAIRS)
+    if found.stopped is not None:
+        return
+    index = {o.name: k for k, o in enumerate(machine.outputs)}
+    for transition in machine.transitions:
+        before = found.before.get(transition.index)
+        if not before:
+            continue  # it never fires: E402 says so
+        same = [f"{name}={value}" for name, value in transition.outputs.items()
+                if all(held[index[name]] == value for held in before)]
+        if same:
+            yield Finding(WARNING, W414, f"{transition.label} sets {', '.join(same)}, already "
+                          "held every time it fires: leaving it out changes nothing (S27)",
+                          _where(machine, transition.location))
 
 
 def _declarations(checked: Exploration) -> Iterator[Finding]:
