@@ -12,6 +12,7 @@ from fsm_engine import Machine, MachineError, load_machine_text
 from fsm_engine.analysis import analyse
 from fsm_engine.convert import MooreSplit, split_to_moore
 from fsm_engine.documents import read_yaml_text
+from fsm_engine.errors import Severity
 from fsm_engine.loader import load_document
 from fsm_engine.testing import draw_sequences, input_scripts, machine_texts, run_script
 from tests.machine_texts import PULSE, mealy_text_of
@@ -48,7 +49,11 @@ def test_s29_each_split_state_holds_its_outputs_and_is_named_after_them() -> Non
 def test_s29_the_conversion_of_a_check_clean_machine_is_check_clean() -> None:
     mealy, _, moore = converted(mealy_text_of(MACHINES / "obstacle_avoider.yaml"))
     codes = sorted(f.code for f in analyse(mealy).findings)
-    assert sorted(f.code for f in analyse(moore).findings) == codes
+    # The same findings, but for W414, which only a Mealy machine can have: setting every
+    # output on every transition sets some that are already held.
+    assert "W414" in codes
+    assert sorted(f.code for f in analyse(moore).findings) == [c for c in codes if c != "W414"]
+    assert not [f for f in analyse(moore).findings if f.severity is Severity.ERROR]
     # The Mealy avoider sets every output on each transition: one split per state.
     assert [s.name for s in moore.states] == [
         "Start__Stop_Stop", "Move_forward__Forward_Forward", "Move_back__Reverse_Reverse",
