@@ -2,7 +2,7 @@
 #
 # The spec's obstacle-avoider as a Mealy machine (the spec's footnote 2): the turn direction is
 # an output of the transition that picks it, so one Turn state does the work of the spec's
-# Turn_left and Turn_right. `fsm-engine convert machines/mealy_avoider.yaml --to moore` splits
+# Turn_left and Turn_right; an output a transition does not set holds its value. `fsm-engine convert machines/mealy_avoider.yaml --to moore` splits
 # Turn back into the spec's two turning states.
 format: 1
 name: mealy_avoider
@@ -51,9 +51,10 @@ transitions:
      outputs: {Left_motor: Stop, Right_motor: Stop}}
   - {from: Obstacle,     to: Move_back,    guard: after 0.5s,
      outputs: {Left_motor: Reverse, Right_motor: Reverse}}
+  # Both motors are in reverse here: a turn sets one of them forward, the other one holds.
   - {from: Move_back,    to: Turn,         guard: after 0.5s and Rnd_num_generator == 1,
-     description: turn left, outputs: {Left_motor: Reverse, Right_motor: Forward}}
+     description: turn left, outputs: {Right_motor: Forward}}
   - {from: Move_back,    to: Turn,         guard: after 0.5s and Rnd_num_generator == 0,
-     description: turn right, outputs: {Left_motor: Forward, Right_motor: Reverse}}
+     description: turn right, outputs: {Left_motor: Forward}}
   - {from: Turn,         to: Move_forward, guard: after 0.5s and not Obstacle_detector,
      outputs: {Left_motor: Forward, Right_motor: Forward}}

@@ -446,7 +446,9 @@ def _redundant_outputs(checked: Exploration) -> Iterator[Finding]:
     machine = checked.machine
     if not any(t.outputs for t in machine.transitions):
         return
-    found = explore_held(machine, checked.mode, checked.guards, max_pairs=MAX_HELD_PAIRS)
+    # Over every draw whatever the report's mode: with the RNG disabled a value may be held
+    # at each firing only because the disabled value always picks the same way.
+    found = explore_held(machine, "enabled", checked.guards, max_pairs=MAX_HELD_PAIRS)
     if found.stopped is not None:
         return
     index = {o.name: k for k, o in enumerate(machine.outputs)}
