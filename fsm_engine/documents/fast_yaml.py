@@ -93,8 +93,9 @@ def _read(parser: Any, source: Source) -> YamlDocument:
         raise _GiveUpError
     root: dict[str, Any] = {}
     values[()] = event.start_mark.index if event.start_mark is not None else -1
-    # The open collection, and the ones around it on the stack: (container, its data path,
-    # whether it is a mapping, whether it is inside a flow collection, the mapping's key).
+    # The open collection: the container, its data path, whether it is a mapping, whether it
+    # is inside a flow collection, and (a mapping's) the key whose value comes next. The stack
+    # holds the same for each enclosing collection, but the key, which its value consumed.
     container: Any = root
     path: DataPath = ()
     is_map = True
