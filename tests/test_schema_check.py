@@ -288,3 +288,18 @@ def test_an_invalid_file_gets_jsonschemas_diagnostics(monkeypatch: pytest.Monkey
     with_check = schema_diagnostics(doc)
     monkeypatch.setattr(schema_module, "_quick_check", lambda kind: lambda data: False)
     assert with_check == schema_diagnostics(doc) != []
+
+
+@pytest.mark.parametrize("kind", SCHEMA_KINDS)
+def test_every_keyword_of_the_shipped_schemas_is_modelled(kind: str) -> None:
+    """No part of a shipped schema is handed to jsonschema (only uniqueItems over values that
+    are not all text, when it meets them): a keyword added to a schema that the fast check does
+    not model would still be checked exactly, but as slowly as before — model it instead."""
+    handed: list[object] = []
+
+    def fallback(schema: Any) -> Any:
+        handed.append(schema)
+        return lambda value: True
+
+    compile_check(load_schema(kind), fallback)
+    assert all(schema == {"uniqueItems": True} for schema in handed), handed
