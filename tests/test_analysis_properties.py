@@ -256,7 +256,7 @@ def _can_leave(machine: Machine, start: Snapshot, mode: Mode) -> bool:
     draws = [dict(zip([r.name for r in machine.random_sources], combo, strict=True))
              for combo in itertools.product(*domains)]
     # Within a state only the time in it matters, capped where its last 'after' holds.
-    seen = {configuration_of(machine, start.state, start.time_in_state_ms)}
+    seen = {configuration_of(machine, start.state, start.time_in_state_ms, start.raw_inputs)}
     frontier = [start]
     while frontier:
         following = []
@@ -265,7 +265,8 @@ def _can_leave(machine: Machine, start: Snapshot, mode: Mode) -> bool:
                 after = step(machine, snapshot, TickInputs(raw, lambda s, v=values: v[s.name]))
                 if after.state != start.state:
                     return True
-                config = configuration_of(machine, after.state, after.time_in_state_ms)
+                config = configuration_of(machine, after.state, after.time_in_state_ms,
+                                          after.raw_inputs)
                 if config not in seen:
                     seen.add(config)
                     following.append(after)
