@@ -13,12 +13,13 @@ import io
 import re
 import shlex
 import subprocess
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import pytest
 
-from fsm_engine import codes
+from fsm_engine import codes, wiring
 from fsm_engine.cli import main
 from tests.paths import ROOT
 
@@ -168,16 +169,39 @@ def test_every_registered_code_has_a_section_in_docs_errors_md() -> None:
         assert example.commands, f"{example.code} has no example command"
 
 
-@pytest.mark.parametrize("code", sorted(EXAMPLES))
-def test_the_documented_example_reports_its_code(code: str, tmp_path: Path,
-                                                 monkeypatch: pytest.MonkeyPatch) -> None:
+def check_example(code: str, where: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Run ``code``'s example in ``where`` and check that it prints what the page shows."""
     example = EXAMPLES[code]
-    monkeypatch.chdir(tmp_path)
-    monkeypatch.setenv("GPIOZERO_PIN_FACTORY", "mock")
-    for module in example.without:
-        monkeypatch.setitem(__import__("sys").modules, module, None)
-    printed = run_example(example, tmp_path)
+    with monkeypatch.context() as patch:
+        patch.chdir(where)
+        patch.setenv("GPIOZERO_PIN_FACTORY", "mock")
+        for module in example.without:
+            patch.setitem(sys.modules, module, None)
+        # The wiring caches gpiozero's header (or its absence) for the process: an example
+        # run without gpiozero must not leave "no gpiozero" to the examples after it.
+        wiring._board_info.cache_clear()
+        try:
+            printed = run_example(example, where)
+        finally:
+            wiring._board_info.cache_clear()
     assert re.search(rf"\b{code}\b", printed), printed
     lines = [line.rstrip() for line in printed.splitlines()]
     for line in example.expected:
         assert line in lines, f"docs/errors.md shows {line!r}; the command printed:\n{printed}"
+
+
+@pytest.mark.parametrize("code", sorted(EXAMPLES))
+def test_the_documented_example_reports_its_code(code: str, tmp_path: Path,
+                                                 monkeypatch: pytest.MonkeyPatch) -> None:
+    check_example(code, tmp_path, monkeypatch)
+
+
+def test_an_example_without_gpiozero_does_not_change_the_next_one(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """``pytest -k E61`` ran E610 (gpiozero hidden) before E614, which then found no gpiozero
+    cached and reported E611 when the pins were opened instead of E614 at the pin."""
+    assert EXAMPLES["E610"].without == ["gpiozero"]
+    for code in ("E610", "E614", "E610"):
+        where = tmp_path / f"{code}-{len(list(tmp_path.iterdir()))}"
+        where.mkdir()
+        check_example(code, where, monkeypatch)
