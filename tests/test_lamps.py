@@ -7,9 +7,10 @@ fault makes the yellow lamp blink, and ``close()`` turns every lamp off."""
 
 from __future__ import annotations
 
+import functools
 import itertools
 import time
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 
 import pytest
@@ -97,7 +98,7 @@ def test_the_traffic_light_runs_its_table_on_the_lamps(traffic: Machine,
         if record.tick == 200:
             fault.drive_high()
         if record.tick == 201:
-            blinked.extend(sample(factory, YELLOW, seconds=1.3))
+            blinked.extend(sample(factory, YELLOW))
 
     runner = RealtimeRunner(traffic, inputs=inputs, outputs=[outputs], clock=StepTime(),
                             threaded_providers=False, on_tick=on_tick)
@@ -130,11 +131,19 @@ def test_the_traffic_light_runs_its_table_on_the_lamps(traffic: Machine,
     assert not level(factory, YELLOW)
 
 
-def sample(factory: MockFactory, pin: int, seconds: float) -> list[bool]:
-    """The pin's level every 50 ms for ``seconds`` of wall time (gpiozero blinks in real time)."""
-    levels = []
-    end = time.monotonic() + seconds
-    while time.monotonic() < end:
+BLINK_WAIT_S = 5.0
+"""How long a test watches a 0.5 s blink (gpiozero blinks in real time, on its own thread) for
+two changes: ample on a loaded machine, and only a failing test waits that long."""
+
+
+def sample(factory: MockFactory, pin: int, write: Callable[[], object] = lambda: None,
+           ) -> list[bool]:
+    """The pin's level every 50 ms (calling ``write`` before each look) until it has changed
+    twice, or for at most ``BLINK_WAIT_S``."""
+    levels: list[bool] = []
+    end = time.monotonic() + BLINK_WAIT_S
+    while time.monotonic() < end and changes(levels) < 2:
+        write()
         levels.append(level(factory, pin))
         time.sleep(0.05)
     return levels
@@ -149,13 +158,9 @@ def test_a_value_shown_again_keeps_its_lamp_blinking(traffic: Machine,
     """Outputs are written at every tick; writing the blinking value again must not restart
     the blink (a 100 ms tick would then hold a 0.5 s blink on)."""
     outputs = GpioOutputs(load_wiring(TRAFFIC_WIRING, traffic), factory)
-    levels = []
     try:
-        end = time.monotonic() + 1.3
-        while time.monotonic() < end:
-            outputs.write({"Cars": "Flashing_yellow", "Walkers": "Dark"})
-            levels.append(level(factory, YELLOW))
-            time.sleep(0.05)
+        levels = sample(factory, YELLOW, functools.partial(
+            outputs.write, {"Cars": "Flashing_yellow", "Walkers": "Dark"}))
         outputs.write({"Cars": "Yellow", "Walkers": "Walk"})
         steady = [level(factory, YELLOW)]
         time.sleep(0.6)
