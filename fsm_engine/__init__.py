@@ -25,7 +25,8 @@ from .errors import (
 if TYPE_CHECKING:
     from .interpreter import Interpreter, Snapshot, TickInputs, initial_snapshot, step
     from .loader import load_machine, load_machine_text
-    from .model import Input, Machine, Output, RandomSource, State, Transition
+    from .actions import VariableRangeError
+    from .model import Input, Machine, Output, RandomSource, State, Transition, Variable
 
 from ._version import __version__ as __version__  # one place; see fsm_engine/_version.py
 
@@ -33,8 +34,9 @@ _LAZY = {
     **dict.fromkeys(("Interpreter", "Snapshot", "TickInputs", "initial_snapshot", "step"),
                     "interpreter"),
     **dict.fromkeys(("load_machine", "load_machine_text"), "loader"),
-    **dict.fromkeys(("Input", "Machine", "Output", "RandomSource", "State", "Transition"),
-                    "model"),
+    **dict.fromkeys(("Input", "Machine", "Output", "RandomSource", "State", "Transition",
+                     "Variable"), "model"),
+    "VariableRangeError": "actions",
 }
 
 
@@ -67,6 +69,8 @@ __all__ = [
     "State",
     "TickInputs",
     "Transition",
+    "Variable",
+    "VariableRangeError",
     "__version__",
     "initial_snapshot",
     "load_machine",

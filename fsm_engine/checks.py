@@ -29,10 +29,13 @@ from .codes import (
     E212,
     E213,
     E214,
+    E217,
+    E218,
 )
 from .documents.strict_yaml import DataPath, YamlDocument
 from .errors import Diagnostic, Location, clip, did_you_mean
-from .expr.ast import Guard, referenced_names
+from .expr.action import ActionSyntaxError, check_action, parse_action
+from .expr.ast import Assign, Guard, expression_names, referenced_names
 from .expr.check import Symbol, check_guard
 from .expr.parser import (
     KEYWORDS,
@@ -50,8 +53,13 @@ MAX_NAME_LENGTH = 64
 
 _DURATION = re.compile(r"[0-9]+(\.[0-9]+)?(ms|s)")
 
-__all__ = ["MAX_NAME_LENGTH", "RESERVED_NAMES", "CheckResult", "check_document",
-           "duration_hint", "is_name", "number_range"]
+__all__ = ["MAX_NAME_LENGTH", "RESERVED_NAMES", "VARIABLE_LIMIT", "CheckResult",
+           "action_texts", "check_document", "duration_hint", "is_name", "number_range",
+           "variable_range"]
+
+VARIABLE_LIMIT = 2**31 - 1
+"""A variable's range lies within ``[-VARIABLE_LIMIT - 1, VARIABLE_LIMIT]`` (32-bit signed
+integers, so generated C holds it in ``int32_t``)."""
 
 
 RESERVED_NAMES = ("tick", "t", "state", "fired")
@@ -96,6 +104,26 @@ def number_range(entry: dict[str, Any]) -> tuple[int | float, int | float] | Non
     return None
 
 
+def variable_range(entry: dict[str, Any]) -> tuple[int, int] | None:
+    """A variable's ``range`` as ``(low, high)``, or ``None`` if it is not two integers."""
+    bounds = entry.get("range")
+    if (isinstance(bounds, list) and len(bounds) == 2
+            and all(isinstance(b, int) and not isinstance(b, bool) for b in bounds)):
+        return bounds[0], bounds[1]
+    return None
+
+
+def action_texts(item: dict[str, Any]) -> list[tuple[DataPath, str]]:
+    """A transition's actions as ``(data path, text)``: one text, or each text of a list.
+
+    The path is relative to the transition (``("actions",)`` or ``("actions", j)``)."""
+    actions = item.get("actions")
+    if isinstance(actions, str):
+        return [(("actions",), actions)]
+    return [(("actions", j), text) for j, text in enumerate(_items(actions))
+            if isinstance(text, str)]
+
+
 def _show(value: object) -> str:
     return repr(value) if isinstance(value, str) else str(value).lower()
 
@@ -116,6 +144,8 @@ class CheckResult:
 
     diagnostics: list[Diagnostic] = field(default_factory=list)
     guards: dict[int, Guard] = field(default_factory=dict)
+    actions: dict[int, tuple[Assign, ...]] = field(default_factory=dict)
+    """Each transition's parsed actions, by transition index, when all of them are fine."""
 
 
 class _Checker:
@@ -145,7 +175,10 @@ class _Checker:
             self.number_input(name, _mapping(entry))
         for name, entry in _mapping(self.data.get("random")).items():
             self.random_source(name, _mapping(entry))
+        for name, entry in _mapping(self.data.get("variables")).items():
+            self.variable(name, _mapping(entry))
         self.guards()
+        self.actions()
         return self.result
 
     def names(self) -> None:
@@ -154,6 +187,7 @@ class _Checker:
             "inputs": "input",
             "outputs": "output",
             "random": "random source",
+            "variables": "variable",
         }
         for section, kind in kinds.items():
             for name in _mapping(self.data.get(section)):
@@ -177,9 +211,16 @@ class _Checker:
                     f"'{name}' is both an input and a random source",
                     "rename one of them: a guard could not tell them apart",
                 )
+        for name in _mapping(self.data.get("variables")):
+            clash = "an input" if name in inputs else "a random source" if name in _mapping(
+                self.data.get("random")) else None
+            if clash is not None:
+                self.at_key(E218, ("variables", name),
+                            f"'{name}' is both a variable and {clash}",
+                            "rename one of them: a guard could not tell them apart")
 
         for section, kind in (("inputs", "input"), ("outputs", "output"),
-                              ("random", "random source")):
+                              ("random", "random source"), ("variables", "variable")):
             for name in _mapping(self.data.get(section)):
                 if name in RESERVED_NAMES:
                     self.at_key(
@@ -195,7 +236,7 @@ class _Checker:
         decomposed, or 'ﬁ' and 'fi'): they look alike, and other tools may fold them."""
         spaces: list[list[tuple[DataPath, str, bool]]] = [
             [(("states", n), n, True) for n in _mapping(self.data.get("states"))],
-            [((section, n), n, True) for section in ("inputs", "random")
+            [((section, n), n, True) for section in ("inputs", "random", "variables")
              for n in _mapping(self.data.get(section))],
             [(("outputs", n), n, True) for n in _mapping(self.data.get("outputs"))],
         ]
@@ -453,8 +494,71 @@ class _Checker:
                 _type_hint(disabled, values),
             )
 
+    def variable(self, name: str, entry: dict[str, Any]) -> None:
+        bounds = variable_range(entry)
+        if bounds is None:
+            return  # missing or malformed: the schema reports it
+        low, high = bounds
+        base: DataPath = ("variables", name)
+        if not low <= high:
+            self.at_value(E217, (*base, "range"),
+                          f"the range of variable '{name}' is [{low}, {high}]; the low end must "
+                          "not be above the high end", f"write range: [{high}, {low}]")
+            return
+        if low < -VARIABLE_LIMIT - 1 or high > VARIABLE_LIMIT:
+            self.at_value(E217, (*base, "range"),
+                          f"the range of variable '{name}' is [{low}, {high}]; variables are "
+                          f"32-bit integers ({-VARIABLE_LIMIT - 1} to {VARIABLE_LIMIT})",
+                          "narrow the range")
+            return
+        initial = entry.get("initial")
+        if isinstance(initial, int) and not isinstance(initial, bool) and \
+                not low <= initial <= high:
+            self.at_value(E217, (*base, "initial"),
+                          f"initial value {initial} of variable '{name}' is outside its range "
+                          f"[{low}, {high}]", "start it inside the range")
+
+    def variable_ranges(self) -> dict[str, tuple[int, int]]:
+        """Every well-formed variable's range, by name (malformed ones are reported)."""
+        found: dict[str, tuple[int, int]] = {}
+        inputs, randoms = _mapping(self.data.get("inputs")), _mapping(self.data.get("random"))
+        for name, entry in _mapping(self.data.get("variables")).items():
+            bounds = variable_range(_mapping(entry))
+            if (bounds is not None and bounds[0] <= bounds[1] and bounds[0] >= -VARIABLE_LIMIT - 1
+                    and bounds[1] <= VARIABLE_LIMIT and name not in inputs and name not in randoms):
+                found[name] = bounds
+        return found
+
+    def actions(self) -> None:
+        variables = self.variable_ranges()
+        declared = set(_mapping(self.data.get("variables")))
+        others = dict.fromkeys(_mapping(self.data.get("inputs")), "an input")
+        others.update(dict.fromkeys(_mapping(self.data.get("random")), "a random source"))
+        for i, item in enumerate(_items(self.data.get("transitions"))):
+            texts = action_texts(_mapping(item))
+            parsed: list[Assign] = []
+            for relative, text in texts:
+                path: DataPath = ("transitions", i, *relative)
+                try:
+                    action = parse_action(text)
+                except ActionSyntaxError as exc:
+                    self.guard_problem(path, exc.problem, "action")
+                    continue
+                if (declared - set(variables)).intersection(
+                        (action.target, *expression_names(action.value))):
+                    continue  # its declaration is malformed and already reported
+                problems = check_action(action, variables, others)
+                for problem in problems:
+                    self.guard_problem(path, problem, "action")
+                if not problems:
+                    parsed.append(action)
+            if len(parsed) == len(texts):
+                self.result.actions[i] = tuple(parsed)
+
     def symbols(self) -> dict[str, Symbol]:
         table: dict[str, Symbol] = {}
+        for name, bounds in self.variable_ranges().items():
+            table[name] = Symbol("variable", "number", (), bounds)
         for name, entry in _mapping(self.data.get("random")).items():
             values = _items(_mapping(entry).get("values"))
             if values and all(_is_raw(v) for v in values):
@@ -465,9 +569,9 @@ class _Checker:
             if kind == "bool":
                 table[name] = Symbol("input", "bool", (False, True))
             elif kind == "number":
-                bounds, unit = number_range(_mapping(entry)), _mapping(entry).get("unit")
-                if bounds is not None and bounds[0] < bounds[1]:  # else reported as E214
-                    table[name] = Symbol("input", "number", (), bounds,
+                limits, unit = number_range(_mapping(entry)), _mapping(entry).get("unit")
+                if limits is not None and limits[0] < limits[1]:  # else reported as E214
+                    table[name] = Symbol("input", "number", (), limits,
                                          unit if isinstance(unit, str) else "")
             elif kind == "enum" and values and all(isinstance(v, str) for v in values):
                 table[name] = Symbol("input", "enum", tuple(values))
@@ -475,7 +579,8 @@ class _Checker:
 
     def guards(self) -> None:
         symbols = self.symbols()
-        declared = set(_mapping(self.data.get("inputs"))) | set(_mapping(self.data.get("random")))
+        declared = (set(_mapping(self.data.get("inputs"))) | set(_mapping(self.data.get("random")))
+                    | set(_mapping(self.data.get("variables"))))
         unusable = declared - set(symbols)
         for i, item in enumerate(_items(self.data.get("transitions"))):
             text = _mapping(item).get("guard")
@@ -495,7 +600,7 @@ class _Checker:
             if not problems:
                 self.result.guards[i] = guard
 
-    def guard_problem(self, path: DataPath, problem: GuardProblem) -> None:
+    def guard_problem(self, path: DataPath, problem: GuardProblem, what: str = "guard") -> None:
         location = self.doc.value_location(path)
         info = self.doc.scalars.get(path)
         offset = info.value_offset if info is not None else None
@@ -505,7 +610,7 @@ class _Checker:
                 location.file, location.line, location.col + offset + problem.offset, path
             )
         else:
-            message += f" (guard col {problem.offset + 1})"
+            message += f" ({what} col {problem.offset + 1})"
         self.result.diagnostics.append(
             Diagnostic(problem.code, message, location, hint=problem.hint)
         )

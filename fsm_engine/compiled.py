@@ -22,16 +22,22 @@ from dataclasses import dataclass
 from types import MappingProxyType
 from typing import Any
 
+from .actions import VariableRangeError
 from .errors import ProviderError
 from .expr.ast import (
     After,
+    Arith,
     BoolOp,
     Compare,
     Const,
+    Expr,
     Guard,
+    Int,
     Name,
+    Negate,
     Not,
     Order,
+    Var,
     after_thresholds,
     children,
     referenced_names,
@@ -39,16 +45,21 @@ from .expr.ast import (
 from .expr.evaluate import evaluate
 from .model import Machine, RandomSource, RawValue, Transition, Value, is_number_in
 
-__all__ = ["CompiledMachine", "Draw", "Rule", "compile_machine", "decode_error"]
+__all__ = ["Action", "CompiledMachine", "Draw", "Rule", "compile_machine", "decode_error"]
 
 Draw = Callable[[int], RawValue]
 """Draws random source number ``j`` (its position in ``machine.random_sources``) for this tick;
 the caller caches it, so a source is drawn at most once per tick (S10)."""
 
-Rule = Callable[[int, tuple[Value, ...], Draw], int | None]
-"""A state's transitions as one function ``rule(time_in_state_ms, values, draw)``: the position
-(in ``machine.transitions``) of the first transition whose guard holds, or ``None`` (S5, S6).
-``values`` are the logical input values in declared input order."""
+Rule = Callable[[int, tuple[Value, ...], Draw, tuple[int, ...]], int | None]
+"""A state's transitions as one function ``rule(time_in_state_ms, values, draw, memory)``: the
+position (in ``machine.transitions``) of the first transition whose guard holds, or ``None``
+(S5, S6). ``values`` are the logical input values in declared input order, ``memory`` the
+variables' values in declared order (S20)."""
+
+Action = Callable[[tuple[int, ...], int], tuple[int, ...]]
+"""A transition's actions as one function ``act(memory, tick)``: the variables' values after
+them, in declared order (S21); raises :class:`~fsm_engine.actions.VariableRangeError` (S22)."""
 
 # Deeper guards (only hand-built ASTs: parsed guards stop at 32) would hit Python's nesting
 # limits in generated source; they are decided by the guard evaluator instead.
@@ -85,6 +96,10 @@ class CompiledMachine:
             ticks whose time reaches the threshold, distinct, ascending.
         decode_known: the common case of :meth:`decode`, generated: raises ``KeyError`` or
             ``TypeError`` for anything it does not decode.
+        variable_names: variable names in declared order (the order of ``memory``).
+        initial_memory: every variable at its initial value.
+        initial_variables: ``initial_memory`` as a read-only name -> value mapping.
+        actions: per transition position, its :data:`Action`, or ``None`` if it has none.
     """
 
     machine: Machine
@@ -106,6 +121,18 @@ class CompiledMachine:
     threshold_ticks: tuple[tuple[int, ...] | None, ...]
     decode_known: Callable[[Mapping[str, RawValue], object],
                            tuple[dict[str, RawValue], tuple[Value, ...]]]
+    variable_names: tuple[str, ...]
+    initial_memory: tuple[int, ...]
+    initial_variables: Mapping[str, int]
+    actions: tuple[Action | None, ...]
+
+    def variables_of(self, memory: tuple[int, ...]) -> Mapping[str, int]:
+        """``memory`` as a read-only name -> value mapping, for a snapshot."""
+        return MappingProxyType(dict(zip(self.variable_names, memory, strict=True)))
+
+    def memory_of(self, variables: Mapping[str, int]) -> tuple[int, ...]:
+        """A snapshot's ``variables`` as ``memory``, in declared order."""
+        return tuple(variables[name] for name in self.variable_names)
 
     def decode(
         self, previous: Mapping[str, RawValue], got: object, tick: int
@@ -226,6 +253,7 @@ class NumberDomain(Mapping[tuple[type, RawValue], Value]):
 _Decoder = Mapping[tuple[type, RawValue], Value]
 
 _ORDER_SOURCE = {"<": "<", "<=": "<=", ">": ">", ">=": ">="}
+_ARITH_SOURCE = {"+": "+", "-": "-", "*": "*"}
 
 _lock = threading.Lock()
 _cache: dict[Machine, CompiledMachine] = {}
@@ -275,6 +303,9 @@ def _build(machine: Machine) -> CompiledMachine:
     same_answer = generator.same_answer(machine)
     thresholds = tuple(_thresholds(machine.transitions_from(name), generator.random_names)
                        for name in state_names)
+    initial_memory = tuple(item.initial for item in machine.variables)
+    actions = tuple(generator.actions(machine, transition) if transition.actions else None
+                    for transition in machine.transitions)
     return CompiledMachine(
         machine=machine,
         state_names=state_names,
@@ -300,6 +331,11 @@ def _build(machine: Machine) -> CompiledMachine:
             None if found is None
             else tuple(sorted({-(-ms // machine.tick_ms) for ms in found}))
             for found in thresholds),
+        variable_names=tuple(item.name for item in machine.variables),
+        initial_memory=initial_memory,
+        initial_variables=MappingProxyType(
+            {item.name: item.initial for item in machine.variables}),
+        actions=actions,
     )
 
 
@@ -332,17 +368,52 @@ class _Generator:
         self.input_index = {item.name: i for i, item in enumerate(machine.inputs)}
         self.source_index = {s.name: j for j, s in enumerate(machine.random_sources)}
         self.random_names = frozenset(self.source_index)
+        self.variable_index = {item.name: k for k, item in enumerate(machine.variables)}
 
     def rule(self, transitions: list[tuple[int, Transition]], state: int) -> Rule | None:
         if not transitions:
             return None
         self.constants: dict[str, object] = {}
-        lines = ["def rule(t, v, d):"]
+        lines = ["def rule(t, v, d, m):"]
         for position, transition in transitions:
             lines.append(f"    if {self.guard(transition.guard)}:")
             lines.append(f"        return {position}")
         lines.append("    return None")
         return self.function(lines, f"state #{state}")
+
+    def actions(self, machine: Machine, transition: Transition) -> Action:
+        """``act(m, tick)``: each assignment in order on locals ``m0``, ``m1``, …, its range
+        checked before it is stored (S21, S22); the new memory as a tuple."""
+        self.constants = {"_range_error": VariableRangeError, "_transition": transition}
+        count = len(machine.variables)
+        lines = ["def act(m, tick):"]
+        if count:
+            lines.append(f"    ({''.join(f'm{k}, ' for k in range(count))}) = m")
+        for position, action in enumerate(transition.actions):
+            k = self.variable_index[action.target]
+            low, high = machine.variables[k].range
+            lines += [f"    x = {self.arithmetic(action.value)}",
+                      f"    if x < {self.constant(low)} or x > {self.constant(high)}:",
+                      f"        raise _range_error(tick, _transition, {self.constant(position)}, "
+                      f"x, {self.constant(low)}, {self.constant(high)})",
+                      f"    m{k} = x"]
+        lines.append(f"    return ({''.join(f'm{k}, ' for k in range(count))})")
+        act: Action = self.function(lines, f"actions of transition #{transition.index}")
+        return act
+
+    def arithmetic(self, node: Expr) -> str:
+        """An action's expression over the locals ``m0``, ``m1``, … (Python ints: exact)."""
+        if isinstance(node, Int):
+            return self.constant(node.value)
+        if isinstance(node, Var):
+            return f"m{self.variable_index[node.name]}"
+        if isinstance(node, Negate):
+            return f"(-{self.arithmetic(node.operand)})"
+        if isinstance(node, Arith):
+            # The operator through a fixed table: a hand-built node's text never reaches source.
+            operator = _ARITH_SOURCE[node.op]
+            return f"({self.arithmetic(node.left)} {operator} {self.arithmetic(node.right)})"
+        raise TypeError(f"not an expression node: {node!r}")
 
     def decoder(self, machine: Machine,
                 decoders: Mapping[str, _Decoder]) -> Callable[..., Any]:
@@ -395,6 +466,8 @@ class _Generator:
     def read(self, name: str) -> str:
         if name in self.random_names:
             return f"d({self.source_index[name]})"
+        if name in self.variable_index:
+            return f"m[{self.variable_index[name]}]"
         return f"v[{self.input_index[name]}]"
 
     def guard(self, node: Guard) -> str:
@@ -439,14 +512,15 @@ class _Generator:
     def evaluated(self, node: Guard) -> str:
         """A guard too deep to inline: the guard evaluator over a view of ``t``, ``v``, ``d``."""
         input_index, source_index = self.input_index, self.source_index
-        random_names = self.random_names
+        random_names, variable_index = self.random_names, self.variable_index
 
-        def decide(t: int, v: tuple[Value, ...], d: Draw) -> bool:
-            view = _View(t, {name: v[i] for name, i in input_index.items()},
-                         lambda name: d(source_index[name]))
+        def decide(t: int, v: tuple[Value, ...], d: Draw, m: tuple[int, ...]) -> bool:
+            values: dict[str, Value] = {name: v[i] for name, i in input_index.items()}
+            values.update({name: m[k] for name, k in variable_index.items()})
+            view = _View(t, values, lambda name: d(source_index[name]))
             return evaluate(node, view, random_names)
 
-        return f"{self.constant(decide)}(t, v, d)"
+        return f"{self.constant(decide)}(t, v, d, m)"
 
 
 class _View:

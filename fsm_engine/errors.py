@@ -12,11 +12,13 @@ Exception tree (every class fsm-engine raises on purpose; each defined where it 
     │                                  trace) or a command-line option
     ├── GuardSyntaxError(ValueError)   expr.parser: a guard's text is not a guard
     ├── DurationError(ValueError)      expr.parser: a duration's text is not a duration
+    ├── ActionSyntaxError(ValueError)  expr.action: an action's text is not NAME = EXPR
     ├── RenderError                    export.render: Graphviz failed to draw a diagram
     │   └── DotMissingError            export.render: Graphviz ``dot`` is not installed
     ├── PngUnavailableError            sim.png: PNG output needs an optional dependency
     └── RunError(RuntimeError)         a failure while a machine runs
-        └── ProviderError              a provider raised, or returned a value outside its domain
+        ├── ProviderError              a provider raised, or returned a value outside its domain
+        └── VariableRangeError         actions: an action would leave a variable's range (S22)
 """
 
 from __future__ import annotations

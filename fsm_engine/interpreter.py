@@ -46,7 +46,8 @@ def initial_snapshot(machine: Machine) -> Snapshot:
     compiled = compile_machine(machine)
     index = compiled.state_index[machine.initial]
     return Snapshot(0, 0, machine.initial, 0, compiled.outputs[index],
-                    compiled.default_raw, _EMPTY, None, compiled.final[index])
+                    compiled.default_raw, _EMPTY, None, compiled.final[index],
+                    compiled.initial_variables)
 
 
 def _ended(compiled: CompiledMachine, state: int) -> RunError:
@@ -93,6 +94,7 @@ def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snaps
         ProviderError: ``tick_inputs`` holds an unknown input or a raw value outside its domain,
             or drawing a random value failed.
         RunError: ``snapshot`` is in a final state: the run has ended (S16).
+        VariableRangeError: the transition's action would leave a variable's range (S22).
     """
     compiled = compile_machine(machine)
     state = compiled.state_index[snapshot.state]
@@ -116,19 +118,24 @@ def step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs) -> Snaps
     rule = compiled.rules[state]
     draws = None
     position = None
+    variables = snapshot.variables
+    memory = compiled.memory_of(variables) if compiled.variable_names else ()
     if rule is not None:
         # A state whose guards read no random source needs no draws for the tick.
         draws = None if compiled.thresholds[state] is not None else _TickDraws(
             compiled, tick_inputs.draw, tick)
-        position = rule(time_in_state, values, _no_draw if draws is None else draws)
+        position = rule(time_in_state, values, _no_draw if draws is None else draws, memory)
     fired = None
     if position is not None:
         fired = machine.transitions[position]
+        act = compiled.actions[position]
+        if act is not None:  # S21, after the guard was decided (S20); S22 raises
+            variables = compiled.variables_of(act(memory, tick))
         state, time_in_state = compiled.targets[position], 0
     return make_snapshot(tick, tick * machine.tick_ms, compiled.state_names[state],
                          time_in_state, compiled.outputs[state], raw_inputs,
                          MappingProxyType(draws.drawn) if draws is not None and draws.drawn
-                         else _EMPTY, fired, compiled.final[state])
+                         else _EMPTY, fired, compiled.final[state], variables)
 
 
 def _no_draw(j: int) -> RawValue:
@@ -191,6 +198,9 @@ class Interpreter:
         self._drawing_tick = -1
         self._raw: Mapping[str, RawValue] = compiled.default_raw
         self._values = compiled.default_values
+        self._actions = compiled.actions
+        self._memory = compiled.initial_memory  # the variables' values (S19), declared order
+        self._variables = compiled.initial_variables
         self._thresholds = compiled.threshold_ticks
         self._next_read = 1  # the first tick at which the provider is read again
         self._next_eval = 1  # the first tick at which the current state's rule runs again
@@ -256,6 +266,11 @@ class Interpreter:
         return MappingProxyType(dict(zip(self._compiled.input_names, self._values, strict=True)))
 
     @property
+    def variables(self) -> Mapping[str, int]:
+        """Every variable's value at the current tick (after its actions), by name."""
+        return self._variables
+
+    @property
     def draws(self) -> Mapping[str, RawValue]:
         """Random values drawn during the current tick."""
         if self._drawing_tick == self._tick:
@@ -276,7 +291,7 @@ class Interpreter:
                              self._raw, self.draws if self._drawing_tick == tick
                              or self._drawn_tick == tick else _EMPTY,
                              self._fired if self._fired_tick == tick else None,
-                             self._final[state])
+                             self._final[state], self._variables)
 
     def step(self) -> Transition | None:
         """Compute the next tick, reading the input provider; return the transition that fired.
@@ -285,6 +300,8 @@ class Interpreter:
             ProviderError: a provider raised or returned a value outside its domain. The
                 interpreter is left at the previous tick.
             RunError: the current state is final: the run has ended (S16).
+            VariableRangeError: an action would leave a variable's range (S22); the
+                interpreter is left at the previous tick.
         """
         tick = self._tick + 1
         if tick < self._quiet_until:
@@ -397,13 +414,22 @@ class Interpreter:
             return None
         rule = self._rules[self._state]
         position = None
+        memory = self._memory
         if rule is not None:
             try:
                 position = rule((tick - self._entry) * self._period,
-                                self._values if incoming is None else incoming[1], self._draw)
+                                self._values if incoming is None else incoming[1], self._draw,
+                                memory)
+                if position is not None:
+                    act = self._actions[position]
+                    if act is not None:  # S21: after the guard was decided; S22 raises
+                        memory = act(memory, tick)
             except BaseException:
                 self._refused()
                 raise
+        if memory is not self._memory:
+            self._memory = memory
+            self._variables = self._compiled.variables_of(memory)
         if incoming is not None:
             self._raw, self._values, self._last = incoming
             self._incoming = None
@@ -435,7 +461,8 @@ class Interpreter:
         if thresholds is not None and not self._final[state]:  # a final state's tick raises
             rule = self._rules[state]
             try:
-                says = None if rule is None else rule(self._period, self._values, _no_draw)
+                says = None if rule is None else rule(self._period, self._values, _no_draw,
+                                                      memory)
             except Exception:  # the tick through this method decides it, and raises
                 says = -1
             if says is None:

@@ -11,7 +11,7 @@ import dataclasses
 import os
 from typing import Any
 
-from .checks import check_document, number_range
+from .checks import CheckResult, action_texts, check_document, number_range, variable_range
 from .documents import (
     YamlDocument,
     paused_gc,
@@ -20,9 +20,18 @@ from .documents import (
     schema_diagnostics,
 )
 from .errors import MachineError, file_order
-from .expr.ast import Guard
 from .expr.parser import parse_duration_ms
-from .model import Input, Machine, Output, RandomSource, State, Transition, Value, frozen_mapping
+from .model import (
+    Input,
+    Machine,
+    Output,
+    RandomSource,
+    State,
+    Transition,
+    Value,
+    Variable,
+    frozen_mapping,
+)
 
 __all__ = ["load_document", "load_machine", "load_machine_text", "schema_diagnostics"]
 
@@ -74,7 +83,7 @@ def _checked(doc: YamlDocument) -> Machine:
     if diagnostics:
         unique = dict.fromkeys(diagnostics)
         raise MachineError(sorted(unique, key=file_order))
-    return _build(doc, checked.guards)
+    return _build(doc, checked)
 
 
 def _boolean_guards_as_text(doc: YamlDocument) -> YamlDocument:
@@ -95,9 +104,10 @@ def _raw(value: Any) -> int | str:
     return int(value) if isinstance(value, float) else value
 
 
-def _build(doc: YamlDocument, guards: dict[int, Guard]) -> Machine:
+def _build(doc: YamlDocument, checked: CheckResult) -> Machine:
     """The Machine of a document that passed every check."""
     data = doc.data
+    guards = checked.guards
     inputs = []
     for name, entry in data.get("inputs", {}).items():
         values: tuple[Value, ...]
@@ -169,9 +179,17 @@ def _build(doc: YamlDocument, guards: dict[int, Guard]) -> Machine:
             item.get("description", ""),
             doc.value_location(("transitions", i)),
             doc.value_location(("transitions", i, "guard")),
+            checked.actions.get(i, ()),
+            tuple(text for _, text in action_texts(item)),
         )
         for i, item in enumerate(data["transitions"])
     )
+    variables = []
+    for name, entry in data.get("variables", {}).items():
+        bounds = variable_range(entry)
+        assert bounds is not None  # checked
+        variables.append(Variable(name, bounds, entry["initial"], entry.get("description", ""),
+                                  doc.key_location(("variables", name))))
     safe = data.get("safe_outputs")
     return Machine(
         name=data["name"],
@@ -185,4 +203,5 @@ def _build(doc: YamlDocument, guards: dict[int, Guard]) -> Machine:
         transitions=transitions,
         safe_outputs=None if safe is None else frozen_mapping({o: safe[o] for o in order}),
         source=doc.source,
+        variables=tuple(variables),
     )

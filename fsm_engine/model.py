@@ -13,7 +13,7 @@ from types import MappingProxyType
 from typing import Literal
 
 from .errors import Location
-from .expr.ast import Guard
+from .expr.ast import Assign, Guard
 
 __all__ = [
     "Input",
@@ -26,6 +26,7 @@ __all__ = [
     "State",
     "Transition",
     "Value",
+    "Variable",
     "frozen_mapping",
     "is_number_in",
 ]
@@ -120,6 +121,22 @@ class RandomSource:
 
 
 @dataclass(frozen=True, slots=True)
+class Variable:
+    """A bounded integer the machine remembers between ticks (docs/semantics.md S19).
+
+    Attributes:
+        range: the closed range ``(low, high)`` every value lies in (S22).
+        initial: the value at tick 0.
+    """
+
+    name: str
+    range: tuple[int, int]
+    initial: int
+    description: str = ""
+    location: Location | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
 class Output:
     """An output signal (e.g. a motor command) with its enumerated values."""
 
@@ -155,6 +172,8 @@ class Transition:
     Attributes:
         guard_text: the guard exactly as written in the file.
         guard: the parsed guard.
+        actions: the parsed actions, run in order when the transition fires (S21).
+        action_texts: each action exactly as written in the file.
     """
 
     index: int
@@ -165,11 +184,20 @@ class Transition:
     description: str = ""
     location: Location | None = field(default=None, compare=False)
     guard_location: Location | None = field(default=None, compare=False)
+    actions: tuple[Assign, ...] = ()
+    action_texts: tuple[str, ...] = ()
 
     @property
     def label(self) -> str:
         """``Source -> Target`` for messages."""
         return f"{self.source} -> {self.target}"
+
+    @property
+    def guard_and_actions(self) -> str:
+        """The guard as written, then ``/`` and the actions, if any: ``n < 3 / n = n + 1``."""
+        if not self.action_texts:
+            return self.guard_text
+        return f"{self.guard_text} / {'; '.join(self.action_texts)}"
 
 
 @dataclass(frozen=True, slots=True)
@@ -182,6 +210,7 @@ class Machine:
         transitions: every transition in declared (priority) order.
         safe_outputs: outputs to drive when something goes wrong, if declared.
         source: the file the machine was loaded from (``"<string>"`` for text).
+        variables: the bounded integer variables, in declared order (S19).
     """
 
     name: str
@@ -195,6 +224,7 @@ class Machine:
     transitions: tuple[Transition, ...]
     safe_outputs: Mapping[str, str] | None = None
     source: str = "<string>"
+    variables: tuple[Variable, ...] = ()
     # Lookups built once, so that asking per state stays cheap on machines of 10,000 states.
     _states_by_name: Mapping[str, State] = field(init=False, repr=False, compare=False)
     _transitions_by_source: Mapping[str, tuple[Transition, ...]] = field(
@@ -225,7 +255,7 @@ class Machine:
             safe = None if self.safe_outputs is None else tuple(self.safe_outputs.items())
             cached = hash((self.name, self.description, self.tick_ms, self.initial, self.inputs,
                            self.random_sources, self.outputs, self.states, self.transitions,
-                           safe, self.source))
+                           safe, self.source, self.variables))
             object.__setattr__(self, "_hash", cached)
         return cached
 
@@ -243,6 +273,13 @@ class Machine:
     def random_source(self, name: str) -> RandomSource:
         """The random source called ``name``. Raises ``KeyError`` if there is none."""
         for item in self.random_sources:
+            if item.name == name:
+                return item
+        raise KeyError(name)
+
+    def variable(self, name: str) -> Variable:
+        """The variable called ``name``. Raises ``KeyError`` if there is none."""
+        for item in self.variables:
             if item.name == name:
                 return item
         raise KeyError(name)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from types import MappingProxyType
 
+from .actions import run_actions
 from .errors import ProviderError, RunError
 from .expr.evaluate import evaluate
 from .model import Machine, RandomSource, RawValue, Value
@@ -23,8 +24,10 @@ def reference_initial_snapshot(machine: Machine) -> Snapshot:
     """Tick 0 (S2): the initial state, time in state 0, its outputs, inputs at their defaults."""
     defaults = {item.name: item.default for item in machine.inputs}
     initial = machine.state(machine.initial)
+    variables = {item.name: item.initial for item in machine.variables}  # S19
     return Snapshot(0, 0, machine.initial, 0, initial.outputs,
-                    MappingProxyType(defaults), MappingProxyType({}), None, initial.final)
+                    MappingProxyType(defaults), MappingProxyType({}), None, initial.final,
+                    MappingProxyType(variables))
 
 
 def _in_domain(value: object, domain: tuple[RawValue, ...]) -> bool:
@@ -67,6 +70,7 @@ def reference_step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs
         ProviderError: the inputs are not a mapping, name an unknown input or hold a value
             outside its raw domain (S4), or a draw failed (S11).
         RunError: ``snapshot`` is in a final state: the run has ended (S16).
+        VariableRangeError: the transition's action would leave a variable's range (S22).
     """
     if machine.state(snapshot.state).final:
         raise RunError(f"the run has ended: state {snapshot.state!r} is final")
@@ -91,7 +95,9 @@ def reference_step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs
             raise ProviderError(f"returned {value!r} for {name}, outside its raw values",
                                 provider="inputs", tick=tick)
         raw[name] = value
-    values = {item.name: item.decode(raw[item.name]) for item in machine.inputs}
+    values: dict[str, Value] = {item.name: item.decode(raw[item.name]) for item in machine.inputs}
+    variables = {item.name: snapshot.variables[item.name] for item in machine.variables}
+    values.update(variables)  # S20: guards read the values before this tick's actions
     view = _ReferenceView(machine, tick, time_in_state, values, tick_inputs)
     random_names = {source.name for source in machine.random_sources}
     fired = None
@@ -101,8 +107,10 @@ def reference_step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs
             break
     state = snapshot.state
     if fired is not None:
+        variables = run_actions(machine, fired, variables, tick)  # S21, S22
         state, time_in_state = fired.target, 0
     return Snapshot(tick, tick * machine.tick_ms, state, time_in_state,
                     machine.state(state).outputs,  # S7: Moore outputs of the current state
                     MappingProxyType(raw), MappingProxyType(view.draws), fired,
-                    machine.state(state).final)  # S16
+                    machine.state(state).final,  # S16
+                    MappingProxyType(variables))  # S24

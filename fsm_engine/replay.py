@@ -2,8 +2,9 @@
 
 Each tick gets exactly the raw inputs recorded for it, and each random source the value recorded
 for that tick and source; a draw the recording does not have is itself a divergence. Compared
-per tick: state, outputs and the fired transition (by source and target, so reordering or
-rewording a guard without changing behaviour is not a divergence). Imports the interpreter, the
+per tick: state, outputs, the variables (when the trace records them, S24) and the fired
+transition (by source and target, so reordering or rewording a guard without changing behaviour
+is not a divergence). Imports the interpreter, the
 model and the trace reader; never the CLI.
 """
 
@@ -13,6 +14,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from .actions import VariableRangeError
 from .errors import ProviderError
 from .interpreter import Interpreter, Snapshot
 from .model import Machine, RandomSource, RawValue
@@ -27,7 +29,8 @@ class Divergence:
 
     Attributes:
         line: the tick's line in the trace file.
-        what: ``"state"``, ``"outputs"``, ``"fired"``, ``"draws"`` (a draw the trace does not
+        what: ``"state"``, ``"outputs"``, ``"variables"``, ``"fired"``,
+            ``"draws"`` (a draw the trace does not
             record, or a recorded value the source does not have), ``"inputs"`` (a recorded raw
             value the machine does not accept), or ``"tick"`` (tick lines are missing).
     """
@@ -81,6 +84,9 @@ def _compare(recorded: TraceTick, got: Snapshot) -> Divergence | None:
     fired = None if got.fired is None else got.fired.label
     pairs = (("state", recorded.state, got.state),
              ("outputs", dict(recorded.outputs), dict(got.outputs)),
+             ("variables", None if recorded.variables is None else dict(recorded.variables),
+              dict(got.variables) if got.variables or recorded.variables is not None
+              else None),
              ("fired", _fired(recorded.fired), fired))
     for what, expected, actual in pairs:
         if expected != actual:
@@ -118,6 +124,10 @@ def replay(trace: Trace, machine: Machine) -> ReplayResult:
                 interpreter.step_with(recorded.inputs, _recorded_draws(recorded))
             except ProviderError as exc:
                 return ReplayResult(compared, _step_failure(recorded, exc), same)
+            except VariableRangeError as exc:  # the recording went on; this machine cannot
+                expected = None if recorded.variables is None else dict(recorded.variables)
+                return ReplayResult(compared, Divergence(recorded.tick, recorded.line,
+                                                         "variables", expected, str(exc)), same)
         divergence = _compare(recorded, interpreter.snapshot)
         if divergence is not None:
             return ReplayResult(compared, divergence, same)

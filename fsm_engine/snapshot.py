@@ -7,11 +7,15 @@ tick (:mod:`fsm_engine.reference`). Imports only the model.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
+from types import MappingProxyType
 
 from .model import RandomSource, RawValue, Transition
 
-__all__ = ["Snapshot", "TickInputs"]
+__all__ = ["NO_VARIABLES", "Snapshot", "TickInputs"]
+
+NO_VARIABLES: Mapping[str, int] = MappingProxyType({})
+"""The ``variables`` of a snapshot of a machine that declares none."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -28,6 +32,8 @@ class Snapshot:
         draws: random values drawn during this tick, in draw order.
         fired: the transition that fired at this tick, or ``None``.
         final: ``state`` is a final state: this is the run's last tick (S16).
+        variables: every variable's value after this tick's actions, in declared order
+            (S19, S24); empty for a machine without variables.
     """
 
     tick: int
@@ -39,20 +45,21 @@ class Snapshot:
     draws: Mapping[str, RawValue]
     fired: Transition | None = None
     final: bool = False
+    variables: Mapping[str, int] = field(default_factory=lambda: NO_VARIABLES)
 
 
 # The slot setters of Snapshot's fields, in field order: a frozen dataclass's __init__ sets each
 # field through object.__setattr__, found by name, which costs about twice these.
 (_set_tick, _set_time_ms, _set_state, _set_time_in_state_ms, _set_outputs, _set_raw_inputs,
- _set_draws, _set_fired, _set_final) = (getattr(Snapshot, field.name).__set__
-                                        for field in fields(Snapshot))
+ _set_draws, _set_fired, _set_final, _set_variables) = (getattr(Snapshot, item.name).__set__
+                                                        for item in fields(Snapshot))
 _new = object.__new__
 
 
 def make_snapshot(tick: int, time_ms: int, state: str, time_in_state_ms: int,
                   outputs: Mapping[str, str], raw_inputs: Mapping[str, RawValue],
                   draws: Mapping[str, RawValue], fired: Transition | None,
-                  final: bool) -> Snapshot:
+                  final: bool, variables: Mapping[str, int] = NO_VARIABLES) -> Snapshot:
     """``Snapshot(...)`` with every field given, in about half its time (the tick's hot path).
 
     The very object ``Snapshot(...)`` would build: same fields, equality, hash and repr.
@@ -67,6 +74,7 @@ def make_snapshot(tick: int, time_ms: int, state: str, time_in_state_ms: int,
     _set_draws(snapshot, draws)
     _set_fired(snapshot, fired)
     _set_final(snapshot, final)
+    _set_variables(snapshot, variables)
     return snapshot
 
 

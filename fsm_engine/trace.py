@@ -58,7 +58,9 @@ def snapshot_record(snapshot: Snapshot) -> dict[str, Any]:
     """The JSON object of one tick: tick, t (seconds), state, outputs, inputs, draws, fired.
 
     The tick that enters a final state also has ``"final": true`` (only then, so traces of
-    machines without final states keep their exact layout).
+    machines without final states keep their exact layout). A machine with variables has
+    ``"variables"`` after ``"inputs"``: every variable's value after the tick (S24); a machine
+    without has no such key.
     """
     record = {
         "tick": snapshot.tick,
@@ -70,9 +72,21 @@ def snapshot_record(snapshot: Snapshot) -> dict[str, Any]:
         "draws": dict(snapshot.draws),
         "fired": transition_record(snapshot.fired),
     }
+    if snapshot.variables:
+        record = _with_variables(record, snapshot.variables)
     if snapshot.final:
         record["final"] = True
     return record
+
+
+def _with_variables(record: dict[str, Any], variables: Mapping[str, int]) -> dict[str, Any]:
+    """``record`` with ``"variables"`` placed right after ``"inputs"``."""
+    placed: dict[str, Any] = {}
+    for key, value in record.items():
+        placed[key] = value
+        if key == "inputs":
+            placed["variables"] = dict(variables)
+    return placed
 
 
 def record_line(record: dict[str, Any]) -> str:
@@ -188,6 +202,8 @@ class TraceTick:
     faults: tuple[Mapping[str, Any], ...]
     stepped: bool
     record: Mapping[str, Any] = field(repr=False)
+    variables: Mapping[str, int] | None = None
+    """The recorded variables (S24), or ``None`` for a trace without them."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -368,6 +384,14 @@ class _TraceParser:
                     self.problem(number, f"{name}: {clip(key)!r} is {clip(repr(value))}, "
                                  f"not {kind}")
                     return None
+        variables = record.get("variables")
+        if variables is not None and not (
+                isinstance(variables, dict)
+                and all(isinstance(v, int) and not isinstance(v, bool)
+                        for v in variables.values())):
+            self.problem(number, f"'variables' is {clip(repr(variables))}, not a mapping of "
+                         "variable names to integers")
+            return None
         fired = record["fired"]
         if fired is not None and not (isinstance(fired.get("from"), str)
                                       and isinstance(fired.get("to"), str)):
@@ -375,4 +399,4 @@ class _TraceParser:
             return None
         return TraceTick(number, record["tick"], record["state"], record["outputs"],
                          record["inputs"], record["draws"], fired, tuple(record["faults"]),
-                         record.get("stepped", True) is not False, record)
+                         record.get("stepped", True) is not False, record, variables)

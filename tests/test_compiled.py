@@ -30,6 +30,7 @@ from fsm_engine import (
     load_machine_text,
     step,
 )
+from fsm_engine.actions import VariableRangeError
 from fsm_engine.compiled import compile_machine
 from fsm_engine.model import RandomSource, RawValue, Transition
 from fsm_engine.providers import ConstantInputs, ScriptedInputs
@@ -67,6 +68,8 @@ Outcome = tuple[list[Snapshot], tuple[int, str] | None]
 def _failure(exc: RunError, snapshots: list[Snapshot]) -> tuple[int, str]:
     if isinstance(exc, ProviderError):
         return exc.tick, exc.provider
+    if isinstance(exc, VariableRangeError):  # S22, with the message generated code prints
+        return exc.tick, str(exc)
     assert snapshots[-1].final, exc  # the only other RunError of a tick: the run has ended
     return snapshots[-1].tick + 1, "ended"
 

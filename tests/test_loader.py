@@ -430,7 +430,8 @@ def test_guard_on_malformed_input_is_not_second_guessed() -> None:
     ("state", "on_exit", "entry and exit actions are not supported"),
     ("state", "states", "nested (hierarchical or parallel) states are not supported"),
     ("transition", "event", "events by name are not supported"),
-    ("transition", "actions", "actions on transitions are not supported"),
+    ("transition", "effect", "write actions: with assignments to variables"),
+    ("top", "context", "declare memory under variables:"),
 ])
 def test_constructs_of_other_tools_are_refused_as_not_supported_with_how_to_model_them(
         where: str, key: str, says: str) -> None:

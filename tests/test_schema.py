@@ -32,6 +32,8 @@ inputs:
   Distance: {type: number, description: d, unit: cm, range: [0, 400], default: 400}
 random:
   Coin: {description: c, values: [0, 1], disabled: 0}
+variables:
+  Count: {description: n, range: [0, 9], initial: 0}
 outputs:
   Lamp: {description: l, values: [Dark, Lit]}
 safe_outputs: {Lamp: Dark}
@@ -40,7 +42,8 @@ states:
   Busy: {outputs: {Lamp: Lit}}
 transitions:
   - {from: Idle, to: Busy, guard: Button and Mode == Fast and Coin == 1, description: go}
-  - {from: Busy, to: Idle, guard: after 1s or Distance < 20}
+  - {from: Busy, to: Idle, guard: after 1s or Distance < 20 and Count < 9,
+     actions: Count = Count + 1}
 """
 
 
@@ -161,6 +164,7 @@ def _kind(path: DataPath) -> str | None:
         section = {
             "inputs": "input",
             "random": "random_source",
+            "variables": "variable",
             "outputs": "output",
             "states": "state",
             "transitions": "transition",
@@ -190,10 +194,11 @@ def test_loader_reads_exactly_the_keys_the_schema_declares() -> None:
     )
     checked = check_document(recorded)
     assert checked.diagnostics == []
-    loader._build(recorded, checked.guards)
+    loader._build(recorded, checked)
     schema = load_schema()
     # `format` is checked by the schema's const alone; the model has no use for it.
     declared = {"machine": set(schema["properties"]) - {"format"}}
-    for kind in ("input", "encoding_entry", "random_source", "output", "state", "transition"):
+    for kind in ("input", "encoding_entry", "random_source", "variable", "output", "state",
+                 "transition"):
         declared[kind] = set(schema["$defs"][kind]["properties"])
     assert seen == declared

@@ -15,7 +15,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fsm_engine import Interpreter, Machine, load_machine
+from fsm_engine import Interpreter, Machine, Snapshot, load_machine
+from fsm_engine.actions import VariableRangeError
 from fsm_engine.providers import ScriptedInputs
 from fsm_engine.testing import (
     DrawSequence,
@@ -108,8 +109,19 @@ def test_run_script_equals_an_interpreter_on_the_same_providers(data: st.DataObj
     machine: Machine = data.draw(machines())
     script = data.draw(input_scripts(machine, max_ticks=30))
     draws = data.draw(draw_sequences(machine))
-    snapshots = run_script(machine, script, draws)
     robot = Interpreter(machine, inputs=ScriptedInputs(script.rows), rng=draws.provider())
+    failed: VariableRangeError | None = None
+    try:
+        snapshots = run_script(machine, script, draws)
+    except VariableRangeError as exc:  # S22: both stop at the same tick, with the same error
+        failed = exc
+    if failed is not None:
+        ran: list[Snapshot] = []
+        with pytest.raises(VariableRangeError) as caught:
+            ran.extend(robot.run(script.ticks))
+        assert str(caught.value) == str(failed)
+        assert ran[-1].tick == failed.tick - 1
+        return
     assert snapshots == list(robot.run(script.ticks))
     # Every tick, or up to the tick that enters a final state (S16).
     last = next((s.tick for s in snapshots if s.final), script.ticks)

@@ -480,6 +480,12 @@ def explore(machine: Machine, mode: Mode, guards: Guards | None = None,
             guards distinguish more than :data:`MAX_CASES` cases, or more than
             :data:`MAX_CONFIGURATIONS` configurations are reachable (E405).
     """
+    if machine.variables:
+        # Not yet: a variable's value is memory the configuration graph does not hold, and an
+        # analysis that ignored it would be wrong. Refused, never half supported.
+        raise too_large(machine, machine.variables[0].location,
+                        "check does not analyse variables yet: the exploration would not be "
+                        "exact", "run the machine with `fsm-engine run` meanwhile")
     guards = guards if guards is not None else Guards(machine)
     guards.check_limits()
     tables = {state.name: guards.table(state.name, mode) for state in machine.states}

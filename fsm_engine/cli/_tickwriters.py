@@ -38,7 +38,8 @@ class JsonlWriter:
 
 
 class CsvWriter:
-    """One CSV row per tick: tick, t, state, outputs, raw inputs, draws, fired."""
+    """One CSV row per tick: tick, t, state, outputs, raw inputs, variables (if the machine
+    declares any), draws, fired."""
 
     def __init__(self, out: TextIO, machine: Machine) -> None:
         self.out = out
@@ -48,6 +49,7 @@ class CsvWriter:
             ["tick", "t", "state"]
             + [o.name for o in machine.outputs]
             + [i.name for i in machine.inputs]
+            + [v.name for v in machine.variables]
             + [r.name for r in machine.random_sources]
             + ["fired"]
         )
@@ -59,6 +61,7 @@ class CsvWriter:
             [snapshot.tick, snapshot.time_ms / 1000, snapshot.state]
             + [snapshot.outputs[o.name] for o in self.machine.outputs]
             + [snapshot.raw_inputs[i.name] for i in self.machine.inputs]
+            + [snapshot.variables[v.name] for v in self.machine.variables]
             + [snapshot.draws.get(r.name, "") for r in self.machine.random_sources]
             + [f"{fired.source} -> {fired.target}" if fired else ""]
         )
@@ -84,6 +87,7 @@ class TableWriter:
             ["tick", "t (s)", "state"]
             + [o.name for o in machine.outputs]
             + [i.name for i in machine.inputs]
+            + [v.name for v in machine.variables]
             + ["event"]
         )
 
@@ -92,6 +96,7 @@ class TableWriter:
         widths = [6, 8, max([5] + [len(s.name) for s in machine.states])]
         widths += [max([len(o.name)] + [len(v) for v in o.values]) for o in machine.outputs]
         widths += [max([len(i.name)] + [len(str(r)) for r in i.raw_values]) for i in machine.inputs]
+        widths += [max(len(v.name), *(len(str(b)) for b in v.range)) for v in machine.variables]
         return widths
 
     def _emit(self, cells: list[str]) -> None:
@@ -105,7 +110,7 @@ class TableWriter:
         parts = [f"drew {name}={value}" for name, value in snapshot.draws.items()]
         if snapshot.fired is not None:
             fired = snapshot.fired
-            parts.append(f"{fired.source} -> {fired.target} [{fired.guard_text}]")
+            parts.append(f"{fired.source} -> {fired.target} [{fired.guard_and_actions}]")
         if snapshot.final:
             parts.append(f"final state {snapshot.state}: the run ends")
         return "; ".join(parts)
@@ -115,6 +120,7 @@ class TableWriter:
             [str(snapshot.tick), f"{snapshot.time_ms / 1000:.3f}", snapshot.state]
             + [snapshot.outputs[o.name] for o in self.machine.outputs]
             + [str(snapshot.raw_inputs[i.name]) for i in self.machine.inputs]
+            + [str(snapshot.variables[v.name]) for v in self.machine.variables]
             + [self._event(snapshot)]
         )
         self.out.flush()

@@ -148,8 +148,11 @@ _UNSUPPORTED: dict[tuple[str, int], dict[str, str]] = {
     },
     ("transitions", 2): {
         **dict.fromkeys(("event", "events", "on", "trigger", "when"), _EVENTS),
-        **dict.fromkeys(("action", "actions", "do", "effect", "output", "outputs"),
-                        "actions on transitions are not supported: outputs belong to states "
+        **dict.fromkeys(("action", "do", "effect"),
+                        "write actions: with assignments to variables, e.g. "
+                        "actions: [attempts = attempts + 1]"),
+        **dict.fromkeys(("output", "outputs"),
+                        "outputs on transitions are not supported: outputs belong to states "
                         "(Moore); enter a state that drives them"),
         "priority": "the order of the transitions in the file is their priority: move it up",
         "target": "write to: <state>",
@@ -157,9 +160,9 @@ _UNSUPPORTED: dict[tuple[str, int], dict[str, str]] = {
     },
     ("", 0): {
         **dict.fromkeys(("events", "on"), _EVENTS),
-        **dict.fromkeys(("variables", "context", "data"),
-                        "variables are not supported: the state is the machine's only memory; "
-                        "count with copies of a state"),
+        **dict.fromkeys(("context", "data", "vars"),
+                        "declare memory under variables:, e.g. "
+                        "variables: {attempts: {range: [0, 3], initial: 0}}"),
     },
 }
 

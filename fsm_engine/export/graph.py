@@ -57,6 +57,7 @@ class Edge:
         priority: 1-based rank among the transitions leaving ``source`` (1 is tried first).
         siblings: how many transitions leave ``source``.
         guard: the guard exactly as written, on one line.
+        actions: the transition's actions as written, each on one line, in order.
     """
 
     source: Node
@@ -65,11 +66,17 @@ class Edge:
     priority: int
     siblings: int
     description: str
+    actions: tuple[str, ...] = ()
+
+    @property
+    def rule(self) -> str:
+        """The guard, then ``/`` and the actions when there are any: ``n < 3 / n = n + 1``."""
+        return f"{self.guard} / {'; '.join(self.actions)}" if self.actions else self.guard
 
     @property
     def label(self) -> str:
-        """The guard, prefixed by its priority (``2. …``) when its state has several edges."""
-        return f"{self.priority}. {self.guard}" if self.siblings > 1 else self.guard
+        """The rule, prefixed by its priority (``2. …``) when its state has several edges."""
+        return f"{self.priority}. {self.rule}" if self.siblings > 1 else self.rule
 
 
 @dataclass(frozen=True, slots=True)
@@ -109,6 +116,7 @@ def from_machine(machine: Machine) -> Graph:
         seen[t.source] += 1
         edges.append(Edge(source=nodes[t.source], target=nodes[t.target],
                           guard=one_line(t.guard_text), priority=seen[t.source],
-                          siblings=counts[t.source], description=one_line(t.description)))
+                          siblings=counts[t.source], description=one_line(t.description),
+                          actions=tuple(one_line(text) for text in t.action_texts)))
     return Graph(name=machine.name, description=one_line(machine.description),
                  nodes=tuple(nodes.values()), edges=tuple(edges))

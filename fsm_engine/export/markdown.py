@@ -44,8 +44,9 @@ def state_table(machine: Machine) -> Table:
 
 
 def transition_table(machine: Machine) -> Table:
-    """From state → to state → rule (the guard as written) (→ description, when any)."""
-    rows = [(t.source, t.target, one_line(t.guard_text), one_line(t.description))
+    """From state → to state → rule (the guard as written, then ``/`` and its actions, if any)
+    (→ description, when any)."""
+    rows = [(t.source, t.target, one_line(t.guard_and_actions), one_line(t.description))
             for t in machine.transitions]
     return drop_empty_last_column(Table(("From state", "To state", "Rule", "Description"),
                                         tuple(rows)))

@@ -74,7 +74,10 @@ def build_page(machine: Machine, slug: str, source: str,
         "## States and outputs\n\nOutputs depend on the state only (Moore machine).\n\n"
         + render_markdown(state_table(machine)),
         "## Transitions\n\nA state's transitions are tried top to bottom; the first whose rule "
-        "holds fires, at most one per tick.\n\n" + render_markdown(transition_table(machine)),
+        "holds fires, at most one per tick."
+        + (" A rule's actions (after the `/`) run when it fires, in order, after its guard "
+           "was decided." if any(t.actions for t in machine.transitions) else "")
+        + "\n\n" + render_markdown(transition_table(machine)),
         _interface(machine),
     ]
     if findings is not None:
@@ -115,12 +118,19 @@ def _raw_column(item: Input) -> str:
 
 
 def _interface(machine: Machine) -> str:
-    parts = ["## Inputs, random sources and outputs\n"]
+    title = "Inputs, variables, random sources and outputs" if machine.variables else \
+        "Inputs, random sources and outputs"
+    parts = [f"## {title}\n"]
     if machine.inputs:
         parts.append(render_markdown(Table(
             ("Input", "Type", "Raw → value", "Default (raw)", "Description"),
             tuple((i.name, i.type, _raw_column(i), str(i.default), one_line(i.description))
                   for i in machine.inputs))))
+    if machine.variables:
+        parts.append(render_markdown(Table(
+            ("Variable", "Range", "Initial", "Description"),
+            tuple((v.name, f"{v.range[0]} to {v.range[1]}", str(v.initial),
+                   one_line(v.description)) for v in machine.variables))))
     if machine.random_sources:
         parts.append(render_markdown(Table(
             ("Random source", "Values", "When the RNG is disabled", "Description"),

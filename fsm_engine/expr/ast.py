@@ -12,20 +12,28 @@ from typing import Literal
 
 __all__ = [
     "After",
+    "Arith",
+    "Assign",
     "BoolOp",
     "Compare",
     "Const",
+    "Expr",
     "Guard",
+    "Int",
     "LiteralValue",
     "Name",
+    "Negate",
     "Not",
     "Order",
     "Span",
+    "Var",
     "after_thresholds",
     "children",
+    "expression_names",
     "number_constants",
     "referenced_names",
     "walk",
+    "walk_expression",
 ]
 
 LiteralValue = bool | int | float | str
@@ -154,3 +162,81 @@ def number_constants(node: Guard, name: str) -> tuple[int | float, ...]:
 def after_thresholds(node: Guard) -> tuple[int, ...]:
     """The distinct ``after`` thresholds in the guard, in milliseconds, ascending."""
     return tuple(sorted({sub.ms for sub in walk(node) if isinstance(sub, After)}))
+
+
+# -- actions: the arithmetic of transition actions (``attempts = attempts + 1``) ---------------
+
+
+@dataclass(frozen=True, slots=True)
+class Int:
+    """An integer constant in an action's expression."""
+
+    value: int
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Var:
+    """A variable read in an action's expression: its value before this assignment."""
+
+    name: str
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Negate:
+    """``-<operand>``."""
+
+    operand: Expr
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Arith:
+    """``left + right``, ``left - right`` or ``left * right``, in exact integer arithmetic."""
+
+    op: Literal["+", "-", "*"]
+    left: Expr
+    right: Expr
+    span: Span
+
+
+Expr = Int | Var | Negate | Arith
+"""Any node of an action's arithmetic expression."""
+
+
+@dataclass(frozen=True, slots=True)
+class Assign:
+    """One action: ``target = value``.
+
+    Attributes:
+        target: the variable assigned.
+        value: the expression whose value it gets.
+        span: the whole action; ``target_span`` the variable's name.
+    """
+
+    target: str
+    value: Expr
+    span: Span
+    target_span: Span
+
+
+def walk_expression(node: Expr) -> Iterator[Expr]:
+    """Every node of the expression, depth first, left to right, ``node`` itself first."""
+    stack: list[Expr] = [node]
+    while stack:
+        current = stack.pop()
+        yield current
+        if isinstance(current, Negate):
+            stack.append(current.operand)
+        elif isinstance(current, Arith):
+            stack.extend((current.right, current.left))
+
+
+def expression_names(node: Expr) -> tuple[str, ...]:
+    """The variables the expression reads, in first-use order, without repeats."""
+    seen: dict[str, None] = {}
+    for sub in walk_expression(node):
+        if isinstance(sub, Var):
+            seen.setdefault(sub.name, None)
+    return tuple(seen)

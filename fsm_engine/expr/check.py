@@ -29,7 +29,8 @@ class Symbol:
     """What a guard may know about a name.
 
     Attributes:
-        kind: ``"input"`` or ``"random"`` (a random source).
+        kind: ``"input"``, ``"random"`` (a random source) or ``"variable"`` (an integer
+            variable: its type is ``"number"``, its range the declared one).
         type: ``"bool"`` for a bool input, ``"enum"`` for an enum input or a random source,
             ``"number"`` for a number input.
         values: the logical values: ``(False, True)`` for a bool input, the value names of an
@@ -38,7 +39,7 @@ class Symbol:
         unit: a number input's unit, for messages.
     """
 
-    kind: Literal["input", "random"]
+    kind: Literal["input", "random", "variable"]
     type: Literal["bool", "enum", "number"]
     values: tuple[bool | int | str, ...]
     range: tuple[int | float, int | float] | None = None
@@ -71,6 +72,8 @@ def check_guard(guard: Guard, symbols: Mapping[str, Symbol]) -> list[GuardProble
 def _kind_text(symbol: Symbol) -> str:
     if symbol.kind == "random":
         return "a random source"
+    if symbol.kind == "variable":
+        return "a variable"
     return {"bool": "a bool input", "enum": "an enum input"}.get(symbol.type, "a number input")
 
 
@@ -96,9 +99,17 @@ def _check_number(node: Compare | Order, symbol: Symbol) -> Iterable[GuardProble
     if isinstance(node.value, bool) or not isinstance(node.value, int | float):
         yield GuardProblem(
             E304,
-            f"'{node.name}' is a number input; it cannot equal {written}",
+            f"'{node.name}' is {_kind_text(symbol)}; it cannot equal {written}",
             offset,
             f"compare it with a number, e.g. '{node.name} < 20'",
+        )
+        return
+    if symbol.kind == "variable" and not isinstance(node.value, int):
+        yield GuardProblem(
+            E304,
+            f"'{node.name}' is a variable, which holds integers; compare it with one",
+            offset,
+            f"e.g. '{node.name} >= 3'",
         )
         return
     assert symbol.range is not None
@@ -133,9 +144,10 @@ def _check_name(node: Name, symbols: Mapping[str, Symbol]) -> Iterable[GuardProb
     if symbol.type == "number":
         yield GuardProblem(
             E304,
-            f"'{node.name}' is a number input, not true or false on its own",
+            f"'{node.name}' is {_kind_text(symbol)}, not true or false on its own",
             node.span.start,
-            f"compare it, e.g. '{node.name} < 20'",
+            f"compare it, e.g. '{node.name} < 20'" if symbol.kind != "variable"
+            else f"compare it, e.g. '{node.name} >= 3'",
         )
     elif symbol.type != "bool":
         what = "a random source" if symbol.kind == "random" else "an enum input"
@@ -162,7 +174,8 @@ def _check_compare(node: Compare | Order,
             E304,
             f"'{node.op}' compares numbers, and '{node.name}' is {_kind_text(symbol)}",
             node.name_span.start,
-            "'<', '<=', '>' and '>=' are for number inputs; compare this one with == or !=",
+            "'<', '<=', '>' and '>=' are for number inputs and variables; compare this one "
+            "with == or !=",
         )
         return
     written = value_text(node.value)

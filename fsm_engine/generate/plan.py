@@ -186,6 +186,9 @@ def _declarations(machine: Machine) -> list[tuple[Transition | Location | None, 
                   "(only integers and names are translated)")
                  for source in machine.random_sources for value in source.values
                  if not isinstance(value, int | str) or isinstance(value, bool)]
+    problems += [(item.location, f"the variable {item.name}") for item in machine.variables]
+    problems += [(t, f"the actions of transition {t.label}") for t in machine.transitions
+                 if t.actions]
     return problems
 
 

@@ -46,6 +46,8 @@ class FaultKind(str, Enum):
     """An actuator raised while being written; the run always stops."""
     OUTPUT_TIMEOUT = "output-timeout"
     """An actuator did not return from a write within the deadline; the run always stops."""
+    VARIABLE_RANGE = "variable-range"
+    """An action would put a variable outside its range (S22); the run always stops."""
 
 
 class Policy(str, Enum):

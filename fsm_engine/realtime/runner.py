@@ -18,6 +18,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from types import FrameType, MappingProxyType
 
+from ..actions import VariableRangeError
 from ..errors import ProviderError
 from ..interpreter import Interpreter, Snapshot
 from ..model import Machine, RandomSource, RawValue
@@ -205,6 +206,9 @@ class RealtimeRunner:
                 state.steps += 1
             except ProviderError as exc:
                 faults.append(Fault(k, _provider_fault_kind(exc), str(exc)))
+            except VariableRangeError as exc:  # S22: the machine cannot go on
+                faults.append(Fault(k, FaultKind.VARIABLE_RANGE, str(exc)))
+                self.stop("fault")
         done_ns = self._time.now_ns() - deadline_ns
         if done_ns > self._period_ns:
             state.overruns += 1

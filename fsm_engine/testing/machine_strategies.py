@@ -3,7 +3,9 @@
 A generated machine has 1-4 states, one output, up to two bool inputs (active high or low), an
 optional enum input, an optional random source, and up to six transitions whose guards mix
 ``after`` (on and off the tick), inputs, random comparisons, ``and`` / ``or`` / ``not`` and
-``true`` / ``false``; a state without transitions may be final. They hold what real files hold:
+``true`` / ``false``; a state without transitions may be final; a machine may have a bounded
+variable ``v0`` that guards compare and transition actions change (some of which can leave
+its range at run time, S22). They hold what real files hold:
 enum encodings that cover only some values, several raw values per logical value, text raws
 (``HIGH``, ``lo``), names that look like keywords or YAML 1.1 booleans (``notX``, ``AND``,
 ``On``), and self-loops. Sizes are small on purpose: fsm-engine's own analysis tests compare
@@ -40,6 +42,8 @@ class MachineSpec:
     transitions: tuple[tuple[str, str, str], ...]  # (from, to, guard)
     finals: tuple[str, ...] = ()  # final states (each without transitions)
     number_default: int | float | None = None  # a number input n0 in [0, 6]; None: no n0
+    variable_initial: int | None = None  # a variable v0 in VARIABLE_RANGE; None: no v0
+    actions: tuple[tuple[str, ...], ...] = ()  # per transition (by position), its actions
 
     def yaml(self) -> str:
         """The machine as a YAML document the loader accepts."""
@@ -65,21 +69,33 @@ class MachineSpec:
         if self.random_values:
             values = ", ".join(str(v) for v in self.random_values)
             lines += ["random:", f"  r0: {{values: [{values}], disabled: {self.random_disabled}}}"]
+        if self.variable_initial is not None:
+            low, high = VARIABLE_RANGE
+            lines += ["variables:",
+                      f"  v0: {{range: [{low}, {high}], initial: {self.variable_initial}}}"]
         lines += ["outputs:", "  Motor: {values: [Stop, Go]}", "states:"]
         lines += [f"  {name}: {{{'final: true, ' if name in self.finals else ''}"
                   f"outputs: {{Motor: {value}}}}}" for name, value in self.states]
         lines.append("transitions:" if self.transitions else "transitions: []")
-        lines += [f"  - {{from: {a}, to: {b}, guard: {json.dumps(g)}}}"
-                  for a, b, g in self.transitions]
+        for i, (a, b, g) in enumerate(self.transitions):
+            actions = self.actions[i] if i < len(self.actions) else ()
+            more = f", actions: {json.dumps(list(actions))}" if actions else ""
+            lines.append(f"  - {{from: {a}, to: {b}, guard: {json.dumps(g)}{more}}}")
         return "\n".join(lines) + "\n"
 
 
 def _atoms(spec_bools: tuple[str, ...], enum_values: tuple[str, ...],
-           random_values: tuple[int, ...], number: bool = False) -> st.SearchStrategy[str]:
+           random_values: tuple[int, ...], number: bool = False,
+           variable: bool = False) -> st.SearchStrategy[str]:
     options: list[st.SearchStrategy[str]] = [
         st.sampled_from(["after 100ms", "after 200ms", "after 250ms", "after 300ms", "true",
                          "false"]),
     ]
+    if variable:
+        # 1 and 2 lie strictly inside [0, 3]: no comparison is always true or false (E309).
+        options.append(st.builds(lambda op, c: f"v0 {op} {c}",
+                                 st.sampled_from(["<", "<=", ">", ">=", "==", "!="]),
+                                 st.sampled_from(["1", "2"])))
     if number:
         # Constants strictly inside the range: never a load-time E308 / E309.
         options.append(st.builds(lambda op, c: f"n0 {op} {c}",
@@ -109,6 +125,10 @@ def _guards(atoms: st.SearchStrategy[str]) -> st.SearchStrategy[str]:
 
 
 NUMBER_RANGE = (0, 6)
+VARIABLE_RANGE = (0, 3)
+# Each can give a value in range for some v0 (never E219); + 1, - 1 and * 2 can also leave it.
+ACTIONS = ("v0 = v0 + 1", "v0 = v0 - 1", "v0 = 0", "v0 = 3 - v0", "v0 = v0 * 2",
+           "v0 = (v0 + 1) * (2 - 1)")
 NUMBER_CONSTANTS = ("1", "2", "2.5", "3", "4", "5")
 
 # Names a tokenizer or a YAML 1.1 reader could take for something else.
@@ -149,8 +169,9 @@ def machine_specs(draw: st.DrawFn, max_states: int = 4) -> MachineSpec:
     names = [f"S{i}" for i in range(count)]
     states = tuple((name, draw(st.sampled_from(["Stop", "Go"]))) for name in names)
     number_default = draw(st.sampled_from([None, None, 0, 6, 2.5]))
+    variable_initial = draw(st.sampled_from([None, None, 0, 1, 3]))
     guards = _guards(_atoms(tuple(n for n, _ in bools), enum_values, random_values,
-                            number_default is not None))
+                            number_default is not None, variable_initial is not None))
     # Self-loops are drawn on purpose, not only when the two names happen to match.
     edge = st.one_of(st.tuples(st.sampled_from(names), st.sampled_from(names)),
                      st.sampled_from(names).map(lambda n: (n, n)))
@@ -160,8 +181,13 @@ def machine_specs(draw: st.DrawFn, max_states: int = 4) -> MachineSpec:
     # A state without transitions may be final (S16); a final state may have none.
     quiet = [name for name in names if all(t[0] != name for t in transitions)]
     finals = tuple(name for name in quiet if draw(st.booleans()))
+    actions: tuple[tuple[str, ...], ...] = ()
+    if variable_initial is not None:
+        actions = tuple(tuple(draw(st.lists(st.sampled_from(ACTIONS), max_size=2)))
+                        for _ in transitions)
     return MachineSpec(tick_ms, bools, enum_values, enum_encoding, random_values,
-                       random_disabled, states, transitions, finals, number_default)
+                       random_disabled, states, transitions, finals, number_default,
+                       variable_initial, actions)
 
 
 def machine_texts(max_states: int = 4) -> st.SearchStrategy[str]:
