@@ -23,9 +23,9 @@ from .errors import (
 )
 
 if TYPE_CHECKING:
+    from .actions import VariableRangeError
     from .interpreter import Interpreter, Snapshot, TickInputs, initial_snapshot, step
     from .loader import load_machine, load_machine_text
-    from .actions import VariableRangeError
     from .model import Input, Machine, Output, RandomSource, State, Transition, Variable
 
 from ._version import __version__ as __version__  # one place; see fsm_engine/_version.py

@@ -143,7 +143,7 @@ def assert_same(expected: Outcome, got: Outcome, how: str) -> None:
 
 @given(st.data())
 def test_every_entry_of_the_compiled_tick_equals_the_reference(data: st.DataObject) -> None:
-    machine = data.draw(machines())
+    machine = data.draw(machines(variables=True))
     script = data.draw(scripts(machine))
     ticks = len(script.rows)
     expected = reference_run(machine, script.rows, script.draws)
@@ -161,7 +161,7 @@ def test_every_entry_of_the_compiled_tick_equals_the_reference(data: st.DataObje
 
 @given(st.data())
 def test_the_hold_fast_path_of_scripted_inputs_equals_the_reference(data: st.DataObject) -> None:
-    machine = data.draw(machines())
+    machine = data.draw(machines(variables=True))
     script = data.draw(scripts(machine, hostile=False))
     # Sparse rows: each holds over several ticks, so the provider is not called in between.
     gaps = data.draw(st.lists(st.integers(1, 7), min_size=len(script.rows),
@@ -180,7 +180,7 @@ def test_the_hold_fast_path_of_scripted_inputs_equals_the_reference(data: st.Dat
 
 @given(st.data())
 def test_constant_inputs_held_for_ever_equal_the_reference(data: st.DataObject) -> None:
-    machine = data.draw(machines())
+    machine = data.draw(machines(variables=True))
     script = data.draw(scripts(machine, hostile=False))
     constant = ConstantInputs(script.rows[0])  # type: ignore[arg-type]
     expected = reference_run(machine, [constant.read(0)] * 30, script.draws)

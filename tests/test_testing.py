@@ -106,7 +106,7 @@ def test_a_draw_sequence_cycles_and_each_provider_starts_afresh() -> None:
 
 @given(st.data())
 def test_run_script_equals_an_interpreter_on_the_same_providers(data: st.DataObject) -> None:
-    machine: Machine = data.draw(machines())
+    machine: Machine = data.draw(machines(variables=True))
     script = data.draw(input_scripts(machine, max_ticks=30))
     draws = data.draw(draw_sequences(machine))
     robot = Interpreter(machine, inputs=ScriptedInputs(script.rows), rng=draws.provider())

@@ -152,8 +152,10 @@ def _encodings(draw: st.DrawFn, values: tuple[str, ...]) -> tuple[tuple[int | st
 
 
 @st.composite
-def machine_specs(draw: st.DrawFn, max_states: int = 4) -> MachineSpec:
-    """A :class:`MachineSpec` for a small random valid machine."""
+def machine_specs(draw: st.DrawFn, max_states: int = 4, *,
+                  variables: bool = False) -> MachineSpec:
+    """A :class:`MachineSpec` for a small random valid machine; with ``variables``, sometimes
+    with the variable ``v0`` and transition actions."""
     tick_ms = draw(st.sampled_from([50, 100]))
     bool_count = draw(st.integers(0, 2))
     bool_names = draw(st.lists(st.sampled_from(BOOL_NAMES), min_size=bool_count,
@@ -169,7 +171,7 @@ def machine_specs(draw: st.DrawFn, max_states: int = 4) -> MachineSpec:
     names = [f"S{i}" for i in range(count)]
     states = tuple((name, draw(st.sampled_from(["Stop", "Go"]))) for name in names)
     number_default = draw(st.sampled_from([None, None, 0, 6, 2.5]))
-    variable_initial = draw(st.sampled_from([None, None, 0, 1, 3]))
+    variable_initial = draw(st.sampled_from([None, None, 0, 1, 3])) if variables else None
     guards = _guards(_atoms(tuple(n for n, _ in bools), enum_values, random_values,
                             number_default is not None, variable_initial is not None))
     # Self-loops are drawn on purpose, not only when the two names happen to match.
@@ -190,11 +192,13 @@ def machine_specs(draw: st.DrawFn, max_states: int = 4) -> MachineSpec:
                        variable_initial, actions)
 
 
-def machine_texts(max_states: int = 4) -> st.SearchStrategy[str]:
-    """YAML text of small random valid machines."""
-    return machine_specs(max_states).map(MachineSpec.yaml)
+def machine_texts(max_states: int = 4, *, variables: bool = False) -> st.SearchStrategy[str]:
+    """YAML text of small random valid machines (see :func:`machine_specs`)."""
+    return machine_specs(max_states, variables=variables).map(MachineSpec.yaml)
 
 
-def machines(max_states: int = 4) -> st.SearchStrategy[Machine]:
-    """Small random valid machines, loaded through the real loader."""
-    return machine_texts(max_states).map(lambda text: load_machine_text(text, "<generated>"))
+def machines(max_states: int = 4, *, variables: bool = False) -> st.SearchStrategy[Machine]:
+    """Small random valid machines, loaded through the real loader (see
+    :func:`machine_specs`)."""
+    return machine_texts(max_states, variables=variables).map(
+        lambda text: load_machine_text(text, "<generated>"))
