@@ -204,4 +204,5 @@ def _build(doc: YamlDocument, checked: CheckResult) -> Machine:
         safe_outputs=None if safe is None else frozen_mapping({o: safe[o] for o in order}),
         source=doc.source,
         variables=tuple(variables),
+        exclusive_guards=data.get("exclusive_guards", False) is True,
     )

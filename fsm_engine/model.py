@@ -211,6 +211,8 @@ class Machine:
         safe_outputs: outputs to drive when something goes wrong, if declared.
         source: the file the machine was loaded from (``"<string>"`` for text).
         variables: the bounded integer variables, in declared order (S19).
+        exclusive_guards: the file declares that no two transitions of a state hold at once;
+            ``check`` then reports an overlap as an error (E404), not a warning (W415).
     """
 
     name: str
@@ -225,6 +227,7 @@ class Machine:
     safe_outputs: Mapping[str, str] | None = None
     source: str = "<string>"
     variables: tuple[Variable, ...] = ()
+    exclusive_guards: bool = False
     # Lookups built once, so that asking per state stays cheap on machines of 10,000 states.
     _states_by_name: Mapping[str, State] = field(init=False, repr=False, compare=False)
     _transitions_by_source: Mapping[str, tuple[Transition, ...]] = field(
@@ -255,7 +258,7 @@ class Machine:
             safe = None if self.safe_outputs is None else tuple(self.safe_outputs.items())
             cached = hash((self.name, self.description, self.tick_ms, self.initial, self.inputs,
                            self.random_sources, self.outputs, self.states, self.transitions,
-                           safe, self.source, self.variables))
+                           safe, self.source, self.variables, self.exclusive_guards))
             object.__setattr__(self, "_hash", cached)
         return cached
 
