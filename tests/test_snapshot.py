@@ -29,6 +29,7 @@ names = st.text("ABCxyz_", min_size=1, max_size=5)
     draws=st.dictionaries(names, st.integers(0, 3), max_size=2),
     fired=st.sampled_from([None, FIRED]),
     final=st.booleans(),
+    variables=st.dictionaries(names, st.integers(-5, 5), max_size=2),
 )
 def test_make_snapshot_equals_the_constructor_field_for_field(**values: object) -> None:
     made = make_snapshot(**values)  # type: ignore[arg-type]
@@ -52,6 +53,7 @@ def test_a_snapshot_defaults_to_nothing_fired_and_not_final() -> None:
     snapshot = Snapshot(0, 0, "A", 0, MappingProxyType({}), {}, {})
     assert snapshot.fired is None
     assert snapshot.final is False
+    assert snapshot.variables == {}  # S24: a machine without variables
     with pytest.raises(dataclasses.FrozenInstanceError):
         snapshot.state = "B"  # type: ignore[misc]
 
