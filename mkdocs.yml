@@ -71,6 +71,7 @@ nav:
   - Machines:
       - machines/index.md
       - Obstacle avoider: machines/obstacle_avoider.md
+      - Escape avoider: machines/escape_avoider.md
       - Sonar avoider: machines/sonar_avoider.md
       - Traffic light: machines/traffic_light.md
   - Performance: performance.md

@@ -132,6 +132,8 @@ E404 = _code("E404", "two transitions of a state can hold at once in a machine t
              "exclusive_guards")
 I404 = _code("I404", "two transitions overlap only with the random generator enabled")
 E405 = _code("E405", "the machine is too large to check exactly (past a limit of the analysis)")
+E406 = _code("E406", "a reachable action would put a variable outside its range")
+E407 = _code("E407", "the variables reach too many combinations of values to check exactly")
 W405 = _code("W405", "a set of states, once entered, is never left")
 W406 = _code("W406", "the machine may stay in a state forever (a cycle of ticks never leaves it)")
 W407 = _code("W407", "a guard is always true or always false")
@@ -140,6 +142,7 @@ W409 = _code("W409", "an input is never read by a guard")
 W410 = _code("W410", "a random source is never read by a guard")
 W411 = _code("W411", "an output value is never set by any state")
 W412 = _code("W412", "an enum input value that no raw reading of its encoding gives")
+W413 = _code("W413", "a variable is never read by a guard")
 W415 = _code("W415", "two transitions of a state can hold at once: the declared order decides")
 
 # -- E5xx: runs, command-line options, input scripts, output files ----------------------------

@@ -220,7 +220,7 @@ class Case:
 @st.composite
 def cases(draw: st.DrawFn) -> Case:
     """A machine (from tests/strategies.py or :func:`rich_specs`) with a script and draws."""
-    spec: RichSpec | MachineSpec = draw(st.one_of(machine_specs(), rich_specs()))
+    spec: RichSpec | MachineSpec = draw(st.one_of(machine_specs(variables=True), rich_specs()))
     # Raw values and random values as the loaded machine has them, whatever the spec's shape.
     machine = load_machine_text(spec.yaml(), "<case>")
     cell = {item.name: st.one_of(st.just(""), number_cells(item)) if item.range is not None

@@ -23,6 +23,7 @@ from typing import Any
 import pytest
 
 from fsm_engine import Interpreter, Machine, ProviderError, State, Transition, load_machine
+from fsm_engine.actions import VariableRangeError
 from fsm_engine.cli import main
 from fsm_engine.cli._tickwriters import JsonlWriter
 from fsm_engine.generate import generate_c, generate_python, mangle_c
@@ -77,6 +78,34 @@ def _set_number(machine: Machine, prefix: str) -> list[str]:
               if item.range is not None), "    return 0;", "}"]
 
 
+def _variables_glue(machine: Machine, prefix: str) -> list[str]:
+    """The glue's variables: how many, their names and values, and the message of a step
+    that fails (a bad draw, or an action leaving its range: E521 as ``run`` prints it)."""
+    p = prefix
+    count = len(machine.variables)
+    gets = [f"    case {k}: return (int64_t)m->variables.{mangle_c(v.name)};"
+            for k, v in enumerate(machine.variables)]
+    lines = [f"static int {p}_harness_variable_count(void) {{ return {count}; }}",
+             f"static const char *{p}_harness_variable_name(int k)", "{", "    (void)k;",
+             f"    return {f'{p}_names_variables[k]' if count else chr(34) * 2};", "}",
+             f"static int64_t {p}_harness_get_variable(const {p}_machine *m, int k)", "{",
+             "    (void)m;", "    switch (k) {", *gets, "    default: return 0;", "    }", "}",
+             f"static void {p}_harness_failed(const {p}_machine *m, int status, long tick)", "{",
+             "    (void)m; (void)status;"]
+    if count:
+        lines += [f"    if (status == (int){p}_RANGE) {{",
+                  f"        const {p}_transition *t = &{p}_transitions[m->range_transition];",
+                  f"        int32_t v = {p}_action_targets[m->range_transition][m->range_action];",
+                  '        fprintf(stderr, "fsm-engine: error: tick %ld: E521 transition %s -> %s '
+                  "(action '%s') would set %s to %lld, outside its range [%ld, %ld]\\n\", tick, "
+                  f"{p}_names_states[t->from], {p}_names_states[t->to], "
+                  f"{p}_action_texts[m->range_transition][m->range_action], "
+                  f"{p}_names_variables[v], (long long)m->range_value, "
+                  f"(long){p}_variable_low[v], (long){p}_variable_high[v]);",
+                  "        return;", "    }"]
+    return [*lines, '    fprintf(stderr, "fsm-engine: error: bad draw at tick %ld\\n", tick);', "}"]
+
+
 def _glue(machine: Machine, prefix: str) -> str:
     p = prefix
     sets = []
@@ -99,6 +128,7 @@ def _glue(machine: Machine, prefix: str) -> str:
         "    return 0;", "}",
         f"static int32_t {p}_harness_get_output(const {p}_machine *m, int k)", "{",
         "    (void)m;", "    switch (k) {", *gets, "    default: return 0;", "    }", "}",
+        *_variables_glue(machine, p),
         f"#define FSM {p}", f'#include "{HARNESS}"', "#undef FSM", ""])
 
 
@@ -191,9 +221,11 @@ def python_trace(module: ModuleType, machine: Machine, csv: Path, ticks: int,
             "tick": tick, "t": tick * module.TICK_MS / 1000, "state": module.STATES[m.state],
             "time_in_state": m.time_in_state_ms / 1000,
             "outputs": dict(zip(module.OUTPUTS, m.outputs, strict=True)),
-            "inputs": dict(zip(module.INPUTS, raw, strict=True)), "draws": dict(drawn),
-            "fired": fired,
+            "inputs": dict(zip(module.INPUTS, raw, strict=True)),
         }
+        if getattr(module, "VARIABLES", ()):  # S24: only a machine with variables
+            values["variables"] = dict(zip(module.VARIABLES, m.variables, strict=True))
+        values.update({"draws": dict(drawn), "fired": fired})
         if module.FINAL[m.state]:
             values["final"] = True
         lines.append(_value(module, values) + "\n")
@@ -207,7 +239,7 @@ def python_trace(module: ModuleType, machine: Machine, csv: Path, ticks: int,
         drawn.clear()
         try:
             module.step(m, [module.decode(k, r) for k, r in enumerate(raw)], draw)
-        except ValueError:
+        except (ValueError, RuntimeError):  # a bad draw; an action leaving its range (S22)
             return "".join(lines), 3
         record(tick)
     return "".join(lines), 0
@@ -253,6 +285,6 @@ def machine_trace(machine: Machine, csv: Path, ticks: int, rng: str) -> tuple[st
     try:
         for snapshot in interpreter.run(ticks):
             writer.write(snapshot)
-    except ProviderError:
+    except (ProviderError, VariableRangeError):
         return out.getvalue(), 3
     return out.getvalue(), 0

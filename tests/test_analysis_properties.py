@@ -1,4 +1,9 @@
-"""Hypothesis cross-checks of the analysis against the real interpreter and brute force."""
+"""Hypothesis cross-checks of the analysis against the real interpreter and brute force.
+
+The generated machines include variables and actions (``machines(variables=True)``): the
+configurations compared hold the variables' values, and a run an action stops (S22) must be
+one the analysis reports as an overflow (E406).
+"""
 
 from __future__ import annotations
 
@@ -22,6 +27,7 @@ from fsm_engine import (
     load_machine_text,
     step,
 )
+from fsm_engine.actions import VariableRangeError
 from fsm_engine.analysis import Witness, analyse, configuration_of
 from fsm_engine.analysis.explore import Mode, explore
 from fsm_engine.analysis.findings import nondeterminism, overlaps
@@ -40,28 +46,63 @@ def _rng(mode: Mode, rolls: list[int]) -> RolledRandom | None:
     return RolledRandom(rolls) if mode == "enabled" else None
 
 
-@given(machines(), MODES, ROLLS, ROLLS)
+@given(machines(variables=True), MODES, ROLLS, ROLLS)
 def test_soundness_random_runs_stay_in_the_reachable_set(
         machine: Machine, mode: Mode, inputs: list[int], draws: list[int]) -> None:
-    """Every configuration of a random run is reachable; no dead transition ever fires."""
+    """Every configuration of a random run is reachable; no dead transition ever fires; a run
+    an action stops stops at a transition the analysis names (E406)."""
     report = analyse(machine, mode)
     dead = {t.index for t in report.dead}
     interpreter = Interpreter(machine, inputs=scripted(machine, inputs), rng=_rng(mode, draws))
-    for snapshot in interpreter.run(len(inputs)):
-        config = configuration_of(machine, snapshot.state, snapshot.time_in_state_ms)
-        assert config in report.configurations
-        assert snapshot.fired is None or snapshot.fired.index not in dead
+    stopped: VariableRangeError | None = None
+    try:
+        for snapshot in interpreter.run(len(inputs)):
+            config = configuration_of(machine, snapshot.state, snapshot.time_in_state_ms,
+                                      snapshot.variables)
+            assert config in report.configurations
+            assert snapshot.fired is None or snapshot.fired.index not in dead
+    except VariableRangeError as exc:
+        stopped = exc
+    if stopped is not None:
+        assert stopped.transition.index in report.exploration.overflows
 
 
-@given(machines(), MODES)
+@given(machines(variables=True), MODES)
 def test_completeness_each_state_witness_reaches_its_state(machine: Machine, mode: Mode) -> None:
-    """Replaying a reachable state's witness through the interpreter ends in that state."""
+    """Replaying a reachable state's witness through the interpreter ends in that state, with
+    the variables the witness claims."""
     report = analyse(machine, mode)
     for state in report.reachable:
         witness = report.witness(state)
         interpreter = replay(machine, witness)
         assert interpreter.state == state
-        assert configuration_of(machine, state, interpreter.time_in_state_ms) == witness.target
+        assert configuration_of(machine, state, interpreter.time_in_state_ms,
+                                interpreter.variables) == witness.target
+        assert dict(witness.variables) == dict(interpreter.variables)
+
+
+@given(machines(variables=True), MODES)
+def test_every_overflow_witness_stops_the_run_at_its_last_tick(machine: Machine,
+                                                               mode: Mode) -> None:
+    """An E406 witness replays to the tick before, and its last tick raises the error it
+    names (S22)."""
+    for finding in analyse(machine, mode).findings:
+        if finding.code != "E406":
+            continue
+        witness = finding.witness
+        assert witness is not None
+        interpreter = replay(machine, witness, witness.ticks - 1)
+        overflowing = [t for t in machine.transitions
+                       if f"{t.label} [{t.guard_and_actions}]" in finding.message]
+        stopped: VariableRangeError | None = None
+        try:
+            interpreter.step()
+        except VariableRangeError as exc:
+            stopped = exc
+        assert stopped is not None, f"the witness of {finding.message!r} did not stop the run"
+        assert stopped.tick == witness.ticks
+        assert stopped.transition in overflowing
+        assert f"to {stopped.value}, outside" in finding.message
 
 
 class _View:
@@ -74,7 +115,7 @@ class _View:
         return self.randoms[name]
 
 
-@given(machines(), MODES)
+@given(machines(variables=True), MODES)
 def test_nondeterminism_witness_enables_both_transitions(machine: Machine, mode: Mode) -> None:
     """At an overlap witness's last tick both guards hold and the first one (the winner) fires."""
     randoms = {r.name for r in machine.random_sources}
@@ -82,10 +123,21 @@ def test_nondeterminism_witness_enables_both_transitions(machine: Machine, mode:
         interpreter = replay(machine, witness, witness.ticks - 1)
         assert interpreter.state == first.source
         tis = interpreter.time_in_state_ms + machine.tick_ms
-        fired = interpreter.step()
+        before = dict(interpreter.variables)  # S20: the guards read these
         final = dict(witness.final or ())
-        assert all(final[name] == value for name, value in interpreter.draws.items())
-        view = _View(tis, dict(interpreter.inputs), final)
+        stopped: VariableRangeError | None = None
+        try:
+            fired = interpreter.step()
+        except VariableRangeError as exc:  # the winner fired, and its action stopped the run
+            stopped = exc
+        if stopped is None:
+            inputs = dict(interpreter.inputs)
+            assert all(final[name] == value for name, value in interpreter.draws.items())
+        else:  # the tick was refused (S22): its inputs are the witness's last row
+            fired = stopped.transition
+            inputs = {**interpreter.inputs, **{i.name: final[i.name] for i in machine.inputs
+                                               if i.name in final}}
+        view = _View(tis, {**inputs, **before}, final)
         assert evaluate(first.guard, view, randoms)  # type: ignore[arg-type]
         assert evaluate(second.guard, view, randoms)  # type: ignore[arg-type]
         assert fired is not None
@@ -109,10 +161,12 @@ class Brute(NamedTuple):
     fired: set[int]
     overlaps: set[tuple[int, int]]  # (the transition that fired, another that held too)
     random_states: set[str]  # where two draws, with the same inputs, fire differently
+    overflows: set[int]  # transitions whose actions stop a run (S22)
 
 
 def _brute_force(machine: Machine, mode: Mode, depth: int) -> Brute:
-    """Explicit snapshots (state, ms in state) within ``depth`` ticks, every input and draw."""
+    """Explicit snapshots (state, ms in state, variables) within ``depth`` ticks, every input
+    and draw."""
     raw_rows = [dict(zip([i.name for i in machine.inputs], combo, strict=True))
                 for combo in itertools.product(*(brute_raws(i) for i in machine.inputs))]
     domains = [r.values if mode == "enabled" else (r.disabled,) for r in machine.random_sources]
@@ -120,8 +174,9 @@ def _brute_force(machine: Machine, mode: Mode, depth: int) -> Brute:
              for combo in itertools.product(*domains)]
     randoms = {r.name for r in machine.random_sources}
     frontier = [initial_snapshot(machine)]
-    seen = {(machine.initial, 0)}
+    seen = {(machine.initial, 0, tuple(frontier[0].variables.items()))}
     fired: set[int] = set()
+    overflows: set[int] = set()
     overlaps: set[tuple[int, int]] = set()
     random_states: set[str] = set()
     for _ in range(depth):
@@ -132,35 +187,48 @@ def _brute_force(machine: Machine, mode: Mode, depth: int) -> Brute:
             for raw in raw_rows:
                 outcomes = set()
                 for values in draws:
-                    after = step(machine, snapshot,
-                                 TickInputs(raw, lambda s, v=values: v[s.name]))
-                    outcomes.add(None if after.fired is None else after.fired.index)
-                    fired |= {after.fired.index} if after.fired else set()
                     view = _View(snapshot.time_in_state_ms + machine.tick_ms,
-                                 {i.name: i.decode(raw[i.name]) for i in machine.inputs}, values)
+                                 {**{i.name: i.decode(raw[i.name]) for i in machine.inputs},
+                                  **snapshot.variables}, values)
                     holding = [t for t in machine.transitions_from(snapshot.state)
                                if evaluate(t.guard, view, randoms)]  # type: ignore[arg-type]
+                    overlaps |= {(holding[0].index, t.index) for t in holding[1:]}
+                    try:
+                        after = step(machine, snapshot,
+                                     TickInputs(raw, lambda s, v=values: v[s.name]))
+                    except VariableRangeError:  # S22: the first that holds fired, and stopped
+                        overflows.add(holding[0].index)
+                        fired.add(holding[0].index)
+                        outcomes.add(holding[0].index)
+                        continue
+                    outcomes.add(None if after.fired is None else after.fired.index)
+                    fired |= {after.fired.index} if after.fired else set()
                     if holding:
                         assert after.fired == holding[0]  # S6: the first that holds fires
-                        overlaps |= {(holding[0].index, t.index) for t in holding[1:]}
-                    key = (after.state, after.time_in_state_ms)
+                    key = (after.state, after.time_in_state_ms, tuple(after.variables.items()))
                     if key not in seen:
                         seen.add(key)
                         following.append(after)
                 if len(outcomes) > 1:
                     random_states.add(snapshot.state)
         frontier = following
-    return Brute({configuration_of(machine, *key) for key in seen}, fired, overlaps,
-                 random_states)
+    configs = {configuration_of(machine, state, ms, dict(variables))
+               for state, ms, variables in seen}
+    return Brute(configs, fired, overlaps, random_states, overflows)
 
 
 def _depth_bound(machine: Machine) -> int:
     """Ticks enough to reach every reachable configuration: a shortest path visits each
-    configuration once, and a state has at most cap + 1 of them (known without analysing)."""
-    return sum(configuration_of(machine, s, 10**12).ticks + 1 for s in machine.state_names) + 1
+    configuration once, and a state has at most (cap + 1) times the valuations of the
+    variables of them (known without analysing)."""
+    valuations = 1
+    for variable in machine.variables:
+        valuations *= variable.range[1] - variable.range[0] + 1
+    return valuations * sum(configuration_of(machine, s, 10**12).ticks + 1
+                            for s in machine.state_names) + 1
 
 
-@given(machines(max_states=3), MODES)
+@given(machines(max_states=3, variables=True), MODES)
 def test_brute_force_bounded_exploration_agrees_exactly(machine: Machine, mode: Mode) -> None:
     """Configurations, firing transitions, overlaps (which pair, who wins) and where random
     values decide all match brute force; with the RNG disabled the run is a function of the
@@ -177,10 +245,13 @@ def test_brute_force_bounded_exploration_agrees_exactly(machine: Machine, mode: 
     assert report.deterministic[mode] == (not brute.random_states)
     if mode == "disabled":
         assert report.deterministic["disabled"] is True
+    assert brute.overflows == set(report.exploration.overflows)
+    assert {f.location for f in report.findings if f.code == "E406"} == {
+        machine.transitions[i].location for i in brute.overflows}
 
 
 @settings(max_examples=100)
-@given(machine_texts(max_states=3), MODES)
+@given(machine_texts(max_states=3, variables=True), MODES)
 def test_check_agrees_with_brute_force_on_reachable_states_and_dead_transitions(
         text: str, mode: Mode) -> None:
     """`fsm-engine check --format json` against brute force over every raw reading (S4), on
@@ -195,7 +266,7 @@ def test_check_agrees_with_brute_force_on_reachable_states_and_dead_transitions(
         status = main(["check", str(path), "--format", "json", "--rng", mode], out, err)
     assert status in (0, 1), err.getvalue()
     document = json.loads(out.getvalue())
-    reachable = {state for state, _ in configs}
+    reachable = {config.state for config in configs}  # type: ignore[attr-defined]
     assert document["states"]["reachable"] == [s for s in machine.state_names if s in reachable]
     assert [t["index"] for t in document["transitions"]["dead"]] == [
         t.index for t in machine.transitions if t.index not in fired]
@@ -213,12 +284,16 @@ def test_check_agrees_with_brute_force_on_reachable_states_and_dead_transitions(
             out = StringIO()
             status = main(["run", str(path), "--inputs", str(csv), "--rng", witness["rng"],
                            "--ticks", str(witness["ticks"]), "--format", "jsonl"], out, StringIO())
+        if status == 3:  # the winner fired, and its action left its range (S22): E406 too
+            assert finding["overlap"]["wins"] in {
+                i for i, t in enumerate(machine.transitions) if t.actions}
+            continue
         assert status == 0
         last = json.loads(out.getvalue().splitlines()[-1])
         assert last["fired"]["index"] == finding["overlap"]["wins"]
 
 
-@given(machines(), MODES)
+@given(machines(variables=True), MODES)
 def test_every_stall_witness_repeats_its_cycle_for_ever(machine: Machine, mode: Mode) -> None:
     """Replaying a W406 witness with its cycle repeated three more times never leaves the
     state, and comes back to the cycle's start after each round."""
@@ -243,14 +318,15 @@ def state_stall(machine: Machine, witness: Witness, rounds: int) -> None:
     for _ in range(prefix):
         interpreter.step()
     counting.restart = counting.used  # the cycle's draws repeat, not the prefix's
-    start = configuration_of(machine, interpreter.state, interpreter.time_in_state_ms)
+    start = configuration_of(machine, interpreter.state, interpreter.time_in_state_ms,
+                             interpreter.variables)
     assert start == witness.target
     for tick in range(witness.cycle * (rounds + 1)):
         interpreter.step()
         assert interpreter.state == witness.target.state
         if (tick + 1) % witness.cycle == 0:
-            assert configuration_of(machine, interpreter.state,
-                                    interpreter.time_in_state_ms) == witness.target
+            assert configuration_of(machine, interpreter.state, interpreter.time_in_state_ms,
+                                    interpreter.variables) == witness.target
 
 
 class _Draws:

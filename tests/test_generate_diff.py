@@ -8,6 +8,9 @@ gcc call: the machine has few cores.
 
 from __future__ import annotations
 
+import dataclasses
+import io
+import subprocess
 import tempfile
 from pathlib import Path
 
@@ -16,6 +19,7 @@ from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
 from fsm_engine import load_machine, load_machine_text
+from fsm_engine.cli import main
 from tests.generate_strategies import Case, cases
 from tests.generate_tools import (
     build_c_harness,
@@ -207,3 +211,49 @@ def test_s17_s18_short_presses_and_fractional_readings_run_like_the_interpreter(
     machine = load_machine_text(SHORT_PRESSES_AND_FRACTIONS.yaml, "presses.yaml")
     assert machine.inputs[0].latched
     _run_batch([SHORT_PRESSES_AND_FRACTIONS])
+
+
+COUNTER = Case(
+    yaml="""format: 1
+name: counter
+tick: 100ms
+initial: Idle
+inputs:
+  Button: {type: bool, default: 0}
+variables:
+  presses: {range: [0, 3], initial: 1}
+  last: {range: [-2147483648, 10], initial: 0}
+outputs:
+  Lamp: {values: [Off, On]}
+states:
+  Idle: {outputs: {Lamp: Off}}
+  Lit: {outputs: {Lamp: On}}
+transitions:
+  - {from: Idle, to: Lit, guard: Button and presses < 3,
+     actions: [last = presses, presses = presses + 1, last = last - presses * 2]}
+  - {from: Idle, to: Idle, guard: Button and presses >= 3 and last != -1,
+     actions: presses = presses + 1}
+  - {from: Lit, to: Idle, guard: not Button}
+""", csv="t,Button\n0.1,1\n0.2,0\n0.3,1\n0.4,0\n0.5,1\n", rng="disabled", ticks=20)
+
+
+def test_s19_s22_variables_and_actions_run_like_the_interpreter(tmp_path: Path) -> None:
+    """C and Python carry the variables in every record and stop, as run does, at the tick an
+    action would leave its range: the same records, exit 3, and (C) the same E521 message."""
+    _run_batch([COUNTER, dataclasses.replace(COUNTER, csv="t,Button\n0.1,1\n0.2,0\n",
+                                             ticks=8)])
+    machine_file, csv = tmp_path / "counter.yaml", tmp_path / "in.csv"
+    machine_file.write_text(COUNTER.yaml, "utf-8")
+    csv.write_text(COUNTER.csv, "utf-8")
+    machine = load_machine(str(machine_file))
+    out, err = io.StringIO(), io.StringIO()
+    status = main(["run", str(machine_file), "--inputs", str(csv), "--ticks", "20",
+                   "--rng", "disabled", "--format", "jsonl"], out, err)
+    assert status == 3
+    assert '"variables":{"presses":3,"last":-4}' in out.getvalue()
+    binary = build_c_harness([("counter", machine)], tmp_path)
+    result = subprocess.run([str(binary), "counter", str(csv), "20", "disabled"],
+                            capture_output=True, text=True, check=False)
+    assert (result.stdout, result.returncode) == (out.getvalue(), 3)
+    assert result.stderr == err.getvalue()
+    assert "E521 transition Idle -> Idle (action 'presses = presses + 1')" in result.stderr

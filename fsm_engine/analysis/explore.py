@@ -1,7 +1,10 @@
-"""The exact configuration graph of a machine: every (state, time-in-state) pair it can reach.
+"""The exact configuration graph of a machine: every (state, time in state, memory) it can reach.
 
 Time in state matters to a state's guards only through its ``after`` thresholds, so it is
-counted in ticks and capped at the tick where the largest threshold holds. Inputs and random
+counted in ticks and capped at the tick where the largest threshold holds. The memory is the
+variables' values (S19), followed exactly: a transition's actions give the memory of the
+configuration it leads to, and an action that would leave its variable's range leads nowhere
+(the run stops there, S22) and is recorded as an overflow. Inputs and random
 sources have finite domains, but a tick is not enumerated over their product: the guards are
 evaluated on *partial* values, and a name is split over its domain only when an evaluation
 reads it (:class:`Cases`). Each resulting case fixes only what the guards distinguish, so a
@@ -23,7 +26,8 @@ from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal, NamedTuple
 
-from ..codes import E405
+from ..actions import VariableRangeError, run_actions
+from ..codes import E405, E407
 from ..errors import Diagnostic, Location, MachineError
 from ..expr.ast import after_thresholds, number_constants, referenced_names
 from ..expr.evaluate import CompiledGuard, compile_guard, same_value
@@ -33,14 +37,19 @@ __all__ = [
     "MAX_CASES",
     "MAX_CONFIGURATIONS",
     "MAX_TICKS_IN_STATE",
+    "MAX_VALUATIONS",
     "Assignment",
     "Cases",
     "Configuration",
+    "Effects",
     "Exploration",
     "GuardInfo",
     "Guards",
+    "Memory",
     "Mode",
+    "Overflow",
     "Progress",
+    "Situation",
     "StateTable",
     "TooLargeError",
     "configuration_of",
@@ -70,16 +79,29 @@ PROGRESS_EVERY = 4096
 MAX_CONFIGURATIONS = 2_000_000
 """The most configurations one exploration may reach (about 1 GB of memory)."""
 
+MAX_VALUATIONS = 100_000
+"""The most distinct valuations of the variables one exploration may reach (E407)."""
+
 
 class TooLargeError(MachineError):
     """The machine is past a documented limit of the analysis; the diagnostic names the state."""
 
 
+Memory = tuple[int, ...]
+"""The variables' values in declared order (empty for a machine without variables)."""
+
+Situation = tuple[int, tuple[int, ...]]
+"""What a state's guards can tell apart before the inputs: a time class and the values of the
+variables they read (in declared order)."""
+
+
 class Configuration(NamedTuple):
-    """A state and the ticks spent in it, capped where the state's last ``after`` holds."""
+    """A state, the ticks spent in it (capped where the state's last ``after`` holds), and the
+    memory: the variables' values, in declared order."""
 
     state: str
     ticks: int
+    memory: Memory = ()
 
 
 Named = tuple[tuple[str, Value], ...]
@@ -163,20 +185,25 @@ class Cases:
     """
 
     def __init__(self, guards: tuple[CompiledGuard, ...], thresholds: tuple[int, ...],
-                 domains: Mapping[str, tuple[Value, ...]], random_names: frozenset[str]) -> None:
+                 domains: Mapping[str, tuple[Value, ...]], random_names: frozenset[str],
+                 variables: tuple[str, ...] = ()) -> None:
         self._guards = guards
         self._thresholds = thresholds
         self._domains = domains
         self._random_names = random_names
         self.thresholds = thresholds
-        self._cases: dict[int, tuple[Assignment, ...]] = {}
-        self._outcomes: dict[int, dict[int | None, Assignment]] = {}
-        self._pairs: dict[tuple[int, int, int], Assignment | None] = {}
-        self._overlapping: dict[int, dict[tuple[int, int], Assignment]] = {}
+        self.variables = variables
+        """The variables these guards read, in declared order: ``seen`` gives their values."""
+        self._cases: dict[tuple[int, Memory], tuple[Assignment, ...]] = {}
+        self._outcomes: dict[tuple[int, Memory], dict[int | None, Assignment]] = {}
+        self._pairs: dict[tuple[int, Memory, int, int], Assignment | None] = {}
+        self._overlapping: dict[tuple[int, Memory], dict[tuple[int, int], Assignment]] = {}
 
-    def cases(self, time_class: int) -> tuple[Assignment, ...]:
-        """Every case of a tick in ``time_class``, up to the first guard that holds."""
-        found = self._cases.get(time_class)
+    def cases(self, time_class: int, seen: Memory = ()) -> tuple[Assignment, ...]:
+        """Every case of a tick in ``time_class``, up to the first guard that holds, with the
+        variables the guards read at the values ``seen`` (S20)."""
+        key = (time_class, seen)
+        found = self._cases.get(key)
         if found is None:
             guards = self._guards
 
@@ -186,23 +213,25 @@ class Cases:
                         return position
                 return None
 
-            found = self._cases[time_class] = tuple(self._split(time_class, first, False))
+            found = self._cases[key] = tuple(self._split(time_class, seen, first, False))
         return found
 
-    def outcomes(self, time_class: int) -> Mapping[int | None, Assignment]:
+    def outcomes(self, time_class: int, seen: Memory = ()) -> Mapping[int | None, Assignment]:
         """The first case for each outcome (the fired position, ``None`` when nothing fires)."""
-        found = self._outcomes.get(time_class)
+        key = (time_class, seen)
+        found = self._outcomes.get(key)
         if found is None:
             found = {}
-            for case in self.cases(time_class):
+            for case in self.cases(time_class, seen):
                 found.setdefault(case.fired, case)
-            self._outcomes[time_class] = found
+            self._outcomes[key] = found
         return found
 
-    def both(self, time_class: int, first: int, second: int) -> Assignment | None:
+    def both(self, time_class: int, first: int, second: int,
+             seen: Memory = ()) -> Assignment | None:
         """A case where guard ``first`` fires (no earlier guard holds) while the later guard
         ``second`` holds too: the declared order decides between them. ``None`` if none."""
-        key = (time_class, first, second)
+        key = (time_class, seen, first, second)
         if key not in self._pairs:
             earlier, a, b = self._guards[:first], self._guards[first], self._guards[second]
 
@@ -211,34 +240,39 @@ class Cases:
             def decide(view: _PartialView) -> bool:
                 return not any(g(view) for g in earlier) and bool(a(view)) and bool(b(view))
 
-            holding = (case for case in self._split(time_class, decide, True)
+            holding = (case for case in self._split(time_class, seen, decide, True)
                        if case.fired is not None)
             self._pairs[key] = next(holding, None)
         return self._pairs[key]
 
-    def overlapping(self, time_class: int) -> Mapping[tuple[int, int], Assignment]:
+    def overlapping(self, time_class: int,
+                    seen: Memory = ()) -> Mapping[tuple[int, int], Assignment]:
         """Each pair of positions ``(first, second)`` such that in ``time_class`` guard
         ``first`` can fire while guard ``second`` holds too, with a case (see :meth:`both`)."""
-        found = self._overlapping.get(time_class)
+        key = (time_class, seen)
+        found = self._overlapping.get(key)
         if found is None:
             count = len(self._guards)
             found = {}
-            fires = self.outcomes(time_class)
+            fires = self.outcomes(time_class, seen)
             for first in range(count):
                 if first not in fires:
                     continue  # it never fires here, so the order never picks it
                 for second in range(first + 1, count):
-                    case = self.both(time_class, first, second)
+                    case = self.both(time_class, first, second, seen)
                     if case is not None:
                         found[first, second] = case
-            self._overlapping[time_class] = found
+            self._overlapping[key] = found
         return found
 
-    def _split(self, time_class: int, decide: Callable[[_PartialView], object],
+    def _split(self, time_class: int, seen: Memory, decide: Callable[[_PartialView], object],
                as_flag: bool) -> Iterator[Assignment]:
-        """Depth first over partial values: split a name only when an evaluation reads it."""
+        """Depth first over partial values: split a name only when an evaluation reads it.
+
+        The variables are known from the start (``seen``); they are not part of a case."""
         tis = self._thresholds[time_class - 1] if time_class else 0
-        stack: list[dict[str, Value]] = [{}]
+        fixed: dict[str, Value] = dict(zip(self.variables, seen, strict=True))
+        stack: list[dict[str, Value]] = [fixed]
         count = 0
         while stack:
             known = stack.pop()
@@ -254,7 +288,8 @@ class Cases:
                 raise _TooManyCases
             fired = (0 if result else None) if as_flag else result
             read = view.inputs.read.items()
-            inputs = tuple((n, v) for n, v in read if n not in self._random_names)
+            inputs = tuple((n, v) for n, v in read
+                           if n not in self._random_names and n not in fixed)
             randoms = tuple((n, v) for n, v in read if n in self._random_names)
             yield Assignment(inputs, randoms, fired)  # type: ignore[arg-type]
 
@@ -275,42 +310,54 @@ class StateTable:
         self.cap = _cap(thresholds, machine.tick_ms)
         self._tick_ms = machine.tick_ms
         self._cases = cases
-        self._moves: dict[int, tuple[tuple[str | None, Assignment], ...]] = {}
+        self._moves: dict[tuple[int, Memory], tuple[tuple[str | None, Assignment], ...]] = {}
+        position = {item.name: k for k, item in enumerate(machine.variables)}
+        self.reads = tuple(position[name] for name in cases.variables)
+        """Positions (in the memory) of the variables this state's guards read."""
+        self.acting = any(t.actions for t in self.transitions)
+        """Whether some transition of the state has actions."""
 
     def time_class(self, ticks: int) -> int:
         """The time class of a tick evaluated ``ticks`` ticks after entering the state."""
         return bisect.bisect_right(self.thresholds, ticks * self._tick_ms)
 
-    def cases(self, time_class: int) -> tuple[Assignment, ...]:
+    def seen(self, memory: Memory) -> Memory:
+        """The values, in ``memory``, of the variables this state's guards read."""
+        return tuple(memory[k] for k in self.reads) if self.reads else ()
+
+    def cases(self, time_class: int, seen: Memory = ()) -> tuple[Assignment, ...]:
         """Every case of a tick in ``time_class`` (see :class:`Cases`)."""
         try:
-            return self._cases.cases(time_class)
+            return self._cases.cases(time_class, seen)
         except _TooManyCases:
             raise self._too_many() from None
 
-    def outcomes(self, time_class: int) -> Mapping[int | None, Assignment]:
+    def outcomes(self, time_class: int, seen: Memory = ()) -> Mapping[int | None, Assignment]:
         """What can happen at ``time_class``: the first case for each fired position."""
         try:
-            return self._cases.outcomes(time_class)
+            return self._cases.outcomes(time_class, seen)
         except _TooManyCases:
             raise self._too_many() from None
 
-    def overlapping(self, time_class: int) -> Mapping[tuple[int, int], Assignment]:
+    def overlapping(self, time_class: int,
+                    seen: Memory = ()) -> Mapping[tuple[int, int], Assignment]:
         """Each pair of positions where the first can fire at ``time_class`` while the second
         holds too, with a case (see :meth:`Cases.both`)."""
         try:
-            return self._cases.overlapping(time_class)
+            return self._cases.overlapping(time_class, seen)
         except _TooManyCases:
             raise self._too_many() from None
 
-    def moves(self, time_class: int) -> tuple[tuple[str | None, Assignment], ...]:
+    def moves(self, time_class: int,
+              seen: Memory = ()) -> tuple[tuple[str | None, Assignment], ...]:
         """Per outcome at ``time_class``: the target state (``None``: nothing fires), a case."""
-        found = self._moves.get(time_class)
+        key = (time_class, seen)
+        found = self._moves.get(key)
         if found is None:
             targets = self.targets
-            found = self._moves[time_class] = tuple(
+            found = self._moves[key] = tuple(
                 (None if fired is None else targets[fired], case)
-                for fired, case in self.outcomes(time_class).items())
+                for fired, case in self.outcomes(time_class, seen).items())
         return found
 
     @property
@@ -361,6 +408,7 @@ class Guards:
     def __init__(self, machine: Machine) -> None:
         self.machine = machine
         self._random_names = frozenset(r.name for r in machine.random_sources)
+        self._variable_names = tuple(v.name for v in machine.variables)
         self._info: dict[str, GuardInfo] = {}
         self._cases: dict[tuple[Mode, tuple[str, ...]], Cases] = {}
         inputs = {i.name: input_domain(machine, i) for i in machine.inputs}
@@ -395,9 +443,11 @@ class Guards:
         cases = self._cases.get(key)
         thresholds = cases.thresholds if cases is not None else self.thresholds(transitions)
         if cases is None:
+            read = {name for t in transitions for name in self.info(t).names}
             cases = self._cases[key] = Cases(
                 tuple(self.compiled(t) for t in transitions), thresholds,
-                self._domains[mode], self._random_names)
+                self._domains[mode], self._random_names,
+                tuple(name for name in self._variable_names if name in read))
         return StateTable(self.machine, state, cases, thresholds)
 
     def check_limits(self) -> None:
@@ -419,6 +469,48 @@ class Guards:
         self._limits_checked = True
 
 
+@dataclass(frozen=True, slots=True)
+class Overflow:
+    """A reachable tick whose transition's action would leave a variable's range (S22).
+
+    Attributes:
+        before: the configuration before the tick (a shallowest one).
+        case: the case of the tick; its ``fired`` is the transition's position in its state.
+        error: what the interpreter raises at that tick.
+    """
+
+    before: Configuration
+    case: Assignment
+    error: VariableRangeError
+
+
+class Effects:
+    """Each transition's actions applied to a memory, computed once (S21, S22)."""
+
+    def __init__(self, machine: Machine) -> None:
+        self.machine = machine
+        self._names = tuple(v.name for v in machine.variables)
+        self._done: dict[tuple[int, Memory], Memory | VariableRangeError] = {}
+
+    def after(self, transition: Transition, memory: Memory,
+              tick: int = 0) -> Memory | VariableRangeError:
+        """The memory after ``transition``'s actions, or the error they raise (its tick is
+        ``tick`` where the error was first met)."""
+        if not transition.actions:
+            return memory
+        key = (transition.index, memory)
+        found = self._done.get(key)
+        if found is None:
+            try:
+                values = run_actions(self.machine, transition,
+                                     dict(zip(self._names, memory, strict=True)), tick)
+                found = tuple(values[name] for name in self._names)
+            except VariableRangeError as exc:
+                found = exc
+            self._done[key] = found
+        return found
+
+
 @dataclass
 class Exploration:
     """The reachable configuration graph of a machine in one RNG mode.
@@ -432,8 +524,16 @@ class Exploration:
         depth: per reachable configuration, the number of ticks of a shortest run to it.
         entries: per reachable state, its shallowest configuration.
         leaving: states from which some transition to another state fires.
+        overflows: per transition index, the shallowest reachable tick where its actions
+            would leave a variable's range (S22).
+        effects: the actions' effects on memories, shared with the checks.
+        edges: per reachable state, the states a transition that fires there leads to (a
+            firing self-loop counts; a tick whose actions overflow leads nowhere).
         witness_cache: what :mod:`.witness` memoises along the tree.
         memo: results of the checks computed once per graph (see :mod:`.findings`).
+
+    ``tried`` is keyed by :data:`Situation`: a time class and the values of the variables the
+    state's guards read (``()`` for a machine without variables); ``table.cases(*situation)``.
     """
 
     machine: Machine
@@ -441,10 +541,13 @@ class Exploration:
     tables: dict[str, StateTable]
     guards: Guards
     parents: dict[Configuration, tuple[Configuration, Assignment] | None]
-    tried: dict[str, dict[int, Configuration]]
+    tried: dict[str, dict[Situation, Configuration]]
     depth: dict[Configuration, int]
     entries: dict[str, Configuration]
     leaving: set[str]
+    overflows: dict[int, Overflow] = field(default_factory=dict)
+    effects: Effects | None = field(default=None, repr=False)
+    edges: dict[str, set[str]] = field(default_factory=dict)
     witness_cache: dict[Configuration, Any] = field(default_factory=dict, repr=False)
     memo: dict[str, Any] = field(default_factory=dict, repr=False)
 
@@ -453,17 +556,32 @@ class Exploration:
         """States of every reachable configuration (a mapping, so ``in`` is fast)."""
         return self.entries
 
-    def next_class(self, config: Configuration) -> int:
-        """The time class of the tick after ``config``."""
+    def next_class(self, config: Configuration) -> Situation:
+        """The situation of the tick after ``config``: its time class and the values of the
+        variables the state's guards read; ``table.cases(*situation)`` are its cases."""
         table = self.tables[config.state]
-        return table.time_class(min(config.ticks + 1, table.cap))
+        return table.time_class(min(config.ticks + 1, table.cap)), table.seen(config.memory)
 
-    def successor(self, config: Configuration, fired: int | None) -> Configuration:
-        """The configuration after ``config`` when ``fired`` fires (``None``: nothing)."""
+    def successor(self, config: Configuration, fired: int | None) -> Configuration | None:
+        """The configuration after ``config`` when ``fired`` fires (``None``: nothing), or
+        ``None`` when its actions would leave a variable's range (the run stops, S22)."""
         table = self.tables[config.state]
         if fired is None:
-            return Configuration(config.state, min(config.ticks + 1, table.cap))
-        return Configuration(table.targets[fired], 0)
+            return Configuration(config.state, min(config.ticks + 1, table.cap), config.memory)
+        memory = config.memory
+        transition = table.transitions[fired]
+        if transition.actions:
+            effects = self.effects if self.effects is not None else Effects(self.machine)
+            after = effects.after(transition, memory)
+            if isinstance(after, VariableRangeError):
+                return None
+            memory = after
+        return Configuration(table.targets[fired], 0, memory)
+
+    def variables(self, config: Configuration) -> dict[str, int]:
+        """The variables' values at ``config``, by name."""
+        return {v.name: value for v, value in zip(self.machine.variables, config.memory,
+                                                  strict=True)}
 
     def path(self, config: Configuration) -> list[tuple[Configuration, Assignment]]:
         """A shortest run from tick 0 to ``config``: each tick's configuration before it and
@@ -479,7 +597,7 @@ class Exploration:
     def equivalents(self, before: Configuration, assignment: Assignment) -> list[Assignment]:
         """Cases of the tick after ``before`` that fire like ``assignment``: interchangeable
         in a witness."""
-        cases = self.tables[before.state].cases(self.next_class(before))
+        cases = self.tables[before.state].cases(*self.next_class(before))
         return [a for a in cases if a.fired == assignment.fired]
 
 
@@ -490,45 +608,62 @@ def explore(machine: Machine, mode: Mode, guards: Guards | None = None,
     Raises:
         TooLargeError: a state's ``after`` is longer than :data:`MAX_TICKS_IN_STATE` ticks, its
             guards distinguish more than :data:`MAX_CASES` cases, or more than
-            :data:`MAX_CONFIGURATIONS` configurations are reachable (E405).
+            :data:`MAX_CONFIGURATIONS` configurations are reachable (E405); the variables
+            reach more than :data:`MAX_VALUATIONS` valuations (E407).
     """
-    if machine.variables:
-        # Not yet: a variable's value is memory the configuration graph does not hold, and an
-        # analysis that ignored it would be wrong. Refused, never half supported.
-        raise too_large(machine, machine.variables[0].location,
-                        "check does not analyse variables yet: the exploration would not be "
-                        "exact", "run the machine with `fsm-engine run` meanwhile")
     guards = guards if guards is not None else Guards(machine)
     guards.check_limits()
     tables = {state.name: guards.table(state.name, mode) for state in machine.states}
-    start = Configuration(machine.initial, 0)
+    start = Configuration(machine.initial, 0, tuple(v.initial for v in machine.variables))
     parents: dict[Configuration, tuple[Configuration, Assignment] | None] = {start: None}
-    tried: dict[str, dict[int, Configuration]] = {}
+    tried: dict[str, dict[Situation, Configuration]] = {}
     depth = {start: 0}
     entries = {start.state: start}
     leaving: set[str] = set()
+    edges: dict[str, set[str]] = {}
+    effects = Effects(machine)
+    overflows: dict[int, Overflow] = {}
+    valuations = {start.memory}
     queue = deque([start])
     new = Configuration._make
     popped = 0
     while queue:
         config = queue.popleft()
         popped += 1
-        state, ticks = config
+        state, ticks, memory = config
         table = tables[state]
         if ticks < table.cap:
             ticks += 1
         time_class = table.time_class(ticks) if table.cap else 0
+        seen = table.seen(memory) if table.reads else ()
         classes = tried.get(state)
         if classes is None:
             classes = tried[state] = {}
-        if time_class not in classes:
-            classes[time_class] = config
+        if (time_class, seen) not in classes:
+            classes[time_class, seen] = config
         next_depth = depth[config] + 1
-        for target, case in table.moves(time_class):
+        for target, case in table.moves(time_class, seen):
             # A plain tuple equals (and hashes like) the Configuration: build one only when new.
-            key = (state, ticks) if target is None else (target, 0)
-            if target is not None and target != state:
-                leaving.add(state)
+            if target is None:
+                key = (state, ticks, memory)
+            elif not table.acting:
+                key = (target, 0, memory)
+            else:
+                transition = table.transitions[case.fired]  # type: ignore[index]
+                after = effects.after(transition, memory, next_depth)
+                if isinstance(after, VariableRangeError):
+                    # S22: the run stops at this tick; the first found is a shallowest one.
+                    overflows.setdefault(transition.index, Overflow(config, case, after))
+                    continue
+                key = (target, 0, after)
+                if after is not memory and after not in valuations:
+                    valuations.add(after)
+                    if len(valuations) > MAX_VALUATIONS:
+                        raise _too_many_valuations(machine)
+            if target is not None:
+                edges.setdefault(state, set()).add(target)
+                if target != state:
+                    leaving.add(state)
             if key not in parents:
                 successor = new(key)
                 parents[successor] = (config, case)
@@ -544,13 +679,26 @@ def explore(machine: Machine, mode: Mode, guards: Guards | None = None,
                     "are reachable", "shorten the longest 'after' guards, or split the machine")
             if progress is not None:
                 progress(f"exploring (rng {mode}): {len(parents):,} configurations")
-    return Exploration(machine, mode, tables, guards, parents, tried, depth, entries, leaving)
+    return Exploration(machine, mode, tables, guards, parents, tried, depth, entries, leaving,
+                       overflows, effects, edges)
 
 
-def configuration_of(machine: Machine, state: str, time_in_state_ms: int) -> Configuration:
-    """The configuration of a running machine (e.g. of an interpreter snapshot)."""
+def _too_many_valuations(machine: Machine) -> TooLargeError:
+    names = ", ".join(f"{v.name} [{v.range[0]}, {v.range[1]}]" for v in machine.variables)
+    return TooLargeError([Diagnostic(
+        E407, f"machine '{machine.name}' is too large to check exactly: its variables ({names}) "
+        f"reach more than {MAX_VALUATIONS:,} combinations of values, and check follows each "
+        "one", machine.variables[0].location or Location(machine.source),
+        hint="narrow the variables' ranges to what the design needs")])
+
+
+def configuration_of(machine: Machine, state: str, time_in_state_ms: int,
+                     variables: Mapping[str, int] | None = None) -> Configuration:
+    """The configuration of a running machine (e.g. of an interpreter snapshot: its state,
+    time in state and, for a machine with variables, its ``variables``)."""
     cap = _cap(_thresholds(machine.transitions_from(state)), machine.tick_ms)
-    return Configuration(state, min(time_in_state_ms // machine.tick_ms, cap))
+    memory = () if variables is None else tuple(variables[v.name] for v in machine.variables)
+    return Configuration(state, min(time_in_state_ms // machine.tick_ms, cap), memory)
 
 
 def ticks_until(ms: int, tick_ms: int) -> int:

@@ -19,6 +19,7 @@ from ..codes import (
     E402,
     E403,
     E404,
+    E406,
     I401,
     I402,
     I403,
@@ -31,13 +32,21 @@ from ..codes import (
     W410,
     W411,
     W412,
+    W413,
     W415,
 )
 from ..errors import Location, Severity, file_order
-from ..expr.ast import Const
+from ..expr.ast import Const, expression_names
 from ..expr.render import value_text
 from ..model import Machine, RawValue, Transition, Value
-from .explore import Assignment, Configuration, Exploration, readable_values, ticks_until
+from .explore import (
+    Assignment,
+    Configuration,
+    Exploration,
+    Situation,
+    readable_values,
+    ticks_until,
+)
 from .graph import bottom_components
 from .stall import stalls
 from .witness import Witness, build_witness, seconds_text
@@ -116,6 +125,7 @@ def find_all(checked: Exploration, enabled: Exploration, disabled: Exploration) 
         *_may_stall(checked),
         *_always_true(checked),
         *_declarations(checked),
+        *_overflows(checked, enabled),
     ]
     return sorted(found, key=file_order)
 
@@ -149,9 +159,9 @@ def fired_indexes(exploration: Exploration) -> set[int]:
         found = exploration.memo["fired"] = set()
         for state, classes in exploration.tried.items():
             table = exploration.tables[state]
-            for time_class in classes:
+            for situation in classes:
                 found.update(table.transitions[p].index
-                             for p in table.outcomes(time_class) if p is not None)
+                             for p in table.outcomes(*situation) if p is not None)
     return found
 
 
@@ -167,8 +177,8 @@ def _tried_false(exploration: Exploration,
     table = exploration.tables[transition.source]
     position = table.transitions.index(transition)
     best: tuple[Configuration, Assignment] | None = None
-    for time_class, config in exploration.tried.get(transition.source, {}).items():
-        for assignment in table.cases(time_class):
+    for situation, config in exploration.tried.get(transition.source, {}).items():
+        for assignment in table.cases(*situation):
             if assignment.fired is None or assignment.fired > position:
                 if best is None or exploration.depth[config] < exploration.depth[best[0]]:
                     best = (config, assignment)
@@ -239,9 +249,9 @@ def overlaps(exploration: Exploration) -> list[tuple[Transition, Transition, Con
             continue
         pairs: dict[tuple[int, int], Assignment] = {}
         where: dict[tuple[int, int], Configuration] = {}
-        for time_class, config in sorted(classes.items(),
-                                         key=lambda item: exploration.depth[item[1]]):
-            for pair, case in table.overlapping(time_class).items():
+        for situation, config in sorted(classes.items(),
+                                        key=lambda item: exploration.depth[item[1]]):
+            for pair, case in table.overlapping(*situation).items():
                 if pair not in pairs:
                     pairs[pair], where[pair] = case, config
         found.extend((table.transitions[a], table.transitions[b], where[a, b], case)
@@ -271,13 +281,13 @@ def random_decides(exploration: Exploration) -> list[str]:
     found: list[str] | None = exploration.memo.get("random_decides")
     if found is None:
         decided: set[str] = set()
-        done: dict[tuple[int, int], bool] = {}
+        done: dict[tuple[int, tuple[int, tuple[int, ...]]], bool] = {}
         for state, classes in exploration.tried.items():
             table = exploration.tables[state]
-            for time_class in classes:
-                key = (id(table.shared), time_class)
+            for situation in classes:
+                key = (id(table.shared), situation)
                 if key not in done:
-                    done[key] = _random_decides(table.cases(time_class))
+                    done[key] = _random_decides(table.cases(*situation))
                 if done[key]:
                     decided.add(state)
         found = exploration.memo["random_decides"] = [
@@ -307,6 +317,8 @@ def _overlap_text(checked: Exploration, config: Configuration, case: Assignment)
     # The witness reaches ``config`` by a shortest path, so the ticks in state are exact.
     ms = (config.ticks + 1) * checked.machine.tick_ms
     parts.append(f"{seconds_text(ms)} s in state")
+    if config.memory:  # S20: what the guards read of the variables
+        parts.append(", ".join(f"{n}={v}" for n, v in checked.variables(config).items()))
     return ", ".join(parts)
 
 
@@ -359,11 +371,8 @@ def _sink_sets(checked: Exploration) -> Iterator[Finding]:
 def _state_graph(exploration: Exploration) -> dict[str, set[str]]:
     """Per reachable state, the states its transitions lead to (a firing self-loop counts)."""
     graph: dict[str, set[str]] = {s: set() for s in exploration.reachable_states}
-    for state, classes in exploration.tried.items():
-        table = exploration.tables[state]
-        for time_class in classes:
-            graph[state].update(table.targets[p] for p in table.outcomes(time_class)
-                                if p is not None)
+    for state, targets in exploration.edges.items():
+        graph[state].update(targets)
     return graph
 
 
@@ -393,13 +402,13 @@ def _may_stall(checked: Exploration) -> Iterator[Finding]:
 def _always_true(checked: Exploration) -> Iterator[Finding]:
     machine = checked.machine
     # Depends only on the state's guards and the time classes tried: shared by similar states.
-    done: dict[tuple[int, tuple[int, ...]], list[int]] = {}
+    done: dict[tuple[int, tuple[Situation, ...]], list[int]] = {}
     for state, classes in checked.tried.items():
         table = checked.tables[state]
         key = (id(table.shared), tuple(sorted(classes)))
         positions = done.get(key)
         if positions is None:
-            cases = [case for c in classes for case in table.cases(c)]
+            cases = [case for c in classes for case in table.cases(*c)]
             positions = done[key] = [
                 p for p in range(len(table.transitions))
                 if _holds_where_evaluated(cases, p)]
@@ -438,6 +447,14 @@ def _declarations(checked: Exploration) -> Iterator[Finding]:
             yield Finding(WARNING, W412, f"input '{item.name}' can never read {shown}: no raw "
                           "value of its encoding gives it (S4), so check assumes it never occurs",
                           _where(machine, item.location))
+    read_by_actions = {name for t in machine.transitions for a in t.actions
+                       for name in expression_names(a.value)}
+    for variable in machine.variables:
+        if variable.name not in used_names:
+            also = " (only actions read it)" if variable.name in read_by_actions else ""
+            yield Finding(WARNING, W413, f"variable '{variable.name}' is never read by a "
+                          f"guard{also}: it changes no transition, and can only stop the run "
+                          "when an action leaves its range", _where(machine, variable.location))
     for source in machine.random_sources:
         if source.name not in used_names:
             yield Finding(WARNING, W410, f"random source '{source.name}' is never read by a "
@@ -451,3 +468,27 @@ def _declarations(checked: Exploration) -> Iterator[Finding]:
                 yield Finding(WARNING, W411, f"output value {output.name}={value} is never "
                               "driven by any state nor by safe_outputs",
                               _where(machine, output.location))
+
+
+def _overflows(checked: Exploration, enabled: Exploration) -> Iterator[Finding]:
+    """E406: an action that a run can drive out of its variable's range (S22), with the
+    shallowest run to the tick where it happens; judged with the RNG enabled too, since an
+    overflow a random value leads to is a crash on the robot."""
+    machine = checked.machine
+    found = dict(enabled.overflows) if checked.mode == "disabled" else {}
+    found.update(checked.overflows)
+    for index in sorted(found):
+        overflow = found[index]
+        exploration = checked if index in checked.overflows else enabled
+        transition = machine.transitions[index]
+        error = overflow.error
+        action = transition.actions[error.action]
+        low, high = machine.variable(action.target).range
+        note = _mode_note(checked) if exploration is checked else "(with the RNG enabled)"
+        before = ", ".join(f"{n}={v}" for n, v in exploration.variables(overflow.before).items())
+        yield Finding(ERROR, E406, f"an action can leave its variable's range {note}: "
+                      f"{transition.label} [{transition.guard_and_actions}] sets "
+                      f"{action.target} to {error.value}, outside [{low}, {high}], when it "
+                      f"fires with {before}; the run stops there (S22)",
+                      _where(machine, transition.location),
+                      _witness(exploration, overflow.before, overflow.case))

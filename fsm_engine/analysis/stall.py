@@ -52,14 +52,16 @@ def stalls(exploration: Exploration, states: Iterable[str]) -> dict[str, Stall]:
 
     Every entry into a state is at time in state 0, so what happens inside a state depends
     only on its guards and on which of its transitions are self-loops: states that share both
-    share the search, done once with the state left out.
+    share the search, done once with the state left out. With variables, what happens also
+    depends on the values a state is entered with: each state is searched on its own.
     """
     found = {}
-    done: dict[tuple[int, tuple[int, ...]], Stall | None] = {}
+    done: dict[tuple[object, ...], Stall | None] = {}
     for state in states:
         table = exploration.tables[state]
         loops = tuple(p for p, target in enumerate(table.targets) if target == state)
-        key = (id(table.shared), loops)
+        key: tuple[object, ...] = (id(table.shared), loops) if not exploration.machine.variables \
+            else (state,)
         if key not in done:
             done[key] = _search(exploration, state)
         stall = done[key]
@@ -69,10 +71,10 @@ def stalls(exploration: Exploration, states: Iterable[str]) -> dict[str, Stall]:
 
 
 def _search(exploration: Exploration, state: str) -> Stall | None:
-    """The stall of ``state``: every configuration of it is reached from time in state 0."""
-    start = Configuration(state, 0)
+    """The stall of ``state``: every configuration of it is reached from time in state 0 (with
+    the variables' values of some reachable entry)."""
     edges: dict[Configuration, list[Edge]] = {}
-    pending = [start]
+    pending = list(_entries(exploration, state))
     while pending:
         config = pending.pop()
         if config in edges:
@@ -83,13 +85,30 @@ def _search(exploration: Exploration, state: str) -> Stall | None:
     return _cycle(edges, forever) if forever else None
 
 
+def _entries(exploration: Exploration, state: str) -> list[Configuration]:
+    """The configurations ``state`` is entered in: time in state 0, and without variables
+    just that; with variables, each reachable memory it is entered with."""
+    if not exploration.machine.variables:
+        return [Configuration(state, 0)]
+    index: dict[str, list[Configuration]] | None = exploration.memo.get("entered")
+    if index is None:
+        index = exploration.memo["entered"] = {}
+        for config in exploration.parents:
+            if config.ticks == 0:
+                index.setdefault(config.state, []).append(config)
+    return index.get(state, [])
+
+
 def _stays(exploration: Exploration, config: Configuration) -> list[Edge]:
-    """The cases of the tick after ``config`` that stay in its state, with where they lead."""
+    """The cases of the tick after ``config`` that stay in its state, with where they lead (a
+    tick whose actions would leave a variable's range stops the run: it stays nowhere)."""
     table = exploration.tables[config.state]
     out = []
-    for case in table.cases(exploration.next_class(config)):
+    for case in table.cases(*exploration.next_class(config)):
         if case.fired is None or table.targets[case.fired] == config.state:
-            out.append((case, exploration.successor(config, case.fired)))
+            successor = exploration.successor(config, case.fired)
+            if successor is not None:
+                out.append((case, successor))
     return out
 
 

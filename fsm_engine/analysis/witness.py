@@ -36,6 +36,7 @@ class Witness:
             tick (nondeterminism, a guard evaluated false, a stall).
         cycle: the last ``cycle`` ticks come back to the configuration they start from and
             repeat for ever (a stall, W406); 0 for other witnesses.
+        variables: the variables' values at ``target``, by name (empty without variables).
     """
 
     target: Configuration
@@ -48,6 +49,7 @@ class Witness:
     disabled: bool
     final: tuple[tuple[str, Value | RawValue], ...] | None = None
     cycle: int = 0
+    variables: tuple[tuple[str, int], ...] = ()
 
     @property
     def rng_spec(self) -> str:
@@ -93,6 +95,8 @@ class Witness:
             "rng": self.rng_spec,
             "rng_sequence": list(self.rng),
         }
+        if self.variables:
+            data["variables"] = dict(self.variables)
         if self.final is not None:
             data["last_tick"] = dict(self.final)
         if self.cycle:
@@ -133,7 +137,8 @@ def build_witness(exploration: Exploration, config: Configuration,
         final = (*step.inputs, *{**dict(step.randoms), **drawn}.items())
     return Witness(config, ticks, machine.tick_ms, _names(machine), tuple(changes),
                    tuple(i.default for i in machine.inputs), tuple(rng),
-                   exploration.mode == "disabled", final, len(cycle))
+                   exploration.mode == "disabled", final, len(cycle),
+                   tuple(exploration.variables(config).items()))
 
 
 class _Link(NamedTuple):
@@ -250,7 +255,9 @@ def _draws(exploration: Exploration, before: Configuration, step: Assignment,
                for r in machine.random_sources}
     randoms.update(step.randoms)
     ticks = min(before.ticks + 1, table.cap)
-    view = _ConcreteView(ticks * machine.tick_ms, logical, randoms)
+    # S20: the guards read the variables as they were before the tick.
+    values = {**logical, **exploration.variables(before)} if before.memory else logical
+    view = _ConcreteView(ticks * machine.tick_ms, values, randoms)
     for transition in table.transitions:
         if exploration.guards.compiled(transition)(view):
             break

@@ -16,11 +16,12 @@ from collections.abc import Sequence
 from ..codes import E531
 from ..errors import Diagnostic, Location, MachineError
 from ..expr.ast import after_thresholds
-from ..model import Input, Machine, RandomSource, State
+from ..model import Input, Machine, RandomSource, State, Transition, Variable
 from .mangle import mangle_c, mangle_value
 from .plan import (
     GeneratedFile,
     UnsupportedError,
+    expression_code,
     guard_code,
     provenance,
     random_reads,
@@ -79,6 +80,11 @@ def number_type(machine: Machine, item: Input) -> str:
         hint="narrow the range to what the sensor can report")])
 
 
+def _int32(value: int) -> str:
+    """An int32_t constant (INT32_MIN is not a literal C can write as -2147483648)."""
+    return "INT32_MIN" if value == -(2**31) else str(value)
+
+
 def _number_literal(value: int | float) -> str:
     """``value`` as a C double constant: exact, since the range is within ±2^53."""
     return repr(float(value))
@@ -113,6 +119,10 @@ class _Guards:
 
     def number_input(self, item: Input, index: int, op: str, value: int | float) -> str:
         return f"in->{mangle_c(item.name)} {op} {_number_literal(value)}"
+
+    def variable(self, item: Variable, index: int, op: str, value: int) -> str:
+        # S20: the values before the tick; int32_t against a constant within its range.
+        return f"m->variables.{mangle_c(item.name)} {op} {_int32(value)}"
 
     def negate(self, code: str) -> str:
         return f"!({code})"
@@ -211,6 +221,8 @@ def _header(machine: Machine, p: str, ctime: str, head: Sequence[str],
     counts = {"STATE": len(machine.states), "INPUT": len(machine.inputs),
               "OUTPUT": len(machine.outputs), "RANDOM": len(machine.random_sources),
               "TRANSITION": len(machine.transitions)}
+    if machine.variables:
+        counts["VARIABLE"] = len(machine.variables)
     lines += ["enum {", *(f"    {p}_{k}_COUNT = {v}," for k, v in counts.items()), "};", ""]
     for output in machine.outputs:
         lines += _enum(f"{p}_out_{mangle_c(output.name)}",
@@ -249,12 +261,28 @@ def _header(machine: Machine, p: str, ctime: str, head: Sequence[str],
         lines.append(f"    {_input_type(p, item, types)} {mangle_c(item.name)};{note}")
     lines += ["    uint8_t unused_;  /* no inputs; C99 has no empty struct */"
               ] if not machine.inputs else []
-    lines += [f"}} {p}_inputs;", "",
-              "/* The running machine. Read it; change it only through the functions below. */",
+    lines += [f"}} {p}_inputs;", ""]
+    if machine.variables:
+        lines += ["/* The variables (S19): each within its range, changed only by actions. */",
+                  "typedef struct {"]
+        lines += [f"    int32_t {mangle_c(v.name)};  /* {v.range[0]} to {v.range[1]} */"
+                  for v in machine.variables]
+        lines += [f"}} {p}_variables;", ""]
+    variables = [] if not machine.variables else [
+        f"    {p}_variables variables;  /* after the last step's actions (S21) */",
+        "    /* Set only when a step returns *_RANGE (S22): which action of which transition",
+        "     * would have set its variable to `range_value`. Nothing else changed. */",
+        "    int32_t range_transition;", "    int32_t range_action;", "    int64_t range_value;"]
+    status = f"typedef enum {{ {p}_OK = 0, {p}_BAD_DRAW = 1, {p}_ENDED = 2 }} {p}_status;"
+    if machine.variables:
+        status = (f"typedef enum {{ {p}_OK = 0, {p}_BAD_DRAW = 1, {p}_ENDED = 2, {p}_RANGE = 3 "
+                  f"}} {p}_status;")
+    lines += ["/* The running machine. Read it; change it only through the functions below. */",
               "typedef struct {", f"    {p}_state state;",
               f"    {ctime} time_in_state_ms;  /* 0 on entry; saturates instead of wrapping */",
               "    int32_t fired;  /* index of the transition that fired at the last step, "
               "or -1 */", f"    {p}_outputs outputs;  /* the Moore outputs of `state` */",
+              *variables,
               f"}} {p}_machine;", "",
               "/* A transition as the machine file declares it, for logging. */",
               "typedef struct {", f"    {p}_state from;", f"    {p}_state to;",
@@ -265,8 +293,10 @@ def _header(machine: Machine, p: str, ctime: str, head: Sequence[str],
               "typedef struct {", "    const char *text;", "    bool is_number;",
               "    int32_t value;", f"}} {p}_value;", "",
               "/* What a step did: stepped; or nothing, because a draw failed (S12) or the "
-              "machine", " * is in a final state and the run has ended (S16). */",
-              f"typedef enum {{ {p}_OK = 0, {p}_BAD_DRAW = 1, {p}_ENDED = 2 }} {p}_status;", "",
+              "machine", " * is in a final state and the run has ended (S16)"
+              + (", or an action would leave its variable's range (S22)" if machine.variables
+                 else "") + ". */",
+              status, "",
               "/* Returns the index of the value drawn for `source` (see the value enums), or a",
               " * negative number for a failed draw. */",
               f"typedef int32_t (*{p}_draw_fn)(void *ctx, int32_t source);", ""]
@@ -312,6 +342,15 @@ def _header(machine: Machine, p: str, ctime: str, head: Sequence[str],
     if machine.safe_outputs is not None:
         lines += ["/* The outputs to drive when something goes wrong (safe_outputs). */",
                   f"extern const {p}_outputs {p}_safe_outputs;"]
+    if machine.variables:
+        lines += ["/* The variables' names, ranges and values at tick 0; each transition's "
+                  "actions as", " * written and the variable each sets (for messages). */",
+                  f"extern const char *const {p}_names_variables[];",
+                  f"extern const int32_t {p}_variable_low[];",
+                  f"extern const int32_t {p}_variable_high[];",
+                  f"extern const {p}_variables {p}_initial_variables;",
+                  f"extern const char *const *const {p}_action_texts[];",
+                  f"extern const int32_t *const {p}_action_targets[];"]
     lines += ["", "#ifdef __cplusplus", "}", "#endif", "", f"#endif /* {guard} */", ""]
     return "\n".join(lines)
 
@@ -348,7 +387,10 @@ def _source(machine: Machine, p: str, time: str, ctime: str, codes: dict[int, st
     initial = f"{p}_state_{mangle_c(machine.initial)}"
     lines += ["", f"void {p}_init({p}_machine *m)", "{", f"    m->state = {initial};",
               "    m->time_in_state_ms = 0;", "    m->fired = -1;",
-              f"    m->outputs = {p}_outputs_of_states[{initial}];", "}", ""]
+              f"    m->outputs = {p}_outputs_of_states[{initial}];",
+              *([f"    m->variables = {p}_initial_variables;", "    m->range_transition = -1;",
+                 "    m->range_action = -1;", "    m->range_value = 0;"]
+                if machine.variables else []), "}", ""]
     lines += [] if not machine.transitions else [
               "/* Fire transition `fired`: enter `next` with time in state 0 and its outputs. "
               "Every", " * transition returns through here, so that no variable merges "
@@ -356,6 +398,9 @@ def _source(machine: Machine, p: str, time: str, ctime: str, codes: dict[int, st
               f"static {p}_status {p}_enter({p}_machine *m, {p}_state next, int32_t fired)",
               "{", "    m->state = next;", "    m->time_in_state_ms = 0;", "    m->fired = fired;",
               f"    m->outputs = {p}_outputs_of_states[next];", f"    return {p}_OK;", "}", ""]
+    for transition in machine.transitions:
+        if transition.actions:
+            lines += _fire(machine, p, transition)
     params = f"{p}_machine *m, const {p}_inputs *in, {p}_draw_fn draw, void *ctx"
     step = [f"{p}_status {p}_step({params})", "{", f"    {ctime} t = m->time_in_state_ms;",
             f"    t = t <= {time}_MAX - {p}_TICK_MS ? t + {p}_TICK_MS : {time}_MAX;"]
@@ -406,6 +451,8 @@ def _switch(machine: Machine, p: str, states: Sequence[State], codes: dict[int, 
         drew = False
         for t in transitions:
             enter = f"{p}_enter(m, {p}_state_{mangle_c(t.target)}, {t.index})"
+            if t.actions:
+                enter = f"{p}_fire_{t.index}(m)"
             # Once a guard of this state may have drawn, any later fire first asks whether a
             # draw failed: the failed guard evaluated to something, and must not count.
             drew = drew or bool(random_reads(t.guard, machine))
@@ -421,6 +468,30 @@ def _switch(machine: Machine, p: str, states: Sequence[State], codes: dict[int, 
         lines += [f"    if (failed) return {p}_BAD_DRAW;"]
     return [*lines, "    m->time_in_state_ms = t;", "    m->fired = -1;", f"    return {p}_OK;",
             "}"]
+
+
+def _fire(machine: Machine, p: str, transition: Transition) -> list[str]:
+    """Fire a transition with actions (S21): each on a copy of the variables, in 64-bit
+    arithmetic (exact: E312 keeps every step within 2^62), its range checked before it is
+    stored (S22); ``m`` changes only once every one has passed."""
+    fields = {v.name: mangle_c(v.name) for v in machine.variables}
+    lines = [f"/* {_comment(transition.label)}: {_comment('; '.join(transition.action_texts))} */",
+             f"static {p}_status {p}_fire_{transition.index}({p}_machine *m)", "{",
+             f"    {p}_variables w = m->variables;", "    int64_t x;"]
+    for position, action in enumerate(transition.actions):
+        variable = machine.variable(action.target)
+        low, high = variable.range
+        code = expression_code(action.value, lambda name: f"(int64_t)w.{fields[name]}",
+                               lambda value: f"INT64_C({value})")
+        lines += [f"    x = {code};",
+                  f"    if (x < INT64_C({low}) || x > INT64_C({high})) {{",
+                  f"        m->range_transition = {transition.index};",
+                  f"        m->range_action = {position};", "        m->range_value = x;",
+                  f"        return {p}_RANGE;", "    }",
+                  f"    w.{fields[action.target]} = (int32_t)x;"]
+    return [*lines, "    m->variables = w;",
+            f"    return {p}_enter(m, {p}_state_{mangle_c(transition.target)}, "
+            f"{transition.index});", "}", ""]
 
 
 def _decoder(item: Input, p: str) -> list[str]:
@@ -506,6 +577,35 @@ def _tables(machine: Machine, p: str) -> list[str]:
     if machine.safe_outputs is not None:
         lines.append(f"const {p}_outputs {p}_safe_outputs = "
                      f"{_outputs_init(machine, p, dict(machine.safe_outputs))};")
+    if machine.variables:
+        lines += _variable_tables(machine, p)
+    return lines
+
+
+def _variable_tables(machine: Machine, p: str) -> list[str]:
+    index = {v.name: k for k, v in enumerate(machine.variables)}
+    lines = _array("char *const", f"{p}_names_variables",
+                   [c_string(v.name) for v in machine.variables], f"{p}_VARIABLE_COUNT")
+    lines += _array("int32_t", f"{p}_variable_low", [_int32(v.range[0]) for v in machine.variables],
+                    f"{p}_VARIABLE_COUNT")
+    lines += _array("int32_t", f"{p}_variable_high",
+                    [_int32(v.range[1]) for v in machine.variables], f"{p}_VARIABLE_COUNT")
+    lines.append(f"const {p}_variables {p}_initial_variables = {{"
+                 + ", ".join(_int32(v.initial) for v in machine.variables) + "};")
+    texts, targets = [], []
+    for t in machine.transitions:
+        if not t.actions:
+            texts.append("0")
+            targets.append("0")
+            continue
+        lines.append(f"static const char *const {p}_action_texts_{t.index}[] = {{"
+                     + ", ".join(c_string(text) for text in t.action_texts) + "};")
+        lines.append(f"static const int32_t {p}_action_targets_{t.index}[] = {{"
+                     + ", ".join(str(index[a.target]) for a in t.actions) + "};")
+        texts.append(f"{p}_action_texts_{t.index}")
+        targets.append(f"{p}_action_targets_{t.index}")
+    lines += _array("char *const *const", f"{p}_action_texts", texts, f"{p}_TRANSITION_COUNT")
+    lines += _array("int32_t *const", f"{p}_action_targets", targets, f"{p}_TRANSITION_COUNT")
     return lines
 
 

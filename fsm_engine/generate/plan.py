@@ -16,23 +16,29 @@ from ..codes import E530
 from ..errors import Diagnostic, Location, MachineError
 from ..expr.ast import (
     After,
+    Arith,
     BoolOp,
     Compare,
     Const,
+    Expr,
     Guard,
+    Int,
     LiteralValue,
     Name,
+    Negate,
     Not,
     Order,
+    Var,
     walk,
 )
-from ..model import Input, Machine, RandomSource, RawValue, Transition, Value
+from ..model import Input, Machine, RandomSource, RawValue, Transition, Value, Variable
 from .provenance import Provenance
 
 __all__ = [
     "GeneratedFile",
     "GuardTarget",
     "UnsupportedError",
+    "expression_code",
     "guard_code",
     "position",
     "provenance",
@@ -98,6 +104,11 @@ class GuardTarget(Protocol):
         number constant, in plain arithmetic (S17)."""
         ...
 
+    def variable(self, item: Variable, index: int, op: str, value: int) -> str:
+        """A variable compared (``op``: ``==`` ``!=`` ``<`` ``<=`` ``>`` ``>=``) with an
+        integer constant (S20)."""
+        ...
+
     def negate(self, code: str) -> str:
         """``not code``."""
         ...
@@ -137,6 +148,12 @@ def guard_code(node: Guard, machine: Machine, target: GuardTarget) -> str:
 def _test(node: Name | Compare | Order, machine: Machine, target: GuardTarget) -> str:
     names = [item.name for item in machine.inputs]
     sources = [source.name for source in machine.random_sources]
+    variables = [item.name for item in machine.variables]
+    if node.name in variables:
+        index = variables.index(node.name)
+        if isinstance(node, Name) or type(node.value) is not int:
+            raise UnsupportedError(f"variable {node.name} used other than with an integer")
+        return target.variable(machine.variables[index], index, node.op, node.value)
     if isinstance(node, Order) or (node.name in names and
                                    machine.inputs[names.index(node.name)].type == "number"):
         return _number(node, machine, target)
@@ -175,6 +192,26 @@ def _number(node: Name | Compare | Order, machine: Machine, target: GuardTarget)
             not isinstance(node.value, int | float):
         raise UnsupportedError(f"number input {item.name} used other than with a number")
     return target.number_input(item, index, node.op, node.value)
+
+
+def expression_code(node: Expr, read: Callable[[str], str],
+                    integer: Callable[[int], str]) -> str:
+    """An action's expression in infix code both C and Python read alike: every operation in
+    parentheses, each variable as ``read(name)``, each constant as ``integer(value)``.
+
+    The operators come from a fixed table, never from the node's text.
+    """
+    if isinstance(node, Int):
+        return integer(node.value)
+    if isinstance(node, Var):
+        return read(node.name)
+    if isinstance(node, Negate):
+        return f"(-{expression_code(node.operand, read, integer)})"
+    if isinstance(node, Arith):
+        operator = {"+": "+", "-": "-", "*": "*"}[node.op]
+        return (f"({expression_code(node.left, read, integer)} {operator} "
+                f"{expression_code(node.right, read, integer)})")
+    raise UnsupportedError(f"the expression construct {type(node).__name__}")
 
 
 def random_reads(guard: Guard, machine: Machine) -> tuple[int, ...]:
@@ -219,9 +256,6 @@ def _declarations(machine: Machine) -> list[tuple[Transition | Location | None, 
                   "(only integers and names are translated)")
                  for source in machine.random_sources for value in source.values
                  if not isinstance(value, int | str) or isinstance(value, bool)]
-    problems += [(item.location, f"the variable {item.name}") for item in machine.variables]
-    problems += [(t, f"the actions of transition {t.label}") for t in machine.transitions
-                 if t.actions]
     return problems
 
 

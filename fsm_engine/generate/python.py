@@ -11,9 +11,16 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from ..model import Input, Machine, RandomSource
+from ..model import Input, Machine, RandomSource, Transition, Variable
 from .mangle import mangle_python
-from .plan import GeneratedFile, guard_code, provenance, random_reads, translate_guards
+from .plan import (
+    GeneratedFile,
+    expression_code,
+    guard_code,
+    provenance,
+    random_reads,
+    translate_guards,
+)
 
 __all__ = ["generate_python"]
 
@@ -39,6 +46,9 @@ class _Guards:
 
     def number_input(self, item: Input, index: int, op: str, value: int | float) -> str:
         return f"i[{index}] {op} {value!r}"  # Python compares an int with a float exactly
+
+    def variable(self, item: Variable, index: int, op: str, value: int) -> str:
+        return f"m.variables[{index}] {op} {value!r}"  # S20: the values before the tick
 
     def negate(self, code: str) -> str:
         return f"not ({code})"
@@ -112,7 +122,15 @@ def generate_python(
               "# (from state, to state, guard) of each transition, in file order.",
               "TRANSITIONS = " + _tuple([(state_index[t.source], state_index[t.target],
                                           t.guard_text) for t in machine.transitions]), ""]
-    lines += _RUNTIME.format(initial=state_index[machine.initial]).splitlines()
+    runtime = _RUNTIME.format(initial=state_index[machine.initial])
+    if machine.variables:
+        lines += _variable_tables(machine)
+        runtime = runtime.replace('"fired", "outputs")', '"fired", "outputs", "variables")')
+        outputs_line = f"        self.outputs = OUTPUTS_OF_STATE[{state_index[machine.initial]}]\n"
+        runtime = runtime.replace(
+            outputs_line, outputs_line + "        self.variables = list(VARIABLE_INITIAL)\n")
+        runtime += _RANGE_RUNTIME
+    lines += runtime.splitlines()
     names = []
     for index, state in enumerate(machine.states):
         transitions = machine.transitions_from(state.name)
@@ -129,6 +147,7 @@ def generate_python(
         for t in transitions:
             target = state_index[t.target]
             lines += [f"    if {codes[t.index]}:  # {t.index}: {t.label!r}",
+                      *_actions(machine, t),
                       f"        m.state = {target}", "        m.time_in_state_ms = 0",
                       f"        m.fired = {t.index}", f"        m.outputs = {outputs[target]!r}",
                       "        return"]
@@ -141,6 +160,56 @@ def generate_python(
               '    RuntimeError (the run has ended); both leave ``m`` as it was."""',
               "    _STEP[m.state](m, inputs, draw, m.time_in_state_ms + TICK_MS)", ""]
     return (GeneratedFile(f"{module}.py", "\n".join(lines)),)
+
+
+def _variable_tables(machine: Machine) -> list[str]:
+    index = {v.name: k for k, v in enumerate(machine.variables)}
+    return ["# The variables (S19): names, (low, high) ranges and values at tick 0.",
+            f"VARIABLES = {_tuple([v.name for v in machine.variables])}",
+            f"VARIABLE_RANGES = {_tuple([v.range for v in machine.variables])}",
+            f"VARIABLE_INITIAL = {_tuple([v.initial for v in machine.variables])}",
+            "# Each transition's actions as written, in order, and the variable each sets.",
+            "ACTIONS = " + _tuple([t.action_texts for t in machine.transitions]),
+            "ACTION_TARGETS = " + _tuple([tuple(index[a.target] for a in t.actions)
+                                          for t in machine.transitions]), ""]
+
+
+def _actions(machine: Machine, transition: Transition) -> list[str]:
+    """The transition's actions (S21): each on a copy of the variables, its range checked
+    before it is stored (S22); ``m`` changes only once every one has passed."""
+    if not transition.actions:
+        return []
+    index = {v.name: k for k, v in enumerate(machine.variables)}
+    lines = ["        w = list(m.variables)"]
+    for position, action in enumerate(transition.actions):
+        k = index[action.target]
+        low, high = machine.variables[k].range
+        code = expression_code(action.value, lambda name: f"w[{index[name]}]", repr)
+        lines += [f"        x = {code}",
+                  f"        if x < {low!r} or x > {high!r}:",
+                  f"            raise RangeError({transition.index}, {position}, x)",
+                  f"        w[{k}] = x"]
+    return [*lines, "        m.variables = w"]
+
+
+_RANGE_RUNTIME = '''
+
+
+class RangeError(RuntimeError):
+    """An action would put a variable outside its range (docs/semantics.md S22): the step
+    did nothing. ``transition`` and ``action`` are indices into TRANSITIONS and its ACTIONS."""
+
+    def __init__(self, transition, action, value):
+        source, target, _ = TRANSITIONS[transition]
+        text = ACTIONS[transition][action]
+        k = ACTION_TARGETS[transition][action]
+        name, (low, high) = VARIABLES[k], VARIABLE_RANGES[k]
+        RuntimeError.__init__(self, "E521 transition %s -> %s (action '%s') would set %s to %d, "
+                              "outside its range [%d, %d]" % (STATES[source], STATES[target], text,
+                                                              name, value, low, high))
+        self.transition = transition
+        self.action = action
+        self.value = value'''
 
 
 _RUNTIME = '''

@@ -328,6 +328,14 @@ static void H(harness_print)(const H(machine) *m, unsigned long long tick, const
         else if (value->is_number) fputs(value->text, stdout);
         else h_json_string(value->text);
     }
+    if (H(harness_variable_count)() > 0) {  /* S24: only a machine with variables */
+        fputs("},\"variables\":{", stdout);
+        for (k = 0; k < H(harness_variable_count)(); k++) {
+            if (k) putchar(',');
+            h_json_string(H(harness_variable_name)(k));
+            printf(":%lld", (long long)H(harness_get_variable)(m, k));
+        }
+    }
     fputs("},\"draws\":{", stdout);
     for (k = 0; k < rng->drawn; k++) {
         const H(value) *value = &H(random_values)[rng->sources[k]][rng->values[k]];
@@ -377,7 +385,7 @@ int H(harness)(const char *csv, long ticks, const char *spec)
     int column_input[H_MAX_CELLS];
     H(machine) m;
     H(inputs) in;
-    int k, c, r, next_row = 0;
+    int k, c, r, status, next_row = 0;
     long tick;
     memset(&in, 0, sizeof in);
     memset(numbers, 0, sizeof numbers);
@@ -434,8 +442,9 @@ int H(harness)(const char *csv, long ticks, const char *spec)
             else H(harness_set_input)(&in, k, H(input_raw_values)[k][read[k]].value);
         }
         rng.drawn = 0;
-        if (H(step)(&m, &in, H(harness_draw), &rng) != H(OK)) {
-            fprintf(stderr, "fsm-engine: error: bad draw at tick %ld\n", tick);
+        status = (int)H(step)(&m, &in, H(harness_draw), &rng);
+        if (status != (int)H(OK)) {
+            H(harness_failed)(&m, status, tick);  /* the message run prints (E521, S22) */
             return 3;
         }
         H(harness_print)(&m, (unsigned long long)tick, read, numbers, &rng);
