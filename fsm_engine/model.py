@@ -1,4 +1,4 @@
-"""The machine model: frozen, plain data describing a Moore machine. No I/O, no execution.
+"""The machine model: frozen, plain data describing a Moore or Mealy machine. No I/O, no execution.
 
 A :class:`Machine` is what the loader builds from a YAML file and what the interpreter,
 the analysis and the exporters read. Imports only :mod:`fsm_engine.errors` and
@@ -16,9 +16,11 @@ from .errors import Location
 from .expr.ast import Assign, Guard
 
 __all__ = [
+    "EMPTY_OUTPUTS",
     "Input",
     "InputType",
     "Machine",
+    "MachineKind",
     "Number",
     "Output",
     "RandomSource",
@@ -28,6 +30,7 @@ __all__ = [
     "Value",
     "Variable",
     "frozen_mapping",
+    "held_after",
     "is_number_in",
 ]
 
@@ -41,6 +44,9 @@ number itself for a number input."""
 
 InputType = Literal["bool", "enum", "number"]
 """An input's ``type`` in the machine file: a bool, an enumeration of names, or a number."""
+
+MachineKind = Literal["moore", "mealy"]
+"""``moore``: outputs are products of states; ``mealy``: products of transitions (S25)."""
 
 Number = int | float
 """A number input's value: an int or a finite float, never a bool."""
@@ -57,6 +63,18 @@ def is_number_in(value: object, low: Number, high: Number) -> bool:
 def frozen_mapping(items: Mapping[str, str]) -> Mapping[str, str]:
     """A read-only copy of ``items`` that keeps its order."""
     return MappingProxyType(dict(items))
+
+
+EMPTY_OUTPUTS: Mapping[str, str] = MappingProxyType({})
+"""The outputs of a Mealy state, and of a transition that sets none."""
+
+
+def held_after(held: Mapping[str, str], sets: Mapping[str, str]) -> Mapping[str, str]:
+    """``held`` with the signals in ``sets`` replaced, in ``held``'s order (S27); ``held``
+    itself when that changes nothing."""
+    if all(held.get(name) == value for name, value in sets.items()):
+        return held
+    return MappingProxyType({name: sets.get(name, value) for name, value in held.items()})
 
 
 @dataclass(frozen=True, slots=True)
@@ -149,7 +167,8 @@ class Output:
 
 @dataclass(frozen=True, slots=True)
 class State:
-    """A state and its Moore outputs: one value for every output signal, in declared order.
+    """A state and its Moore outputs: one value for every output signal, in declared order
+    (empty in a Mealy machine, whose outputs belong to its transitions).
 
     Attributes:
         final: entering the state ends the run (docs/semantics.md S16); it has no transitions.
@@ -175,6 +194,8 @@ class Transition:
         guard: the parsed guard.
         actions: the parsed actions, run in order when the transition fires (S21).
         action_texts: each action exactly as written in the file.
+        outputs: a Mealy transition's outputs: the signals it sets, in declared output order
+            (the others hold their value, S27); empty in a Moore machine.
     """
 
     index: int
@@ -187,6 +208,13 @@ class Transition:
     guard_location: Location | None = field(default=None, compare=False)
     actions: tuple[Assign, ...] = ()
     action_texts: tuple[str, ...] = ()
+    outputs: Mapping[str, str] = field(default_factory=lambda: EMPTY_OUTPUTS)
+
+    def __hash__(self) -> int:
+        # Consistent with the generated ``__eq__``: the outputs mapping hashed as its items.
+        return hash((self.index, self.source, self.target, self.guard_text, self.guard,
+                     self.description, tuple(self.outputs.items()), self.actions,
+                     self.action_texts))
 
     @property
     def label(self) -> str:
@@ -203,7 +231,7 @@ class Transition:
 
 @dataclass(frozen=True, slots=True)
 class Machine:
-    """A complete Moore machine declaration.
+    """A complete machine declaration, Moore or Mealy.
 
     Attributes:
         tick_ms: the tick period in milliseconds.
@@ -212,6 +240,9 @@ class Machine:
         safe_outputs: outputs to drive when something goes wrong, if declared.
         source: the file the machine was loaded from (``"<string>"`` for text).
         variables: the bounded integer variables, in declared order (S19).
+        kind: ``"moore"`` (outputs of states) or ``"mealy"`` (outputs of transitions, S25).
+        initial_outputs: a Mealy machine's outputs at tick 0 (S26), every output in declared
+            order; ``None`` for a Moore machine.
         exclusive_guards: the file declares that no two transitions of a state hold at once;
             ``check`` then reports an overlap as an error (E404), not a warning (W415).
     """
@@ -228,6 +259,8 @@ class Machine:
     safe_outputs: Mapping[str, str] | None = None
     source: str = "<string>"
     variables: tuple[Variable, ...] = ()
+    kind: MachineKind = "moore"
+    initial_outputs: Mapping[str, str] | None = None
     exclusive_guards: bool = False
     # Lookups built once, so that asking per state stays cheap on machines of 10,000 states.
     _states_by_name: Mapping[str, State] = field(init=False, repr=False, compare=False)
@@ -257,9 +290,11 @@ class Machine:
         cached = self._hash
         if cached is None:
             safe = None if self.safe_outputs is None else tuple(self.safe_outputs.items())
+            first = None if self.initial_outputs is None else tuple(self.initial_outputs.items())
             cached = hash((self.name, self.description, self.tick_ms, self.initial, self.inputs,
                            self.random_sources, self.outputs, self.states, self.transitions,
-                           safe, self.source, self.variables, self.exclusive_guards))
+                           safe, self.source, self.kind, first, self.exclusive_guards,
+                           self.variables))
             object.__setattr__(self, "_hash", cached)
         return cached
 
@@ -298,6 +333,26 @@ class Machine:
     def transitions_from(self, state: str) -> tuple[Transition, ...]:
         """Transitions leaving ``state``, in priority order."""
         return self._transitions_by_source.get(state, ())
+
+    @property
+    def is_mealy(self) -> bool:
+        """Whether the outputs are products of transitions (``kind: mealy``, S25)."""
+        return self.kind == "mealy"
+
+    @property
+    def start_outputs(self) -> Mapping[str, str]:
+        """The outputs at tick 0: the initial state's (S2), or a Mealy machine's
+        ``initial_outputs`` (S26)."""
+        if self.initial_outputs is not None:
+            return self.initial_outputs
+        return self.state(self.initial).outputs
+
+    def outputs_after(self, held: Mapping[str, str], fired: Transition) -> Mapping[str, str]:
+        """The outputs once ``fired`` has fired with ``held`` before: the target state's
+        (Moore, S7), or ``held`` with what the transition sets replaced (Mealy, S27)."""
+        if self.kind == "moore":
+            return self.state(fired.target).outputs
+        return held_after(held, fired.outputs)
 
     @property
     def final_states(self) -> tuple[str, ...]:

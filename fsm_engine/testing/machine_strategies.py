@@ -3,9 +3,11 @@
 A generated machine has 1-4 states, one output, up to two bool inputs (active high or low), an
 optional enum input, an optional random source, and up to six transitions whose guards mix
 ``after`` (on and off the tick), inputs, random comparisons, ``and`` / ``or`` / ``not`` and
-``true`` / ``false``; a state without transitions may be final; a machine may have a bounded
-variable ``v0`` that guards compare and transition actions change (some of which can leave
-its range at run time, S22). They hold what real files hold:
+``true`` / ``false``; a state without transitions may be final. A Mealy machine (``mealy=True``,
+or either kind with ``mealy=None``) has two outputs, ``Motor`` and ``Lamp``, initial outputs, and
+transitions that set some, all or none of them; with ``variables=True`` a machine may have a
+bounded variable ``v0`` that guards compare and transition actions change (some of which can
+leave its range at run time, S22). They hold what real files hold:
 enum encodings that cover only some values, several raw values per logical value, text raws
 (``HIGH``, ``lo``), names that look like keywords or YAML 1.1 booleans (``notX``, ``AND``,
 ``On``), and self-loops. Sizes are small on purpose: fsm-engine's own analysis tests compare
@@ -44,11 +46,22 @@ class MachineSpec:
     number_default: int | float | None = None  # a number input n0 in [0, 6]; None: no n0
     variable_initial: int | None = None  # a variable v0 in VARIABLE_RANGE; None: no v0
     actions: tuple[tuple[str, ...], ...] = ()  # per transition (by position), its actions
+    # kind: mealy: initial (Motor, Lamp) values, and per transition the outputs it sets
+    mealy_initial: tuple[str, str] | None = None
+    transition_outputs: tuple[tuple[tuple[str, str], ...], ...] = ()
+
+    @property
+    def mealy(self) -> bool:
+        """Whether the machine is a Mealy machine (outputs on transitions)."""
+        return self.mealy_initial is not None
 
     def yaml(self) -> str:
         """The machine as a YAML document the loader accepts."""
         lines = ["format: 1", "name: generated", f"tick: {self.tick_ms}ms",
                  f"initial: {self.states[0][0]}"]
+        if self.mealy_initial is not None:
+            motor, lamp = self.mealy_initial
+            lines += ["kind: mealy", f"initial_outputs: {{Motor: {motor}, Lamp: {lamp}}}"]
         if self.bools or self.enum_values or self.number_default is not None:
             lines.append("inputs:")
         if self.number_default is not None:
@@ -73,14 +86,23 @@ class MachineSpec:
             low, high = VARIABLE_RANGE
             lines += ["variables:",
                       f"  v0: {{range: [{low}, {high}], initial: {self.variable_initial}}}"]
-        lines += ["outputs:", "  Motor: {values: [Stop, Go]}", "states:"]
-        lines += [f"  {name}: {{{'final: true, ' if name in self.finals else ''}"
-                  f"outputs: {{Motor: {value}}}}}" for name, value in self.states]
+        lines += ["outputs:", "  Motor: {values: [Stop, Go]}"]
+        if self.mealy:
+            lines += ["  Lamp: {values: [Off, 'On']}", "states:"]
+            lines += [f"  {name}: {{{'final: true' if name in self.finals else ''}}}"
+                      for name, _ in self.states]
+        else:
+            lines += ["states:"]
+            lines += [f"  {name}: {{{'final: true, ' if name in self.finals else ''}"
+                      f"outputs: {{Motor: {value}}}}}" for name, value in self.states]
         lines.append("transitions:" if self.transitions else "transitions: []")
         for i, (a, b, g) in enumerate(self.transitions):
+            sets = self.transition_outputs[i] if self.mealy else ()
+            outputs = (", outputs: {" + ", ".join(f"{o}: '{v}'" for o, v in sets) + "}"
+                       if sets else "")
             actions = self.actions[i] if i < len(self.actions) else ()
             more = f", actions: {json.dumps(list(actions))}" if actions else ""
-            lines.append(f"  - {{from: {a}, to: {b}, guard: {json.dumps(g)}{more}}}")
+            lines.append(f"  - {{from: {a}, to: {b}, guard: {json.dumps(g)}{outputs}{more}}}")
         return "\n".join(lines) + "\n"
 
 
@@ -152,10 +174,16 @@ def _encodings(draw: st.DrawFn, values: tuple[str, ...]) -> tuple[tuple[int | st
 
 
 @st.composite
-def machine_specs(draw: st.DrawFn, max_states: int = 4, *,
-                  variables: bool = False) -> MachineSpec:
-    """A :class:`MachineSpec` for a small random valid machine; with ``variables``, sometimes
-    with the variable ``v0`` and transition actions."""
+def machine_specs(draw: st.DrawFn, max_states: int = 4,
+                  mealy: bool | None = None, *, variables: bool = False) -> MachineSpec:
+    """A :class:`MachineSpec` for a small random valid machine.
+
+    Args:
+        max_states: at most this many states.
+        mealy: a Mealy machine (``True``), a Moore machine (``False``) or either (``None``,
+            the default).
+        variables: sometimes give it the variable ``v0`` and transition actions.
+    """
     tick_ms = draw(st.sampled_from([50, 100]))
     bool_count = draw(st.integers(0, 2))
     bool_names = draw(st.lists(st.sampled_from(BOOL_NAMES), min_size=bool_count,
@@ -183,22 +211,38 @@ def machine_specs(draw: st.DrawFn, max_states: int = 4, *,
     # A state without transitions may be final (S16); a final state may have none.
     quiet = [name for name in names if all(t[0] != name for t in transitions)]
     finals = tuple(name for name in quiet if draw(st.booleans()))
+    if mealy is None:
+        mealy = draw(st.booleans())
+    mealy_initial = None
+    transition_outputs: tuple[tuple[tuple[str, str], ...], ...] = ()
+    if mealy:
+        mealy_initial = (draw(st.sampled_from(["Stop", "Go"])),
+                         draw(st.sampled_from(["Off", "On"])))
+        sets = st.tuples(st.sampled_from([None, "Stop", "Go"]),
+                         st.sampled_from([None, "Off", "On"]))
+        transition_outputs = tuple(
+            tuple((o, v) for o, v in zip(("Motor", "Lamp"), draw(sets), strict=True) if v)
+            for _ in transitions)
     actions: tuple[tuple[str, ...], ...] = ()
     if variable_initial is not None:
         actions = tuple(tuple(draw(st.lists(st.sampled_from(ACTIONS), max_size=2)))
                         for _ in transitions)
     return MachineSpec(tick_ms, bools, enum_values, enum_encoding, random_values,
                        random_disabled, states, transitions, finals, number_default,
-                       variable_initial, actions)
+                       variable_initial=variable_initial, actions=actions,
+                       mealy_initial=mealy_initial, transition_outputs=transition_outputs)
 
 
-def machine_texts(max_states: int = 4, *, variables: bool = False) -> st.SearchStrategy[str]:
-    """YAML text of small random valid machines (see :func:`machine_specs`)."""
-    return machine_specs(max_states, variables=variables).map(MachineSpec.yaml)
-
-
-def machines(max_states: int = 4, *, variables: bool = False) -> st.SearchStrategy[Machine]:
-    """Small random valid machines, loaded through the real loader (see
+def machine_texts(max_states: int = 4, mealy: bool | None = None, *,
+                  variables: bool = False) -> st.SearchStrategy[str]:
+    """YAML text of small random valid machines (``mealy`` and ``variables`` as
     :func:`machine_specs`)."""
-    return machine_texts(max_states, variables=variables).map(
+    return machine_specs(max_states, mealy, variables=variables).map(MachineSpec.yaml)
+
+
+def machines(max_states: int = 4, mealy: bool | None = None, *,
+             variables: bool = False) -> st.SearchStrategy[Machine]:
+    """Small random valid machines, loaded through the real loader (``mealy`` and
+    ``variables`` as :func:`machine_specs`)."""
+    return machine_texts(max_states, mealy, variables=variables).map(
         lambda text: load_machine_text(text, "<generated>"))
