@@ -181,6 +181,9 @@ def _build(doc: YamlDocument, checked: CheckResult) -> Machine:
         )
         for name, entry in data["states"].items()
     )
+    rows = range(len(data["transitions"]))
+    where = doc.value_locations([("transitions", i) for i in rows])
+    guard_where = doc.value_locations([("transitions", i, "guard") for i in rows])
     transitions = tuple(
         Transition(
             i,
@@ -189,8 +192,8 @@ def _build(doc: YamlDocument, checked: CheckResult) -> Machine:
             item["guard"],
             guards[i],
             item.get("description", ""),
-            doc.value_location(("transitions", i)),
-            doc.value_location(("transitions", i, "guard")),
+            where[i],
+            guard_where[i],
             checked.actions.get(i, ()),
             tuple(text for _, text in action_texts(item)),
             sets(item.get("outputs")),

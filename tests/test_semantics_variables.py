@@ -241,3 +241,28 @@ def test_s24_replay_compares_the_variables(tmp_path: Path) -> None:
     assert (divergence.tick, divergence.what) == (1, "variables")
     assert divergence.expected == {"presses": 2, "last": -3}
     assert divergence.got == {"presses": 2, "last": -5}
+
+
+def test_s22_check_finds_the_overflow_and_its_witness_stops_fsm_engine_run_there(
+        tmp_path: Path) -> None:
+    """E406: `fsm-engine check` names the reachable overflow (presses = 3, then the self-loop
+    adds one), and its witness, replayed by `fsm-engine run`, stops at its last tick (E521)."""
+    machine_file = tmp_path / "m.yaml"
+    machine_file.write_text(COUNTER, encoding="utf-8")
+    out = io.StringIO()
+    assert main(["check", str(machine_file), "--format", "json", "--witness-dir",
+                 str(tmp_path / "w")], out, io.StringIO()) == 1
+    findings = [f for f in json.loads(out.getvalue())["findings"] if f["code"] == "E406"]
+    assert len(findings) == 1
+    assert "Idle -> Idle [Button and presses >= 3 / presses = presses + 1] sets presses to 4" \
+        in findings[0]["message"]
+    witness = findings[0]["witness"]
+    run_out, run_err = io.StringIO(), io.StringIO()
+    status = main(["run", str(machine_file), "--inputs", witness["file"], "--rng",
+                   witness["rng"], "--ticks", str(witness["ticks"]), "--format", "jsonl"],
+                  run_out, run_err)
+    assert status == 3
+    assert f"tick {witness['ticks']}: E521 transition Idle -> Idle" in run_err.getvalue()
+    records = [json.loads(line) for line in run_out.getvalue().splitlines()]
+    assert records[-1]["tick"] == witness["ticks"] - 1  # the last tick was not taken
+    assert records[-1]["variables"]["presses"] == 3

@@ -148,7 +148,8 @@ _INPUT_KEY_HINTS = {
 
 _ENTRY_ACTIONS = ("entry and exit actions are not supported: a state's outputs are driven "
                   "for as long as it is active (Moore); put the values in its outputs, or add "
-                  "a short state (left on 'after 100ms') for a one-tick action")
+                  "a short state (left on 'after 100ms') for a one-tick action; to count or "
+                  "remember, give the transitions into the state actions: on variables")
 _NESTED = ("nested (hierarchical or parallel) states are not supported: flatten them into one "
            "state per combination, with a transition for each way out")
 _EVENTS = ("events by name are not supported: an event is an input; declare a bool input and "
@@ -263,6 +264,9 @@ def _translate(error: ValidationError, doc: YamlDocument,
 
 def _other_message(error: ValidationError, path: DataPath) -> str:
     where = _describe(path)
+    if error.validator == "minItems" and isinstance(error.validator_value, int) \
+            and error.validator_value > 1:
+        return f"{where} needs at least {error.validator_value} items"
     if error.validator in ("minItems", "minProperties", "minLength"):
         return f"{where} must not be empty"
     if error.validator == "maxLength":

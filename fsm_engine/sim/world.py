@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import math
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from itertools import pairwise
 
 __all__ = [
     "CONTACT_EPSILON",
@@ -19,6 +21,7 @@ __all__ = [
     "Body",
     "Box",
     "Circle",
+    "Line",
     "Obstacle",
     "Pose",
     "World",
@@ -71,8 +74,35 @@ class Pose:
 
 
 @dataclass(frozen=True, slots=True)
+class Line:
+    """A line drawn on the floor (tape for a line follower): a polyline ``width`` wide.
+
+    It is no obstacle: the robot drives over it; only a ``line`` sensor sees it.
+    """
+
+    points: tuple[tuple[float, float], ...]
+    width: float
+
+    def covers(self, x: float, y: float) -> bool:
+        """Whether the point ``(x, y)`` is on the line (within half its width of it)."""
+        half = self.width / 2
+        return any(_segment_distance(x, y, a, b) <= half
+                   for a, b in pairwise(self.points))
+
+
+def _segment_distance(x: float, y: float, a: tuple[float, float],
+                      b: tuple[float, float]) -> float:
+    (ax, ay), (bx, by) = a, b
+    dx, dy = bx - ax, by - ay
+    length2 = dx * dx + dy * dy
+    t = 0.0 if length2 == 0 else min(1.0, max(0.0, ((x - ax) * dx + (y - ay) * dy) / length2))
+    return math.hypot(x - (ax + t * dx), y - (ay + t * dy))
+
+
+@dataclass(frozen=True, slots=True)
 class Arena:
-    """A rectangle ``width`` x ``height`` walled on all sides, with obstacles and a start pose."""
+    """A rectangle ``width`` x ``height`` walled on all sides, with obstacles and a start pose,
+    and lines drawn on the floor."""
 
     name: str
     width: float
@@ -81,6 +111,7 @@ class Arena:
     start: Pose
     description: str = ""
     source: str = "<arena>"
+    lines: tuple[Line, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
@@ -217,11 +248,13 @@ class World:
         """Set the wheels' ground speeds in metres per second (negative drives backwards)."""
         self.left, self.right = left, right
 
-    def advance(self, seconds: float) -> Advance:
+    def advance(self, seconds: float,
+                on_substep: Callable[[], None] | None = None) -> Advance:
         """Drive for ``seconds`` at the current wheel speeds, resolving every contact.
 
         Sub-steps keep each straight move under a quarter of the robot's radius, so the robot
-        cannot tunnel through a thin obstacle.
+        cannot tunnel through a thin obstacle. ``on_substep`` is called after each one, at its
+        pose (latched sensors look there, docs/semantics.md S35).
         """
         linear = (self.left + self.right) / 2
         angular = (self.right - self.left) / self.body.wheel_base
@@ -232,6 +265,8 @@ class World:
         distance, contact = 0.0, None
         for _ in range(steps):
             moved, touched = self._substep(linear, angular, dt)
+            if on_substep is not None:
+                on_substep()
             distance += moved
             if touched and contact is None:
                 contact = (self.pose.x, self.pose.y)
