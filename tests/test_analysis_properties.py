@@ -317,23 +317,29 @@ def test_every_stall_witness_repeats_its_cycle_for_ever(machine: Machine, mode: 
 
 
 def _can_leave(machine: Machine, start: Snapshot, mode: Mode) -> bool:
-    """Whether some inputs and draws, tick after tick, take ``start``'s state elsewhere."""
+    """Whether some inputs and draws, tick after tick, take ``start``'s state elsewhere (or
+    stop the run with an action leaving its range, S22: that, too, ends the stay)."""
     raw_rows = [dict(zip([i.name for i in machine.inputs], combo, strict=True))
                 for combo in itertools.product(*(brute_raws(i) for i in machine.inputs))]
     domains = [r.values if mode == "enabled" else (r.disabled,) for r in machine.random_sources]
     draws = [dict(zip([r.name for r in machine.random_sources], combo, strict=True))
              for combo in itertools.product(*domains)]
     # Within a state only the time in it matters, capped where its last 'after' holds.
-    seen = {configuration_of(machine, start.state, start.time_in_state_ms)}
+    seen = {configuration_of(machine, start.state, start.time_in_state_ms, start.variables)}
     frontier = [start]
     while frontier:
         following = []
         for snapshot in frontier:
             for raw, values in itertools.product(raw_rows, draws):
-                after = step(machine, snapshot, TickInputs(raw, lambda s, v=values: v[s.name]))
+                try:
+                    after = step(machine, snapshot,
+                                 TickInputs(raw, lambda s, v=values: v[s.name]))
+                except VariableRangeError:
+                    return True
                 if after.state != start.state:
                     return True
-                config = configuration_of(machine, after.state, after.time_in_state_ms)
+                config = configuration_of(machine, after.state, after.time_in_state_ms,
+                                          after.variables)
                 if config not in seen:
                     seen.add(config)
                     following.append(after)
