@@ -148,6 +148,8 @@ W410 = _code("W410", "a random source is never read by a guard")
 W411 = _code("W411", "an output value is never set by any state")
 W412 = _code("W412", "an enum input value that no raw reading of its encoding gives")
 W413 = _code("W413", "a variable is never read by a guard")
+W414 = _code("W414", "a Mealy transition sets an output to the value it already holds "
+              "every time it fires")
 W415 = _code("W415", "two transitions of a state can hold at once: the declared order decides")
 I416 = _code("I416", "the machine waits in a state as long as its inputs keep every way out "
              "false")
