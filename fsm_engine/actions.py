@@ -47,14 +47,15 @@ class VariableRangeError(RunError):
         super().__init__(range_message(tick, transition, action, value, low, high))
 
     def __reduce__(self) -> tuple[object, ...]:
-        return (_rebuilt, (str(self), self.tick, self.transition, self.action, self.value))
+        # The transition stays behind (a model object need not pickle); the message names it.
+        return (_rebuilt, (str(self), self.tick, self.action, self.value))
 
 
-def _rebuilt(message: str, tick: int, transition: Transition, action: int,
-             value: int) -> VariableRangeError:
+def _rebuilt(message: str, tick: int, action: int, value: int) -> VariableRangeError:
     error = VariableRangeError.__new__(VariableRangeError)
     RunError.__init__(error, message)
-    error.tick, error.transition, error.action, error.value = tick, transition, action, value
+    error.tick, error.action, error.value = tick, action, value
+    error.transition = None  # type: ignore[assignment]
     return error
 
 
