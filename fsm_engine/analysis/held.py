@@ -1,12 +1,13 @@
 """The outputs a Mealy machine holds: the exact exploration with the held outputs added.
 
 Outputs never decide a guard (docs/semantics.md S25), so the configurations a Mealy machine
-reaches are those of :func:`.explore.explore`; the held outputs (S27) only ride along with
-each. Searching (configuration, held outputs) breadth first gives every (state, held outputs)
-pair the machine can reach and, per transition, every combination of outputs held when it
-fires: what ``fsm-engine convert --to moore`` splits states by (S29) and what ``check`` reads
-a redundant output of a transition from (W414). Imports the model and :mod:`.explore`; never
-the loader, the interpreter or the CLI.
+reaches are those of :func:`.explore.explore` (with the variables' values, S19-S22, followed as
+it follows them); the held outputs (S27) only ride along with each. Searching (configuration,
+held outputs) breadth first gives every (state, held outputs) pair the machine can reach and,
+per transition, every combination of outputs held when it fires: what ``fsm-engine convert
+--to moore`` splits states by (S29) and what ``check`` reads a redundant output of a transition
+from (W414). Imports the model and :mod:`.explore`; never the loader, the interpreter or the
+CLI.
 """
 
 from __future__ import annotations
@@ -15,8 +16,9 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Literal
 
+from ..actions import VariableRangeError
 from ..model import Machine, Transition, held_after
-from .explore import MAX_CONFIGURATIONS, Guards, Mode
+from .explore import MAX_CONFIGURATIONS, Effects, Guards, Mode
 
 __all__ = ["Held", "HeldOutputs", "explore_held", "outputs_after", "start_outputs"]
 
@@ -72,24 +74,29 @@ def explore_held(machine: Machine, mode: Mode = "enabled", guards: Guards | None
     guards = guards if guards is not None else Guards(machine)
     guards.check_limits()
     tables = {state.name: guards.table(state.name, mode) for state in machine.states}
-    start = (machine.initial, 0, start_outputs(machine))
+    effects = Effects(machine)
+    start = (machine.initial, 0, start_outputs(machine),
+             tuple(v.initial for v in machine.variables))
     seen = {start}
     pairs: dict[tuple[str, Held], None] = {(start[0], start[2]): None}
     before: dict[int, set[Held]] = {}
     queue = deque([start])
     while queue:
-        state, ticks, held = queue.popleft()
+        state, ticks, held, memory = queue.popleft()
         table = tables[state]
         if ticks < table.cap:
             ticks += 1
         time_class = table.time_class(ticks) if table.cap else 0
-        for position in table.outcomes(time_class):
+        for position in table.outcomes(time_class, table.seen(memory)):
             if position is None:
-                key = (state, ticks, held)
+                key = (state, ticks, held, memory)
             else:
                 transition = table.transitions[position]
                 before.setdefault(transition.index, set()).add(held)
-                key = (transition.target, 0, outputs_after(machine, held, transition))
+                after = effects.after(transition, memory)
+                if isinstance(after, VariableRangeError):
+                    continue  # S22: the run stops at this tick; it holds nothing after it
+                key = (transition.target, 0, outputs_after(machine, held, transition), after)
             if key in seen:
                 continue
             seen.add(key)

@@ -75,6 +75,8 @@ def build_page(machine: Machine, slug: str, source: str,
         + render_markdown(state_table(machine)),
         "## Transitions\n\nA state's transitions are tried top to bottom; the first whose rule "
         "holds fires, at most one per tick." + (_MEALY_TRANSITIONS if machine.is_mealy else "")
+        + (" A rule's actions (after the `/`) run when it fires, in order, after its guard "
+           "was decided." if any(t.actions for t in machine.transitions) else "")
         + "\n\n" + render_markdown(transition_table(machine)),
         _interface(machine),
     ]
@@ -125,12 +127,19 @@ def _raw_column(item: Input) -> str:
 
 
 def _interface(machine: Machine) -> str:
-    parts = ["## Inputs, random sources and outputs\n"]
+    title = "Inputs, variables, random sources and outputs" if machine.variables else \
+        "Inputs, random sources and outputs"
+    parts = [f"## {title}\n"]
     if machine.inputs:
         parts.append(render_markdown(Table(
             ("Input", "Type", "Raw → value", "Default (raw)", "Description"),
             tuple((i.name, i.type, _raw_column(i), str(i.default), one_line(i.description))
                   for i in machine.inputs))))
+    if machine.variables:
+        parts.append(render_markdown(Table(
+            ("Variable", "Range", "Initial", "Description"),
+            tuple((v.name, f"{v.range[0]} to {v.range[1]}", str(v.initial),
+                   one_line(v.description)) for v in machine.variables))))
     if machine.random_sources:
         parts.append(render_markdown(Table(
             ("Random source", "Values", "When the RNG is disabled", "Description"),
