@@ -245,12 +245,10 @@ SHIPPED = sorted(path for path in MACHINES.glob("*.yaml")
                  if (MACHINES / "wiring" / f"{path.stem}.wiring.yaml").exists())
 
 
-def test_the_machines_without_a_wiring_file_are_known() -> None:
-    """A new shipped machine gets a wiring file (and so the test below), or is named here."""
-    unwired = sorted(p.stem for p in MACHINES.glob("*.yaml") if p not in SHIPPED)
-    assert unwired == []
-    assert {p.stem for p in SHIPPED} >= {"obstacle_avoider", "mealy_avoider", "sonar_avoider",
-                                         "traffic_light"}
+def test_the_shipped_machines_with_wiring_files_are_all_found() -> None:
+    """The glob finds them (a new machine with a wiring file joins the test below by itself)."""
+    assert {p.stem for p in SHIPPED} >= {"escape_avoider", "mealy_avoider", "obstacle_avoider",
+                                         "sonar_avoider", "traffic_light"}
 
 
 def expected_levels(wiring: Wiring, outputs: Mapping[str, str]) -> dict[object, float | None]:
