@@ -144,6 +144,11 @@ class _Distance:
         return _reading(self.item.name, self.device.value, 0.0, self.item.top)
 
     def close(self) -> None:
+        # gpiozero's DistanceSensor.close() lets go of its trigger before it stops the thread
+        # that fires it, so a reading in between raises in that thread: stop the thread first.
+        queue = getattr(self.device, "_queue", None)
+        if queue is not None:
+            queue.stop()
         self.device.close()
 
 

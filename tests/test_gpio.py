@@ -497,6 +497,27 @@ def test_s36_a_reading_outside_0_to_1_is_refused_not_guessed(
 
 
 @sensor_warnings
+def test_closing_a_distance_sensor_stops_its_reading_thread_before_its_trigger(
+        sonar: Machine, pwm_factory: MockFactory) -> None:
+    """gpiozero closes the trigger first; a reading between the two raised AttributeError in
+    gpiozero's thread (seen as a flaky PytestUnhandledThreadExceptionWarning)."""
+    echo_pins(pwm_factory, 1.0)
+    inputs = GpioInputs(load_wiring(SONAR_WIRING, sonar), pwm_factory)
+    device = inputs._devices["Distance"].device
+    queue, trigger = device._queue, device._trigger
+    reading_at_trigger_close: list[bool] = []
+    close_trigger = trigger.close
+
+    def close() -> None:
+        reading_at_trigger_close.append(queue.is_alive())
+        close_trigger()
+
+    trigger.close = close
+    inputs.close()
+    assert reading_at_trigger_close == [False]
+
+
+@sensor_warnings
 def test_the_sonar_avoider_slows_down_and_stops_on_mock_gpio(sonar: Machine,
                                                              pwm_factory: MockFactory) -> None:
     """The shipped sonar wiring end to end: far away it drives Forward at full speed, at
