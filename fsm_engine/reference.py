@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from types import MappingProxyType
 
+from .actions import run_actions
 from .errors import ProviderError, RunError
 from .expr.evaluate import evaluate
 from .model import Machine, RandomSource, RawValue, Value
@@ -24,9 +25,11 @@ def reference_initial_snapshot(machine: Machine) -> Snapshot:
     ``initial_outputs``, S26), inputs at their defaults."""
     defaults = {item.name: item.default for item in machine.inputs}
     initial = machine.state(machine.initial)
+    variables = {item.name: item.initial for item in machine.variables}  # S19
     outputs = initial.outputs if machine.initial_outputs is None else machine.initial_outputs
     return Snapshot(0, 0, machine.initial, 0, outputs,
-                    MappingProxyType(defaults), MappingProxyType({}), None, initial.final)
+                    MappingProxyType(defaults), MappingProxyType({}), None, initial.final,
+                    MappingProxyType(variables))
 
 
 def _in_domain(value: object, domain: tuple[RawValue, ...]) -> bool:
@@ -71,6 +74,7 @@ def reference_step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs
         ProviderError: the inputs are not a mapping, name an unknown input or hold a value
             outside its raw domain (S4), or a draw failed (S11).
         RunError: ``snapshot`` is in a final state: the run has ended (S16).
+        VariableRangeError: the transition's action would leave a variable's range (S22).
     """
     if machine.state(snapshot.state).final:
         raise RunError(f"the run has ended: state {snapshot.state!r} is final")
@@ -95,7 +99,9 @@ def reference_step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs
             raise ProviderError(f"returned {value!r} for {name}, outside its raw values",
                                 provider="inputs", tick=tick)
         raw[name] = value
-    values = {item.name: item.decode(raw[item.name]) for item in machine.inputs}
+    values: dict[str, Value] = {item.name: item.decode(raw[item.name]) for item in machine.inputs}
+    variables = {item.name: snapshot.variables[item.name] for item in machine.variables}
+    values.update(variables)  # S20: guards read the values before this tick's actions
     # S30: rose() / fell() compare with the logical values of the tick before: those of the
     # raw inputs it read (the defaults at tick 0).
     previous = {item.name: item.decode(snapshot.raw_inputs[item.name]) for item in machine.inputs}
@@ -109,6 +115,7 @@ def reference_step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs
     state = snapshot.state
     outputs = dict(snapshot.outputs)  # S28: with no transition, every output holds (Mealy)
     if fired is not None:
+        variables = run_actions(machine, fired, variables, tick)  # S21, S22
         state, time_in_state = fired.target, 0
         for name, value in fired.outputs.items():  # S27: what the transition sets; the rest hold
             outputs[name] = value
@@ -117,4 +124,5 @@ def reference_step(machine: Machine, snapshot: Snapshot, tick_inputs: TickInputs
     return Snapshot(tick, tick * machine.tick_ms, state, time_in_state,
                     MappingProxyType(outputs),
                     MappingProxyType(raw), MappingProxyType(view.draws), fired,
-                    machine.state(state).final)  # S16
+                    machine.state(state).final,  # S16
+                    MappingProxyType(variables))  # S24

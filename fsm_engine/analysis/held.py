@@ -1,12 +1,13 @@
 """The outputs a Mealy machine holds: the exact exploration with the held outputs added.
 
 Outputs never decide a guard (docs/semantics.md S25), so the configurations a Mealy machine
-reaches are those of :func:`.explore.explore`; the held outputs (S27) only ride along with
-each. Searching (configuration, held outputs) breadth first gives every (state, held outputs)
-pair the machine can reach and, per transition, every combination of outputs held when it
-fires: what ``fsm-engine convert --to moore`` splits states by (S29) and what ``check`` reads
-a redundant output of a transition from (W414). Imports the model and :mod:`.explore`; never
-the loader, the interpreter or the CLI.
+reaches are those of :func:`.explore.explore` (with the variables' values, S19-S22, followed as
+it follows them); the held outputs (S27) only ride along with each. Searching (configuration,
+held outputs) breadth first gives every (state, held outputs) pair the machine can reach and,
+per transition, every combination of outputs held when it fires: what ``fsm-engine convert
+--to moore`` splits states by (S29) and what ``check`` reads a redundant output of a transition
+from (W414). Imports the model and :mod:`.explore`; never the loader, the interpreter or the
+CLI.
 """
 
 from __future__ import annotations
@@ -15,8 +16,9 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Literal
 
+from ..actions import VariableRangeError
 from ..model import Machine, Transition, held_after
-from .explore import MAX_CONFIGURATIONS, Guards, Mode
+from .explore import MAX_CONFIGURATIONS, Effects, Guards, Mode
 
 __all__ = ["Held", "HeldOutputs", "explore_held", "outputs_after", "start_outputs"]
 
@@ -72,33 +74,42 @@ def explore_held(machine: Machine, mode: Mode = "enabled", guards: Guards | None
     guards = guards if guards is not None else Guards(machine)
     guards.check_limits()
     tables = {state.name: guards.table(state.name, mode) for state in machine.states}
-    # A node is (state, ticks in state, memory of the inputs rose() / fell() read, held
-    # outputs): the exploration's configuration with the outputs held beside it (S33).
-    memory = tuple(machine.input(name).decode(machine.input(name).default)
-                   for name in guards.edge_inputs)
-    start = (machine.initial, 0, memory, start_outputs(machine))
+    effects = Effects(machine)
+    # A node is (state, ticks in state, held outputs, memory): the exploration's configuration
+    # with the outputs held beside it; the memory is the variables' values (S19) and the values
+    # at the last tick of the inputs rose() / fell() read (S33).
+    start = (machine.initial, 0, start_outputs(machine), (
+        *(v.initial for v in machine.variables),
+        *(machine.input(name).decode(machine.input(name).default)
+          for name in guards.edge_inputs)))
+    count_variables = len(machine.variables)
     seen = {start}
-    pairs: dict[tuple[str, Held], None] = {(start[0], start[3]): None}
+    pairs: dict[tuple[str, Held], None] = {(start[0], start[2]): None}
     before: dict[int, set[Held]] = {}
     queue = deque([start])
     while queue:
-        state, ticks, memory, held = queue.popleft()
+        state, ticks, held, memory = queue.popleft()
         table = tables[state]
         if ticks < table.cap:
             ticks += 1
         time_class = table.time_class(ticks) if table.cap else 0
-        for _, after, case in table.moves((time_class, memory)):
+        variables = memory[:count_variables]
+        for _, edge, case in table.moves(time_class, table.seen(memory)):
             if case.fired is None:
-                key = (state, ticks, after, held)
+                key = (state, ticks, held, variables + edge)
             else:
                 transition = table.transitions[case.fired]
                 before.setdefault(transition.index, set()).add(held)
-                key = (transition.target, 0, after, outputs_after(machine, held, transition))
+                after = effects.after(transition, variables)
+                if isinstance(after, VariableRangeError):
+                    continue  # S22: the run stops at this tick; it holds nothing after it
+                key = (transition.target, 0, outputs_after(machine, held, transition),
+                       after + edge)
             if key in seen:
                 continue
             seen.add(key)
             queue.append(key)
-            pairs.setdefault((key[0], key[3]), None)
+            pairs.setdefault((key[0], key[2]), None)
             if max_pairs is not None and len(pairs) > max_pairs:
                 return HeldOutputs(pairs, before, "pairs")
             if len(seen) > max_configurations:

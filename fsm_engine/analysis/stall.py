@@ -62,16 +62,18 @@ def stalls(exploration: Exploration, states: Iterable[str]) -> dict[str, Stall]:
 
     Every entry into a state is at time in state 0, so what happens inside a state depends
     only on its guards and on which of its transitions are self-loops: states that share both
-    share the search, done once with the state left out.
+    share the search, done once with the state left out. With variables, what happens also
+    depends on the values a state is entered with: each state is searched on its own.
     """
     found = {}
-    done: dict[tuple[int, tuple[int, ...], str], Stall | None] = {}
+    done: dict[tuple[object, ...], Stall | None] = {}
     for state in states:
         table = exploration.tables[state]
         loops = tuple(p for p, target in enumerate(table.targets) if target == state)
-        # With edges, what happens inside a state also depends on the memories it is entered
-        # with, which are the state's own: no sharing.
-        key = (id(table.shared), loops, state if exploration.guards.edge_inputs else "")
+        # With variables or edges, what happens inside a state also depends on the memories it
+        # is entered with, which are the state's own: no sharing.
+        shared = not exploration.machine.variables and not exploration.guards.edge_inputs
+        key: tuple[object, ...] = (id(table.shared), loops) if shared else (state,)
         if key not in done:
             done[key] = _search(exploration, state)
         stall = done[key]
@@ -81,17 +83,15 @@ def stalls(exploration: Exploration, states: Iterable[str]) -> dict[str, Stall]:
 
 
 def _search(exploration: Exploration, state: str) -> Stall | None:
-    """The stall of ``state``: every configuration of it is reached from time in state 0
-    (with one of the memories the state is entered with, when the machine has edges).
+    """The stall of ``state``: every configuration of it is reached from time in state 0 (with
+    the memory of some reachable entry: the variables' values and, with edges, the values of
+    the edge inputs it is entered with).
 
     A stuck stall is named first: it is the one worth a warning.
     """
-    if exploration.guards.edge_inputs:
-        pending = [c for c in exploration.parents if c.state == state and c.ticks == 0]
-    else:
-        pending = [Configuration(state, 0)]
     edges: dict[Configuration, list[Edge]] = {}
     exits: set[Configuration] = set()
+    pending = list(_entries(exploration, state))
     while pending:
         config = pending.pop()
         if config in edges:
@@ -108,15 +108,34 @@ def _search(exploration: Exploration, state: str) -> Stall | None:
     return _cycle(edges, forever) if forever else None
 
 
+def _entries(exploration: Exploration, state: str) -> list[Configuration]:
+    """The configurations ``state`` is entered in: time in state 0, and without variables or
+    edges just that; with them, each reachable memory it is entered with."""
+    if not exploration.machine.variables and not exploration.guards.edge_inputs:
+        return [Configuration(state, 0)]
+    index: dict[str, list[Configuration]] | None = exploration.memo.get("entered")
+    if index is None:
+        index = exploration.memo["entered"] = {}
+        for config in exploration.parents:
+            if config.ticks == 0:
+                index.setdefault(config.state, []).append(config)
+    return index.get(state, [])
+
+
 def _stays(exploration: Exploration, config: Configuration) -> tuple[list[Edge], bool]:
     """The cases of the tick after ``config`` that stay in its state, with where they lead,
-    and whether some other case leaves the state."""
+    and whether some other case leaves the state (a tick whose actions would leave a
+    variable's range stops the run, S22: it stays nowhere, and counts as a way out)."""
     table = exploration.tables[config.state]
     out = []
     leaves = False
-    for case in table.cases(exploration.next_class(config)):
+    for case in table.cases(*exploration.next_class(config)):
         if case.fired is None or table.targets[case.fired] == config.state:
-            out.append((case, exploration.successor(config, case)))
+            successor = exploration.successor(config, case)
+            if successor is not None:
+                out.append((case, successor))
+            else:
+                leaves = True
         else:
             leaves = True
     return out, leaves

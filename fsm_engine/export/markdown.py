@@ -46,11 +46,11 @@ def state_table(machine: Machine) -> Table:
 
 
 def transition_table(machine: Machine) -> Table:
-    """From state → to state → rule (the guard as written) (→ one column per output for a
-    Mealy machine: the value the transition sets, blank where the output holds) (→
-    description, when any)."""
+    """From state → to state → rule (the guard as written, then ``/`` and its actions, if any)
+    (→ one column per output for a Mealy machine: the value the transition sets, blank where
+    the output holds) (→ description, when any)."""
     outputs = machine.outputs if machine.is_mealy else ()
-    rows = [(t.source, t.target, one_line(t.guard_text),
+    rows = [(t.source, t.target, one_line(t.guard_and_actions),
              *(t.outputs.get(o.name, "") for o in outputs), one_line(t.description))
             for t in machine.transitions]
     header = ("From state", "To state", "Rule", *(o.name for o in outputs), "Description")

@@ -8,7 +8,9 @@ the tick, and ``not after``: a way out that closes), inputs, their edges (``rose
 ``fell(b1)``; leave them out with ``edges=False``), random comparisons, ``and`` /
 ``or`` / ``not`` and ``true`` / ``false``; a state without transitions may be final. A Mealy
 machine (``mealy=True``, or either kind with ``mealy=None``) has two outputs, ``Motor`` and
-``Lamp``, initial outputs, and transitions that set some, all or none of them. They hold what
+``Lamp``, initial outputs, and transitions that set some, all or none of them; with
+``variables=True`` a machine may have a bounded variable ``v0`` that guards compare and
+transition actions change (some of which can leave its range at run time, S22). They hold what
 real files hold: enum encodings that cover only some values, several raw values per logical
 value, text raws (``HIGH``, ``lo``), input, value and state names that look like keywords or
 YAML 1.1 booleans (``notX``, ``AND``, ``On``, ``yes``), overlapping guards the declared order
@@ -46,6 +48,8 @@ class MachineSpec:
     transitions: tuple[tuple[str, str, str], ...]  # (from, to, guard)
     finals: tuple[str, ...] = ()  # final states (each without transitions)
     number_default: int | float | None = None  # a number input n0 in [0, 6]; None: no n0
+    variable_initial: int | None = None  # a variable v0 in VARIABLE_RANGE; None: no v0
+    actions: tuple[tuple[str, ...], ...] = ()  # per transition (by position), its actions
     # kind: mealy: initial (Motor, Lamp) values, and per transition the outputs it sets
     mealy_initial: tuple[str, str] | None = None
     transition_outputs: tuple[tuple[tuple[str, str], ...], ...] = ()
@@ -94,6 +98,10 @@ class MachineSpec:
         if self.random_values:
             values = ", ".join(str(v) for v in self.random_values)
             lines += ["random:", f"  r0: {{values: [{values}], disabled: {self.random_disabled}}}"]
+        if self.variable_initial is not None:
+            low, high = VARIABLE_RANGE
+            lines += ["variables:",
+                      f"  v0: {{range: [{low}, {high}], initial: {self.variable_initial}}}"]
         # Slow is driven by safe_outputs at most: W411 only when it is not.
         motor = "[Stop, Go]" if self.safe_motor is None else "[Stop, Go, Slow]"
         lines += ["outputs:", f"  Motor: {{values: {motor}}}"]
@@ -117,17 +125,24 @@ class MachineSpec:
             sets = self.transition_outputs[i] if self.mealy else ()
             outputs = (", outputs: {" + ", ".join(f"{o}: '{v}'" for o, v in sets) + "}"
                        if sets else "")
-            lines.append(f"  - {{from: {a}, to: {b}, guard: {json.dumps(g)}{outputs}}}")
+            actions = self.actions[i] if i < len(self.actions) else ()
+            more = f", actions: {json.dumps(list(actions))}" if actions else ""
+            lines.append(f"  - {{from: {a}, to: {b}, guard: {json.dumps(g)}{outputs}{more}}}")
         return "\n".join(lines) + "\n"
 
 
 def _atoms(spec_bools: tuple[str, ...], enum_values: tuple[str, ...],
            random_values: tuple[int | str, ...], number: bool = False,
-           edges: bool = False) -> st.SearchStrategy[str]:
+           variable: bool = False, edges: bool = False) -> st.SearchStrategy[str]:
     options: list[st.SearchStrategy[str]] = [
         st.sampled_from(["after 100ms", "after 200ms", "after 250ms", "after 300ms", "true",
                          "false"]),
     ]
+    if variable:
+        # 1 and 2 lie strictly inside [0, 3]: no comparison is always true or false (E309).
+        options.append(st.builds(lambda op, c: f"v0 {op} {c}",
+                                 st.sampled_from(["<", "<=", ">", ">=", "==", "!="]),
+                                 st.sampled_from(["1", "2"])))
     if number:
         # Constants strictly inside the range: never a load-time E308 / E309.
         options.append(st.builds(lambda op, c: f"n0 {op} {c}",
@@ -161,6 +176,10 @@ def _guards(atoms: st.SearchStrategy[str]) -> st.SearchStrategy[str]:
 
 
 NUMBER_RANGE = (0, 6)
+VARIABLE_RANGE = (0, 3)
+# Each can give a value in range for some v0 (never E219); + 1, - 1 and * 2 can also leave it.
+ACTIONS = ("v0 = v0 + 1", "v0 = v0 - 1", "v0 = 0", "v0 = 3 - v0", "v0 = v0 * 2",
+           "v0 = (v0 + 1) * (2 - 1)")
 NUMBER_CONSTANTS = ("1", "2", "2.5", "3", "4", "5")
 
 # Names a tokenizer or a YAML 1.1 reader could take for something else.
@@ -193,7 +212,8 @@ def _encodings(draw: st.DrawFn, values: tuple[str, ...]) -> tuple[tuple[int | st
 
 @st.composite
 def machine_specs(draw: st.DrawFn, max_states: int = 4,
-                  mealy: bool | None = None, edges: bool = True) -> MachineSpec:
+                  mealy: bool | None = None, edges: bool = True, *,
+                  variables: bool = False) -> MachineSpec:
     """A :class:`MachineSpec` for a small random valid machine.
 
     Args:
@@ -201,6 +221,7 @@ def machine_specs(draw: st.DrawFn, max_states: int = 4,
         mealy: a Mealy machine (``True``), a Moore machine (``False``) or either (``None``,
             the default).
         edges: guards may read ``rose(X)`` / ``fell(X)`` of the bool inputs.
+        variables: sometimes give it the variable ``v0`` and transition actions.
     """
     tick_ms = draw(st.sampled_from([50, 100]))
     bool_count = draw(st.integers(0, 2))
@@ -222,8 +243,10 @@ def machine_specs(draw: st.DrawFn, max_states: int = 4,
     names = [name if names.index(name) == i else f"S{i}" for i, name in enumerate(names)]
     states = tuple((name, draw(st.sampled_from(["Stop", "Go"]))) for name in names)
     number_default = draw(st.sampled_from([None, None, 0, 6, 2.5]))
+    variable_initial = draw(st.sampled_from([None, None, 0, 1, 3])) if variables else None
     guards = _guards(_atoms(tuple(n for n, _ in bools), enum_values, random_values,
-                            number_default is not None, edges))
+                            number_default is not None, variable_initial is not None,
+                            edges))
     if bools:
         # Whole guards of two shapes real files hold: a way out that closes after a while
         # (the machine can get stuck, W406) and the sensor beside a time-out (an overlap the
@@ -259,23 +282,30 @@ def machine_specs(draw: st.DrawFn, max_states: int = 4,
         transition_outputs = tuple(
             tuple((o, v) for o, v in zip(("Motor", "Lamp"), draw(sets), strict=True) if v)
             for _ in transitions)
+    actions: tuple[tuple[str, ...], ...] = ()
+    if variable_initial is not None:
+        actions = tuple(tuple(draw(st.lists(st.sampled_from(ACTIONS), max_size=2)))
+                        for _ in transitions)
     safe_motor = draw(st.sampled_from([None, None, "Stop", "Slow"]))
     exclusive = draw(st.integers(0, 4)) == 0
     return MachineSpec(tick_ms, bools, enum_values, enum_encoding, random_values,
                        random_disabled, states, transitions, finals, number_default,
-                       mealy_initial, transition_outputs, bool_encodings, safe_motor, exclusive)
+                       variable_initial=variable_initial, actions=actions,
+                       mealy_initial=mealy_initial, transition_outputs=transition_outputs,
+                       bool_encodings=bool_encodings, safe_motor=safe_motor,
+                       exclusive_guards=exclusive)
 
 
-def machine_texts(max_states: int = 4, mealy: bool | None = None,
-                  edges: bool = True) -> st.SearchStrategy[str]:
-    """YAML text of small random valid machines (``mealy``, ``edges`` as
+def machine_texts(max_states: int = 4, mealy: bool | None = None, edges: bool = True, *,
+                  variables: bool = False) -> st.SearchStrategy[str]:
+    """YAML text of small random valid machines (``mealy``, ``edges`` and ``variables`` as
     :func:`machine_specs`)."""
-    return machine_specs(max_states, mealy, edges).map(MachineSpec.yaml)
+    return machine_specs(max_states, mealy, edges, variables=variables).map(MachineSpec.yaml)
 
 
-def machines(max_states: int = 4, mealy: bool | None = None,
-             edges: bool = True) -> st.SearchStrategy[Machine]:
-    """Small random valid machines, loaded through the real loader (``mealy``, ``edges`` as
-    :func:`machine_specs`)."""
-    return machine_texts(max_states, mealy, edges).map(
+def machines(max_states: int = 4, mealy: bool | None = None, edges: bool = True, *,
+             variables: bool = False) -> st.SearchStrategy[Machine]:
+    """Small random valid machines, loaded through the real loader (``mealy``, ``edges`` and
+    ``variables`` as :func:`machine_specs`)."""
+    return machine_texts(max_states, mealy, edges, variables=variables).map(
         lambda text: load_machine_text(text, "<generated>"))
