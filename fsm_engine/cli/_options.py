@@ -70,7 +70,7 @@ def rng_for(spec: str, machine: Machine, option: str = "--rng") -> RandomSpecPro
     """The RNG ``spec`` names, checked against ``machine``'s random sources before tick 0.
 
     Raises:
-        ScriptError: E501 for a spec of none of the forms; E531 for a ``fixed``/``sequence``
+        ScriptError: E501 for a spec of none of the forms; E541 for a ``fixed``/``sequence``
             value that no random source of ``machine`` can take.
     """
     from ..providers.random import random_from_spec, undeclared_values
