@@ -14,6 +14,7 @@ from fsm_engine import Machine
 from fsm_engine.analysis import Report
 from fsm_engine.cli import main
 from tests.analysis_helpers import HEAD
+from tests.paths import MACHINES
 
 # The module, not the function fsm_engine.analysis re-exports under the same name.
 explore_module = importlib.import_module("fsm_engine.analysis.explore")
@@ -263,3 +264,18 @@ def test_progress_goes_to_a_terminal_only_after_a_second(
     quick = _Terminal()
     assert main(["check", str(path), "--limit", "1"], StringIO(), quick) == 0
     assert quick.getvalue() == ""
+
+
+class _ClosedPipe(StringIO):
+    """A stdout whose reader has gone away, as `fsm-engine check ... | head` leaves it."""
+
+    def write(self, text: str) -> int:
+        raise BrokenPipeError(32, "Broken pipe")
+
+
+def test_a_closed_stdout_is_not_an_internal_error() -> None:
+    err = StringIO()
+    status = main(["check", str(MACHINES / "obstacle_avoider.yaml")], stdout=_ClosedPipe(),
+                  stderr=err)
+    assert status == 0
+    assert "internal error" not in err.getvalue()

@@ -91,7 +91,9 @@ def handle(args: argparse.Namespace, console: Console) -> int:
             console.diagnostics(exc.diagnostics)
             status = max(status, EXIT_INVALID)
             continue
-        except FsmError:
+        except (FsmError, OSError):
+            # A bad file is the user's; a closed or full stdout (`check | head`) is the
+            # terminal's: main() reports both as such, never as a bug of fsm-engine.
             progress.clear()
             raise
         except Exception as exc:
