@@ -137,6 +137,8 @@ W409 = _code("W409", "an input is never read by a guard")
 W410 = _code("W410", "a random source is never read by a guard")
 W411 = _code("W411", "an output value is never set by any state")
 W412 = _code("W412", "an enum input value that no raw reading of its encoding gives")
+W414 = _code("W414", "a Mealy transition sets an output to the value it already holds "
+              "every time it fires")
 W415 = _code("W415", "two transitions of a state can hold at once: the declared order decides")
 I416 = _code("I416", "the machine waits in a state as long as its inputs keep every way out "
              "false")
@@ -186,6 +188,9 @@ E618 = _code("E618", "a motor speed names a value that is not the output's or th
 E619 = _code("E619", "an MCP3008 channel is wired to two inputs")
 E620 = _code("E620", "a machine without safe_outputs cannot drive hardware")
 E621 = _code("E621", "a line drawn in an arena leaves its walls")
+E622 = _code("E622", "a lamps output names a value that the output does not have")
+E623 = _code("E623", "a lamp's blink is not a duration above zero")
+E624 = _code("E624", "one value of a lamps output lists the same pin twice")
 
 # -- E7xx: traces and replay ---------------------------------------------------------------------
 E701 = _code("E701", "a trace file cannot be written")
