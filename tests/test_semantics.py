@@ -602,6 +602,16 @@ def test_s18_the_trace_records_what_the_tick_read_and_replays(tmp_path: Path) ->
     assert main(["replay", str(trace), str(machine)], stdout=io.StringIO(), stderr=err) == 0
 
 
+def test_s18_of_several_true_rows_between_two_ticks_the_tick_reads_the_last() -> None:
+    text = LATCHED.replace(
+        "{type: bool, latched: LATCH, default: 0}",
+        "{type: bool, latched: true, default: 0, encoding: [{raw: 0, value: false},"
+        " {raw: 1, value: true}, {raw: 2, value: true}]}")
+    machine = load_machine_text(text, "x.yaml")
+    script = ScriptedInputs.from_csv_text("t,Button\n0.23,1\n0.25,2\n0.27,0\n", machine)
+    assert [script.read(100 * k).get("Button", 0) for k in range(1, 5)] == [0, 0, 2, 0]
+
+
 @settings(max_examples=60)
 @given(st.lists(st.tuples(st.integers(0, 1200), st.sampled_from([0, 1])), max_size=12,
                 unique_by=lambda row: row[0]))
