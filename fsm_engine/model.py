@@ -13,7 +13,7 @@ from types import MappingProxyType
 from typing import Literal
 
 from .errors import Location
-from .expr.ast import Guard
+from .expr.ast import Assign, Guard
 
 __all__ = [
     "EMPTY_OUTPUTS",
@@ -28,6 +28,7 @@ __all__ = [
     "State",
     "Transition",
     "Value",
+    "Variable",
     "frozen_mapping",
     "held_after",
     "is_number_in",
@@ -139,6 +140,22 @@ class RandomSource:
 
 
 @dataclass(frozen=True, slots=True)
+class Variable:
+    """A bounded integer the machine remembers between ticks (docs/semantics.md S19).
+
+    Attributes:
+        range: the closed range ``(low, high)`` every value lies in (S22).
+        initial: the value at tick 0.
+    """
+
+    name: str
+    range: tuple[int, int]
+    initial: int
+    description: str = ""
+    location: Location | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True, slots=True)
 class Output:
     """An output signal (e.g. a motor command) with its enumerated values."""
 
@@ -175,6 +192,8 @@ class Transition:
     Attributes:
         guard_text: the guard exactly as written in the file.
         guard: the parsed guard.
+        actions: the parsed actions, run in order when the transition fires (S21).
+        action_texts: each action exactly as written in the file.
         outputs: a Mealy transition's outputs: the signals it sets, in declared output order
             (the others hold their value, S27); empty in a Moore machine.
     """
@@ -187,17 +206,27 @@ class Transition:
     description: str = ""
     location: Location | None = field(default=None, compare=False)
     guard_location: Location | None = field(default=None, compare=False)
+    actions: tuple[Assign, ...] = ()
+    action_texts: tuple[str, ...] = ()
     outputs: Mapping[str, str] = field(default_factory=lambda: EMPTY_OUTPUTS)
 
     def __hash__(self) -> int:
         # Consistent with the generated ``__eq__``: the outputs mapping hashed as its items.
         return hash((self.index, self.source, self.target, self.guard_text, self.guard,
-                     self.description, tuple(self.outputs.items())))
+                     self.description, tuple(self.outputs.items()), self.actions,
+                     self.action_texts))
 
     @property
     def label(self) -> str:
         """``Source -> Target`` for messages."""
         return f"{self.source} -> {self.target}"
+
+    @property
+    def guard_and_actions(self) -> str:
+        """The guard as written, then ``/`` and the actions, if any: ``n < 3 / n = n + 1``."""
+        if not self.action_texts:
+            return self.guard_text
+        return f"{self.guard_text} / {'; '.join(self.action_texts)}"
 
 
 @dataclass(frozen=True, slots=True)
@@ -210,6 +239,7 @@ class Machine:
         transitions: every transition in declared (priority) order.
         safe_outputs: outputs to drive when something goes wrong, if declared.
         source: the file the machine was loaded from (``"<string>"`` for text).
+        variables: the bounded integer variables, in declared order (S19).
         kind: ``"moore"`` (outputs of states) or ``"mealy"`` (outputs of transitions, S25).
         initial_outputs: a Mealy machine's outputs at tick 0 (S26), every output in declared
             order; ``None`` for a Moore machine.
@@ -228,6 +258,7 @@ class Machine:
     transitions: tuple[Transition, ...]
     safe_outputs: Mapping[str, str] | None = None
     source: str = "<string>"
+    variables: tuple[Variable, ...] = ()
     kind: MachineKind = "moore"
     initial_outputs: Mapping[str, str] | None = None
     exclusive_guards: bool = False
@@ -262,7 +293,8 @@ class Machine:
             first = None if self.initial_outputs is None else tuple(self.initial_outputs.items())
             cached = hash((self.name, self.description, self.tick_ms, self.initial, self.inputs,
                            self.random_sources, self.outputs, self.states, self.transitions,
-                           safe, self.source, self.kind, first, self.exclusive_guards))
+                           safe, self.source, self.kind, first, self.exclusive_guards,
+                           self.variables))
             object.__setattr__(self, "_hash", cached)
         return cached
 
@@ -280,6 +312,13 @@ class Machine:
     def random_source(self, name: str) -> RandomSource:
         """The random source called ``name``. Raises ``KeyError`` if there is none."""
         for item in self.random_sources:
+            if item.name == name:
+                return item
+        raise KeyError(name)
+
+    def variable(self, name: str) -> Variable:
+        """The variable called ``name``. Raises ``KeyError`` if there is none."""
+        for item in self.variables:
             if item.name == name:
                 return item
         raise KeyError(name)

@@ -63,6 +63,7 @@ class Edge:
         priority: 1-based rank among the transitions leaving ``source`` (1 is tried first).
         siblings: how many transitions leave ``source``.
         guard: the guard exactly as written, on one line.
+        actions: the transition's actions as written, each on one line, in order.
     """
 
     source: Node
@@ -71,13 +72,19 @@ class Edge:
     priority: int
     siblings: int
     description: str
+    actions: tuple[str, ...] = ()
     outputs: tuple[tuple[str, str], ...] = ()
 
     @property
+    def rule(self) -> str:
+        """The guard, then ``/`` and the actions when there are any: ``n < 3 / n = n + 1``."""
+        return f"{self.guard} / {'; '.join(self.actions)}" if self.actions else self.guard
+
+    @property
     def label(self) -> str:
-        """The guard, prefixed by its priority (``2. …``) when its state has several edges,
+        """The rule, prefixed by its priority (``2. …``) when its state has several edges,
         then ``/ Left=Fwd, Right=Fwd``: the outputs a Mealy transition sets."""
-        label = f"{self.priority}. {self.guard}" if self.siblings > 1 else self.guard
+        label = f"{self.priority}. {self.rule}" if self.siblings > 1 else self.rule
         return f"{label} / {output_text(self.outputs)}" if self.outputs else label
 
 
@@ -126,6 +133,7 @@ def from_machine(machine: Machine) -> Graph:
         edges.append(Edge(source=nodes[t.source], target=nodes[t.target],
                           guard=one_line(t.guard_text), priority=seen[t.source],
                           siblings=counts[t.source], description=one_line(t.description),
+                          actions=tuple(one_line(text) for text in t.action_texts),
                           outputs=tuple(t.outputs.items())))
     first = machine.initial_outputs
     return Graph(name=machine.name, description=one_line(machine.description),
