@@ -167,6 +167,7 @@ def test_every_registered_code_has_a_section_in_docs_errors_md() -> None:
     assert sorted(EXAMPLES) == sorted(codes.REGISTRY)
     for example in EXAMPLES.values():
         assert example.commands, f"{example.code} has no example command"
+        assert example.expected, f"{example.code}'s example shows no output to compare with"
 
 
 def check_example(code: str, where: Path, monkeypatch: pytest.MonkeyPatch) -> None:
