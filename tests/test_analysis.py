@@ -416,3 +416,42 @@ def test_w414_needs_every_firing_to_hold_the_value_and_a_moore_machine_has_none(
 
     robot = load_machine(MACHINES / "obstacle_avoider.yaml")
     assert "W414" not in [f.code for f in analyse(robot).findings]
+
+
+def ring_text(states: int, edge: bool) -> str:
+    """A ring of ``states`` states, each left on ``go`` (or ``rose(go)``) or after 1 s."""
+    guard = "rose(go)" if edge else "go"
+    return (HEAD + "states:\n"
+            + "".join(f"  S{k}: {{outputs: {{Motor: {'Go' if k % 2 else 'Stop'}}}}}\n"
+                      for k in range(states))
+            + "transitions:\n"
+            + "".join(f"  - {{from: S{k}, to: S{(k + 1) % states}, guard: {guard}}}\n"
+                      f"  - {{from: S{k}, to: S0, guard: stop and after 1s}}\n"
+                      for k in range(states))).replace("initial: A", "initial: S0")
+
+
+@pytest.mark.parametrize("edge", [False, True], ids=["plain", "rose"])
+def test_analysis_reads_each_guard_a_bounded_number_of_times_whatever_the_size(
+        monkeypatch: pytest.MonkeyPatch, edge: bool) -> None:
+    """Guard trees walked per analysis grow linearly with the machine: a scan of every guard
+    for each state (once 7 s at 1,000 states in bench_analysis.py) makes 4x the states 16x."""
+    ast_module = importlib.import_module("fsm_engine.expr.ast")
+    real_walk = ast_module.walk
+    walked = [0]
+
+    def counting_walk(node: object) -> object:
+        walked[0] += 1
+        return real_walk(node)  # type: ignore[arg-type]
+
+    def walks(states: int) -> int:
+        loaded = load_machine_text(ring_text(states, edge), "m.yaml")
+        walked[0] = 0
+        with monkeypatch.context() as patch:
+            patch.setattr(ast_module, "walk", counting_walk)
+            report = analyse(loaded)
+            assert len(report.reachable) == states
+        return walked[0]
+
+    small, large = walks(50), walks(200)
+    assert small > 0
+    assert large <= 4 * small * 1.25, (small, large)

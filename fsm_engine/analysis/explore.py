@@ -57,6 +57,7 @@ __all__ = [
     "StateTable",
     "TooLargeError",
     "configuration_of",
+    "edge_inputs",
     "explore",
     "input_domain",
     "raw_for",
@@ -351,7 +352,7 @@ class StateTable:
     """
 
     def __init__(self, machine: Machine, state: str, cases: Cases,
-                 thresholds: tuple[int, ...]) -> None:
+                 thresholds: tuple[int, ...], edges: bool = False) -> None:
         self.machine = machine
         self.state = state
         self.transitions: tuple[Transition, ...] = machine.transitions_from(state)
@@ -367,7 +368,7 @@ class StateTable:
         """Positions (in the memory) of the variables this state's guards read."""
         self.count_variables = len(machine.variables)
         """Where the edge part of a memory starts."""
-        self.edges = any(edge_names(t.guard) for t in machine.transitions)
+        self.edges = edges
         """Whether the machine's guards read ``rose()`` / ``fell()`` (a memory has an edge
         part)."""
         self.acting = any(t.actions for t in self.transitions)
@@ -472,8 +473,7 @@ class Guards:
         self.machine = machine
         self._random_names = frozenset(r.name for r in machine.random_sources)
         self._variable_names = tuple(v.name for v in machine.variables)
-        edges = {name for t in machine.transitions for name in edge_names(t.guard)}
-        self.edge_inputs = tuple(i.name for i in machine.inputs if i.name in edges)
+        self.edge_inputs = edge_inputs(machine)
         """The inputs read by ``rose()`` / ``fell()``, in declared order: the edge part of a
         memory."""
         self._info: dict[str, GuardInfo] = {}
@@ -515,7 +515,8 @@ class Guards:
                 tuple(self.compiled(t) for t in transitions), thresholds,
                 self._domains[mode], self._random_names,
                 tuple(name for name in self._variable_names if name in read), self.edge_inputs)
-        return StateTable(self.machine, state, cases, thresholds)
+        # Passed in, not found by the table: a scan of the machine per state is quadratic.
+        return StateTable(self.machine, state, cases, thresholds, bool(self.edge_inputs))
 
     def check_limits(self) -> None:
         """Refuse an ``after`` longer than :data:`MAX_TICKS_IN_STATE` ticks (E405), naming its
@@ -799,10 +800,16 @@ def configuration_of(machine: Machine, state: str, time_in_state_ms: int,
     cap = _cap(_thresholds(machine.transitions_from(state)), machine.tick_ms)
     memory: Memory = () if variables is None else tuple(
         variables[v.name] for v in machine.variables)
-    edges = {name for t in machine.transitions for name in edge_names(t.guard)}
     memory += tuple(item.decode(item.default if raw_inputs is None else raw_inputs[item.name])
-                    for item in machine.inputs if item.name in edges)
+                    for item in map(machine.input, edge_inputs(machine)))
     return Configuration(state, min(time_in_state_ms // machine.tick_ms, cap), memory)
+
+
+def edge_inputs(machine: Machine) -> tuple[str, ...]:
+    """The inputs the machine's guards read with ``rose()`` / ``fell()``, in declared order:
+    the edge part of a :data:`Memory`."""
+    edges = {name for t in machine.transitions for name in edge_names(t.guard)}
+    return tuple(i.name for i in machine.inputs if i.name in edges)
 
 
 def ticks_until(ms: int, tick_ms: int) -> int:
