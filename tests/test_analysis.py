@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import importlib
+from collections.abc import Callable
 from pathlib import Path
+from typing import TypeVar
 
 import pytest
 
@@ -13,10 +15,12 @@ from fsm_engine.analysis.explore import explore
 from fsm_engine.analysis.findings import nondeterminism
 from fsm_engine.analysis.witness import seconds_text
 from fsm_engine.errors import Severity
+from fsm_engine.expr.ast import Guard
 from tests.analysis_helpers import HEAD, replay
 
 # The module, not the function fsm_engine.analysis re-exports under the same name.
 explore_module = importlib.import_module("fsm_engine.analysis.explore")
+T = TypeVar("T")
 
 
 def machine(body: str, head: str = HEAD) -> Report:
@@ -436,18 +440,20 @@ def test_analysis_reads_each_guard_a_bounded_number_of_times_whatever_the_size(
     """Guard trees walked per analysis grow linearly with the machine: a scan of every guard
     for each state (once 7 s at 1,000 states in bench_analysis.py) makes 4x the states 16x."""
     ast_module = importlib.import_module("fsm_engine.expr.ast")
-    real_walk = ast_module.walk
     walked = [0]
 
-    def counting_walk(node: object) -> object:
-        walked[0] += 1
-        return real_walk(node)  # type: ignore[arg-type]
+    def counting(real: Callable[[Guard], T]) -> Callable[[Guard], T]:
+        def count(node: Guard) -> T:
+            walked[0] += 1
+            return real(node)
+        return count
 
     def walks(states: int) -> int:
         loaded = load_machine_text(ring_text(states, edge), "m.yaml")
         walked[0] = 0
         with monkeypatch.context() as patch:
-            patch.setattr(ast_module, "walk", counting_walk)
+            patch.setattr(ast_module, "walk", counting(ast_module.walk))
+            patch.setattr(explore_module, "edge_names", counting(explore_module.edge_names))
             report = analyse(loaded)
             assert len(report.reachable) == states
         return walked[0]

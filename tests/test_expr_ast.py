@@ -12,12 +12,14 @@ from fsm_engine.expr.ast import (
     After,
     BoolOp,
     Compare,
+    Edge,
     Guard,
     Name,
     Not,
     Span,
     after_thresholds,
     children,
+    edge_names,
     number_constants,
     referenced_names,
     walk,
@@ -55,6 +57,18 @@ def test_referenced_names_are_in_first_use_order_without_repeats() -> None:
     guard = parse_guard("Mode == Fast and (Button or Coin == 1) and not Button and Mode != Slow")
     assert referenced_names(guard) == ("Mode", "Button", "Coin")
     assert referenced_names(parse_guard("after 1s and true")) == ()
+
+
+def test_edge_names_are_the_rose_and_fell_inputs_in_first_use_order_without_repeats() -> None:
+    guard = parse_guard("fell(B) and (A or rose(C)) or not rose(B) and rose(A)")
+    assert edge_names(guard) == ("B", "C", "A")
+    assert edge_names(parse_guard("A and B > 2")) == ()
+
+
+@given(guards())
+def test_edge_names_see_every_edge_node_of_the_walk(guard: Guard) -> None:
+    walked = (sub.name for sub in walk(guard) if isinstance(sub, Edge))
+    assert edge_names(guard) == tuple(dict.fromkeys(walked))
 
 
 def test_number_constants_are_the_distinct_numbers_compared_with_one_name() -> None:

@@ -170,7 +170,21 @@ def referenced_names(node: Guard) -> tuple[str, ...]:
 def edge_names(node: Guard) -> tuple[str, ...]:
     """Inputs the guard reads with ``rose()`` / ``fell()``, in first-use order, without repeats:
     the inputs whose previous tick's value it depends on."""
-    return tuple(dict.fromkeys(sub.name for sub in walk(node) if isinstance(sub, Edge)))
+    found: dict[str, None] = {}
+    _collect_edges(node, found)
+    return tuple(found)
+
+
+def _collect_edges(node: Guard, found: dict[str, None]) -> None:
+    # Recursion, not walk(): analysis asks this of every guard, and the generator costs 3x.
+    # Parsed guards nest at most MAX_GUARD_DEPTH levels, far below the recursion limit.
+    if isinstance(node, Edge):
+        found.setdefault(node.name, None)
+    elif isinstance(node, Not):
+        _collect_edges(node.operand, found)
+    elif isinstance(node, BoolOp):
+        for operand in node.operands:
+            _collect_edges(operand, found)
 
 
 def number_constants(node: Guard, name: str) -> tuple[int | float, ...]:
