@@ -1,13 +1,17 @@
 # yaml-language-server: $schema=../schemas/machine.schema.json
 #
-# A pedestrian crossing: cars have green until a pedestrian presses the button (latched, so a
-# press shorter than a tick is not lost); cars keep green for at least 5 s. A lamp fault
-# switches to flashing yellow until the fault has been gone for 3 s.
+# A pedestrian crossing: cars have green until a pedestrian presses the button; cars keep green
+# for at least 5 s. A press is its edge, rose(Button) (S30): a button held down, or stuck,
+# asks for one crossing, not one per cycle, and only a release and a new press asks again.
+# The button is latched, so a press shorter than a tick is read by the next tick and is still
+# an edge there (S32). A lamp fault switches to flashing yellow until the fault has been gone
+# for 3 s.
 format: 1
 name: traffic_light
 description: >-
-  A pedestrian crossing with a latched push button: at least 5 s of green for the cars, then
-  yellow, all red, walk and clear; a lamp fault gives flashing yellow until it is repaired.
+  A pedestrian crossing with a latched push button: each press (the button's rising edge, so a
+  button held down asks once) gives at least 5 s of green for the cars, then yellow, all red,
+  walk and clear; a lamp fault gives flashing yellow until it is repaired.
 tick: 100ms
 initial: Green_min
 
@@ -45,13 +49,13 @@ states:
 exclusive_guards: true
 transitions:
   - {from: Green_min,   to: Fault,       guard: Lamp_fault}
-  - {from: Green_min,   to: Green_asked, guard: not Lamp_fault and Button and not after 5s}
-  - {from: Green_min,   to: Yellow,      guard: not Lamp_fault and Button and after 5s}
-  - {from: Green_min,   to: Green,       guard: not Lamp_fault and not Button and after 5s}
+  - {from: Green_min,   to: Green_asked, guard: not Lamp_fault and rose(Button) and not after 5s}
+  - {from: Green_min,   to: Yellow,      guard: not Lamp_fault and rose(Button) and after 5s}
+  - {from: Green_min,   to: Green,       guard: not Lamp_fault and not rose(Button) and after 5s}
   - {from: Green_asked, to: Fault,       guard: Lamp_fault}
   - {from: Green_asked, to: Yellow,      guard: not Lamp_fault and after 5s}
   - {from: Green,       to: Fault,       guard: Lamp_fault}
-  - {from: Green,       to: Yellow,      guard: not Lamp_fault and Button}
+  - {from: Green,       to: Yellow,      guard: not Lamp_fault and rose(Button)}
   - {from: Yellow,      to: Fault,       guard: Lamp_fault}
   - {from: Yellow,      to: All_red,     guard: not Lamp_fault and after 2s}
   - {from: All_red,     to: Fault,       guard: Lamp_fault}

@@ -61,7 +61,7 @@ def test_the_robot_compiles_warning_free_with_strict_flags(cc: str, optimise: st
 @pytest.mark.parametrize("machine_file", SHIPPED_MACHINES, ids=lambda p: p.stem)
 def test_every_shipped_machine_compiles_warning_free(cc: str, machine_file: Path,
                                                      tmp_path: Path) -> None:
-    """Number inputs (sonar_avoider) and latched inputs (traffic_light) too."""
+    """Number inputs (sonar_avoider) and latched inputs read as edges (traffic_light) too."""
     machine = load_machine(str(machine_file))
     write_c(machine, machine_file.stem, tmp_path)
     result = _compile(cc, tmp_path / f"{machine_file.stem}.c", "-O2")

@@ -41,12 +41,16 @@ def _scenarios(machine_file: Path) -> list[Path]:
 
 
 def test_every_shipped_machine_is_tested_with_every_feature_it_shows() -> None:
-    """The robot, a number input (sonar_avoider, S17) and a latched input (traffic_light,
-    S18) are all among the machines below: every shipped machine generates."""
+    """The robot, a number input (sonar_avoider, S17) and a latched input read as an edge
+    (traffic_light, S18, S30) are all among the machines below: every shipped machine
+    generates."""
+    from fsm_engine.expr.ast import edge_names
+
     machines = {path.stem: load_machine(str(path)) for path in SHIPPED_MACHINES}
     assert "obstacle_avoider" in machines
     assert any(item.range is not None for m in machines.values() for item in m.inputs)
     assert any(item.latched for m in machines.values() for item in m.inputs)
+    assert any(edge_names(t.guard) for m in machines.values() for t in m.transitions)
 
 
 @pytest.mark.parametrize("machine_file", SHIPPED_MACHINES, ids=lambda p: p.stem)

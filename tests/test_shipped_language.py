@@ -1,4 +1,5 @@
-"""The shipped machines that use number inputs, latched inputs and Mealy outputs: they validate,
+"""The shipped machines that use number inputs, latched inputs, edges and Mealy outputs: they
+validate,
 check clean, run their scenarios as documented, and the wiring says clearly what it cannot do
 yet."""
 
@@ -73,6 +74,38 @@ def test_the_traffic_light_remembers_a_press_shorter_than_a_tick() -> None:
     assert (10.1, "Walk") in changes
     assert (20.0, "Fault") in changes
     assert (23.0, "All_red") in changes
+
+
+def _walks(script: str, seconds: int) -> list[float]:
+    """The times (s) the traffic light lets the walkers walk, on the Button column ``script``."""
+    machine = load_machine(MACHINES / "traffic_light.yaml")
+    inputs = ScriptedInputs.from_csv_text("t,Button,Lamp_fault\n" + script, machine)
+    walks, last = [], None
+    for snapshot in Interpreter(machine, inputs=inputs).run(until_ms=seconds * 1000):
+        if snapshot.state == "Walk" != last:
+            walks.append(snapshot.time_ms / 1000)
+        last = snapshot.state
+    return walks
+
+
+def test_the_traffic_light_gives_a_held_button_one_crossing() -> None:
+    """S30: the request is rose(Button), so a button held down (or stuck) for a minute asks
+    once; Green then waits for a new press however long the button stays down."""
+    assert _walks("0,0,0\n1.0,1,\n", 60) == [9.0]
+    assert _walks("0,1,0\n", 60) == [8.1]  # down from the start: its edge is at tick 1
+
+
+def test_the_traffic_light_gives_a_released_and_pressed_button_another_crossing() -> None:
+    """A release then a new press is a new edge: from Green (the first 5 s are long over) it
+    goes straight to Yellow."""
+    assert _walks("0,0,0\n1.0,1,\n30.0,0,\n40.0,1,\n", 60) == [9.0, 43.0]
+
+
+def test_the_traffic_light_sees_a_latched_press_shorter_than_a_tick_as_an_edge() -> None:
+    """S32: the press between 30.13 s and 30.16 s is read by the tick at 30.2 s, whose rose()
+    holds, though no tick saw the button down in the script; a second one, in Green, gives a
+    second crossing, each press one."""
+    assert _walks("0,0,0\n2.03,1,\n2.06,0,\n30.13,1,\n30.16,0,\n", 60) == [10.1, 33.2]
 
 
 def test_a_number_input_cannot_be_wired_to_a_digital_pin(tmp_path: Path) -> None:
