@@ -111,8 +111,8 @@ newlines or runs of spaces in a one-line label."""
 
 @st.composite
 def graphs(draw: st.DrawFn) -> Graph:
-    """A small graph whose every name, output value and guard is a drawn label; some are
-    Mealy graphs (outputs on edges and on the initial arrow)."""
+    """A small graph whose every name, output value, guard and action is a drawn label; some
+    are Mealy graphs (outputs on edges and on the initial arrow)."""
     count = draw(st.integers(1, 3))
     nodes = tuple(
         Node(key=f"s{i}", name=draw(labels), description="", initial=i == 0,
@@ -123,6 +123,7 @@ def graphs(draw: st.DrawFn) -> Graph:
     mealy = draw(st.booleans())
     sets = st.lists(st.tuples(labels, labels), max_size=2 if mealy else 0).map(tuple)
     edges = tuple(Edge(source=nodes[a], target=nodes[b], guard=draw(labels), priority=1,
-                       siblings=1, description="", outputs=draw(sets)) for a, b in pairs)
+                       siblings=1, description="", outputs=draw(sets),
+                       actions=tuple(draw(st.lists(labels, max_size=2)))) for a, b in pairs)
     return Graph(name=draw(labels), description="", nodes=nodes, edges=edges,
                  initial_outputs=draw(sets))

@@ -64,6 +64,7 @@ class Edge:
         siblings: how many transitions leave ``source``.
         guard: the guard exactly as written, on one line.
         actions: the transition's actions as written, each on one line, in order.
+        outputs: the ``(output, value)`` pairs a Mealy transition sets.
     """
 
     source: Node
@@ -76,16 +77,22 @@ class Edge:
     outputs: tuple[tuple[str, str], ...] = ()
 
     @property
+    def effect(self) -> str:
+        """What firing does: the actions in order, then the outputs a Mealy transition sets,
+        ``; `` between them: ``n = n + 1; Left=Fwd, Right=Fwd``."""
+        outputs = (output_text(self.outputs),) if self.outputs else ()
+        return "; ".join((*self.actions, *outputs))
+
+    @property
     def rule(self) -> str:
-        """The guard, then ``/`` and the actions when there are any: ``n < 3 / n = n + 1``."""
-        return f"{self.guard} / {'; '.join(self.actions)}" if self.actions else self.guard
+        """The guard, then one ``/`` and the effect when there is one (UML's
+        ``guard / effect``): ``n < 3 / n = n + 1; Left=Fwd``."""
+        return f"{self.guard} / {self.effect}" if self.actions or self.outputs else self.guard
 
     @property
     def label(self) -> str:
-        """The rule, prefixed by its priority (``2. …``) when its state has several edges,
-        then ``/ Left=Fwd, Right=Fwd``: the outputs a Mealy transition sets."""
-        label = f"{self.priority}. {self.rule}" if self.siblings > 1 else self.rule
-        return f"{label} / {output_text(self.outputs)}" if self.outputs else label
+        """The rule, prefixed by its priority (``2. …``) when its state has several edges."""
+        return f"{self.priority}. {self.rule}" if self.siblings > 1 else self.rule
 
 
 @dataclass(frozen=True, slots=True)
