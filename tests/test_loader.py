@@ -474,6 +474,56 @@ def test_constructs_of_other_tools_are_refused_as_not_supported_with_how_to_mode
     assert says in (diagnostic.hint or "")
 
 
+MEALY_BASE = """\
+format: 1
+name: lamp
+kind: mealy
+tick: 100ms
+initial: Off
+inputs:
+  Switch: {type: bool, default: 0}
+outputs:
+  Lamp: {values: [Dark, Lit]}
+initial_outputs: {Lamp: Dark}
+states:
+  Off: {}
+  On: {}
+transitions:
+  - {from: Off, to: On, guard: Switch, output: {Lamp: Lit}}
+  - {from: On, to: Off, guard: not Switch, outputs: {Lamp: Dark}}
+"""
+
+
+def _misspelt_output_hint(text: str) -> str:
+    (diagnostic,) = diagnostics(text)
+    assert (diagnostic.code, diagnostic.message) == (
+        "E102", "unknown property 'output' in transitions[0]")
+    where = diagnostic.location
+    assert where is not None and where.line is not None and where.col is not None
+    assert text.splitlines()[where.line - 1][where.col - 1:].startswith("output: {")
+    return diagnostic.hint or ""
+
+
+def test_a_mealy_transitions_misspelt_output_key_is_told_to_write_outputs() -> None:
+    """Transitions have outputs in a Mealy machine (S27): the hint says the plural, and the
+    file written as it says loads."""
+    assert _misspelt_output_hint(MEALY_BASE) == (
+        "write outputs: (plural), e.g. outputs: {<output>: <value>}")
+    fixed = load_machine_text(MEALY_BASE.replace("output: {", "outputs: {"), "m.yaml")
+    assert dict(fixed.transitions[0].outputs) == {"Lamp": "Lit"}
+
+
+def test_a_moore_transitions_output_key_is_told_about_outputs_and_kind_mealy() -> None:
+    """In a Moore machine the plural alone would be E221: the hint also says kind: mealy and
+    initial_outputs."""
+    moore = BASE.replace("Mode != off}", "Mode != off, output: {Lamp: Lit}}")
+    assert _misspelt_output_hint(moore) == (
+        "write outputs: (plural), e.g. outputs: {<output>: <value>}; outputs on a transition "
+        "need a Mealy machine: add kind: mealy and initial_outputs (or set them in the target "
+        "state's outputs)")
+    assert [d.code for d in diagnostics(moore.replace("output: {", "outputs: {"))] == ["E221"]
+
+
 ROBOT_TEXT = (ROOT / "machines" / "obstacle_avoider.yaml"
               ).read_text(encoding="utf-8")
 

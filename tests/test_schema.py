@@ -202,3 +202,16 @@ def test_loader_reads_exactly_the_keys_the_schema_declares() -> None:
                  "transition"):
         declared[kind] = set(schema["$defs"][kind]["properties"])
     assert seen == declared
+
+
+def test_the_hints_for_other_tools_keys_name_only_keys_the_schema_refuses() -> None:
+    """A hint for a key the schema allows could never be shown (issue #12: transitions'
+    outputs were still listed as unsupported after Mealy machines came)."""
+    from fsm_engine.documents.schema import _UNSUPPORTED
+
+    schema = load_schema()
+    allowed = {("", 0): schema["properties"], ("states", 2): schema["$defs"]["state"]["properties"],
+               ("transitions", 2): schema["$defs"]["transition"]["properties"]}
+    assert set(_UNSUPPORTED) == set(allowed)
+    for where, hints in _UNSUPPORTED.items():
+        assert not set(hints) & set(allowed[where]), where

@@ -155,8 +155,9 @@ _NESTED = ("nested (hierarchical or parallel) states are not supported: flatten 
 _EVENTS = ("events by name are not supported: an event is an input; declare a bool input and "
            "write its name as the guard (guard: Button, while it is true) or its edge "
            "(guard: rose(Button), at the tick it becomes true)")
-# Keys people bring from other state-machine tools, by where they write them: each says it is
-# not supported and how to model it with what exists.
+# Keys people bring from other state-machine tools (or misspell), by where they write them: each
+# says it is not supported and how to model it with what exists, or what to write instead.
+# A key the schema allows never reaches these hints, so none is listed.
 _UNSUPPORTED: dict[tuple[str, int], dict[str, str]] = {
     ("states", 2): {
         **dict.fromkeys(("entry", "exit", "on_entry", "on_exit", "onEntry", "onExit", "enter",
@@ -172,9 +173,7 @@ _UNSUPPORTED: dict[tuple[str, int], dict[str, str]] = {
         **dict.fromkeys(("action", "do", "effect"),
                         "write actions: with assignments to variables, e.g. "
                         "actions: [attempts = attempts + 1]"),
-        **dict.fromkeys(("output", "outputs"),
-                        "outputs on transitions are not supported: outputs belong to states "
-                        "(Moore); enter a state that drives them"),
+        "output": "write outputs: (plural), e.g. outputs: {<output>: <value>}",
         "priority": "the order of the transitions in the file is their priority: move it up",
         "target": "write to: <state>",
         "source": "write from: <state>",
@@ -188,10 +187,24 @@ _UNSUPPORTED: dict[tuple[str, int], dict[str, str]] = {
 }
 
 
-def unsupported_hint(path: DataPath, key: str) -> str | None:
-    """What to write instead of ``key``, a key of another tool's machines, at ``path``."""
+# A Moore machine's transitions have no outputs (E221), so there the plural alone would lead
+# to the next error.
+_MOORE_OUTPUT = ("; outputs on a transition need a Mealy machine: add kind: mealy and "
+                 "initial_outputs (or set them in the target state's outputs)")
+
+
+def unsupported_hint(path: DataPath, key: str, mealy: bool = False) -> str | None:
+    """What to write instead of ``key``, a key of another tool's machines or a slip, at
+    ``path``; ``mealy`` says whether the machine declares ``kind: mealy``."""
     where = (str(path[0]) if path else "", len(path))
-    return _UNSUPPORTED.get(where, {}).get(key)
+    hint = _UNSUPPORTED.get(where, {}).get(key)
+    if hint is not None and where == ("transitions", 2) and key == "output" and not mealy:
+        return hint + _MOORE_OUTPUT
+    return hint
+
+
+def _is_mealy(data: object) -> bool:
+    return isinstance(data, dict) and data.get("kind") == "mealy"
 
 
 def _translate(error: ValidationError, doc: YamlDocument,
@@ -217,7 +230,8 @@ def _translate(error: ValidationError, doc: YamlDocument,
                     E102,
                     f"unknown property '{key}' in {_describe(path)}",
                     doc.key_location((*path, key)),
-                    hint=(unsupported_hint(path, key) if kind == "machine" else None)
+                    hint=(unsupported_hint(path, key, _is_mealy(doc.data))
+                          if kind == "machine" else None)
                     or did_you_mean(key, allowed) or f"allowed: {', '.join(allowed)}",
                 )
     elif rule is None:  # a `false` subschema; jsonschema reports it on the parent object
