@@ -461,3 +461,24 @@ def test_analysis_reads_each_guard_a_bounded_number_of_times_whatever_the_size(
     small, large = walks(50), walks(200)
     assert small > 0
     assert large <= 4 * small * 1.25, (small, large)
+
+
+def test_the_findings_and_witnesses_do_not_depend_on_the_string_hashes() -> None:
+    """A stall's witness was picked from a set of configurations, whose order follows the
+    string hashes: the traffic light's I416 said Button=true or Button=false from run to run,
+    and `fsm-engine docs --check` failed at random. Three hash seeds, one report."""
+    import os
+    import subprocess
+    import sys
+
+    from tests.paths import MACHINES
+
+    reports = set()
+    for seed in ("1", "2", "3"):
+        done = subprocess.run(
+            [sys.executable, "-m", "fsm_engine", "check", str(MACHINES / "traffic_light.yaml")],
+            capture_output=True, text=True, env={**os.environ, "PYTHONHASHSEED": seed},
+            check=False)
+        assert "I416" in done.stdout, done.stdout + done.stderr
+        reports.add(done.stdout)
+    assert len(reports) == 1, reports

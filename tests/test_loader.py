@@ -499,7 +499,9 @@ def _misspelt_output_hint(text: str) -> str:
     assert (diagnostic.code, diagnostic.message) == (
         "E102", "unknown property 'output' in transitions[0]")
     where = diagnostic.location
-    assert where is not None and where.line is not None and where.col is not None
+    assert where is not None
+    assert where.line is not None
+    assert where.col is not None
     assert text.splitlines()[where.line - 1][where.col - 1:].startswith("output: {")
     return diagnostic.hint or ""
 
