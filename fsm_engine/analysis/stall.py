@@ -176,8 +176,8 @@ def _cycle(edges: dict[Configuration, list[Edge]], forever: set[Configuration]) 
     # deeper than the state's entry. Ties in the order the search found them: a set's order
     # follows the string hashes, which change from run to run (PYTHONHASHSEED), and so would
     # the witness and the docs pages that show it.
-    found = {config: rank for rank, config in enumerate(edges)}
-    starts = sorted(forever, key=lambda c: (c.ticks, found[c]))
+    searched = {config: rank for rank, config in enumerate(edges)}
+    starts = sorted(forever, key=lambda c: (c.ticks, searched[c]))
     budget = [_SEARCH_BUDGET]
     for start in starts:
         found = _constant_cycle(start, edges, forever, budget)
