@@ -12,18 +12,25 @@ Like guards, action text is never handed to ``eval``: this tokenizer knows only 
 above, and length and nesting are bounded before they cost time or stack. The expression's
 names are variables; which names exist is :func:`check_action`'s business.
 
-Imports only :mod:`fsm_engine.errors`, the codes and its own package.
+Imports only :mod:`fsm_engine.errors`, the codes and its own package (the token cursor of
+:mod:`fsm_engine.expr.syntax`, which the guard parser uses too).
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
-from typing import Literal
 
 from fsm_engine.errors import FsmError, did_you_mean
 from fsm_engine.expr.ast import Arith, Assign, Expr, Int, Negate, Span, Var, walk_expression
-from fsm_engine.expr.parser import KEYWORDS, MAX_GUARD_DEPTH, GuardProblem
+from fsm_engine.expr.parser import KEYWORDS
+from fsm_engine.expr.syntax import (
+    GuardProblem,
+    Language,
+    Token,
+    TokenCursor,
+    check_length,
+    word_end,
+)
 
 from ..codes import E215, E216, E219, E310, E311, E312
 
@@ -46,15 +53,8 @@ ACTION_INT_LIMIT = 2**62
 
 _MAX_DIGITS = 40
 
-_Kind = Literal["name", "int", "=", "+", "-", "*", "(", ")", "end"]
-
-
-@dataclass(frozen=True, slots=True)
-class _Token:
-    kind: _Kind
-    text: str
-    start: int
-    end: int
+# Token kinds: "word", "int", "=", "+", "-", "*", "(", ")", "end". Unlike a guard's, a character
+# no action has is refused at once, before parsing.
 
 
 class ActionSyntaxError(FsmError, ValueError):
@@ -68,9 +68,21 @@ class ActionSyntaxError(FsmError, ValueError):
         return (type(self), (self.problem,))
 
 
-def _fail(message: str, offset: int, hint: str | None = None,
-          code: str = E310) -> ActionSyntaxError:
-    return ActionSyntaxError(GuardProblem(code, message, offset, hint))
+_ACTION = Language(
+    noun="action",
+    error=ActionSyntaxError,
+    syntax_code=E310,
+    length_code=E311,
+    depth_code=E311,
+    max_length=MAX_ACTION_LENGTH,
+    length_hint="split it into several actions",
+    depth_hint="simplify it, or split it into several actions",
+    empty_hint="write an assignment, e.g. 'attempts = 0'",
+)
+
+
+def _fail(message: str, offset: int, hint: str) -> ActionSyntaxError:
+    return ActionSyntaxError(GuardProblem(E310, message, offset, hint))
 
 
 _HINTS = {
@@ -84,8 +96,8 @@ _HINTS = {
 }
 
 
-def _tokenize(text: str) -> list[_Token]:
-    tokens: list[_Token] = []
+def _tokenize(text: str) -> list[Token]:
+    tokens: list[Token] = []
     i, n = 0, len(text)
     while i < n:
         char = text[i]
@@ -100,7 +112,7 @@ def _tokenize(text: str) -> list[_Token]:
                 raise _fail("unexpected '+='", i, "write it out, e.g. 'n = n + 1'")
             if char == "-" and text[i + 1 : i + 2] == "=":
                 raise _fail("unexpected '-='", i, "write it out, e.g. 'n = n - 1'")
-            tokens.append(_Token(char, char, i, i + 1))  # type: ignore[arg-type]
+            tokens.append(Token(char, char, i, i + 1))
             i += 1
         elif char.isascii() and char.isdigit():
             j = i
@@ -109,20 +121,17 @@ def _tokenize(text: str) -> list[_Token]:
             if j - i > _MAX_DIGITS:
                 raise _fail(f"the number at col {i + 1} is too long", i,
                             "variables hold integers of at most 32 bits")
-            tokens.append(_Token("int", text[i:j], i, j))
+            tokens.append(Token("int", text[i:j], i, j))
             i = j
-        elif char.isidentifier():
-            j = i + 1
-            while j < n and ("a" + text[j]).isidentifier():
-                j += 1
-            tokens.append(_Token("name", text[i:j], i, j))
+        elif (j := word_end(text, i)) > i:
+            tokens.append(Token("word", text[i:j], i, j))
             i = j
         else:
             shown = f"'{char}'" if char.isprintable() else f"U+{ord(char):04X}"
             raise _fail(f"unexpected character {shown}", i,
                         _HINTS.get(char, "an action is NAME = EXPR with + - *, integers, "
                                          "variables and parentheses"))
-    tokens.append(_Token("end", "", n, n))
+    tokens.append(Token("end", "", n, n))
     return tokens
 
 
@@ -136,38 +145,24 @@ def parse_action(text: str) -> Assign:
     """
     if not isinstance(text, str):
         raise TypeError(f"action text must be str, not {type(text).__name__}")
-    if len(text) > MAX_ACTION_LENGTH:
-        raise _fail(f"action is too long ({len(text)} characters; at most {MAX_ACTION_LENGTH})",
-                    MAX_ACTION_LENGTH, "split it into several actions", E311)
+    check_length(text, _ACTION)
     return _Parser(text, _tokenize(text)).action()
 
 
-class _Parser:
-    def __init__(self, text: str, tokens: list[_Token]) -> None:
-        self.text, self.tokens, self.pos = text, tokens, 0
+class _Parser(TokenCursor):
+    def __init__(self, text: str, tokens: list[Token]) -> None:
+        super().__init__(text, tokens, _ACTION)
 
-    def peek(self) -> _Token:
-        return self.tokens[self.pos]
-
-    def advance(self) -> _Token:
-        token = self.tokens[self.pos]
-        if token.kind != "end":
-            self.pos += 1
-        return token
-
-    def unexpected(self, token: _Token, expected: str) -> ActionSyntaxError:
-        if token.kind == "end":
-            return _fail("unexpected end of action", token.start, expected)
-        if token.kind == "name" and token.text in KEYWORDS:
-            return _fail(f"unexpected '{token.text}'", token.start,
-                         "an action computes an integer; conditions belong in the guard")
-        return _fail(f"unexpected '{token.text}'", token.start, expected)
+    def unexpected(self, token: Token, expected: str) -> Exception:
+        if token.kind == "word" and token.text in KEYWORDS:
+            return self.fail(f"unexpected '{token.text}'", token.start,
+                             "an action computes an integer; conditions belong in the guard")
+        return super().unexpected(token, expected)
 
     def action(self) -> Assign:
+        self.check_not_empty()
         target = self.peek()
-        if target.kind == "end":
-            raise _fail("action is empty", 0, "write an assignment, e.g. 'attempts = 0'")
-        if target.kind != "name" or target.text in KEYWORDS:
+        if target.kind != "word" or target.text in KEYWORDS:
             raise self.unexpected(target, "an action starts with the variable it sets, e.g. "
                                           "'attempts = attempts + 1'")
         self.advance()
@@ -176,18 +171,9 @@ class _Parser:
                                                "is NAME = EXPR")
         self.advance()
         value, _ = self.expr(0)
-        end = self.peek()
-        if end.kind == ")":
-            raise _fail("unmatched ')'", end.start, "remove it, or add a '(' before")
-        if end.kind != "end":
-            raise self.unexpected(end, "expected + - * or the end of the action")
+        self.check_end("expected + - * or the end of the action")
         span = Span(target.start, _end(value))
         return Assign(target.text, value, span, Span(target.start, target.end))
-
-    def check(self, depth: int, offset: int) -> None:
-        if depth > MAX_GUARD_DEPTH:
-            raise _fail(f"action is nested too deeply (more than {MAX_GUARD_DEPTH} levels)",
-                        offset, "simplify it, or split it into several actions", E311)
 
     def expr(self, enclosing: int) -> tuple[Expr, int]:
         return self.chain(("+", "-"), enclosing)
@@ -199,15 +185,15 @@ class _Parser:
             op = self.advance().kind
             right, right_depth = operand(enclosing)
             depth = max(depth, right_depth) + 1
-            self.check(enclosing + depth, left_start(left))
+            self.check_depth(enclosing + depth, left_start(left))
             left = Arith(op, left, right, Span(left_start(left), _end(right)))  # type: ignore[arg-type]
         return left, depth
 
     def unary(self, enclosing: int) -> tuple[Expr, int]:
-        minus: list[_Token] = []
+        minus: list[Token] = []
         while self.peek().kind == "-":
             minus.append(self.advance())
-            self.check(enclosing + len(minus), minus[-1].start)
+            self.check_depth(enclosing + len(minus), minus[-1].start)
         node, depth = self.atom(enclosing + len(minus))
         for token in reversed(minus):
             depth += 1
@@ -219,23 +205,17 @@ class _Parser:
         if token.kind == "int":
             self.advance()
             return Int(int(token.text), Span(token.start, token.end)), 0
-        if token.kind == "name" and token.text not in KEYWORDS:
+        if token.kind == "word" and token.text not in KEYWORDS:
             self.advance()
             if self.peek().kind == "(":
-                raise _fail("unexpected '('", self.peek().start,
-                            "actions cannot call anything: + - * only")
+                raise self.fail("unexpected '('", self.peek().start,
+                                "actions cannot call anything: + - * only")
             return Var(token.text, Span(token.start, token.end)), 0
         if token.kind == "(":
             self.advance()
-            self.check(enclosing + 1, token.start)
+            self.check_depth(enclosing + 1, token.start)
             inner, depth = self.expr(enclosing + 1)
-            close = self.peek()
-            if close.kind == "end":
-                raise _fail("missing ')'", close.start,
-                            f"the '(' at col {token.start + 1} is never closed")
-            if close.kind != ")":
-                raise self.unexpected(close, "expected + - * or ')'")
-            self.advance()
+            close = self.close(token, "expected + - * or ')'")
             return _Paren.wrap(inner, token.start, close.end), depth + 1
         raise self.unexpected(token, "expected a number, a variable or '('")
 

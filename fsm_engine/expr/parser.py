@@ -17,8 +17,9 @@ User text is never handed to ``eval``, ``exec``, ``compile`` or ``ast``: only th
 above are understood, and everything else is a :class:`GuardSyntaxError`. Length and nesting
 are bounded before they can cost time or stack, so any ``str`` is safe to parse.
 
-Imports only :mod:`fsm_engine.errors` and :mod:`fsm_engine.expr.ast`; never the model, the
-loader or the interpreter.
+Imports only :mod:`fsm_engine.errors`, the codes, :mod:`fsm_engine.expr.ast` and
+:mod:`fsm_engine.expr.syntax` (the token cursor it shares with the action parser); never the
+model, the loader or the interpreter.
 """
 
 from __future__ import annotations
@@ -42,6 +43,15 @@ from fsm_engine.expr.ast import (
     Order,
     Span,
 )
+from fsm_engine.expr.syntax import (
+    MAX_GUARD_DEPTH,
+    GuardProblem,
+    Language,
+    Token,
+    TokenCursor,
+    check_length,
+    word_end,
+)
 
 from ..codes import E301, E305, E306, E307
 
@@ -60,9 +70,6 @@ __all__ = [
 
 MAX_GUARD_LENGTH = 1000
 """Longest guard text accepted, in characters."""
-
-MAX_GUARD_DEPTH = 32
-"""Deepest nesting accepted: each '(' … ')', each 'not' and each and/or chain is one level."""
 
 KEYWORDS = frozenset({"and", "or", "not", "after", "true", "false"})
 """Reserved words of the guard language; case-sensitive."""
@@ -109,27 +116,6 @@ _CHAR_HINTS = {
 }
 
 
-@dataclass(frozen=True)
-class GuardProblem:
-    """One problem in a guard's text.
-
-    Attributes:
-        code: stable diagnostic code, e.g. ``E301`` (from :mod:`fsm_engine.codes`).
-        message: what is wrong, e.g. ``"unexpected '='"``.
-        offset: 0-based character offset in the guard text where the problem is.
-        hint: how to fix it, e.g. ``"did you mean '=='?"``, if there is a likely fix.
-    """
-
-    code: str
-    message: str
-    offset: int
-    hint: str | None = None
-
-    def __str__(self) -> str:
-        text = f"col {self.offset + 1}: {self.message}"
-        return f"{text}; {self.hint}" if self.hint else text
-
-
 class GuardSyntaxError(FsmError, ValueError):
     """A guard's text is not a guard. ``problem`` says where and why.
 
@@ -142,6 +128,19 @@ class GuardSyntaxError(FsmError, ValueError):
 
     def __reduce__(self) -> tuple[type[GuardSyntaxError], tuple[GuardProblem]]:
         return (type(self), (self.problem,))
+
+
+_GUARD = Language(
+    noun="guard",
+    error=GuardSyntaxError,
+    syntax_code=E301,
+    length_code=E305,
+    depth_code=E306,
+    max_length=MAX_GUARD_LENGTH,
+    length_hint="split the condition, e.g. into more transitions",
+    depth_hint="simplify it, or split it over several transitions",
+    empty_hint="write a condition, e.g. 'true'",
+)
 
 
 class DurationError(FsmError, ValueError):
@@ -174,15 +173,7 @@ def parse_guard(text: str) -> Guard:
     """
     if not isinstance(text, str):
         raise TypeError(f"guard text must be str, not {type(text).__name__}")
-    if len(text) > MAX_GUARD_LENGTH:
-        raise GuardSyntaxError(
-            GuardProblem(
-                E305,
-                f"guard is too long ({len(text)} characters; at most {MAX_GUARD_LENGTH})",
-                MAX_GUARD_LENGTH,
-                "split the condition, e.g. into more transitions",
-            )
-        )
+    check_length(text, _GUARD)
     return _Parser(text).parse()
 
 
@@ -289,36 +280,19 @@ def _show_text(text: str) -> str:
     return "'" + "".join(c if c.isprintable() else f"\\u{ord(c):04x}" for c in text) + "'"
 
 
-TokenKind = Literal["(", ")", "==", "!=", "<", "<=", ">", ">=", "word", "int", "number", "bad",
-                    "end"]
+# Token kinds: "(", ")", "==", "!=", "<", "<=", ">", ">=", "word", "int", "number", "bad" (a
+# character no guard has: its token carries the problem), "end".
 _ORDER_KINDS: dict[str, Literal["<", "<=", ">", ">="]] = {
     "<": "<", "<=": "<=", ">": ">", ">=": ">="}
 
 
-@dataclass(frozen=True, slots=True)
-class _Token:
-    kind: TokenKind
-    text: str
-    start: int
-    end: int
-    problem: GuardProblem | None = None
-
-
-def _is_word_start(char: str) -> bool:
-    return char.isidentifier()
-
-
-def _is_word_char(char: str) -> bool:
-    return ("a" + char).isidentifier()
-
-
-def _tokenize(text: str) -> list[_Token]:
+def _tokenize(text: str) -> list[Token]:
     """Every token of ``text``; characters that start no token become ``bad`` tokens.
 
     Bad characters are kept as tokens rather than raised at once so that the parser reports
     whichever problem comes first in the text.
     """
-    tokens: list[_Token] = []
+    tokens: list[Token] = []
     i, n = 0, len(text)
     while i < n:
         char = text[i]
@@ -326,14 +300,14 @@ def _tokenize(text: str) -> list[_Token]:
         if char.isspace():
             i += 1
         elif char in "()":
-            tokens.append(_Token("(" if char == "(" else ")", char, i, i + 1))
+            tokens.append(Token("(" if char == "(" else ")", char, i, i + 1))
             i += 1
         elif char in "=!" and nxt == "=":
-            tokens.append(_Token("==" if char == "=" else "!=", char + "=", i, i + 2))
+            tokens.append(Token("==" if char == "=" else "!=", char + "=", i, i + 2))
             i += 2
         elif char in "<>" and nxt != (">" if char == "<" else "<"):
             lexeme = char + "=" if nxt == "=" else char
-            tokens.append(_Token(_ORDER_KINDS[lexeme], lexeme, i, i + len(lexeme)))
+            tokens.append(Token(_ORDER_KINDS[lexeme], lexeme, i, i + len(lexeme)))
             i += len(lexeme)
         elif (char.isascii() and char.isdigit()) or (
             char in "-." and nxt.isascii() and nxt.isdigit()
@@ -342,30 +316,26 @@ def _tokenize(text: str) -> list[_Token]:
             while j < n and (text[j].isalnum() or text[j] in "._"):
                 j += 1
             lexeme = text[i:j]
-            kind: TokenKind = "int" if _INTEGER.fullmatch(lexeme) else "number"
-            tokens.append(_Token(kind, lexeme, i, j))
+            tokens.append(Token("int" if _INTEGER.fullmatch(lexeme) else "number", lexeme, i, j))
             i = j
-        elif _is_word_start(char):
-            j = i + 1
-            while j < n and _is_word_char(text[j]):
-                j += 1
-            tokens.append(_Token("word", text[i:j], i, j))
+        elif (j := word_end(text, i)) > i:
+            tokens.append(Token("word", text[i:j], i, j))
             i = j
         else:
             tokens.append(_bad_token(text, i))
             i = tokens[-1].end
-    tokens.append(_Token("end", "", n, n))
+    tokens.append(Token("end", "", n, n))
     return tokens
 
 
-def _bad_token(text: str, i: int) -> _Token:
+def _bad_token(text: str, i: int) -> Token:
     char = text[i]
     pair = text[i : i + 2]
     if pair in ("&&", "||", "<>", "><"):
         meant = {"&&": "and", "||": "or", "<>": "!=", "><": "!="}[pair]
         pair_hint = f"did you mean '{meant}'?"
         problem = GuardProblem(E301, f"unexpected '{pair}'", i, pair_hint)
-        return _Token("bad", pair, i, i + 2, problem)
+        return Token("bad", pair, i, i + 2, problem)
     hint: str | None
     hints = {"=": "'=='", "!": "'not'", "&": "'and'", "|": "'or'"}
     if char in hints:
@@ -376,7 +346,7 @@ def _bad_token(text: str, i: int) -> _Token:
         if char == "-":
             hint = "write a negative number without a space, e.g. -1"
         message = f"unexpected character {_show_char(char)}"
-    return _Token("bad", char, i, i + 1, GuardProblem(E301, message, i, hint))
+    return Token("bad", char, i, i + 1, GuardProblem(E301, message, i, hint))
 
 
 @dataclass(frozen=True, slots=True)
@@ -389,7 +359,7 @@ class _Parsed:
     depth: int
 
 
-def _keyword_variant(token: _Token) -> str | None:
+def _keyword_variant(token: Token) -> str | None:
     """The keyword ``token`` is a wrong-case spelling of ('AND' → 'and'), if any."""
     if token.kind != "word":
         return None
@@ -397,90 +367,51 @@ def _keyword_variant(token: _Token) -> str | None:
     return lower if lower in KEYWORDS and token.text != lower else None
 
 
-class _Parser:
+class _Parser(TokenCursor):
     def __init__(self, text: str) -> None:
-        self.text = text
-        self.tokens = _tokenize(text)
-        self.pos = 0
+        super().__init__(text, _tokenize(text), _GUARD)
 
-    # -- token access -------------------------------------------------------------------
-
-    def peek(self) -> _Token:
-        return self.tokens[self.pos]
-
-    def advance(self) -> _Token:
-        token = self.tokens[self.pos]
-        if token.kind != "end":
-            self.pos += 1
-        return token
-
-    def at_keyword(self, keyword: str) -> bool:
-        token = self.peek()
-        return token.kind == "word" and token.text == keyword
-
-    # -- errors ---------------------------------------------------------------------------
-
-    def fail(
-        self, code: str, message: str, offset: int, hint: str | None = None
-    ) -> GuardSyntaxError:
-        return GuardSyntaxError(GuardProblem(code, message, offset, hint))
-
-    def unexpected(self, token: _Token, expected: str) -> GuardSyntaxError:
+    def unexpected(self, token: Token, expected: str) -> Exception:
         """The error for ``token`` turning up where ``expected`` was wanted."""
         if token.problem is not None:
             return GuardSyntaxError(token.problem)
-        previous = self.tokens[self.pos - 1] if self.pos > 0 else None
+        previous = self.previous()
         if previous is not None and previous is not token:
             variant = _keyword_variant(previous)
             if variant in ("not", "after"):
                 # 'NOT a' only fails at 'a', but the slip is the capitalised keyword before it.
                 return self.fail(
-                    E301,
                     f"'{previous.text}' is not a keyword",
                     previous.start,
                     f"keywords are lower-case: did you mean '{variant}'?",
                 )
         if token.kind == "end":
-            return self.fail(E301, "unexpected end of guard", token.start, expected)
+            return super().unexpected(token, expected)
         message = f"unexpected {_show_text(token.text)}"
         variant = _keyword_variant(token)
         if variant is not None:
             return self.fail(
-                E301, message, token.start, f"keywords are lower-case: did you mean '{variant}'?"
+                message, token.start, f"keywords are lower-case: did you mean '{variant}'?"
             )
         if token.kind == "(" and previous is not None and previous.kind == "word":
-            return self.fail(E301, message, token.start, _call_hint(previous.text))
+            return self.fail(message, token.start, _call_hint(previous.text))
         if (previous is not None and previous.kind == "word" and previous.text in EDGE_FUNCTIONS
                 and token.kind == "word"):
-            return self.fail(E301, message, token.start,
+            return self.fail(message, token.start,
                              f"write the input in parentheses: '{previous.text}({token.text})'")
         if token.kind == "word" and token.text == "is":
-            return self.fail(E301, message, token.start, "did you mean '==' or '!='?")
+            return self.fail(message, token.start, "did you mean '==' or '!='?")
         if token.kind == "number" and isinstance(_read_duration(token.text), int):
-            return self.fail(E301, message, token.start, f"did you mean 'after {token.text}'?")
-        return self.fail(E301, message, token.start, expected)
+            return self.fail(message, token.start, f"did you mean 'after {token.text}'?")
+        return self.fail(message, token.start, expected)
 
     # -- grammar --------------------------------------------------------------------------
 
     def parse(self) -> Guard:
-        if self.peek().kind == "end":
-            raise self.fail(E301, "guard is empty", 0, "write a condition, e.g. 'true'")
+        self.check_not_empty()
         parsed = self.or_expr(0)
-        token = self.peek()
-        if token.kind == ")":
-            raise self.fail(E301, "unmatched ')'", token.start, "remove it, or add a '(' before")
-        if token.kind != "end":
-            raise self.unexpected(token, "expected 'and', 'or' or the end of the guard")
+        self.check_end("expected 'and', 'or' or the end of the guard")
         return parsed.node
-
-    def check_depth(self, depth: int, offset: int) -> None:
-        if depth > MAX_GUARD_DEPTH:
-            raise self.fail(
-                E306,
-                f"guard is nested too deeply (more than {MAX_GUARD_DEPTH} levels)",
-                offset,
-                "simplify it, or split it over several transitions",
-            )
 
     def or_expr(self, enclosing: int) -> _Parsed:
         return self.chain("or", enclosing)
@@ -488,7 +419,7 @@ class _Parser:
     def chain(self, op: Literal["and", "or"], enclosing: int) -> _Parsed:
         operand = self.and_expr if op == "or" else self.not_expr
         parts = [operand(enclosing)]
-        while self.at_keyword(op):
+        while self.at_word(op):
             self.advance()
             parts.append(operand(enclosing))
         if len(parts) == 1:
@@ -504,8 +435,8 @@ class _Parser:
 
     def not_expr(self, enclosing: int) -> _Parsed:
         # Iterative over a run of 'not's, so only parentheses recurse.
-        nots: list[_Token] = []
-        while self.at_keyword("not"):
+        nots: list[Token] = []
+        while self.at_word("not"):
             token = self.advance()
             nots.append(token)
             self.check_depth(enclosing + len(nots), token.start)
@@ -524,17 +455,7 @@ class _Parser:
             self.advance()
             self.check_depth(enclosing + 1, token.start)
             inner = self.or_expr(enclosing + 1)
-            close = self.peek()
-            if close.kind == "end" and close.problem is None:
-                raise self.fail(
-                    E301,
-                    "missing ')'",
-                    close.start,
-                    f"the '(' at col {token.start + 1} is never closed",
-                )
-            if close.kind != ")":
-                raise self.unexpected(close, "expected 'and', 'or' or ')'")
-            self.advance()
+            close = self.close(token, "expected 'and', 'or' or ')'")
             depth = inner.depth + 1
             self.check_depth(depth, token.start)
             return _Parsed(inner.node, token.start, close.end, depth)
@@ -546,7 +467,7 @@ class _Parser:
             self.advance()
             return self.duration(token)
         if (token.kind == "word" and token.text in EDGE_FUNCTIONS
-                and self.tokens[self.pos + 1].kind == "("):
+                and self.peek_second().kind == "("):
             self.advance()
             return self.edge(token)
         if token.kind == "word" and token.text not in KEYWORDS:
@@ -558,23 +479,21 @@ class _Parser:
             return _Parsed(
                 Name(token.text, Span(token.start, token.end)), token.start, token.end, 0
             )
-        if token.kind in ("int", "number") and self.tokens[self.pos + 1].kind in _ORDER_KINDS:
+        if token.kind in ("int", "number") and self.peek_second().kind in _ORDER_KINDS:
             raise self.fail(
-                E301,
                 f"unexpected {_show_text(token.text)}",
                 token.start,
                 "write the input first, e.g. 'Distance > 20' for '20 < Distance'",
             )
         if token.kind in ("==", "!=", *_ORDER_KINDS):
             raise self.fail(
-                E301,
                 f"unexpected '{token.text}'",
                 token.start,
                 f"write an input or random source name before '{token.text}'",
             )
         raise self.unexpected(token, "expected a condition: a name, 'after …', 'true' or 'false'")
 
-    def duration(self, after: _Token) -> _Parsed:
+    def duration(self, after: Token) -> _Parsed:
         token = self.peek()
         if token.kind not in ("int", "number"):
             raise self.unexpected(token, "expected a duration after 'after', e.g. 'after 500ms'")
@@ -593,22 +512,22 @@ class _Parser:
         result = _read_duration(lexeme)
         if isinstance(result, tuple):
             message, hint = result
-            raise self.fail(E307, message, token.start, hint)
+            raise self.fail(message, token.start, hint, E307)
         node = After(result, Span(after.start, end))
         return _Parsed(node, after.start, end, 0)
 
-    def edge(self, function: _Token) -> _Parsed:
+    def edge(self, function: Token) -> _Parsed:
         """``rose(NAME)`` / ``fell(NAME)``: exactly one name in the parentheses."""
         self.advance()  # '('
         op: Literal["rose", "fell"] = "rose" if function.text == "rose" else "fell"
         example = f"e.g. '{op}(Button)'"
         token = self.peek()
         if token.kind == ")":
-            raise self.fail(E301, f"{op}() needs the name of a bool input", token.start,
+            raise self.fail(f"{op}() needs the name of a bool input", token.start,
                             f"write the input in the parentheses, {example}")
         if token.kind == "word" and token.text == "not":
             other = "fell" if op == "rose" else "rose"
-            raise self.fail(E301, f"{op}() takes an input's name, not a condition", token.start,
+            raise self.fail(f"{op}() takes an input's name, not a condition", token.start,
                             f"for the opposite edge write {other}(X), not {op}(not X)")
         if token.kind != "word" or token.text in KEYWORDS:
             raise self.unexpected(token, f"{op}() takes the name of a bool input, {example}")
@@ -620,7 +539,7 @@ class _Parser:
             what = "unexpected end of guard" if close.kind == "end" else (
                 f"unexpected {_show_text(close.text)}")
             raise self.fail(
-                E301, what, close.start,
+                what, close.start,
                 f"{op}() takes one input's name only: write '{op}({token.text})' and combine it "
                 "with 'and' / 'or' outside the parentheses")
         self.advance()
@@ -628,7 +547,7 @@ class _Parser:
                     Span(token.start, token.end))
         return _Parsed(node, function.start, close.end, 0)
 
-    def compare(self, name: _Token) -> _Parsed:
+    def compare(self, name: Token) -> _Parsed:
         op_token = self.advance()
         op: Literal["==", "!="] = "==" if op_token.kind == "==" else "!="
         token = self.peek()
@@ -647,18 +566,17 @@ class _Parser:
         return _comparison(Compare(name.text, op, value, *_comparison_spans(name, token)))
 
 
-    def decimal(self, token: _Token) -> float:
+    def decimal(self, token: Token) -> float:
         """A decimal constant (``20.5``); anything else in a ``number`` token is refused."""
         if len(token.text) > _MAX_NUMBER_CHARS or not _DECIMAL.fullmatch(token.text):
             raise self.fail(
-                E301,
                 f"unexpected {_show_text(token.text)}",
                 token.start,
                 "a value is true, false, a number (20, -3, 20.5) or a name",
             )
         return float(token.text)
 
-    def order(self, name: _Token) -> _Parsed:
+    def order(self, name: Token) -> _Parsed:
         op = _ORDER_KINDS[self.advance().kind]
         token = self.peek()
         value: int | float
@@ -674,7 +592,7 @@ class _Parser:
         return _comparison(Order(name.text, op, value, *_comparison_spans(name, token)))
 
 
-def _comparison_spans(name: _Token, value: _Token) -> tuple[Span, Span, Span]:
+def _comparison_spans(name: Token, value: Token) -> tuple[Span, Span, Span]:
     """The spans of ``name OP value``: the whole comparison, the name, the value."""
     return (Span(name.start, value.end), Span(name.start, name.end),
             Span(value.start, value.end))
