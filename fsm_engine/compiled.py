@@ -10,8 +10,8 @@ and string a machine holds reaches the code as a constant bound in the function'
 (``_k0``, ``_k1``, …); only integers we produce (indices, ``after`` thresholds) and ``True`` /
 ``False`` are written into the source, by the one function :func:`_source_literal`.
 
-Imports the model, the guard AST and evaluator and the errors; never a provider, the loader or
-the CLI.
+Imports the model, the guard AST, evaluator and renderer, and the errors; never a provider,
+the loader or the CLI.
 """
 
 from __future__ import annotations
@@ -26,25 +26,22 @@ from .actions import VariableRangeError
 from .errors import ProviderError
 from .expr.ast import (
     After,
-    Arith,
     BoolOp,
     Compare,
     Const,
     Edge,
     Expr,
     Guard,
-    Int,
     Name,
-    Negate,
     Not,
     Order,
-    Var,
     after_thresholds,
     children,
     edge_names,
     referenced_names,
 )
 from .expr.evaluate import evaluate
+from .expr.render import expression_code
 from .model import (
     Machine,
     RandomSource,
@@ -315,7 +312,6 @@ class NumberDomain(Mapping[tuple[type, RawValue], Value]):
 _Decoder = Mapping[tuple[type, RawValue], Value]
 
 _ORDER_SOURCE = {"<": "<", "<=": "<=", ">": ">", ">=": ">="}
-_ARITH_SOURCE = {"+": "+", "-": "-", "*": "*"}
 
 _lock = threading.Lock()
 _cache: dict[Machine, CompiledMachine] = {}
@@ -485,17 +481,8 @@ class _Generator:
 
     def arithmetic(self, node: Expr) -> str:
         """An action's expression over the locals ``m0``, ``m1``, … (Python ints: exact)."""
-        if isinstance(node, Int):
-            return self.constant(node.value)
-        if isinstance(node, Var):
-            return f"m{self.variable_index[node.name]}"
-        if isinstance(node, Negate):
-            return f"(-{self.arithmetic(node.operand)})"
-        if isinstance(node, Arith):
-            # The operator through a fixed table: a hand-built node's text never reaches source.
-            operator = _ARITH_SOURCE[node.op]
-            return f"({self.arithmetic(node.left)} {operator} {self.arithmetic(node.right)})"
-        raise TypeError(f"not an expression node: {node!r}")
+        variable_index = self.variable_index
+        return expression_code(node, lambda name: f"m{variable_index[name]}", self.constant)
 
     def decoder(self, machine: Machine,
                 decoders: Mapping[str, _Decoder]) -> Callable[..., Any]:

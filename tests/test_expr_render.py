@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from fsm_engine.expr.ast import BoolOp, Compare, Const, Name, Span
+from fsm_engine.expr.action import parse_action
+from fsm_engine.expr.ast import Arith, BoolOp, Compare, Const, Int, Name, Negate, Span
 from fsm_engine.expr.parser import parse_guard
-from fsm_engine.expr.render import duration_text, to_text, value_text
+from fsm_engine.expr.render import duration_text, expression_code, to_text, value_text
 
 S = Span(0, 0)
 
@@ -74,3 +75,30 @@ def test_hand_built_degenerate_boolops_render_as_something_that_means_the_same()
 
 def test_compare_renders_bool_values_as_keywords() -> None:
     assert to_text(Compare("x", "==", True, S, S, S)) == "x == true"
+
+
+@pytest.mark.parametrize(("action", "code"), [
+    ("n = 1", "<1>"),
+    ("n = n", "[n]"),
+    ("n = -n", "(-[n])"),
+    ("n = a - b - c", "(([a] - [b]) - [c])"),
+    ("n = a - (b - c)", "([a] - ([b] - [c]))"),
+    ("n = 2 * a + -(b * 3)", "((<2> * [a]) + (-([b] * <3>)))"),
+])
+def test_expression_code_parenthesises_every_operation(action: str, code: str) -> None:
+    assert expression_code(parse_action(action).value, lambda name: f"[{name}]",
+                           lambda value: f"<{value}>") == code
+
+
+def test_expression_code_writes_operators_from_its_table_not_the_node() -> None:
+    forged = Arith("/", Int(1, S), Int(2, S), S)  # type: ignore[arg-type]
+    with pytest.raises(KeyError):
+        expression_code(forged, str, str)
+
+
+def test_expression_code_refuses_a_node_no_expression_has() -> None:
+    stray = Negate(Name("x", S), S)  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match="not an expression node: Name"):
+        expression_code(stray, str, str)
+    with pytest.raises(LookupError, match="Name"):
+        expression_code(stray, str, str, lambda node: LookupError(type(node).__name__))

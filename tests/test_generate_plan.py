@@ -11,9 +11,11 @@ import pytest
 from fsm_engine import __version__, load_machine_text
 from fsm_engine.codes import E530
 from fsm_engine.errors import MachineError
+from fsm_engine.expr.ast import Arith, Int, Name, Negate, Span
 from fsm_engine.expr.parser import parse_guard
 from fsm_engine.generate.plan import (
     UnsupportedError,
+    expression_code,
     guard_code,
     position,
     provenance,
@@ -87,6 +89,14 @@ def test_what_the_target_cannot_be_asked_is_unsupported(machine: Machine, guard:
     with pytest.raises(UnsupportedError) as caught:
         guard_code(parse_guard(guard), machine, Spelling())
     assert caught.value.what == what
+
+
+def test_an_expression_node_no_generator_knows_is_unsupported() -> None:
+    stray = Arith("+", Int(1, Span(0, 1)), Name("x", Span(0, 1)), Span(0, 1))  # type: ignore[arg-type]
+    with pytest.raises(UnsupportedError) as caught:
+        expression_code(stray, str, str)
+    assert caught.value.what == "the expression construct Name"
+    assert expression_code(Negate(Int(2, Span(0, 1)), Span(0, 1)), str, str) == "(-2)"
 
 
 def test_positions_are_compared_type_safely() -> None:

@@ -1,4 +1,5 @@
-"""Guard AST → canonical guard text, for diagram labels, messages and round-trip tests.
+"""Guard AST → canonical guard text, for diagram labels, messages and round-trip tests; and an
+action's expression → infix code, for the compiled tick and the code generators.
 
 The canonical form has single spaces, lower-case keywords, and only the parentheses that the
 structure needs; ``parse_guard(to_text(g))`` gives ``g`` back (spans aside), and for canonical
@@ -9,22 +10,31 @@ Imports only :mod:`fsm_engine.expr.ast`; never the model, the loader or the inte
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from decimal import Decimal
 
 from fsm_engine.expr.ast import (
     After,
+    Arith,
     BoolOp,
     Compare,
     Const,
     Edge,
+    Expr,
     Guard,
+    Int,
     LiteralValue,
     Name,
+    Negate,
     Not,
     Order,
+    Var,
 )
 
-__all__ = ["duration_text", "to_text", "value_text"]
+__all__ = ["duration_text", "expression_code", "to_text", "value_text"]
+
+# The operators reach code through a fixed table: a hand-built node's text never does.
+_ARITH_CODE = {"+": "+", "-": "-", "*": "*"}
 
 
 def duration_text(ms: int) -> str:
@@ -84,3 +94,34 @@ def _operand(node: Guard, parent_op: str | None) -> str:
     if parent_op is None or parent_op == "and" or node.op == "or":
         return f"({text})"
     return text
+
+
+def _not_an_expression(node: object) -> Exception:
+    return TypeError(f"not an expression node: {node!r}")
+
+
+def expression_code(
+    node: Expr,
+    read: Callable[[str], str],
+    integer: Callable[[int], str],
+    refuse: Callable[[object], Exception] = _not_an_expression,
+) -> str:
+    """An action's expression as infix code that C and Python read alike: every operation in
+    parentheses, each variable as ``read(name)``, each constant as ``integer(value)``.
+
+    Recursive: parsed expressions are at most 32 levels deep.
+
+    Raises:
+        Exception: ``refuse(node)`` for a node that is no expression node (only a hand-built
+            AST has one); by default a ``TypeError``.
+    """
+    if isinstance(node, Int):
+        return integer(node.value)
+    if isinstance(node, Var):
+        return read(node.name)
+    if isinstance(node, Negate):
+        return f"(-{expression_code(node.operand, read, integer, refuse)})"
+    if isinstance(node, Arith):
+        return (f"({expression_code(node.left, read, integer, refuse)} {_ARITH_CODE[node.op]} "
+                f"{expression_code(node.right, read, integer, refuse)})")
+    raise refuse(node)

@@ -14,22 +14,19 @@ from typing import Protocol
 
 from ..codes import E530
 from ..errors import Diagnostic, Location, MachineError
+from ..expr import render
 from ..expr.ast import (
     After,
-    Arith,
     BoolOp,
     Compare,
     Const,
     Edge,
     Expr,
     Guard,
-    Int,
     LiteralValue,
     Name,
-    Negate,
     Not,
     Order,
-    Var,
     walk,
 )
 from ..model import Input, Machine, RandomSource, RawValue, Transition, Value, Variable
@@ -214,21 +211,17 @@ def has_edges(machine: Machine) -> bool:
 def expression_code(node: Expr, read: Callable[[str], str],
                     integer: Callable[[int], str]) -> str:
     """An action's expression in infix code both C and Python read alike: every operation in
-    parentheses, each variable as ``read(name)``, each constant as ``integer(value)``.
+    parentheses, each variable as ``read(name)``, each constant as ``integer(value)``
+    (:func:`fsm_engine.expr.render.expression_code`, which the compiled tick writes too).
 
-    The operators come from a fixed table, never from the node's text.
+    Raises:
+        UnsupportedError: the expression holds a node no expression has.
     """
-    if isinstance(node, Int):
-        return integer(node.value)
-    if isinstance(node, Var):
-        return read(node.name)
-    if isinstance(node, Negate):
-        return f"(-{expression_code(node.operand, read, integer)})"
-    if isinstance(node, Arith):
-        operator = {"+": "+", "-": "-", "*": "*"}[node.op]
-        return (f"({expression_code(node.left, read, integer)} {operator} "
-                f"{expression_code(node.right, read, integer)})")
-    raise UnsupportedError(f"the expression construct {type(node).__name__}")
+    return render.expression_code(node, read, integer, _unknown_expression)
+
+
+def _unknown_expression(node: object) -> UnsupportedError:
+    return UnsupportedError(f"the expression construct {type(node).__name__}")
 
 
 def random_reads(guard: Guard, machine: Machine) -> tuple[int, ...]:
