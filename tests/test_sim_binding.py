@@ -77,6 +77,23 @@ def test_a_wheel_bound_to_an_unknown_output_is_e605_with_a_suggestion(machine: M
     assert problem.hint == "did you mean 'Left_motor'?"
 
 
+def test_an_unknown_output_or_input_names_the_machine_and_what_it_has(machine: Machine) -> None:
+    def diagnostic(text: str) -> tuple[str, str, str | None]:
+        with pytest.raises(ScriptError) as caught:
+            check_binding(load_robot_text(text, "r.yaml"), machine)
+        (problem,) = caught.value.diagnostics
+        return problem.code, problem.message, problem.hint
+
+    assert diagnostic(TEXT.replace("output: Left_motor", "output: Xyzzy")) == (
+        E605, "machine 'obstacle_avoider' has no output 'Xyzzy'",
+        "outputs: Left_motor, Right_motor")
+    assert diagnostic(TEXT.replace("  Obstacle_detector:", "  Bumper:")) == (
+        E607, "machine 'obstacle_avoider' has no input 'Bumper'", "inputs: Obstacle_detector")
+    assert diagnostic(TEXT.replace("  Obstacle_detector:", "  Obstacle_detectr:")) == (
+        E607, "machine 'obstacle_avoider' has no input 'Obstacle_detectr'",
+        "did you mean 'Obstacle_detector'?")
+
+
 def test_a_missing_or_extra_speed_is_e606(machine: Machine) -> None:
     missing = TEXT.replace("speeds: {Forward: 0.2, Reverse: -0.2, Stop: 0.0}   # m/s",
                            "speeds: {Forward: 0.2, Stop: 0.0}")

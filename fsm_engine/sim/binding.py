@@ -161,13 +161,18 @@ def _where(location: Location | None, source: str) -> Location:
     return location if location is not None else Location(source)
 
 
+def _unknown(code: str, machine: Machine, kind: str, name: str, names: list[str],
+             where: Location) -> Diagnostic:
+    """A robot file binds ``name``, which is no ``kind`` (input, output) of ``machine``."""
+    return Diagnostic(code, f"machine {machine.name!r} has no {kind} {name!r}", where,
+                      hint=did_you_mean(name, names) or f"{kind}s: {', '.join(names) or 'none'}")
+
+
 def _wheel_problems(robot: Robot, wheel: WheelBinding, machine: Machine) -> list[Diagnostic]:
     where = _where(wheel.location, robot.source)
     names = [o.name for o in machine.outputs]
     if wheel.output not in names:
-        return [Diagnostic(E605, f"machine {machine.name!r} has no output {wheel.output!r}",
-                           where, hint=did_you_mean(wheel.output, names)
-                           or f"outputs: {', '.join(names) or 'none'}")]
+        return [_unknown(E605, machine, "output", wheel.output, names, where)]
     values = machine.output(wheel.output).values
     missing = [v for v in values if v not in wheel.speeds]
     extra = [v for v in wheel.speeds if v not in values]
@@ -200,9 +205,7 @@ def _sensor_problems(robot: Robot, sensor: AnySensor, machine: Machine) -> list[
     where = _where(sensor.location, robot.source)
     names = [i.name for i in machine.inputs]
     if sensor.input not in names:
-        return [Diagnostic(E607, f"machine {machine.name!r} has no input {sensor.input!r}",
-                           where, hint=did_you_mean(sensor.input, names)
-                           or f"inputs: {', '.join(names) or 'none'}")]
+        return [_unknown(E607, machine, "input", sensor.input, names, where)]
     item = machine.input(sensor.input)
     if isinstance(sensor, RangeBinding):
         problem = distance_problem(item, sensor.cone.range)
