@@ -14,9 +14,11 @@ Exception tree (every class fsm-engine raises on purpose; each defined where it 
     │       │                          trace) or a command-line option
     │       └── OutputError            output: an output file cannot be written, or would
     │                                  overwrite an input
-    ├── GuardSyntaxError(ValueError)   expr.parser: a guard's text is not a guard
+    ├── ExpressionSyntaxError(ValueError)  expr.syntax: a guard's or an action's text is
+    │   │                              not in its language; ``problem`` says where and why
+    │   ├── GuardSyntaxError           expr.parser: a guard's text is not a guard
+    │   └── ActionSyntaxError          expr.action: an action's text is not NAME = EXPR
     ├── DurationError(ValueError)      expr.parser: a duration's text is not a duration
-    ├── ActionSyntaxError(ValueError)  expr.action: an action's text is not NAME = EXPR
     ├── RenderError                    export.render: Graphviz failed to draw a diagram
     │   └── DotMissingError            export.render: Graphviz ``dot`` is not installed
     ├── PngUnavailableError            sim.png: PNG output needs an optional dependency

@@ -7,6 +7,7 @@ folding them into :mod:`fsm_engine.expr.syntax` must keep.
 
 from __future__ import annotations
 
+import pickle
 from collections.abc import Callable
 
 import pytest
@@ -18,6 +19,7 @@ from fsm_engine.expr.action import ActionSyntaxError, parse_action
 from fsm_engine.expr.parser import GuardSyntaxError, parse_guard
 from fsm_engine.expr.syntax import (
     MAX_GUARD_DEPTH,
+    ExpressionSyntaxError,
     GuardProblem,
     Language,
     Token,
@@ -78,16 +80,28 @@ def test_each_shared_refusal_reads_the_same_as_before_in_both_languages(
     assert caught.value.problem == GuardProblem(code, message, offset, hint)  # type: ignore[attr-defined]
 
 
+@pytest.mark.parametrize("language", sorted(PARSERS))
+def test_both_languages_raise_one_kind_of_error_that_pickles_with_its_problem(
+        language: str) -> None:
+    parse, error = PARSERS[language]
+    with pytest.raises(ExpressionSyntaxError) as caught:
+        parse("(")
+    assert type(caught.value) is error
+    assert isinstance(caught.value, ValueError)
+    again = pickle.loads(pickle.dumps(caught.value))  # noqa: S301 - our own object
+    assert type(again) is error
+    assert again.problem == caught.value.problem
+    assert str(again) == str(caught.value) == str(caught.value.problem)
+
+
 def test_the_nesting_bound_is_the_one_both_parsers_apply() -> None:
     assert parser_module.MAX_GUARD_DEPTH is MAX_GUARD_DEPTH
     parse_action("n = " + "(" * (MAX_GUARD_DEPTH - 1) + "1" + ")" * (MAX_GUARD_DEPTH - 1))
     parse_guard("(" * MAX_GUARD_DEPTH + "a" + ")" * MAX_GUARD_DEPTH)
 
 
-class _RefusedError(Exception):
-    def __init__(self, problem: GuardProblem) -> None:
-        super().__init__(problem)
-        self.problem = problem
+class _RefusedError(ExpressionSyntaxError):
+    """The error of a made-up language, so that the tests see only the cursor's wording."""
 
 
 LANGUAGE = Language(noun="thing", error=_RefusedError, syntax_code="E900", length_code="E901",
@@ -106,7 +120,7 @@ def _raised(run: Callable[[], object]) -> GuardProblem:
     return caught.value.problem
 
 
-def _raise(error: Exception) -> None:
+def _raise(error: ExpressionSyntaxError) -> None:
     raise error
 
 

@@ -20,10 +20,11 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
 
-from fsm_engine.errors import FsmError, did_you_mean
+from fsm_engine.errors import did_you_mean
 from fsm_engine.expr.ast import Arith, Assign, Expr, Int, Negate, Span, Var, walk_expression
 from fsm_engine.expr.parser import KEYWORDS
 from fsm_engine.expr.syntax import (
+    ExpressionSyntaxError,
     GuardProblem,
     Language,
     Token,
@@ -57,15 +58,8 @@ _MAX_DIGITS = 40
 # no action has is refused at once, before parsing.
 
 
-class ActionSyntaxError(FsmError, ValueError):
+class ActionSyntaxError(ExpressionSyntaxError):
     """An action's text is not ``NAME = EXPR``. ``problem`` says where and why."""
-
-    def __init__(self, problem: GuardProblem) -> None:
-        self.problem = problem
-        super().__init__(str(problem))
-
-    def __reduce__(self) -> tuple[type[ActionSyntaxError], tuple[GuardProblem]]:
-        return (type(self), (self.problem,))
 
 
 _ACTION = Language(
@@ -153,7 +147,7 @@ class _Parser(TokenCursor):
     def __init__(self, text: str, tokens: list[Token]) -> None:
         super().__init__(text, tokens, _ACTION)
 
-    def unexpected(self, token: Token, expected: str) -> Exception:
+    def unexpected(self, token: Token, expected: str) -> ExpressionSyntaxError:
         if token.kind == "word" and token.text in KEYWORDS:
             return self.fail(f"unexpected '{token.text}'", token.start,
                              "an action computes an integer; conditions belong in the guard")

@@ -45,6 +45,7 @@ from fsm_engine.expr.ast import (
 )
 from fsm_engine.expr.syntax import (
     MAX_GUARD_DEPTH,
+    ExpressionSyntaxError,
     GuardProblem,
     Language,
     Token,
@@ -116,18 +117,11 @@ _CHAR_HINTS = {
 }
 
 
-class GuardSyntaxError(FsmError, ValueError):
+class GuardSyntaxError(ExpressionSyntaxError):
     """A guard's text is not a guard. ``problem`` says where and why.
 
     ``str()`` reads ``col N: message; hint`` with a 1-based column.
     """
-
-    def __init__(self, problem: GuardProblem) -> None:
-        self.problem = problem
-        super().__init__(str(problem))
-
-    def __reduce__(self) -> tuple[type[GuardSyntaxError], tuple[GuardProblem]]:
-        return (type(self), (self.problem,))
 
 
 _GUARD = Language(
@@ -371,7 +365,7 @@ class _Parser(TokenCursor):
     def __init__(self, text: str) -> None:
         super().__init__(text, _tokenize(text), _GUARD)
 
-    def unexpected(self, token: Token, expected: str) -> Exception:
+    def unexpected(self, token: Token, expected: str) -> ExpressionSyntaxError:
         """The error for ``token`` turning up where ``expected`` was wanted."""
         if token.problem is not None:
             return GuardSyntaxError(token.problem)

@@ -13,11 +13,13 @@ Imports only :mod:`fsm_engine.errors`; never the model, the loader or the interp
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
+
+from fsm_engine.errors import FsmError
 
 __all__ = [
     "MAX_GUARD_DEPTH",
+    "ExpressionSyntaxError",
     "GuardProblem",
     "Language",
     "Token",
@@ -52,6 +54,20 @@ class GuardProblem:
         return f"{text}; {self.hint}" if self.hint else text
 
 
+class ExpressionSyntaxError(FsmError, ValueError):
+    """A guard's or an action's text is not in its language. ``problem`` says where and why.
+
+    ``str()`` reads ``col N: message; hint`` with a 1-based column.
+    """
+
+    def __init__(self, problem: GuardProblem) -> None:
+        self.problem = problem
+        super().__init__(str(problem))
+
+    def __reduce__(self) -> tuple[type[ExpressionSyntaxError], tuple[GuardProblem]]:
+        return (type(self), (self.problem,))
+
+
 @dataclass(frozen=True, slots=True)
 class Token:
     """One token: its kind (``"end"`` closes every list), text and ``[start, end)`` offsets.
@@ -73,7 +89,7 @@ class Language:
 
     Attributes:
         noun: ``"guard"`` or ``"action"``, as in ``"action is empty"``.
-        error: the language's exception, built from the problem.
+        error: the language's exception.
         syntax_code: the code of a text that is not in the language (E301, E310).
         length_code: the code of a text that is too long (E305, E311).
         depth_code: the code of a text nested too deeply (E306, E311).
@@ -84,7 +100,7 @@ class Language:
     """
 
     noun: str
-    error: Callable[[GuardProblem], Exception]
+    error: type[ExpressionSyntaxError]
     syntax_code: str
     length_code: str
     depth_code: str
@@ -98,7 +114,7 @@ def check_length(text: str, language: Language) -> None:
     """Refuse ``text`` if it is longer than ``language`` accepts: before it costs any time.
 
     Raises:
-        Exception: ``language.error`` of the problem.
+        ExpressionSyntaxError: the ``language.error`` of it.
     """
     if len(text) > language.max_length:
         raise language.error(GuardProblem(
@@ -163,12 +179,12 @@ class TokenCursor:
     # -- refusals -----------------------------------------------------------------------
 
     def fail(self, message: str, offset: int, hint: str | None = None,
-             code: str | None = None) -> Exception:
+             code: str | None = None) -> ExpressionSyntaxError:
         """The language's error for ``message`` at ``offset`` (its syntax code by default)."""
         return self.language.error(
             GuardProblem(code or self.language.syntax_code, message, offset, hint))
 
-    def unexpected(self, token: Token, expected: str) -> Exception:
+    def unexpected(self, token: Token, expected: str) -> ExpressionSyntaxError:
         """The error for ``token`` turning up where ``expected`` was wanted."""
         if token.problem is not None:
             return self.language.error(token.problem)
