@@ -2,8 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
+import re
+import subprocess
+import sys
 from collections.abc import Sequence
 
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -14,11 +19,13 @@ from fsm_engine import (
     TickInputs,
     initial_snapshot,
     load_machine,
+    load_machine_text,
     step,
 )
 from fsm_engine.model import RandomSource
 from fsm_engine.providers import DisabledRandom, ScriptedInputs, SeededRandom, SequenceRandom
 from fsm_engine.reference import reference_initial_snapshot, reference_step
+from tests.benchmarks.shipped import ExerciseError, Shipped, exercise, shipped_machines
 from tests.paths import ROOT
 
 ROBOT = load_machine(ROOT / "machines" / "obstacle_avoider.yaml")
@@ -155,3 +162,58 @@ def test_a_mutable_mapping_returned_again_is_decoded_again() -> None:
     row["Obstacle_detector"] = 0
     interpreter.step()
     assert interpreter.state == "Obstacle"
+
+
+# --- the tick benchmark's shipped-machine rows (tests/benchmarks/bench_tick.py) ---------------
+# Run on few ticks so that they cannot rot; no time is asserted (speed is the benchmark's).
+
+SHIPPED = {item.name: item for item in shipped_machines()}
+
+
+def test_the_tick_benchmark_times_each_shipped_machine_on_a_script_that_exercises_it() -> None:
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "tests" / "benchmarks" / "bench_tick.py"), "--ticks", "2000",
+         "--repeat", "1", "--shipped-only"], capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stdout + done.stderr
+    for name, item in SHIPPED.items():
+        states = len(item.machine.states)
+        assert re.search(rf"^{name}: \d+ script rows; visits {states}/{states} states",
+                         done.stdout, re.MULTILINE), done.stdout
+        for row in ("switch (list)", "+ScriptedInputs", "pure step()"):
+            assert re.search(rf"^{name} +{re.escape(row)} +\d+ +\d+\.\d\d +\d+\.\d\d +\d+ ",
+                             done.stdout, re.MULTILINE), (row, done.stdout)
+
+
+@pytest.mark.parametrize("name", sorted(SHIPPED))
+def test_the_tick_benchmark_refuses_a_run_that_leaves_a_state_unvisited(name: str) -> None:
+    """5 s reach no obstacle turn and no fault: the benchmark says so instead of timing."""
+    item = SHIPPED[name]
+    with pytest.raises(ExerciseError, match=rf"^{name}: 50 ticks of its script never visit "):
+        exercise(item, item.rows(50), 50, 7)
+
+
+def _guards_changed(item: Shipped, change: dict[str, str]) -> Shipped:
+    text = (ROOT / "machines" / f"{item.name}.yaml").read_text(encoding="utf-8")
+    lines = text.splitlines()
+    for pattern, replacement in change.items():
+        lines = [re.sub(pattern, replacement, line) if "guard:" in line else line
+                 for line in lines]
+    changed = "\n".join(lines)
+    assert changed != text.rstrip("\n"), "the change no longer applies to the machine file"
+    return dataclasses.replace(item, machine=load_machine_text(changed, f"{item.name}.yaml"))
+
+
+def test_the_tick_benchmark_catches_a_machine_file_its_hand_switch_no_longer_restates() -> None:
+    item = _guards_changed(SHIPPED["traffic_light"],
+                           {r"(not Lamp_fault and after )2s": r"\g<1>3s"})  # a longer yellow
+    with pytest.raises(ExerciseError, match="^traffic_light: the hand switch leaves the machine "
+                                            r"at tick \d+: Interpreter \('Yellow'"):
+        exercise(item, item.rows(2000), 2000, 7)
+
+
+def test_the_traffic_light_script_takes_the_same_path_with_rose_of_the_button() -> None:
+    """Its presses are read by one tick each, the tick before reading none: the benchmark holds
+    whether the machine's guards read ``Button`` or ``rose(Button)`` (S30)."""
+    item = _guards_changed(SHIPPED["traffic_light"], {r"(?<!rose\()\bButton\b": "rose(Button)"})
+    assert any("rose(Button)" in t.guard_text for t in item.machine.transitions)
+    assert "visits 8/8 states" in exercise(item, item.rows(2000), 2000, 7)

@@ -17,11 +17,18 @@ printed beside wall time: on a shared machine CPU time is the steadier of the tw
 - ``Interpreter`` + ``ScriptedInputs`` and the pure ``step()`` on ``machines/mealy_avoider.yaml``,
   the same robot as a Mealy machine (outputs set by transitions, S27), as ratios to the
   robot's rows;
-- ``transitions``, ``python-statemachine`` and ``sismic`` where installed.
+- ``transitions``, ``python-statemachine`` and ``sismic`` where installed;
+- for each of ``machines/sonar_avoider.yaml`` (a number input), ``escape_avoider.yaml`` (a
+  variable and actions) and ``traffic_light.yaml`` (a latched button, a lamp fault), with its
+  own input script (``shipped.py``): its hand-written switch reading a list, ``Interpreter`` +
+  ``ScriptedInputs`` and the pure ``step()``, each as a ratio to its own switch and to the
+  robot's same row. ``--shipped-only`` runs these and the robot rows they are compared with.
 
 Every implementation reads the same scenario and draws the turn direction from an equally
 seeded PRNG, and every one must end in the same state (the 10,000-state machine in its copy of
-it) with the same number of transitions, or the benchmark refuses to print its numbers.
+it) with the same number of transitions, or the benchmark refuses to print its numbers. Each
+shipped machine's three rows must agree with each other in the same way; before they are timed,
+its script must visit every state and its switch must take the interpreter's path tick by tick.
 """
 
 from __future__ import annotations
@@ -50,6 +57,7 @@ from fsm_engine.providers import ScriptedInputs, SeededRandom  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import peers  # noqa: E402
+import shipped  # noqa: E402
 
 MACHINE = ROOT / "machines" / "obstacle_avoider.yaml"
 MEALY = ROOT / "machines" / "mealy_avoider.yaml"
@@ -182,9 +190,13 @@ def _timed(make: Callable[[], tuple[Interpreter, Callable[[], object]]], ticks: 
 
 
 def run_scripted(machine: Machine, ticks: int) -> Result:
+    return run_script(machine, lambda: scenario(ticks, machine.tick_ms), ticks)
+
+
+def run_script(machine: Machine, script: Callable[[], ScriptedInputs], ticks: int) -> Result:
+    """``Interpreter`` + a fresh ``ScriptedInputs`` from ``script`` on every run."""
     def make() -> tuple[Interpreter, Callable[[], object]]:
-        interpreter = Interpreter(machine, inputs=scenario(ticks, machine.tick_ms),
-                                  rng=SeededRandom(SEED))
+        interpreter = Interpreter(machine, inputs=script(), rng=SeededRandom(SEED))
         return interpreter, interpreter.step
 
     return _timed(make, ticks)
@@ -249,6 +261,45 @@ def run_pure(machine: Machine, ticks: int) -> Result:
     return cpu, wall, snapshot.state, fired
 
 
+def run_pure_script(machine: Machine, script: ScriptedInputs, ticks: int) -> Result:
+    """The pure ``step()`` handed each tick's row of ``script``, as :func:`run_pure` is handed
+    the robot's: a list of keys, one ``TickInputs`` per distinct row."""
+    rng, period = SeededRandom(SEED), machine.tick_ms
+    by_key: dict[int, TickInputs] = {}
+    keys: list[int] = []
+    for k in range(ticks + 1):
+        row = script.read(k * period)  # one object per distinct row, kept alive by the script
+        by_key.setdefault(id(row), TickInputs(row, rng.draw))
+        keys.append(id(row))
+    snapshot: Snapshot = initial_snapshot(machine)
+    fired = 0
+
+    def advance() -> None:
+        nonlocal snapshot, fired
+        snapshot = step(machine, snapshot, by_key[keys[snapshot.tick + 1]])
+        if snapshot.fired is not None:
+            fired += 1
+
+    cpu, wall = measure(advance, ticks)
+    return cpu, wall, snapshot.state, fired
+
+
+def run_shipped(item: shipped.Shipped, rows: shipped.Rows, ticks: int) -> dict[str, Result]:
+    """One run of each of a shipped machine's three rows, in the order printed."""
+    machine = item.machine
+    switch = item.switch(machine, ScriptedInputs(rows), ticks, SEED)
+    return {
+        "switch (list)": (*measure(switch.step, ticks), switch.state, switch.transitions),
+        "+ScriptedInputs": run_script(machine, lambda: ScriptedInputs(rows), ticks),
+        "pure step()": run_pure_script(machine, ScriptedInputs(rows), ticks),
+    }
+
+
+SHIPPED_BESIDE = {"switch (list)": "minimal switch (list)",
+                  "+ScriptedInputs": "Interpreter+ScriptedInputs", "pure step()": "pure step()"}
+"""Each shipped-machine row and the robot's row it is compared with."""
+
+
 def big_machine(robot: Machine, states: int) -> Machine:
     """Copies of the robot in a ring: copy i's turns lead to copy i+1's Move_forward."""
     copies = -(-states // len(robot.states))
@@ -268,13 +319,19 @@ def big_machine(robot: Machine, states: int) -> Machine:
                    tuple(new_transitions), robot.safe_outputs, "<generated>")
 
 
+def median(samples: list[tuple[float, float]]) -> tuple[float, float]:
+    """The median CPU and the median wall time of ``samples``."""
+    return (statistics.median(c for c, _ in samples), statistics.median(w for _, w in samples))
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--ticks", type=int, default=200_000)
     parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--shipped-only", action="store_true",
+                        help="only the shipped machines' rows and the robot rows beside them")
     args = parser.parse_args()
     machine = load_machine(MACHINE)
-    big = big_machine(machine, BIG_STATES)
     baseline = "minimal switch (list)"
     runners: dict[str, Callable[[Machine, int], Result]] = {
         baseline: run_minimal,
@@ -285,26 +342,52 @@ def main() -> int:
         "step_with+.snapshot": run_snapshots,
         "pure step()": run_pure,
     }
-    runners.update(peers.available(lambda ticks: scenario(ticks, machine.tick_ms), SEED))
-    big_row = f"{len(big.states)} states+Scripted"
+    if args.shipped_only:
+        runners = {name: runners[name] for name in SHIPPED_BESIDE.values()}
+    else:
+        runners.update(peers.available(lambda ticks: scenario(ticks, machine.tick_ms), SEED))
+    big = None if args.shipped_only else big_machine(machine, BIG_STATES)
+    big_row = "" if big is None else f"{len(big.states)} states+Scripted"
     mealy = load_machine(MEALY)
-    mealy_rows = {"Mealy avoider+Scripted": run_scripted, "Mealy avoider pure step()": run_pure}
+    # Each Mealy row, its runner and the robot's row it is compared with.
+    mealy_rows: dict[str, tuple[Callable[[Machine, int], Result], str]] = {}
+    if not args.shipped_only:
+        mealy_rows = {"Mealy avoider+Scripted": (run_scripted, "Interpreter+ScriptedInputs"),
+                      "Mealy avoider pure step()": (run_pure, "pure step()")}
+    # Each shipped machine's script, checked to exercise it before anything is timed.
+    machines = shipped.shipped_machines()
+    scripts = {item.name: item.rows(args.ticks) for item in machines}
+    try:
+        covered = [shipped.exercise(item, scripts[item.name], args.ticks, SEED)
+                   for item in machines]
+    except shipped.ExerciseError as exc:
+        print(f"bench_tick: {exc}", file=sys.stderr)
+        return 1
     results: dict[str, list[tuple[float, float]]] = {
-        name: [] for name in [*runners, big_row, *mealy_rows]}
+        name: [] for name in [*runners, *([big_row] if big else []), *mealy_rows]}
     outcomes: dict[str, tuple[str, int]] = {}
+    shipped_results: dict[str, dict[str, list[tuple[float, float]]]] = {
+        item.name: {row: [] for row in SHIPPED_BESIDE} for item in machines}
+    shipped_outcomes: dict[str, dict[str, tuple[str, int]]] = {item.name: {} for item in machines}
     for _ in range(args.repeat):
         for name, runner in runners.items():
             cpu, wall, state, fired = runner(machine, args.ticks)
             results[name].append((cpu, wall))
             outcomes[name] = (state, fired)
-        cpu, wall, state, fired = run_scripted(big, args.ticks)
-        results[big_row].append((cpu, wall))
-        outcomes[big_row] = (state.rsplit("_", 1)[0], fired)
-        for name, runner in mealy_rows.items():
+        if big is not None:
+            cpu, wall, state, fired = run_scripted(big, args.ticks)
+            results[big_row].append((cpu, wall))
+            outcomes[big_row] = (state.rsplit("_", 1)[0], fired)
+        for name, (runner, _) in mealy_rows.items():
             cpu, wall, state, fired = runner(mealy, args.ticks)
             results[name].append((cpu, wall))
             # One Turn state where the spec's machine has Turn_left and Turn_right.
             outcomes[name] = (state, fired)
+        for item in machines:
+            for row, (cpu, wall, state, fired) in run_shipped(
+                    item, scripts[item.name], args.ticks).items():
+                shipped_results[item.name][row].append((cpu, wall))
+                shipped_outcomes[item.name][row] = (state, fired)
     reference = outcomes[baseline]
     for name in mealy_rows:
         turn = reference[0].split("_")[0]
@@ -314,22 +397,26 @@ def main() -> int:
         if outcome != reference:
             print(f"{name} disagrees: ends {outcome}, the minimal switch ends {reference}")
             return 1
-    base_cpu = statistics.median(cpu for cpu, _ in results[baseline])
-    base_wall = statistics.median(wall for _, wall in results[baseline])
+    for item in machines:
+        own = shipped_outcomes[item.name]["switch (list)"]
+        for row, outcome in shipped_outcomes[item.name].items():
+            if outcome != own:
+                print(f"{item.name} {row} disagrees: ends {outcome}, its switch ends {own}")
+                return 1
+    base_cpu, base_wall = median(results[baseline])
     robot_cpu = statistics.median(cpu for cpu, _ in results["Interpreter+ScriptedInputs"])
     print(f"obstacle_avoider, {args.ticks} ticks, median of {args.repeat}, "
           f"Python {sys.version.split()[0]}; all end in {reference[0]} after {reference[1]} "
           "transitions")
     print(f"{'implementation':<28} {'CPU ns':>8} {'x base':>7} {'wall ns':>8} {'x base':>7}")
     for name, samples in results.items():
-        cpu = statistics.median(c for c, _ in samples)
-        wall = statistics.median(w for _, w in samples)
+        cpu, wall = median(samples)
         print(f"{name:<28} {cpu:>8.0f} {cpu / base_cpu:>7.2f} {wall:>8.0f} "
               f"{wall / base_wall:>7.2f}")
-    big_cpu = statistics.median(c for c, _ in results[big_row])
-    print(f"{len(big.states)}-state tick / robot tick (CPU): {big_cpu / robot_cpu:.2f}")
-    for name, robot_row in zip(mealy_rows, ("Interpreter+ScriptedInputs", "pure step()"),
-                               strict=True):
+    if big is not None:
+        big_cpu = statistics.median(c for c, _ in results[big_row])
+        print(f"{len(big.states)}-state tick / robot tick (CPU): {big_cpu / robot_cpu:.2f}")
+    for name, (_, robot_row) in mealy_rows.items():
         mealy_cpu = statistics.median(c for c, _ in results[name])
         robot_row_cpu = statistics.median(c for c, _ in results[robot_row])
         print(f"{name} / {robot_row} (CPU): {mealy_cpu / robot_row_cpu:.2f}")
@@ -337,10 +424,27 @@ def main() -> int:
     # step_with() plus the .snapshot it builds; beside it, against the bare pulled step().
     pure_cpu = statistics.median(c for c, _ in results["pure step()"])
     for row in ("step_with+.snapshot", "Interpreter+callable", "Interpreter+ScriptedInputs"):
-        row_cpu = statistics.median(c for c, _ in results[row])
-        print(f"pure step() / {row} (CPU): {pure_cpu / row_cpu:.2f}")
+        if row in results:
+            row_cpu = statistics.median(c for c, _ in results[row])
+            print(f"pure step() / {row} (CPU): {pure_cpu / row_cpu:.2f}")
+    print()
+    print("the shipped machines, each on its own script; x switch: to its own hand switch, "
+          "x robot: to the robot's same row above")
+    for line in covered:
+        print(line)
+    print(f"{'machine':<15} {'row':<16} {'CPU ns':>7} {'x switch':>8} {'x robot':>7} "
+          f"{'wall ns':>7} {'x switch':>8} {'x robot':>7}")
+    for item in machines:
+        rows = shipped_results[item.name]
+        own_cpu, own_wall = median(rows["switch (list)"])
+        for row, samples in rows.items():
+            cpu, wall = median(samples)
+            robot_row_cpu, robot_row_wall = median(results[SHIPPED_BESIDE[row]])
+            print(f"{item.name:<15} {row:<16} {cpu:>7.0f} {cpu / own_cpu:>8.2f} "
+                  f"{cpu / robot_row_cpu:>7.2f} {wall:>7.0f} {wall / own_wall:>8.2f} "
+                  f"{wall / robot_row_wall:>7.2f}")
     missing = peers.missing()
-    if missing:
+    if missing and not args.shipped_only:
         print("not installed (skipped): " + ", ".join(missing))
     return 0
 
