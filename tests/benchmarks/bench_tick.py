@@ -40,6 +40,7 @@ import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
+from types import MappingProxyType
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
@@ -52,6 +53,7 @@ from fsm_engine import (  # noqa: E402
     load_machine,
     step,
 )
+from fsm_engine.compiled import compile_machine  # noqa: E402
 from fsm_engine.model import Machine, State, Transition  # noqa: E402
 from fsm_engine.providers import ScriptedInputs, SeededRandom  # noqa: E402
 
@@ -295,6 +297,25 @@ def run_shipped(item: shipped.Shipped, rows: shipped.Rows, ticks: int) -> dict[s
     }
 
 
+def decode_ns(machine: Machine, rows: shipped.Rows, calls: int) -> float:
+    """CPU ns of one decode of a new answer (S4), the part of a tick that depends on the input
+    types: the script's first two answers, each naming every input, in turn."""
+    compiled = compile_machine(machine)
+    defaults = dict(compiled.default_raw)
+    answers: list[dict[str, object]] = []
+    for _, values in rows:
+        answer = {**(answers[-1] if answers else defaults), **values}
+        if not answers or answer != answers[-1]:
+            answers.append(answer)
+        if len(answers) == 2:
+            break
+    previous, decode = MappingProxyType(defaults), compiled.decode
+    cpu = time.thread_time_ns()
+    for k in range(calls):
+        decode(previous, answers[k & 1], k)
+    return (time.thread_time_ns() - cpu) / calls
+
+
 SHIPPED_BESIDE = {"switch (list)": "minimal switch (list)",
                   "+ScriptedInputs": "Interpreter+ScriptedInputs", "pure step()": "pure step()"}
 """Each shipped-machine row and the robot's row it is compared with."""
@@ -369,6 +390,7 @@ def main() -> int:
     shipped_results: dict[str, dict[str, list[tuple[float, float]]]] = {
         item.name: {row: [] for row in SHIPPED_BESIDE} for item in machines}
     shipped_outcomes: dict[str, dict[str, tuple[str, int]]] = {item.name: {} for item in machines}
+    decodes: dict[str, list[float]] = {name: [] for name in ["obstacle_avoider", *scripts]}
     for _ in range(args.repeat):
         for name, runner in runners.items():
             cpu, wall, state, fired = runner(machine, args.ticks)
@@ -383,7 +405,10 @@ def main() -> int:
             results[name].append((cpu, wall))
             # One Turn state where the spec's machine has Turn_left and Turn_right.
             outcomes[name] = (state, fired)
+        robot_rows = scenario_rows(args.ticks, machine.tick_ms)
+        decodes["obstacle_avoider"].append(decode_ns(machine, robot_rows, args.ticks))
         for item in machines:
+            decodes[item.name].append(decode_ns(item.machine, scripts[item.name], args.ticks))
             for row, (cpu, wall, state, fired) in run_shipped(
                     item, scripts[item.name], args.ticks).items():
                 shipped_results[item.name][row].append((cpu, wall))
@@ -430,8 +455,11 @@ def main() -> int:
     print()
     print("the shipped machines, each on its own script; x switch: to its own hand switch, "
           "x robot: to the robot's same row above")
+    print(f"obstacle_avoider: {len(scenario_rows(args.ticks, machine.tick_ms))} script rows")
     for line in covered:
         print(line)
+    print("one decode of a new answer (CPU ns): " + ", ".join(
+        f"{name} {statistics.median(samples):.0f}" for name, samples in decodes.items()))
     print(f"{'machine':<15} {'row':<16} {'CPU ns':>7} {'x switch':>8} {'x robot':>7} "
           f"{'wall ns':>7} {'x switch':>8} {'x robot':>7}")
     for item in machines:
