@@ -192,28 +192,31 @@ def test_the_tick_benchmark_refuses_a_run_that_leaves_a_state_unvisited(name: st
         exercise(item, item.rows(50), 50, 7)
 
 
-def _guards_changed(item: Shipped, change: dict[str, str]) -> Shipped:
+def _guards_changed(item: Shipped, pattern: str, replacement: str) -> Shipped:
+    """``item`` with ``pattern`` replaced in the guards of its machine file."""
     text = (ROOT / "machines" / f"{item.name}.yaml").read_text(encoding="utf-8")
-    lines = text.splitlines()
-    for pattern, replacement in change.items():
-        lines = [re.sub(pattern, replacement, line) if "guard:" in line else line
-                 for line in lines]
-    changed = "\n".join(lines)
-    assert changed != text.rstrip("\n"), "the change no longer applies to the machine file"
-    return dataclasses.replace(item, machine=load_machine_text(changed, f"{item.name}.yaml"))
+    lines = [re.sub(pattern, replacement, line) if "guard:" in line else line
+             for line in text.splitlines()]
+    machine = load_machine_text("\n".join(lines), f"{item.name}.yaml")
+    return dataclasses.replace(item, machine=machine)
 
 
 def test_the_tick_benchmark_catches_a_machine_file_its_hand_switch_no_longer_restates() -> None:
-    item = _guards_changed(SHIPPED["traffic_light"],
-                           {r"(not Lamp_fault and after )2s": r"\g<1>3s"})  # a longer yellow
+    item = _guards_changed(SHIPPED["traffic_light"], r"(not Lamp_fault and after )2s",
+                           r"\g<1>3s")  # a longer yellow
+    assert item.machine != SHIPPED["traffic_light"].machine, "the change no longer applies"
     with pytest.raises(ExerciseError, match="^traffic_light: the hand switch leaves the machine "
                                             r"at tick \d+: Interpreter \('Yellow'"):
         exercise(item, item.rows(2000), 2000, 7)
 
 
-def test_the_traffic_light_script_takes_the_same_path_with_rose_of_the_button() -> None:
+def test_the_traffic_light_script_takes_one_path_whether_a_press_is_button_or_rose() -> None:
     """Its presses are read by one tick each, the tick before reading none: the benchmark holds
     whether the machine's guards read ``Button`` or ``rose(Button)`` (S30)."""
-    item = _guards_changed(SHIPPED["traffic_light"], {r"(?<!rose\()\bButton\b": "rose(Button)"})
-    assert any("rose(Button)" in t.guard_text for t in item.machine.transitions)
-    assert "visits 8/8 states" in exercise(item, item.rows(2000), 2000, 7)
+    item = SHIPPED["traffic_light"]
+    level = _guards_changed(item, r"rose\(Button\)", "Button")
+    rose = _guards_changed(item, r"(?<!rose\()\bButton\b", "rose(Button)")
+    assert not any("rose(" in t.guard_text for t in level.machine.transitions)
+    assert any("rose(Button)" in t.guard_text for t in rose.machine.transitions)
+    for variant in (level, rose):
+        assert "visits 8/8 states" in exercise(variant, item.rows(2000), 2000, 7)

@@ -12,7 +12,8 @@ Each machine is loaded from its file under ``machines/``. Beside it:
 
 The traffic light's presses are short (20-90 ms, under a tick, latched as a CSV script latches
 them, S18) and at least 300 ms apart, so every press is read by one tick alone, with the tick
-before it reading no press: ``Button`` and ``rose(Button)`` take the same path on this script.
+before it reading no press: guards reading ``Button`` or ``rose(Button)`` take the same path on
+this script (``tests/test_interpreter.py`` runs both).
 """
 
 from __future__ import annotations
@@ -237,17 +238,20 @@ def traffic_rows(machine: Machine, ticks: int, period_ms: int) -> Rows:
 
 
 class TrafficSwitch(HandSwitch):
-    """``machines/traffic_light.yaml`` as one if/elif, the button and the fault in lists."""
+    """``machines/traffic_light.yaml`` as one if/elif, the button and the fault in lists; a
+    press is the button's rising edge, ``rose(Button)`` (S30)."""
 
     def __init__(self, buttons: list[RawValue], faults: list[RawValue]) -> None:
         super().__init__("Green_min")
         self.buttons = buttons
         self.faults = faults
+        self.held = False  # the button at the tick before (released before tick 1)
 
     def step(self) -> None:
         self.tick += 1
         self.time_in_state += 100
-        button, fault = self.buttons[self.tick] == 1, self.faults[self.tick] == 1
+        down, fault = self.buttons[self.tick] == 1, self.faults[self.tick] == 1
+        button, self.held = down and not self.held, down
         state, tis, target = self.state, self.time_in_state, None
         if state == "Fault":
             if not fault and tis >= 3000:
