@@ -107,6 +107,27 @@ def test_docs_then_check_passes(obstacle_avoider_path: Path, tmp_path: Path) -> 
     assert run("docs", "--check", str(copy), "-o", str(out))[0] == 0
 
 
+def test_docs_shows_a_simulation_picture_beside_the_page(obstacle_avoider_path: Path,
+                                                         tmp_path: Path) -> None:
+    """A picture DIR/<name>.simulation.svg, as simulate writes it, is shown on the page with
+    its title; --check notices a picture added or taken away (the page must change)."""
+    copy, out = _docs_dir(obstacle_avoider_path, tmp_path)
+    assert "## Simulation" not in (out / "robot.md").read_text()
+    picture = out / "robot.simulation.svg"
+    picture.write_text("<svg xmlns='http://www.w3.org/2000/svg'>\n"
+                       "<title>obstacle_avoider in arena &amp; clutter</title>\n</svg>\n")
+    status, report, _ = run("docs", "--check", str(copy), "-o", str(out))
+    assert (status, "robot.md: differs" in report) == (1, True)
+    assert run("docs", str(copy), "-o", str(out))[0] == 0
+    # The title as the picture says it (&amp; is "&"), escaped again for Markdown.
+    assert ("[![obstacle_avoider in arena &amp; clutter](robot.simulation.svg)]"
+            "(robot.simulation.svg)") in (out / "robot.md").read_text()
+    assert run("docs", "--check", str(copy), "-o", str(out))[0] == 0
+    picture.unlink()
+    status, report, _ = run("docs", "--check", str(copy), "-o", str(out))
+    assert (status, "robot.md: differs" in report) == (1, True)
+
+
 def test_check_fails_after_editing_the_yaml(obstacle_avoider_path: Path, tmp_path: Path) -> None:
     copy, out = _docs_dir(obstacle_avoider_path, tmp_path)
     copy.write_text(copy.read_text().replace("guard: after 3s", "guard: after 4s"))

@@ -30,7 +30,7 @@ def test_no_arguments_writes_simulation_svg_and_prints_a_summary(
                   "Move_forward", "collisions", "time stuck", "obstacle encounters"):
         assert words in out
     # The picture in the README and docs is exactly what this command draws today.
-    committed = ROOT / "docs" / "img" / "simulation.svg"
+    committed = ROOT / "docs" / "machines" / "obstacle_avoider.simulation.svg"
     assert (tmp_path / "simulation.svg").read_bytes() == committed.read_bytes()
 
 
@@ -43,8 +43,31 @@ def test_the_sonar_avoider_simulates_with_its_shipped_robot(tmp_path: Path) -> N
     for words in ("sonar_avoider in arena clutter, 120 s, seed 1", "Slow_down",
                   "obstacle encounters  19"):
         assert words in out
-    committed = ROOT / "docs" / "img" / "sonar_avoider.svg"
+    committed = ROOT / "docs" / "machines" / "sonar_avoider.simulation.svg"
     assert picture.read_bytes() == committed.read_bytes()
+
+
+def test_every_machine_that_simulates_has_its_picture_on_its_page(tmp_path: Path) -> None:
+    """Issue #12: each shipped machine that `simulate` can drive (a robot is shipped for it)
+    has docs/machines/<name>.simulation.svg, exactly what `fsm-engine simulate
+    machines/<name>.yaml` draws today, and its page shows it; the others have none."""
+    pages = ROOT / "docs" / "machines"
+    pictures = {path.name.removesuffix(".simulation.svg")
+                for path in pages.glob("*.simulation.svg")}
+    drawn = set()
+    for machine in sorted((ROOT / "machines").glob("*.yaml")):
+        picture = tmp_path / f"{machine.stem}.svg"
+        status, _, err = _run(str(machine), "-o", str(picture))
+        if status != 0:
+            assert "E604 no simulated robot is shipped" in err
+            continue
+        drawn.add(machine.stem)
+        committed = pages / f"{machine.stem}.simulation.svg"
+        assert picture.read_bytes() == committed.read_bytes(), machine.stem
+        page = (pages / f"{machine.stem}.md").read_text(encoding="utf-8")
+        assert f"]({machine.stem}.simulation.svg)" in page
+    assert pictures == drawn
+    assert drawn == {"obstacle_avoider", "escape_avoider", "mealy_avoider", "sonar_avoider"}
 
 
 def test_options_choose_arena_length_seed_output_and_trace(tmp_path: Path) -> None:

@@ -48,9 +48,11 @@ def machine_page(site: Path) -> str:
 def test_site_builds_offline_with_the_svg_diagram(site: Path) -> None:
     page = machine_page(site)
     images = re.findall(r'<img [^>]*src="([^"]+\.svg)"', page)
-    assert images == ["../obstacle_avoider.svg"]
+    assert images == ["../obstacle_avoider.svg", "../obstacle_avoider.simulation.svg"]
     svg = (site / "machines/obstacle_avoider/" / images[0]).resolve().read_bytes()
     assert "Turn_left" in svg_texts(svg)
+    picture = (site / "machines/obstacle_avoider/" / images[1]).resolve().read_bytes()
+    assert "obstacle_avoider in arena clutter, seed 1, 120 s" in svg_texts(picture)
     # Nothing the page loads comes from elsewhere: no remote scripts, styles or fonts, and no
     # Mermaid block that would make Material fetch mermaid.js.
     assert not re.search(r'<(script|link|img)[^>]+(src|href)="https?://', page)

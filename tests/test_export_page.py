@@ -53,6 +53,19 @@ def test_the_page_holds_diagram_tables_and_interface(robot: Machine) -> None:
     assert (page.page_name, page.svg_name) == ("robot.md", "robot.svg")
 
 
+def test_a_simulation_picture_is_shown_under_the_diagram_with_its_title(robot: Machine) -> None:
+    """Issue #12: a machine's page shows its simulation picture where there is one."""
+    title = "obstacle_avoider in arena clutter, seed 1, 120 s"
+    markdown = build_page(robot, "robot", "r.yaml", simulation=title).markdown
+    section = markdown.split("\n## Simulation\n\n")[1].split("\n## ")[0]
+    assert section.splitlines()[0] == (
+        f"[![{title}](robot.simulation.svg)](robot.simulation.svg)")
+    assert f"as `fsm-engine simulate` draws it ({title})" in section
+    assert markdown.index("## Diagram") < markdown.index("## Simulation") < markdown.index(
+        "## States and outputs")
+    assert "## Simulation" not in build_page(robot, "robot", "r.yaml").markdown
+
+
 def test_findings_are_listed_with_line_and_column_only(robot: Machine) -> None:
     finding = Diagnostic("W403", "state X is a dead end", Location("/abs/path/r.yaml", 12, 3),
                          Severity.WARNING, hint="add a transition")

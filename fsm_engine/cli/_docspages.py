@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import argparse
 import difflib
+import html
+import re
 import shlex
 from collections.abc import Sequence
 from pathlib import Path
@@ -51,7 +53,7 @@ def generate(args: argparse.Namespace, console: Console) -> int:
 
     out = Path(args.output)
     command = regenerate_command(args.files, out)
-    pages = _pages(args.files, command)
+    pages = _pages(args.files, command, out)
     if args.check:
         return _check(pages, out, command, console)
     _make_directory(out)
@@ -77,7 +79,7 @@ def _make_directory(out: Path) -> None:
             Location(out.as_posix()), hint="-o names the directory for the pages")]) from exc
 
 
-def _pages(files: Sequence[str], command: str | None) -> list[MachinePage]:
+def _pages(files: Sequence[str], command: str | None, out: Path) -> list[MachinePage]:
     from ..errors import Diagnostic, Location, ScriptError
     from ..export.page import build_page
     from ..loader import load_machine
@@ -92,8 +94,23 @@ def _pages(files: Sequence[str], command: str | None) -> list[MachinePage]:
                 hint="give each machine file a different name")])
         machine = load_machine(file)
         pages[slug] = build_page(machine, slug, _display_path(path), findings_for(machine),
-                                 command=command)
+                                 command=command, simulation=_simulation_title(out, slug))
     return list(pages.values())
+
+
+_TITLE = re.compile(r"<title>(.*?)</title>", re.DOTALL)
+
+
+def _simulation_title(out: Path, slug: str) -> str | None:
+    """The title of the simulation picture beside the page (what ``fsm-engine simulate``
+    wrote: its first ``<title>``), or ``None`` when there is no picture."""
+    from ..export.page import simulation_name
+
+    path = out / simulation_name(slug)
+    if not path.is_file():
+        return None
+    found = _TITLE.search(path.read_text("utf-8", "replace"))
+    return " ".join(html.unescape(found.group(1)).split()) if found else f"{slug} simulated"
 
 
 def _display_path(path: Path) -> str:

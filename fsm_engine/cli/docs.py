@@ -19,7 +19,8 @@ def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
         "docs", help="generate (or --check) the machines' documentation pages",
         description="Write DIR/<name>.md and DIR/<name>.svg for each machine FILE, and "
-        "DIR/index.md linking them. With --check, write nothing and exit 1 if any of "
+        "DIR/index.md linking them; a page shows DIR/<name>.simulation.svg (from fsm-engine "
+        "simulate) when it exists. With --check, write nothing and exit 1 if any of "
         "those files is missing or differs from what would be generated.")
     parser.add_argument("files", nargs="+", metavar="FILE", help="machine YAML files")
     parser.add_argument("-o", "--output", metavar="DIR", default="docs/machines",
