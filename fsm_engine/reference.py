@@ -9,15 +9,16 @@ errors and the snapshot types; never the compiled tick, a provider or the CLI.
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from types import MappingProxyType
 
 from .actions import run_actions
 from .errors import ProviderError, RunError
 from .expr.evaluate import evaluate
-from .model import Machine, RandomSource, RawValue, Value
+from .model import Input, Machine, RandomSource, RawValue, Value
 from .snapshot import Snapshot, TickInputs
 
-__all__ = ["reference_initial_snapshot", "reference_step"]
+__all__ = ["reference_initial_snapshot", "reference_script_answers", "reference_step"]
 
 
 def reference_initial_snapshot(machine: Machine) -> Snapshot:
@@ -30,6 +31,36 @@ def reference_initial_snapshot(machine: Machine) -> Snapshot:
     return Snapshot(0, 0, machine.initial, 0, outputs,
                     MappingProxyType(defaults), MappingProxyType({}), None, initial.final,
                     MappingProxyType(variables))
+
+
+def reference_script_answers(machine: Machine, rows: Sequence[tuple[int, Mapping[str, RawValue]]],
+                             ticks: int) -> list[dict[str, RawValue]]:
+    """The raw value of every input that ticks 1..``ticks`` read from a CSV script (S15, S18).
+
+    ``rows`` are the script's rows as written: ``(time_ms, {input: raw})``, times increasing,
+    an empty cell left out. Tick *k* reads at *k* x tick: each input the last value a row set
+    at or before then (its default before any row, S15); a latched input, instead, the last
+    true raw value a row set since the tick before (at or before tick 1, for tick 1), when
+    there is one (S18). Every tick is worked out from the rows alone, none from another.
+    """
+    answers = []
+    for k in range(1, ticks + 1):
+        now, before = k * machine.tick_ms, (k - 1) * machine.tick_ms
+        answer: dict[str, RawValue] = {}
+        for item in machine.inputs:
+            cells = [(t, values[item.name]) for t, values in rows if item.name in values]
+            raw = next((raw for t, raw in reversed(cells) if t <= now), item.default)
+            if item.latched:
+                pressed = [raw for t, raw in cells
+                           if (k == 1 or before < t) and t <= now and _reads_true(item, raw)]
+                raw = pressed[-1] if pressed else raw
+            answer[item.name] = raw
+        answers.append(answer)
+    return answers
+
+
+def _reads_true(item: Input, raw: RawValue) -> bool:
+    return any(_in_domain(raw, (r,)) and value is True for r, value in item.encoding)
 
 
 def _in_domain(value: object, domain: tuple[RawValue, ...]) -> bool:

@@ -7,6 +7,7 @@ one the analysis reports as an overflow (E406).
 
 from __future__ import annotations
 
+import csv
 import itertools
 import json
 import tempfile
@@ -15,7 +16,7 @@ from io import StringIO
 from pathlib import Path
 from typing import NamedTuple
 
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from fsm_engine import (
@@ -32,11 +33,12 @@ from fsm_engine.actions import VariableRangeError
 from fsm_engine.analysis import Witness, analyse, configuration_of
 from fsm_engine.analysis.explore import Mode, explore
 from fsm_engine.analysis.findings import nondeterminism, overlaps
+from fsm_engine.analysis.witness import seconds_text
 from fsm_engine.cli import main
 from fsm_engine.expr.evaluate import evaluate
-from fsm_engine.model import RawValue
+from fsm_engine.model import RawValue, Transition
 from fsm_engine.providers import ScriptedInputs, SeededRandom
-from tests.analysis_helpers import RolledRandom, brute_raws, replay, scripted
+from tests.analysis_helpers import HEAD, RolledRandom, brute_raws, replay, scripted
 from tests.strategies import machine_texts, machines
 
 ROLLS = st.lists(st.integers(0, 255), min_size=1, max_size=30)
@@ -293,22 +295,204 @@ def test_check_agrees_with_brute_force_on_reachable_states_and_dead_transitions(
         brute.overlaps)
     assert document["random_decides"][f"rng_{mode}"] == [
         s for s in machine.state_names if s in brute.random_states]
-    for finding in overlaps_found[:3]:  # each witness replays to its winner firing
-        witness = finding["witness"]
-        with tempfile.TemporaryDirectory() as directory:
-            path, csv = Path(directory) / "m.yaml", Path(directory) / "w.csv"
-            path.write_text(text, encoding="utf-8")
-            csv.write_text(witness["inputs_csv"], encoding="utf-8")
-            out = StringIO()
-            status = main(["run", str(path), "--inputs", str(csv), "--rng", witness["rng"],
-                           "--ticks", str(witness["ticks"]), "--format", "jsonl"], out, StringIO())
-        if status == 3:  # the winner fired, and its action left its range (S22): E406 too
-            assert finding["overlap"]["wins"] in {
-                i for i, t in enumerate(machine.transitions) if t.actions}
+    # E406 names the transitions whose actions a run drives out of range; with the RNG
+    # disabled, also those only random values lead to (they happen on the robot).
+    overflows = set(brute.overflows)
+    if mode == "disabled" and machine.random_sources and any(t.actions
+                                                               for t in machine.transitions):
+        overflows |= _brute_force(machine, "enabled", _depth_bound(machine)).overflows
+    assert {f["location"]["path"] for f in document["findings"] if f["code"] == "E406"} == {
+        f"$.transitions[{i}]" for i in overflows}
+
+
+class _Run(NamedTuple):
+    """What `fsm-engine run --format jsonl` said: exit status, one record per tick, stderr."""
+
+    status: int
+    records: list[dict[str, object]]
+    err: str
+
+
+def _run_cli(text: str, csv_text: str, rng: str, ticks: int) -> _Run:
+    with tempfile.TemporaryDirectory() as directory:
+        path, csv = Path(directory) / "m.yaml", Path(directory) / "w.csv"
+        path.write_text(text, encoding="utf-8")
+        csv.write_text(csv_text, encoding="utf-8")
+        out, err = StringIO(), StringIO()
+        status = main(["run", str(path), "--inputs", str(csv), "--rng", rng, "--ticks",
+                       str(ticks), "--format", "jsonl"], out, err)
+    return _Run(status, [json.loads(line) for line in out.getvalue().splitlines()],
+                err.getvalue())
+
+
+def _reaches(machine: Machine, witness: dict[str, object], record: dict[str, object]) -> None:
+    """``record`` is in the witness's state, ticks in state (capped as the analysis counts
+    them) and variables."""
+    state = str(record["state"])
+    ms = round(float(record["time_in_state"]) * 1000)  # type: ignore[arg-type]
+    assert (state, configuration_of(machine, state, ms).ticks) == (
+        witness["state"], witness["ticks_in_state"])
+    assert record.get("variables", {}) == witness.get("variables", {})
+
+
+def _stopped_at(run: _Run, tick: int, transition: Transition) -> None:
+    """An action of ``transition`` stopped ``run`` at ``tick`` (E521, exit 3, S22)."""
+    assert run.status == 3, run.err
+    assert f"tick {tick}: E521 transition {transition.label} (action '" in run.err
+    assert run.records[-1]["tick"] == tick - 1  # the stopped tick is not taken
+
+
+def _tick_rows(witness: dict[str, object], tick_ms: int) -> list[list[str]]:
+    """The raw cells the witness's CSV gives each of ticks 1..``ticks``."""
+    lines = list(csv.reader(StringIO(str(witness["inputs_csv"]))))[1:]
+    rows: list[list[str]] = []
+    for position, (seconds, *cells) in enumerate(lines):
+        tick = max(1, round(float(seconds) * 1000) // tick_ms)
+        until = (max(1, round(float(lines[position + 1][0]) * 1000) // tick_ms)
+                 if position + 1 < len(lines) else int(witness["ticks"]) + 1)  # type: ignore[call-overload]
+        assert tick == len(rows) + 1  # a row at 0 for tick 1, then one per change, on ticks
+        rows += [cells] * (until - tick)
+    return rows
+
+
+def _replays_its_stall(text: str, machine: Machine, witness: dict[str, object],
+                       rounds: int = 3) -> None:
+    """A W406 / I416 witness: its run reaches the state, and its last ``cycle_ticks`` ticks,
+    written out ``rounds`` more times (inputs and draws), stay in the state and come back
+    to the witness's configuration after each round."""
+    ticks, cycle = int(witness["ticks"]), int(witness["cycle_ticks"])  # type: ignore[call-overload]
+    once = _run_cli(text, str(witness["inputs_csv"]), str(witness["rng"]), ticks)
+    assert once.status == 0, once.err
+    prefix = ticks - cycle
+    _reaches(machine, witness, once.records[prefix])
+    rows = _tick_rows(witness, machine.tick_ms)
+    rows += rows[prefix:] * rounds
+    draws = [[str(v) for v in record["draws"].values()]  # type: ignore[attr-defined]
+             for record in once.records[1:]]
+    draws += draws[prefix:] * rounds
+    drawn = [v for tick in draws for v in tick]
+    rng = "disabled" if witness["rng"] == "disabled" or not drawn else (
+        "sequence:" + ",".join(drawn))
+    header = next(csv.reader(StringIO(str(witness["inputs_csv"]))))
+    script = ",".join(header) + "\n" + "".join(
+        seconds_text(0 if k == 1 else k * machine.tick_ms) + "".join(f",{c}" for c in row) + "\n"
+        for k, row in enumerate(rows, start=1))
+    longer = _run_cli(text, script, rng, len(rows))
+    assert longer.status == 0, longer.err
+    assert {r["state"] for r in longer.records[prefix:]} == {witness["state"]}
+    for k in range(prefix, len(rows) + 1, cycle):
+        _reaches(machine, witness, longer.records[k])
+
+
+# Machines that give the findings random machines of 3 states seldom give, so that every kind
+# of witness is replayed at every run; they read latched inputs and their edges too.
+_RANDOM_DECIDES = HEAD.replace("stop: {type: bool,", "stop: {type: bool, latched: true,").replace(
+    "outputs:", "random:\n  r: {values: [0, 1], disabled: 0}\noutputs:") + """\
+states:
+  A: {outputs: {Motor: Stop}}
+  B: {outputs: {Motor: Go}}
+  C: {outputs: {Motor: Go}}
+transitions:
+  - {from: A, to: B, guard: rose(go)}
+  - {from: A, to: C, guard: r == 1}
+  - {from: B, to: A, guard: r == 1 and fell(stop)}
+  - {from: C, to: A, guard: stop}
+"""
+"""With the RNG disabled: I401 (C), I402, I403 (B), I404; enabled: I416 with draws."""
+_STUCK = HEAD.replace("stop: {type: bool,", "stop: {type: bool, latched: true,") + """\
+states:
+  A: {outputs: {Motor: Stop}}
+  B: {outputs: {Motor: Go}}
+  C: {outputs: {Motor: Stop}}
+  D: {outputs: {Motor: Go}}
+transitions:
+  - {from: A, to: B, guard: go}
+  - {from: B, to: A, guard: go and not after 200ms}
+  - {from: A, to: C, guard: rose(stop) and not go}
+  - {from: C, to: D, guard: go}
+  - {from: D, to: C, guard: go}
+"""
+"""W406 (B, stuck from 0.2 s on), W405 ({C, D}) and I416."""
+_PRESSES = HEAD.replace("stop: {type: bool,", "stop: {type: bool, latched: true,").replace(
+    "outputs:", "variables:\n  presses: {range: [0, 2], initial: 0}\noutputs:") + """\
+states:
+  A: {outputs: {Motor: Stop}}
+  B: {outputs: {Motor: Go}}
+transitions:
+  - {from: A, to: B, guard: rose(stop), actions: presses = presses + 1}
+  - {from: B, to: A, guard: not stop}
+"""
+"""E406 at the third rise of a latched input."""
+
+
+# The codes whose findings carry a witness, and what each claims.
+_REACHES = ("I401", "E403", "I403", "W405")  # a run to the state (the first of a sink set)
+_DEAD = ("E402", "I402")  # the last tick tries the transition, and it does not fire
+_OVERLAP = ("W415", "E404", "I404")  # the last tick fires the winner, the other holds too
+_STALL = ("W406", "I416")  # the last cycle_ticks ticks stay, and repeat
+_OVERFLOW = ("E406",)  # the last tick's action leaves its range: E521 there
+
+
+@settings(max_examples=50)
+@example(_RANDOM_DECIDES, "disabled")
+@example(_RANDOM_DECIDES, "enabled")
+@example(_STUCK, "enabled")
+@example(_PRESSES, "enabled")
+@given(machine_texts(max_states=3, variables=True), MODES)
+def test_every_witness_check_prints_replays_through_run_to_what_it_claims(
+        text: str, mode: Mode) -> None:
+    """Every finding of `fsm-engine check --format json` that has a witness, replayed with
+    `fsm-engine run --inputs CSV --rng RNG --ticks N --format jsonl`, shows its claim: it
+    reaches the state (I401, E403, I403, W405) with the variables given; it tries a dead
+    transition at its last tick, which does not fire (E402, I402); the winner of an overlap
+    fires (W415, E404, I404); an overflow stops the run with E521 at its last tick (E406);
+    a stall's cycle, repeated, never leaves the state (W406, I416)."""
+    machine = load_machine_text(text, "m.yaml")
+    with tempfile.TemporaryDirectory() as directory:
+        path = Path(directory) / "m.yaml"
+        path.write_text(text, encoding="utf-8")
+        out, err = StringIO(), StringIO()
+        status = main(["check", str(path), "--format", "json", "--rng", mode], out, err)
+    assert status in (0, 1), err.getvalue()
+    for finding in json.loads(out.getvalue())["findings"]:
+        witness, code = finding["witness"], finding["code"]
+        if witness is None:
             continue
-        assert status == 0
-        last = json.loads(out.getvalue().splitlines()[-1])
-        assert last["fired"]["index"] == finding["overlap"]["wins"]
+        if code in _STALL:
+            _replays_its_stall(text, machine, witness)
+            continue
+        ticks = witness["ticks"]
+        run = _run_cli(text, witness["inputs_csv"], witness["rng"], ticks)
+        index = (int(finding["location"]["path"].removeprefix("$.transitions[").rstrip("]"))
+                 if finding["location"]["path"].startswith("$.transitions[") else None)
+        if code in _REACHES:
+            assert run.status == 0, run.err
+            _reaches(machine, witness, run.records[ticks])
+        elif code in _OVERFLOW:
+            assert index is not None
+            _stopped_at(run, ticks, machine.transitions[index])
+            claim = finding["message"].split("] sets ")[1].split(", outside")[0]
+            assert f"would set {claim}, outside" in run.err  # the variable and its value
+        elif code in _DEAD:
+            assert index is not None
+            transition = machine.transitions[index]
+            assert run.records[ticks - 1]["state"] == transition.source
+            if run.status == 3:  # a later transition fired and its action stopped the run
+                assert transition.label not in run.err.split("E521 transition ")[1]
+                continue
+            assert run.status == 0, run.err
+            fired = run.records[ticks]["fired"]
+            assert fired is None or fired["index"] > index
+        elif code in _OVERLAP:
+            wins = finding["overlap"]["wins"]
+            assert run.records[ticks - 1]["state"] == machine.transitions[wins].source
+            if run.status == 3:  # the winner fired, and its action left its range (S22)
+                _stopped_at(run, ticks, machine.transitions[wins])
+                continue
+            assert run.status == 0, run.err
+            assert run.records[ticks]["fired"]["index"] == wins
+        else:
+            raise AssertionError(f"{code} has a witness this test does not replay")
 
 
 @given(machines(variables=True), MODES)

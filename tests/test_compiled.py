@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import threading
 from collections.abc import Callable, Iterator, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import pytest
 from hypothesis import given
@@ -32,10 +32,15 @@ from fsm_engine.actions import VariableRangeError
 from fsm_engine.compiled import compile_machine
 from fsm_engine.model import RandomSource, RawValue, Transition
 from fsm_engine.providers import ConstantInputs, ScriptedInputs
-from fsm_engine.reference import reference_initial_snapshot, reference_step
+from fsm_engine.reference import (
+    reference_initial_snapshot,
+    reference_script_answers,
+    reference_step,
+)
 from fsm_engine.testing import raw_values
+from tests.analysis_helpers import brute_raws
 from tests.machine_texts import small_machine
-from tests.strategies import machines
+from tests.strategies import machine_specs, machines
 
 Row = dict[str, object]
 
@@ -176,6 +181,52 @@ def test_the_hold_fast_path_of_scripted_inputs_equals_the_reference(data: st.Dat
     expected = reference_run(machine, answers, script.draws)
     held = Interpreter(machine, inputs=scripted, rng=Draws(script.draws))
     assert_same(expected, interpreter_run(held, ticks, lambda i, k: i.step()), "scripted")
+
+
+def _cell(raw: RawValue) -> str:
+    # repr keeps a float a float ("2.0"); brute_raws' quarters never need an exponent.
+    return repr(raw) if isinstance(raw, float) else str(raw)
+
+
+@given(st.data())
+def test_a_csv_script_with_rows_between_ticks_runs_like_the_reference(
+        data: st.DataObject) -> None:
+    """S15, S18, S30-S32: a CSV script whose rows fall anywhere, several between two ticks,
+    some cells empty, some inputs without a column, run through ``ScriptedInputs.from_csv_text``
+    (which latches) equals the reference tick fed what the reference reading of the rows says
+    each tick reads: a latched input's last true row since the tick before, and its edges
+    between the values the ticks read."""
+    spec = data.draw(machine_specs(variables=True))
+    if data.draw(st.booleans()):  # most machines then latch a bool, often one an edge reads
+        spec = replace(spec, latched=tuple(name for name, _ in spec.bools))
+        if data.draw(st.booleans()):  # two raws that read true: which one a tick reads shows
+            spec = replace(spec, bool_encodings=tuple(
+                (name, ((0, False), (1, True), (2, True))) for name, _ in spec.bools))
+    machine = load_machine_text(spec.yaml(), "<generated>")
+    tick, ticks = machine.tick_ms, data.draw(st.integers(2, 8))
+    columns = data.draw(st.permutations([item.name for item in machine.inputs]))
+    columns = columns[:data.draw(st.integers(0, len(columns)))] if data.draw(
+        st.integers(0, 4)) == 0 else columns
+    # Several rows between two ticks, most often: on a tick, just after one, just before
+    # the next, anywhere between; at 0 too.
+    offsets = st.one_of(st.sampled_from([0, 1, tick // 2, tick - 1]), st.integers(0, tick))
+    times = sorted(set(data.draw(st.lists(st.builds(
+        lambda k, offset: k * tick + offset, st.integers(0, ticks - 1), offsets),
+        min_size=ticks, max_size=3 * ticks))))
+    cells = {item.name: st.sampled_from([*brute_raws(item), *item.raw_values, None])
+             for item in machine.inputs}
+    rows = [(t, {name: raw for name in columns
+                 if (raw := data.draw(cells[name])) is not None}) for t in times]
+    text = "t" + "".join(f",{name}" for name in columns) + "\n" + "".join(
+        f"{t / 1000:g}" + "".join(f",{_cell(values[n]) if n in values else ''}"
+                                 for n in columns) + "\n" for t, values in rows)
+    draws = data.draw(st.lists(st.sampled_from(sorted(
+        {v for s in machine.random_sources for v in s.values}, key=repr) or [0]),
+        min_size=1, max_size=6))
+    expected = reference_run(machine, reference_script_answers(machine, rows, ticks), draws)
+    scripted = ScriptedInputs.from_csv_text(text, machine)
+    run = Interpreter(machine, inputs=scripted, rng=Draws(draws))
+    assert_same(expected, interpreter_run(run, ticks, lambda i, k: i.step()), text)
 
 
 @given(st.data())

@@ -1,13 +1,19 @@
-"""fsm_engine.reference: the slow, literal tick of docs/semantics.md, on small machines whose
-every tick is worked out by hand here (tests/test_compiled.py proves the fast tick equal to it)."""
+"""fsm_engine.reference: the slow, literal tick of docs/semantics.md, and what a CSV script's
+ticks read, on small machines whose every tick is worked out by hand here (tests/test_compiled.py
+proves the fast tick and the CSV reader equal to them)."""
 
 from __future__ import annotations
 
 import pytest
 
+from fsm_engine import load_machine_text
 from fsm_engine.errors import ProviderError, RunError
 from fsm_engine.model import RandomSource, RawValue
-from fsm_engine.reference import reference_initial_snapshot, reference_step
+from fsm_engine.reference import (
+    reference_initial_snapshot,
+    reference_script_answers,
+    reference_step,
+)
 from fsm_engine.snapshot import TickInputs
 from tests.machine_texts import small_machine
 
@@ -112,3 +118,37 @@ def test_a_draw_outside_the_domain_or_that_raises_stops_the_run(draw: object,
         reference_step(machine, reference_initial_snapshot(machine),
                        TickInputs({}, draw))  # type: ignore[arg-type]
     assert caught.value.provider == "random"
+
+
+LATCHED = """\
+format: 1
+name: m
+tick: 100ms
+initial: A
+inputs:
+  Button: {type: bool, latched: true, default: 0,
+           encoding: [{raw: 0, value: false}, {raw: 1, value: true}, {raw: 2, value: true}]}
+  Plain: {type: bool, default: 1}
+outputs:
+  Lamp: {values: [Off, On]}
+states:
+  A: {outputs: {Lamp: Off}}
+transitions: []
+"""
+
+
+def test_script_answers_hold_each_row_and_latch_the_last_true_row_since_the_tick_before() -> None:
+    """S15: before any row, the default; an input a row leaves out keeps its value. S18: rows
+    at or before tick 1 count for it; of several true rows between two ticks, the last one's raw
+    value, even when a false row follows before the tick; a row on a tick belongs to it; the
+    tick after reads the script again. A plain input is never latched."""
+    machine = load_machine_text(LATCHED, "m.yaml")
+    rows: list[tuple[int, dict[str, RawValue]]] = [
+        (0, {"Button": 1}), (50, {"Button": 0, "Plain": 0}),  # tick 1 (100 ms)
+        (230, {"Button": 2}), (250, {"Button": 1}), (270, {"Button": 0}),  # tick 3 (300 ms)
+        (400, {"Button": 2}), (420, {"Button": 0}),  # on tick 4, then released
+        (520, {"Plain": 1}), (560, {"Plain": 0})]  # tick 6: a plain press is not latched
+    answers = reference_script_answers(machine, rows, 7)
+    assert [a["Button"] for a in answers] == [1, 0, 1, 2, 0, 0, 0]
+    assert [a["Plain"] for a in answers] == [0, 0, 0, 0, 0, 0, 0]
+    assert reference_script_answers(machine, [], 2) == [{"Button": 0, "Plain": 1}] * 2

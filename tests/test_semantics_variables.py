@@ -1,4 +1,5 @@
-"""Clauses S19-S24 of docs/semantics.md: variables and transition actions (clause in each name)."""
+"""Clauses S19-S24 of docs/semantics.md: variables and transition actions (clause in each name),
+and variables beside edges (S30-S32)."""
 
 from __future__ import annotations
 
@@ -8,9 +9,17 @@ from pathlib import Path
 
 import pytest
 
-from fsm_engine import Interpreter, MachineError, TickInputs, initial_snapshot, load_machine_text
+from fsm_engine import (
+    Interpreter,
+    Machine,
+    MachineError,
+    TickInputs,
+    initial_snapshot,
+    load_machine_text,
+)
 from fsm_engine import step as pure_step
 from fsm_engine.actions import VariableRangeError
+from fsm_engine.analysis import Configuration, analyse
 from fsm_engine.cli import main
 from fsm_engine.providers import ScriptedInputs, VirtualClock
 from fsm_engine.realtime import RealtimeRunner
@@ -266,3 +275,83 @@ def test_s22_check_finds_the_overflow_and_its_witness_stops_fsm_engine_run_there
     records = [json.loads(line) for line in run_out.getvalue().splitlines()]
     assert records[-1]["tick"] == witness["ticks"] - 1  # the last tick was not taken
     assert records[-1]["variables"]["presses"] == 3
+
+
+# -- S19-S22 with S30-S32: counting presses by their rising edges -------------------------------
+
+PRESS_COUNTER = """\
+format: 1
+name: press_counter
+tick: 100ms
+initial: Counting
+inputs:
+  Button: {type: bool, LATCH default: 0}
+variables:
+  presses: {range: [0, 3], initial: 0}
+outputs:
+  Lamp: {values: [Off, On]}
+states:
+  Counting: {outputs: {Lamp: Off}}
+  Done: {final: true, outputs: {Lamp: On}}
+transitions:
+  - {from: Counting, to: Counting, guard: rose(Button) and presses < 2,
+     actions: presses = presses + 1}
+  - {from: Counting, to: Done, guard: rose(Button) and presses >= 2,
+     actions: presses = presses + 1}
+"""
+
+
+def press_counter(latched: bool = False) -> Machine:
+    return load_machine_text(PRESS_COUNTER.replace("LATCH", "latched: true," if latched else ""),
+                             "press_counter.yaml")
+
+
+def test_s19_s30_a_held_button_is_one_press_and_the_third_press_ends_the_run() -> None:
+    """Held across ticks 1-3, the button rises once (S30, S31): one press. Released at tick 4
+    and pressed again at 5, it rises again; the third rise (tick 9) runs the action and
+    enters Done, whose entry ends the run (S16, S21)."""
+    machine = press_counter()
+    script = presses(1, 1, 1, 0, 1, 1, 0, 0, 1, 1, 1)
+    seen = [(s.state, s.variables["presses"]) for s in Interpreter(machine, inputs=script).run(11)]
+    assert seen == [("Counting", 0), ("Counting", 1), ("Counting", 1), ("Counting", 1),
+                    ("Counting", 1), ("Counting", 2), ("Counting", 2), ("Counting", 2),
+                    ("Counting", 2), ("Done", 3)]
+
+
+def test_s19_s32_latched_presses_shorter_than_a_tick_count_once_each() -> None:
+    """S18, S32: latched, a press and release between two ticks is one rise at the tick after
+    it; two presses between the same two ticks are one reading, so one press."""
+    machine = press_counter(latched=True)
+    script = ScriptedInputs.from_csv_text(
+        "t,Button\n0.12,1\n0.13,0\n0.42,1\n0.44,0\n0.46,1\n0.48,0\n0.71,1\n0.72,0\n", machine)
+    seen = [(s.state, s.variables["presses"]) for s in Interpreter(machine, inputs=script).run(9)]
+    assert seen == [("Counting", 0), ("Counting", 0), ("Counting", 1), ("Counting", 1),
+                    ("Counting", 1), ("Counting", 2), ("Counting", 2), ("Counting", 2),
+                    ("Done", 3)]
+
+
+@pytest.mark.parametrize("latched", [False, True])
+def test_s19_s33_check_explores_the_presses_and_the_button_before_exactly(
+        tmp_path: Path, latched: bool) -> None:
+    """The configurations are (state, ticks in state, (presses, Button at the tick before)):
+    exactly the six a run can be in. Counting with 3 presses is not one (the third press
+    leaves), nor Done with the button released (it is entered on a rise). Both states are
+    reachable, nothing is dead, no action overflows, no guards overlap; the one finding is
+    true: the machine waits in Counting while the button does not rise (I416)."""
+    machine = press_counter(latched)
+    assert analyse(machine).configurations == {
+        Configuration("Counting", 0, (0, False)),
+        Configuration("Counting", 0, (1, False)), Configuration("Counting", 0, (1, True)),
+        Configuration("Counting", 0, (2, False)), Configuration("Counting", 0, (2, True)),
+        Configuration("Done", 0, (3, True))}
+    path = tmp_path / "press_counter.yaml"
+    path.write_text(PRESS_COUNTER.replace("LATCH", "latched: true," if latched else ""),
+                    encoding="utf-8")
+    out = io.StringIO()
+    assert main(["check", str(path), "--format", "json", "--strict"], out, io.StringIO()) == 0
+    document = json.loads(out.getvalue())
+    assert document["states"] == {"reachable": ["Counting", "Done"], "unreachable": []}
+    assert document["transitions"]["dead"] == []
+    assert document["overlaps"] == {"rng_disabled": 0, "rng_enabled": 0}
+    assert [(f["code"], f["location"]["path"]) for f in document["findings"]] == [
+        ("I416", "$.states.Counting")]

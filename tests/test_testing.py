@@ -173,6 +173,13 @@ _KINDS: dict[str, Callable[[MachineSpec], bool]] = {
     "self-loops": lambda s: any(a == b for a, b, _ in s.transitions),
     "a value only safe_outputs drives": lambda s: s.safe_motor == "Slow",
     "exclusive_guards": lambda s: s.exclusive_guards,
+    "a latched bool (S18)": lambda s: bool(s.latched),
+    "a latched bool with two raws that read true":
+        lambda s: any(name in s.latched and sum(v for _, v in rows) > 1
+                      for name, rows in s.bool_encodings),
+    "an edge of a latched bool (S32)":
+        lambda s: any(f"{op}({name})" in g for name in s.latched for op in ("rose", "fell")
+                      for _, _, g in s.transitions),
 }
 
 # What the cross-checks against brute force (tests/test_analysis_properties.py) must meet.

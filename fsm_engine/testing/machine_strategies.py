@@ -1,7 +1,8 @@
 """Hypothesis strategies for random valid machines, as YAML text and as loaded Machines.
 
 A generated machine has 1-4 states, one output, up to two bool inputs (active high or low, or
-encoded with text raws or several raws per value), an optional enum input, an optional number
+encoded with text raws or several raws per value; some ``latched: true``, S18), an optional
+enum input, an optional number
 input, an optional random source (integer or name values), maybe ``safe_outputs`` and
 ``exclusive_guards: true``, and up to six transitions whose guards mix ``after`` (on and off
 the tick, and ``not after``: a way out that closes), inputs, their edges (``rose(b0)``,
@@ -58,6 +59,7 @@ class MachineSpec:
     bool_encodings: tuple[tuple[str, tuple[tuple[int | str, bool], ...]], ...] = ()
     safe_motor: str | None = None  # safe_outputs' Motor value; then Motor also has Slow
     exclusive_guards: bool = False
+    latched: tuple[str, ...] = ()  # the bools declared `latched: true` (S18)
 
     @property
     def mealy(self) -> bool:
@@ -78,15 +80,16 @@ class MachineSpec:
                          f"{NUMBER_RANGE[1]}], default: {self.number_default}}}")
         own = dict(self.bool_encodings)
         for name, active_low in self.bools:
+            kind = "type: bool, latched: true" if name in self.latched else "type: bool"
             if name in own:
                 rows = ", ".join(f"{{raw: {json.dumps(raw)}, value: {json.dumps(value)}}}"
                                  for raw, value in own[name])
-                lines.append(f"  {name}: {{type: bool, default: {json.dumps(own[name][0][0])}, "
+                lines.append(f"  {name}: {{{kind}, default: {json.dumps(own[name][0][0])}, "
                              f"encoding: [{rows}]}}")
                 continue
             encoding = (", encoding: [{raw: 0, value: true}, {raw: 1, value: false}]"
                         if active_low else "")
-            lines.append(f"  {name}: {{type: bool, default: 0{encoding}}}")
+            lines.append(f"  {name}: {{{kind}, default: 0{encoding}}}")
         if self.enum_values and self.enum_encoding:
             rows = ", ".join(f"{{raw: {json.dumps(raw)}, value: {value}}}"
                              for raw, value in self.enum_encoding)
@@ -288,12 +291,14 @@ def machine_specs(draw: st.DrawFn, max_states: int = 4,
                         for _ in transitions)
     safe_motor = draw(st.sampled_from([None, None, "Stop", "Slow"]))
     exclusive = draw(st.integers(0, 4)) == 0
+    # Drawn last, so the draws before it make the machines they made before latching came.
+    latched = tuple(name for name in bool_names if draw(st.integers(0, 2)) == 0)
     return MachineSpec(tick_ms, bools, enum_values, enum_encoding, random_values,
                        random_disabled, states, transitions, finals, number_default,
                        variable_initial=variable_initial, actions=actions,
                        mealy_initial=mealy_initial, transition_outputs=transition_outputs,
                        bool_encodings=bool_encodings, safe_motor=safe_motor,
-                       exclusive_guards=exclusive)
+                       exclusive_guards=exclusive, latched=latched)
 
 
 def machine_texts(max_states: int = 4, mealy: bool | None = None, edges: bool = True, *,
