@@ -150,6 +150,10 @@ _ENTRY_ACTIONS = ("entry and exit actions are not supported: a state's outputs a
                   "for as long as it is active (Moore); put the values in its outputs, or add "
                   "a short state (left on 'after 100ms') for a one-tick action; to count or "
                   "remember, give the transitions into the state actions: on variables")
+_MEALY_ENTRY_ACTIONS = ("entry and exit actions are not supported: in a Mealy machine the "
+                        "transitions set the outputs (S27); put the values in the outputs of "
+                        "the transitions into the state (or out of it, for an exit action); to "
+                        "count or remember, give those transitions actions: on variables")
 _NESTED = ("nested (hierarchical or parallel) states are not supported: flatten them into one "
            "state per combination, with a transition for each way out")
 _EVENTS = ("events by name are not supported: an event is an input; declare a bool input and "
@@ -200,6 +204,8 @@ def unsupported_hint(path: DataPath, key: str, mealy: bool = False) -> str | Non
     hint = _UNSUPPORTED.get(where, {}).get(key)
     if hint is not None and where == ("transitions", 2) and key == "output" and not mealy:
         return hint + _MOORE_OUTPUT
+    if hint is _ENTRY_ACTIONS and mealy:
+        return _MEALY_ENTRY_ACTIONS
     return hint
 
 

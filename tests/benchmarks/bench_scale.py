@@ -23,10 +23,14 @@ Per machine it prints wall and CPU seconds (CPU: ``time.thread_time_ns``, this t
   analysis, text): wall and CPU seconds (user + system, from ``wait4``) and peak resident
   memory (MB).
 
-Before the machines it prints the load average and a reference measured in the same run:
-``python -c pass`` in a child process (wall and CPU seconds), so that numbers from a shared
-machine can be compared with a quiet one. The 10,000-state grid (2.6 MB) fits the 8 MiB machine
-file limit.
+Before the machines it prints the load average and two references measured in the same run,
+so that numbers from a slower or shared machine can be compared with others: ``python -c pass``
+in a child process (wall and CPU seconds), and the CPU time of one tick of the minimal
+hand-written switch of ``bench_tick.py`` (the robot, 200,000 ticks, best of 3). Issue #10 set
+its targets on a machine where that tick took 130 ns; the ``check@130`` column is the child's
+``check`` CPU time scaled by 130 ns / the tick measured here (the work is the same Python, so
+its time scales with the machine's speed at running Python). The 10,000-state grid (2.6 MB)
+fits the 8 MiB machine file limit.
 """
 
 from __future__ import annotations
@@ -52,9 +56,14 @@ from fsm_engine.analysis import analyse  # noqa: E402
 from fsm_engine.cli import main  # noqa: E402
 from fsm_engine.providers import ScriptedInputs  # noqa: E402
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from bench_tick import MACHINE, run_minimal  # noqa: E402
+
 DISJOINT = ["a and not b", "b and not a and after 300ms", "c and not a and not b",
             "a and b and after 250ms"]
 T = TypeVar("T")
+REFERENCE_NS = 130.0
+"""The minimal switch's tick, CPU ns, on the machine issue #10's targets were set on."""
 
 
 def grid_text(states: int, seed: int = 1) -> str:
@@ -118,7 +127,13 @@ def child_check(path: Path) -> tuple[float, float, float, int]:
     return child(["-m", "fsm_engine", "check", str(path)])
 
 
-def measure(kind: str, text: str, ticks: int, directory: Path) -> None:
+def switch_ns() -> float:
+    """CPU ns of one tick of ``bench_tick.py``'s minimal switch: best of 3 runs of 200,000."""
+    robot = load_machine(MACHINE)
+    return min(run_minimal(robot, 200_000)[0] for _ in range(3))
+
+
+def measure(kind: str, text: str, ticks: int, directory: Path, scale: float) -> None:
     """Print one line for the machine ``text``."""
     path = directory / f"{kind}.yaml"
     path.write_text(text, encoding="utf-8")
@@ -133,7 +148,8 @@ def measure(kind: str, text: str, ticks: int, directory: Path) -> None:
           f"{len(report.configurations):>7} {len(report.findings):>6} "
           f"{load_wall:>6.2f}/{load_cpu:<5.2f} {tick_wall:>6.2f}/{tick_cpu:<5.2f} "
           f"{analyse_wall:>6.2f}/{analyse_cpu:<5.2f} {text_wall:>5.2f}/{text_cpu:<5.2f} "
-          f"{json_wall:>5.2f}/{json_cpu:<5.2f} {check_wall:>5.2f}/{check_cpu:<5.2f} "
+          f"{json_wall:>5.2f}/{json_cpu:<5.2f} "
+          f"{check_wall:>5.2f}/{check_cpu:<5.2f} {check_cpu * scale:>8.2f} "
           f"{check_mb:>6.0f} {status:>3}")
 
 
@@ -148,16 +164,20 @@ def main_() -> None:
           f"Python {sys.version.split()[0]}")
     wall, cpu, _, _ = min(child(["-c", "pass"]) for _ in range(5))
     print(f"reference: python -c pass, best of 5: {wall:.3f} s wall, {cpu:.3f} s CPU")
+    tick = switch_ns()
+    scale = REFERENCE_NS / tick
+    print(f"reference: minimal switch tick {tick:.0f} ns CPU; check@130 = check CPU x "
+          f"{REFERENCE_NS:.0f} / {tick:.0f} = x {scale:.2f}")
     print("times: wall/CPU seconds (tick: wall/CPU microseconds); check: child process wall/CPU "
           "s, peak RSS MB, exit status")
     print(f"{'machine':>11} {'states':>6} {'trans':>6} {'configs':>7} {'finds':>6} "
           f"{'load':>12} {'tick us':>12} {'analyse':>12} {'cli':>11} {'json':>11} "
-          f"{'check':>11} {'MB':>6} {'rc':>3}")
+          f"{'check':>11} {'check@130':>9} {'MB':>6} {'rc':>3}")
     with tempfile.TemporaryDirectory() as directory:
         for size in (int(s) for s in args.sizes.split(",")):
-            measure(f"grid_{size}", grid_text(size), args.ticks, Path(directory))
+            measure(f"grid_{size}", grid_text(size), args.ticks, Path(directory), scale)
         if args.ring:
-            measure(f"ring_{args.ring}", ring_text(args.ring), args.ticks, Path(directory))
+            measure(f"ring_{args.ring}", ring_text(args.ring), args.ticks, Path(directory), scale)
     print(f"load average {' '.join(f'{n:.1f}' for n in os.getloadavg())}")
 
 
