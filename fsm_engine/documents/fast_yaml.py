@@ -102,6 +102,7 @@ def _read(parser: Any, source: Source) -> YamlDocument:
     flow = bool(event.flow_style)
     key: Any = None  # the open mapping's key, None while the next scalar is a key
     where: DataPath
+    key_where: DataPath = ()  # the open mapping key's path, while ``key`` is not None
     stack: list[tuple[Any, DataPath, bool, bool]] = []
     while True:
         event = get()
@@ -129,8 +130,9 @@ def _read(parser: Any, source: Source) -> YamlDocument:
                 if type(value) is not str or value in container:
                     raise _GiveUpError
                 key = value
-                where = path + (value,)  # noqa: RUF005 - faster than (*path, x) in this loop
-                keys[where] = start.index
+                # The value's path too: made once, for the key and its value.
+                key_where = path + (value,)  # noqa: RUF005 - faster than (*path, x) in this loop
+                keys[key_where] = start.index
                 continue
             end = event.end_mark
             infos = _REWRITTEN
@@ -141,7 +143,7 @@ def _read(parser: Any, source: Source) -> YamlDocument:
                 elif (style == "'" or style == '"') and text[start.index + 1:end.index - 1] == raw:
                     infos = _VERBATIM
             if is_map:
-                where = path + (key,)  # noqa: RUF005 - faster than (*path, x) in this loop
+                where = key_where
                 container[key] = value
                 key = None
             else:
@@ -157,7 +159,7 @@ def _read(parser: Any, source: Source) -> YamlDocument:
             if is_map:
                 if key is None:
                     raise _GiveUpError  # a collection as a mapping key
-                where = path + (key,)  # noqa: RUF005 - faster than (*path, x) in this loop
+                where = key_where
                 container[key] = new
             else:
                 where = path + (len(container),)  # noqa: RUF005 - faster than (*path, x) in this loop
