@@ -17,6 +17,7 @@ from __future__ import annotations
 import functools
 import importlib
 import threading
+import warnings
 from collections.abc import Callable, Mapping
 from types import ModuleType
 from typing import Any
@@ -58,13 +59,46 @@ def import_gpiozero(source: str = "gpiozero") -> ModuleType:
 
 
 def _opened(wiring: Wiring, name: str, make: Callable[[], Any]) -> Any:
-    try:
-        return make()
-    except Exception as exc:  # gpiozero raises its own tree, plus ValueError/OSError
-        raise ScriptError([Diagnostic(E611, f"cannot open the pins of {name}: {exc}",
-                                      Location(wiring.source),
-                                      hint="check the pin numbers and that no other program "
-                                      "uses them")]) from exc
+    # gpiozero warns once per pin library it cannot load before it settles on one (or on
+    # none): on a computer without GPIO, four warnings with paths before our error. Those are
+    # kept for the error, if no library loads; every other warning is shown as it would be.
+    fallback = _fallback_warning()
+    failure: Exception | None = None
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.filterwarnings("always", category=fallback)
+        try:
+            device = make()
+        except Exception as exc:  # gpiozero raises its own tree, plus ValueError/OSError
+            failure = exc
+    tried = []
+    for message in caught:
+        if issubclass(message.category, fallback):
+            tried.append(str(message.message))
+        else:
+            warnings.showwarning(message.message, message.category, message.filename,
+                                 message.lineno, message.file, message.line)
+    if failure is not None:
+        raise ScriptError([_cannot_open(wiring, name, failure, tried)]) from failure
+    return device
+
+
+def _cannot_open(wiring: Wiring, name: str, exc: Exception, tried: list[str]) -> Diagnostic:
+    if tried and type(exc).__name__ == "BadPinFactory":
+        return Diagnostic(
+            E611, f"cannot open the pins of {name}: no GPIO pin library works on this "
+            f"computer ({'; '.join(t.removeprefix('Falling back from ') for t in tried)})",
+            Location(wiring.source),
+            hint="on a Raspberry Pi, install one: pip install lgpio (or sudo apt install "
+            "python3-lgpio); to try the wiring on another computer, set "
+            "GPIOZERO_PIN_FACTORY=mock (pins that only pretend)")
+    return Diagnostic(E611, f"cannot open the pins of {name}: {exc}", Location(wiring.source),
+                      hint="check the pin numbers and that no other program uses them")
+
+
+def _fallback_warning() -> type[Warning]:
+    """gpiozero's ``PinFactoryFallback`` (imported: gpiozero is, by the time pins open)."""
+    found: type[Warning] = importlib.import_module("gpiozero.exc").PinFactoryFallback
+    return found
 
 
 FIRST_READING_S = 2.0

@@ -5,9 +5,13 @@ and range (S36), and each motor value runs at its own speed."""
 from __future__ import annotations
 
 import math
+import sys
 import time
+import types
+import warnings
 from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Any
 
 # gpiozero is in the [test] extra: a missing install fails here rather than skipping silently.
 import pytest
@@ -588,3 +592,67 @@ def test_each_motor_value_runs_at_its_own_speed(sonar: Machine, pwm_factory: Moc
         levels.append((pwm_factory.pin(5).state, pwm_factory.pin(6).state))
     outputs.close()
     assert levels == [(1.0, 0), (0.5, 0), (0, 1.0), (0, 0)]
+
+
+_DEFAULT_FACTORIES = {"gpiozero.pins.lgpio": "LGPIOFactory", "gpiozero.pins.rpigpio":
+                      "RPiGPIOFactory", "gpiozero.pins.pigpio": "PiGPIOFactory",
+                      "gpiozero.pins.native": "NativeFactory"}
+
+
+def _no_pin_library(monkeypatch: pytest.MonkeyPatch) -> None:
+    """gpiozero's default pin factories, each failing as on a computer without GPIO."""
+    import gpiozero
+
+    def unavailable(library: str) -> Callable[[], object]:
+        def make() -> object:
+            raise RuntimeError(f"{library} is not here")
+        return make
+
+    monkeypatch.delenv("GPIOZERO_PIN_FACTORY", raising=False)
+    monkeypatch.setattr(gpiozero.Device, "pin_factory", None)
+    for module_name, factory_name in _DEFAULT_FACTORIES.items():
+        module = types.ModuleType(module_name)
+        setattr(module, factory_name, unavailable(module_name.rsplit(".", 1)[1]))
+        monkeypatch.setitem(sys.modules, module_name, module)
+
+
+def test_no_pin_library_is_one_error_that_names_each_library_tried_and_what_to_do(
+        robot: Machine, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Without a pin library (any computer but a Pi without lgpio…), gpiozero warns once per
+    library it falls back from, then fails: one E611 that says so, and no warnings."""
+    _no_pin_library(monkeypatch)
+    wiring = load_wiring(WIRING, robot)
+    with warnings.catch_warnings(record=True) as shown:
+        warnings.simplefilter("always")
+        with pytest.raises(ScriptError) as caught:
+            GpioInputs(wiring)
+    (problem,) = caught.value.diagnostics
+    assert shown == []
+    assert problem.code == "E611"
+    assert problem.message == (
+        "cannot open the pins of Obstacle_detector: no GPIO pin library works on this computer "
+        "(lgpio: lgpio is not here; rpigpio: rpigpio is not here; pigpio: pigpio is not here; "
+        "native: native is not here)")
+    assert "pip install lgpio" in (problem.hint or "")
+    assert "GPIOZERO_PIN_FACTORY=mock" in (problem.hint or "")
+
+
+def test_other_warnings_while_pins_open_are_shown_as_they_were(
+        robot: Machine, factory: MockFactory, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Only gpiozero's pin library fallbacks are held back: any other warning raised while a
+    device opens reaches the user as before."""
+    import gpiozero
+
+    opened = gpiozero.DigitalInputDevice
+
+    def warning_device(*args: Any, **kwargs: Any) -> Any:
+        warnings.warn("a word from the device", UserWarning, stacklevel=1)
+        return opened(*args, **kwargs)
+
+    monkeypatch.setattr(gpiozero, "DigitalInputDevice", warning_device)
+    with warnings.catch_warnings(record=True) as shown:
+        warnings.simplefilter("always")
+        inputs = GpioInputs(load_wiring(WIRING, robot), factory)
+    inputs.close()
+    assert [(w.category, str(w.message)) for w in shown] == [
+        (UserWarning, "a word from the device")]
