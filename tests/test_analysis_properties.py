@@ -296,11 +296,11 @@ def test_check_agrees_with_brute_force_on_reachable_states_and_dead_transitions(
     assert document["random_decides"][f"rng_{mode}"] == [
         s for s in machine.state_names if s in brute.random_states]
     # E406 names the transitions whose actions a run drives out of range; with the RNG
-    # disabled, also those only random values lead to (they happen on the robot).
+    # disabled, also those only random values lead to (they happen on the robot): the
+    # RNG-enabled analysis's, which the test above proves equal to brute force.
     overflows = set(brute.overflows)
-    if mode == "disabled" and machine.random_sources and any(t.actions
-                                                               for t in machine.transitions):
-        overflows |= _brute_force(machine, "enabled", _depth_bound(machine)).overflows
+    if mode == "disabled":
+        overflows |= set(analyse(machine, "enabled").exploration.overflows)
     assert {f["location"]["path"] for f in document["findings"] if f["code"] == "E406"} == {
         f"$.transitions[{i}]" for i in overflows}
 
