@@ -11,7 +11,7 @@ import csv
 import itertools
 import json
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
 from io import StringIO
 from pathlib import Path
 from typing import NamedTuple
@@ -30,13 +30,14 @@ from fsm_engine import (
     step,
 )
 from fsm_engine.actions import VariableRangeError
-from fsm_engine.analysis import Witness, analyse, configuration_of
+from fsm_engine.analysis import Configuration, Witness, analyse, configuration_of
 from fsm_engine.analysis.explore import Mode, explore
 from fsm_engine.analysis.findings import nondeterminism, overlaps
 from fsm_engine.analysis.witness import seconds_text
 from fsm_engine.cli import main
+from fsm_engine.expr.ast import After, Edge, walk
 from fsm_engine.expr.evaluate import evaluate
-from fsm_engine.model import RawValue, Transition
+from fsm_engine.model import RawValue, Transition, Value
 from fsm_engine.providers import ScriptedInputs, SeededRandom
 from tests.analysis_helpers import HEAD, RolledRandom, brute_raws, replay, scripted
 from tests.strategies import machine_texts, machines
@@ -111,14 +112,16 @@ def test_every_overflow_witness_stops_the_run_at_its_last_tick(machine: Machine,
 
 
 class _View:
-    def __init__(self, tis: int, inputs: dict[str, object], randoms: dict[str, object],
-                 previous: dict[str, object]) -> None:
+    """One tick as a guard sees it (a :class:`~fsm_engine.expr.evaluate.TickView`)."""
+
+    def __init__(self, tis: int, inputs: Mapping[str, Value], randoms: Mapping[str, Value],
+                 previous: Mapping[str, Value]) -> None:
         self.time_in_state_ms = tis
         self.inputs = inputs
         self.randoms = randoms
         self.previous = previous  # the tick before's logical inputs, for rose() / fell()
 
-    def draw(self, name: str) -> object:
+    def draw(self, name: str) -> Value:
         return self.randoms[name]
 
 
@@ -146,8 +149,8 @@ def test_nondeterminism_witness_enables_both_transitions(machine: Machine, mode:
             inputs = {**interpreter.inputs, **{i.name: final[i.name] for i in machine.inputs
                                                if i.name in final}}
         view = _View(tis, {**inputs, **before}, final, previous)
-        assert evaluate(first.guard, view, randoms)  # type: ignore[arg-type]
-        assert evaluate(second.guard, view, randoms)  # type: ignore[arg-type]
+        assert evaluate(first.guard, view, randoms)
+        assert evaluate(second.guard, view, randoms)
         assert fired is not None
         assert fired.index == first.index
 
@@ -165,49 +168,70 @@ def test_determinism_rng_disabled_and_seeded_runs_reproduce(
 class Brute(NamedTuple):
     """What a brute-force exploration found."""
 
-    configs: set[object]
+    configs: set[Configuration]
     fired: set[int]
     overlaps: set[tuple[int, int]]  # (the transition that fired, another that held too)
     random_states: set[str]  # where two draws, with the same inputs, fire differently
     overflows: set[int]  # transitions whose actions stop a run (S22)
 
 
-def _brute_force(machine: Machine, mode: Mode, depth: int) -> Brute:
-    """Explicit snapshots (state, ms in state, variables) within ``depth`` ticks, every input
-    and draw."""
+def _drawing(values: Mapping[str, RawValue]) -> Callable[[RandomSource], RawValue]:
+    """A draw that gives each random source its value in ``values``."""
+    def draw(source: RandomSource) -> RawValue:
+        return values[source.name]
+    return draw
+
+
+def _brute_force(machine: Machine, mode: Mode) -> Brute:
+    """Every snapshot a run reaches, breadth first over every raw reading (S4) and draw at
+    every tick, with the interpreter's own ``step``, until no new snapshot turns up.
+
+    Two snapshots count as one only when no guard can tell their futures apart, by the
+    semantics alone and not by the analysis's configurations: a time in state past the
+    machine's longest ``after`` (every ``after`` holds from there on, S8; one more tick is kept
+    as a margin), and the raw values of the inputs no guard reads with ``rose()`` / ``fell()``
+    (only those look at the tick before, S30, S33; every tick here reads every input). So the
+    search is exhaustive, with no depth to guess, and each snapshot it keeps is a real one."""
     raw_rows = [dict(zip([i.name for i in machine.inputs], combo, strict=True))
                 for combo in itertools.product(*(brute_raws(i) for i in machine.inputs))]
+    logical_rows = [{i.name: i.decode(raw[i.name]) for i in machine.inputs} for raw in raw_rows]
     domains = [r.values if mode == "enabled" else (r.disabled,) for r in machine.random_sources]
     draws = [dict(zip([r.name for r in machine.random_sources], combo, strict=True))
              for combo in itertools.product(*domains)]
     randoms = {r.name for r in machine.random_sources}
+    nodes = [node for t in machine.transitions for node in walk(t.guard)]
+    longest = max((node.ms for node in nodes if isinstance(node, After)), default=0)
+    cap_ms = (-(-longest // machine.tick_ms) + 1) * machine.tick_ms
+    looked_back = sorted({node.name for node in nodes if isinstance(node, Edge)})
+
+    def key(snapshot: Snapshot) -> tuple[object, ...]:
+        return (snapshot.state, min(snapshot.time_in_state_ms, cap_ms),
+                tuple(snapshot.variables.items()),
+                tuple(snapshot.raw_inputs[name] for name in looked_back))
+
     frontier = [initial_snapshot(machine)]
-    # A snapshot's raw inputs are the tick before's, for the next tick's rose() / fell().
-    seen = {(machine.initial, 0, tuple(frontier[0].variables.items()),
-             tuple(frontier[0].raw_inputs.items()))}
+    seen = {key(frontier[0]): frontier[0]}
     fired: set[int] = set()
     overflows: set[int] = set()
     overlaps: set[tuple[int, int]] = set()
     random_states: set[str] = set()
-    for _ in range(depth):
+    while frontier:
         following = []
         for snapshot in frontier:
             if snapshot.final:
                 continue  # S16: the run ends there
-            for raw in raw_rows:
-                outcomes = set()
+            transitions = machine.transitions_from(snapshot.state)
+            # A snapshot's raw inputs are the tick before's, for this tick's rose() / fell().
+            previous = {i.name: i.decode(snapshot.raw_inputs[i.name]) for i in machine.inputs}
+            for raw, logical in zip(raw_rows, logical_rows, strict=True):
+                outcomes: set[int | None] = set()
                 for values in draws:
                     view = _View(snapshot.time_in_state_ms + machine.tick_ms,
-                                 {**{i.name: i.decode(raw[i.name]) for i in machine.inputs},
-                                  **snapshot.variables}, values,
-                                 {i.name: i.decode(snapshot.raw_inputs[i.name])
-                                  for i in machine.inputs})
-                    holding = [t for t in machine.transitions_from(snapshot.state)
-                               if evaluate(t.guard, view, randoms)]  # type: ignore[arg-type]
+                                 {**logical, **snapshot.variables}, values, previous)
+                    holding = [t for t in transitions if evaluate(t.guard, view, randoms)]
                     overlaps |= {(holding[0].index, t.index) for t in holding[1:]}
                     try:
-                        after = step(machine, snapshot,
-                                     TickInputs(raw, lambda s, v=values: v[s.name]))
+                        after = step(machine, snapshot, TickInputs(raw, _drawing(values)))
                     except VariableRangeError:  # S22: the first that holds fired, and stopped
                         overflows.add(holding[0].index)
                         fired.add(holding[0].index)
@@ -215,32 +239,17 @@ def _brute_force(machine: Machine, mode: Mode, depth: int) -> Brute:
                         continue
                     outcomes.add(None if after.fired is None else after.fired.index)
                     fired |= {after.fired.index} if after.fired else set()
-                    if holding:
-                        assert after.fired == holding[0]  # S6: the first that holds fires
-                    key = (after.state, after.time_in_state_ms, tuple(after.variables.items()),
-                           tuple(after.raw_inputs.items()))
-                    if key not in seen:
-                        seen.add(key)
+                    # S6: the first that holds fires; none holds, none fires
+                    assert after.fired == (holding[0] if holding else None)
+                    if key(after) not in seen:
+                        seen[key(after)] = after
                         following.append(after)
                 if len(outcomes) > 1:
                     random_states.add(snapshot.state)
         frontier = following
-    configs = {configuration_of(machine, state, ms, dict(variables), raw_inputs=dict(raw))
-               for state, ms, variables, raw in seen}
+    configs = {configuration_of(machine, s.state, s.time_in_state_ms, s.variables,
+                                raw_inputs=s.raw_inputs) for s in seen.values()}
     return Brute(configs, fired, overlaps, random_states, overflows)
-
-
-def _depth_bound(machine: Machine) -> int:
-    """Ticks enough to reach every reachable configuration: a shortest path visits each
-    configuration once, and a state has at most (cap + 1) times the valuations of the
-    variables of them (known without analysing), times one per memory of the inputs that
-    rose() / fell() read (two values each)."""
-    memories = 2 ** len(configuration_of(machine, machine.initial, 0).memory[
-        len(machine.variables):])
-    for variable in machine.variables:
-        memories *= variable.range[1] - variable.range[0] + 1
-    return memories * sum(configuration_of(machine, s, 10**12).ticks + 1
-                          for s in machine.state_names) + 1
 
 
 @given(machines(max_states=3, variables=True), MODES)
@@ -249,7 +258,7 @@ def test_brute_force_bounded_exploration_agrees_exactly(machine: Machine, mode: 
     values decide all match brute force; with the RNG disabled the run is a function of the
     inputs."""
     report = analyse(machine, mode)
-    brute = _brute_force(machine, mode, _depth_bound(machine))
+    brute = _brute_force(machine, mode)
     assert brute.configs == report.configurations
     assert brute.fired == {t.index for t in machine.transitions} - {t.index for t in report.dead}
     assert brute.overlaps == {(a.index, b.index) for a, b, _, _ in overlaps(report.exploration)}
@@ -277,7 +286,7 @@ def test_check_agrees_with_brute_force_on_reachable_states_and_dead_transitions(
     """`fsm-engine check --format json` against brute force over every raw reading (S4), on
     machines with partial enum encodings, text raws, keyword-like names and self-loops."""
     machine = load_machine_text(text, "m.yaml")
-    brute = _brute_force(machine, mode, _depth_bound(machine))
+    brute = _brute_force(machine, mode)
     configs, fired = brute.configs, brute.fired
     with tempfile.TemporaryDirectory() as directory:
         path = Path(directory) / "m.yaml"
@@ -286,7 +295,7 @@ def test_check_agrees_with_brute_force_on_reachable_states_and_dead_transitions(
         status = main(["check", str(path), "--format", "json", "--rng", mode], out, err)
     assert status in (0, 1), err.getvalue()
     document = json.loads(out.getvalue())
-    reachable = {config.state for config in configs}  # type: ignore[attr-defined]
+    reachable = {config.state for config in configs}
     assert document["states"]["reachable"] == [s for s in machine.state_names if s in reachable]
     assert [t["index"] for t in document["transitions"]["dead"]] == [
         t.index for t in machine.transitions if t.index not in fired]
@@ -529,8 +538,7 @@ def _can_leave(machine: Machine, start: Snapshot, mode: Mode) -> bool:
         for snapshot in frontier:
             for raw, values in itertools.product(raw_rows, draws):
                 try:
-                    after = step(machine, snapshot,
-                                 TickInputs(raw, lambda s, v=values: v[s.name]))
+                    after = step(machine, snapshot, TickInputs(raw, _drawing(values)))
                 except VariableRangeError:
                     return True
                 if after.state != start.state:

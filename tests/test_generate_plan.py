@@ -23,7 +23,7 @@ from fsm_engine.generate.plan import (
     refuse,
     translate_guards,
 )
-from fsm_engine.model import Input, Machine, RandomSource, Transition
+from fsm_engine.model import Input, Machine, RandomSource, Transition, Variable
 from tests.machine_texts import small_machine
 
 
@@ -45,7 +45,13 @@ class Spelling:
     def random(self, source: RandomSource, index: int, value: int, equal: bool) -> str:
         return f"draw({source.name}#{index}){'==' if equal else '!='}{value}"
 
+    def edge(self, item: Input, index: int, rose: bool) -> str:
+        return f"{'rose' if rose else 'fell'}({item.name}#{index})"
+
     def number_input(self, item: Input, index: int, op: str, value: int | float) -> str:
+        return f"{item.name}#{index}{op}{value}"
+
+    def variable(self, item: Variable, index: int, op: str, value: int) -> str:
         return f"{item.name}#{index}{op}{value}"
 
     def negate(self, code: str) -> str:

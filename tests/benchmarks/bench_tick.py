@@ -38,7 +38,7 @@ import random
 import statistics
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from types import MappingProxyType
 
@@ -297,7 +297,8 @@ def run_shipped(item: shipped.Shipped, rows: shipped.Rows, ticks: int) -> dict[s
     }
 
 
-def decode_ns(machine: Machine, rows: shipped.Rows, calls: int) -> float:
+def decode_ns(machine: Machine, rows: Sequence[tuple[int, Mapping[str, object]]],
+              calls: int) -> float:
     """CPU ns of one decode of a new answer (S4), the part of a tick that depends on the input
     types: the script's first two answers, each naming every input, in turn."""
     compiled = compile_machine(machine)
@@ -328,7 +329,8 @@ def big_machine(robot: Machine, states: int) -> Machine:
     def name(state: str, i: int) -> str:
         return f"{state}_{i}"
 
-    new_states, new_transitions = [], []
+    new_states: list[State] = []
+    new_transitions: list[Transition] = []
     for i in range(copies):
         new_states += [State(name(s.name, i), s.outputs) for s in robot.states]
         for t in robot.transitions:
