@@ -252,6 +252,12 @@ def _brute_force(machine: Machine, mode: Mode) -> Brute:
     return Brute(configs, fired, overlaps, random_states, overflows)
 
 
+# The brute force costs a few ms a machine: the two tests against it afford more examples than
+# the profile's (never fewer). At 60 a stale edge memory in the analysis went unseen in some runs.
+_BRUTE_EXAMPLES = max(300, settings().max_examples)
+
+
+@settings(max_examples=_BRUTE_EXAMPLES)
 @given(machines(max_states=3, variables=True), MODES)
 def test_brute_force_bounded_exploration_agrees_exactly(machine: Machine, mode: Mode) -> None:
     """Configurations, firing transitions, overlaps (which pair, who wins) and where random
@@ -279,7 +285,7 @@ def test_brute_force_bounded_exploration_agrees_exactly(machine: Machine, mode: 
         machine.transitions[i].location for i in reported}
 
 
-@settings(max_examples=100)
+@settings(max_examples=_BRUTE_EXAMPLES)
 @given(machine_texts(max_states=3, variables=True), MODES)
 def test_check_agrees_with_brute_force_on_reachable_states_and_dead_transitions(
         text: str, mode: Mode) -> None:
