@@ -40,6 +40,13 @@ def _records(trace: Path) -> list[dict[str, Any]]:
     return [json.loads(line) for line in lines if line.endswith("}")]
 
 
+def _default_sigint() -> None:
+    # A shell starts a background job with SIGINT ignored, and an ignored signal stays ignored
+    # across exec (Python then installs no handler): a suite started that way would see the run
+    # ignore Ctrl-C. Each run here starts as from a terminal, whatever started the tests.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(tmp_path: Path, *options: str) -> tuple[subprocess.Popen[str], Path]:
     machine = tmp_path / "go.yaml"
     machine.write_text(GO, encoding="utf-8")
@@ -47,7 +54,8 @@ def _start(tmp_path: Path, *options: str) -> tuple[subprocess.Popen[str], Path]:
     process = subprocess.Popen(
         [sys.executable, "-m", "fsm_engine", "run", str(machine), "--format", "jsonl",
          "--trace", str(trace), *options],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        preexec_fn=_default_sigint)
     deadline = time.monotonic() + 30
     while sum(r["type"] == "tick" for r in _records(trace)) < 3:
         assert process.poll() is None, process.communicate()
