@@ -182,23 +182,21 @@ def _drawing(values: Mapping[str, RawValue]) -> Callable[[RandomSource], RawValu
     return draw
 
 
-def _brute_force(machine: Machine, mode: Mode) -> Brute:
-    """Every snapshot a run reaches, breadth first over every raw reading (S4) and draw at
-    every tick, with the interpreter's own ``step``, until no new snapshot turns up.
-
-    Two snapshots count as one only when no guard can tell their futures apart, by the
-    semantics alone and not by the analysis's configurations: a time in state past the
-    machine's longest ``after`` (every ``after`` holds from there on, S8; one more tick is kept
-    as a margin), and the raw values of the inputs no guard reads with ``rose()`` / ``fell()``
-    (only those look at the tick before, S30, S33; every tick here reads every input). So the
-    search is exhaustive, with no depth to guess, and each snapshot it keeps is a real one."""
+def _every_tick_input(machine: Machine, mode: Mode
+                      ) -> tuple[list[dict[str, RawValue]], list[dict[str, RawValue]]]:
+    """Every raw reading of the inputs (S4) and every draw of the random sources in ``mode``
+    that one tick can see."""
     raw_rows = [dict(zip([i.name for i in machine.inputs], combo, strict=True))
                 for combo in itertools.product(*(brute_raws(i) for i in machine.inputs))]
-    logical_rows = [{i.name: i.decode(raw[i.name]) for i in machine.inputs} for raw in raw_rows]
     domains = [r.values if mode == "enabled" else (r.disabled,) for r in machine.random_sources]
     draws = [dict(zip([r.name for r in machine.random_sources], combo, strict=True))
              for combo in itertools.product(*domains)]
-    randoms = {r.name for r in machine.random_sources}
+    return raw_rows, draws
+
+
+def _indistinguishable(machine: Machine) -> Callable[[Snapshot], tuple[object, ...]]:
+    """A key equal for two snapshots only when no guard can tell their futures apart, by the
+    semantics alone (see :func:`_brute_force`), never by the analysis's configurations."""
     nodes = [node for t in machine.transitions for node in walk(t.guard)]
     longest = max((node.ms for node in nodes if isinstance(node, After)), default=0)
     cap_ms = (-(-longest // machine.tick_ms) + 1) * machine.tick_ms
@@ -209,6 +207,23 @@ def _brute_force(machine: Machine, mode: Mode) -> Brute:
                 tuple(snapshot.variables.items()),
                 tuple(snapshot.raw_inputs[name] for name in looked_back))
 
+    return key
+
+
+def _brute_force(machine: Machine, mode: Mode) -> Brute:
+    """Every snapshot a run reaches, breadth first over every raw reading (S4) and draw at
+    every tick, with the interpreter's own ``step``, until no new snapshot turns up.
+
+    Two snapshots count as one only when no guard can tell their futures apart, by the
+    semantics alone and not by the analysis's configurations: a time in state past the
+    machine's longest ``after`` (every ``after`` holds from there on, S8; one more tick is kept
+    as a margin), and the raw values of the inputs no guard reads with ``rose()`` / ``fell()``
+    (only those look at the tick before, S30, S33; every tick here reads every input). So the
+    search is exhaustive, with no depth to guess, and each snapshot it keeps is a real one."""
+    raw_rows, draws = _every_tick_input(machine, mode)
+    logical_rows = [{i.name: i.decode(raw[i.name]) for i in machine.inputs} for raw in raw_rows]
+    randoms = {r.name for r in machine.random_sources}
+    key = _indistinguishable(machine)
     frontier = [initial_snapshot(machine)]
     seen = {key(frontier[0]): frontier[0]}
     fired: set[int] = set()
@@ -530,14 +545,9 @@ def test_every_stall_witness_repeats_its_cycle_for_ever(machine: Machine, mode: 
 def _can_leave(machine: Machine, start: Snapshot, mode: Mode) -> bool:
     """Whether some inputs and draws, tick after tick, take ``start``'s state elsewhere (or
     stop the run with an action leaving its range, S22: that, too, ends the stay)."""
-    raw_rows = [dict(zip([i.name for i in machine.inputs], combo, strict=True))
-                for combo in itertools.product(*(brute_raws(i) for i in machine.inputs))]
-    domains = [r.values if mode == "enabled" else (r.disabled,) for r in machine.random_sources]
-    draws = [dict(zip([r.name for r in machine.random_sources], combo, strict=True))
-             for combo in itertools.product(*domains)]
-    # Within a state only the time in it matters, capped where its last 'after' holds.
-    seen = {configuration_of(machine, start.state, start.time_in_state_ms, start.variables,
-                             raw_inputs=start.raw_inputs)}
+    raw_rows, draws = _every_tick_input(machine, mode)
+    key = _indistinguishable(machine)  # the semantics', not the analysis's configurations
+    seen = {key(start)}
     frontier = [start]
     while frontier:
         following = []
@@ -549,10 +559,8 @@ def _can_leave(machine: Machine, start: Snapshot, mode: Mode) -> bool:
                     return True
                 if after.state != start.state:
                     return True
-                config = configuration_of(machine, after.state, after.time_in_state_ms,
-                                          after.variables, raw_inputs=after.raw_inputs)
-                if config not in seen:
-                    seen.add(config)
+                if key(after) not in seen:
+                    seen.add(key(after))
                     following.append(after)
         frontier = following
     return False
