@@ -20,7 +20,7 @@ import threading
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Any
+from typing import Any, NoReturn
 
 from .actions import VariableRangeError
 from .errors import ProviderError
@@ -427,6 +427,11 @@ def _thresholds(transitions: tuple[Transition, ...],
     return tuple(sorted(found))
 
 
+def _outside(raw: object) -> NoReturn:
+    """A generated decoder's refusal of a reading outside a number input's range."""
+    raise KeyError(raw)
+
+
 def _source_literal(value: object) -> str | None:
     """The one escape into generated source: exact ints and bools only; anything else is None.
 
@@ -493,7 +498,8 @@ class _Generator:
         merged into a copy of ``previous`` (``copy()``: a read-only view copies its dict in
         C, where ``dict(view)`` goes key by key, several times slower).
         """
-        self.constants = {"_len": len, "_type": type, "_KeyError": KeyError}
+        self.constants = {"_len": len, "_type": type, "_KeyError": KeyError, "_int": int,
+                          "_float": float, "_outside": _outside}
         count = len(machine.inputs)
         names = [self.constant(item.name) for item in machine.inputs]
         lines = ["def decode_known(previous, got):", f"    if _len(got) == {count}:"]
@@ -503,10 +509,21 @@ class _Generator:
         lines += ["    else:", "        raw = previous.copy()", "        raw.update(got)",
                   f"        if _len(raw) != {count}:", "            raise _KeyError(raw)"]
         lines += [f"        r{i} = raw[{name}]" for i, name in enumerate(names)]
-        values = [f"{self.constant(decoders[item.name])}[(_type(r{i}), r{i})]"
+        values = [self.decoded(f"r{i}", decoders[item.name])
                   for i, item in enumerate(machine.inputs)]
         lines.append(f"    return raw, ({''.join(v + ', ' for v in values)})")
         return self.function(lines, "decoder")
+
+    def decoded(self, raw: str, decoder: _Decoder) -> str:
+        """The expression decoding the local ``raw`` with ``decoder``; ``KeyError`` for a value
+        outside its domain. A number input's range check is written out (S17, as
+        :class:`NumberDomain` checks it): a new reading on every tick is a sonar's common case,
+        and the mapping's lookup costs three calls."""
+        if isinstance(decoder, NumberDomain):
+            low, high = self.constant(decoder.low), self.constant(decoder.high)
+            return (f"({raw} if (_type({raw}) is _int or _type({raw}) is _float) "
+                    f"and {low} <= {raw} <= {high} else _outside({raw}))")
+        return f"{self.constant(decoder)}[(_type({raw}), {raw})]"
 
     def same_answer(self, machine: Machine) -> Callable[[object, dict[str, RawValue]], bool]:
         """``same_answer(got, last)``: ``got`` is exactly ``last``, a copy of an answer that

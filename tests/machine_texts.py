@@ -101,7 +101,7 @@ def mealy_text_of(path: Path) -> str:
     return json.dumps(data, indent=1)
 
 
-def sonar_with_range(unit: str = "cm", low: int = 0, high: int = 400) -> Machine:
+def sonar_with_range(unit: str = "cm", low: float = 0, high: float = 400) -> Machine:
     """The shipped sonar avoider with its Distance input in another ``unit`` and range."""
     from tests.paths import MACHINES
 

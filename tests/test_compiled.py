@@ -39,7 +39,7 @@ from fsm_engine.reference import (
 )
 from fsm_engine.testing import raw_values
 from tests.analysis_helpers import brute_raws
-from tests.machine_texts import small_machine
+from tests.machine_texts import small_machine, sonar_with_range
 from tests.strategies import machine_specs, machines
 
 Row = dict[str, object]
@@ -494,3 +494,35 @@ def test_a_subclass_step_is_not_replaced_by_the_plain_callable_path() -> None:
     interpreter = Counting(small_machine([("A", "B", "Button")]), inputs=lambda t: {"Button": 1})
     assert interpreter.step() is not None
     assert (interpreter.calls, interpreter.state) == (1, "B")
+
+
+class _Centimetres(int):
+    """An int subclass: not a number reading (S17 takes ``int`` and ``float`` themselves)."""
+
+
+_READINGS = st.one_of(
+    st.integers(-1000, 2_000_000), st.integers(), st.floats(), st.booleans(),
+    st.integers(0, 400).map(_Centimetres), st.text(max_size=3), st.none(),
+    st.sampled_from([0, 0.0, -0.0, 0.5, 399.5, 400, 400.0, 2, 10**6, 10**6 + 1]))
+
+
+@pytest.mark.parametrize(("low", "high"), [(0, 400), (0.5, 399.5), (2, 10**6)])
+@given(reading=_READINGS)
+def test_the_generated_decoder_takes_exactly_the_readings_of_a_number_inputs_range(
+        low: float, high: float, reading: object) -> None:
+    """The generated decoder writes a number input's range check out (S17) instead of asking
+    its NumberDomain: it takes exactly the readings the domain holds, each as itself, and
+    refuses every other (KeyError: the full decode then names the problem)."""
+    machine = sonar_with_range(low=low, high=high)
+    compiled = compile_machine(machine)
+    answer = {item.name: item.default for item in machine.inputs} | {"Distance": reading}
+    index = compiled.input_names.index("Distance")
+    try:
+        raw, values = compiled.decode_known({}, answer)
+    except KeyError:
+        taken = False
+    else:
+        taken = True
+        assert values[index] is reading
+        assert raw["Distance"] is reading
+    assert taken is ((type(reading), reading) in compiled.decoders["Distance"])
