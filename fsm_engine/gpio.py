@@ -62,7 +62,8 @@ def _opened(wiring: Wiring, name: str, make: Callable[[], Any]) -> Any:
     # gpiozero warns once per pin library it cannot load before it settles on one (or on
     # none): on a computer without GPIO, four warnings with paths before our error. Those are
     # kept for the error, if no library loads; every other warning is shown as it would be.
-    fallback = _fallback_warning()
+    gpiozero_exc = importlib.import_module("gpiozero.exc")
+    fallback = gpiozero_exc.PinFactoryFallback
     failure: Exception | None = None
     with warnings.catch_warnings(record=True) as caught:
         warnings.filterwarnings("always", category=fallback)
@@ -73,32 +74,31 @@ def _opened(wiring: Wiring, name: str, make: Callable[[], Any]) -> Any:
     tried = []
     for message in caught:
         if issubclass(message.category, fallback):
-            tried.append(str(message.message))
+            tried.append(str(message.message).removeprefix("Falling back from "))
         else:
             warnings.showwarning(message.message, message.category, message.filename,
                                  message.lineno, message.file, message.line)
-    if failure is not None:
-        raise ScriptError([_cannot_open(wiring, name, failure, tried)]) from failure
-    return device
+    if failure is None:
+        return device
+    no_library = isinstance(failure, gpiozero_exc.BadPinFactory)
+    raise ScriptError([_cannot_open(wiring, name, failure, tried, no_library)]) from failure
 
 
-def _cannot_open(wiring: Wiring, name: str, exc: Exception, tried: list[str]) -> Diagnostic:
-    if tried and type(exc).__name__ == "BadPinFactory":
+def _cannot_open(wiring: Wiring, name: str, failure: Exception, tried: list[str],
+                 no_library: bool) -> Diagnostic:
+    """E611 for ``failure``; ``tried``: the pin libraries gpiozero fell back from."""
+    where = Location(wiring.source)
+    if no_library and tried:
         return Diagnostic(
             E611, f"cannot open the pins of {name}: no GPIO pin library works on this "
-            f"computer ({'; '.join(t.removeprefix('Falling back from ') for t in tried)})",
-            Location(wiring.source),
+            f"computer ({'; '.join(tried)})", where,
             hint="on a Raspberry Pi, install one: pip install lgpio (or sudo apt install "
             "python3-lgpio); to try the wiring on another computer, set "
             "GPIOZERO_PIN_FACTORY=mock (pins that only pretend)")
-    return Diagnostic(E611, f"cannot open the pins of {name}: {exc}", Location(wiring.source),
-                      hint="check the pin numbers and that no other program uses them")
-
-
-def _fallback_warning() -> type[Warning]:
-    """gpiozero's ``PinFactoryFallback`` (imported: gpiozero is, by the time pins open)."""
-    found: type[Warning] = importlib.import_module("gpiozero.exc").PinFactoryFallback
-    return found
+    hint = ("set GPIOZERO_PIN_FACTORY to lgpio, rpigpio, pigpio, native or mock, or unset it "
+            "to let gpiozero choose" if no_library  # it names a library gpiozero lacks
+            else "check the pin numbers and that no other program uses them")
+    return Diagnostic(E611, f"cannot open the pins of {name}: {failure}", where, hint=hint)
 
 
 FIRST_READING_S = 2.0

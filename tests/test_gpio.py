@@ -637,6 +637,23 @@ def test_no_pin_library_is_one_error_that_names_each_library_tried_and_what_to_d
     assert "GPIOZERO_PIN_FACTORY=mock" in (problem.hint or "")
 
 
+def test_a_pin_library_name_gpiozero_lacks_is_e611_with_the_names_it_has(
+        robot: Machine, monkeypatch: pytest.MonkeyPatch) -> None:
+    """GPIOZERO_PIN_FACTORY set to a library gpiozero does not have: the hint is about that
+    variable, not about pin numbers."""
+    import gpiozero
+
+    monkeypatch.setenv("GPIOZERO_PIN_FACTORY", "no_such_library")
+    monkeypatch.setattr(gpiozero.Device, "pin_factory", None)
+    with pytest.raises(ScriptError) as caught:
+        GpioInputs(load_wiring(WIRING, robot))
+    (problem,) = caught.value.diagnostics
+    assert problem.code == "E611"
+    assert "no_such_library" in problem.message
+    assert (problem.hint or "").startswith(
+        "set GPIOZERO_PIN_FACTORY to lgpio, rpigpio, pigpio, native or mock")
+
+
 def test_other_warnings_while_pins_open_are_shown_as_they_were(
         robot: Machine, factory: MockFactory, monkeypatch: pytest.MonkeyPatch) -> None:
     """Only gpiozero's pin library fallbacks are held back: any other warning raised while a

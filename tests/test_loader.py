@@ -498,10 +498,8 @@ transitions:
 def test_entry_actions_in_a_mealy_machine_are_hinted_at_its_transitions_outputs(key: str) -> None:
     """A Mealy machine's outputs are set by its transitions (S27), not held by its states:
     the hint says to put them there, not in the state's outputs (which it has none of)."""
-    with pytest.raises(MachineError) as caught:
-        load_machine_text(MEALY_BASE.replace("Off: {}", f"Off: {{{key}: x}}")
-                          .replace("output: {", "outputs: {"), "m.yaml")
-    (diagnostic,) = caught.value.diagnostics
+    diagnostic = one(MEALY_BASE.replace("Off: {}", f"Off: {{{key}: x}}")
+                     .replace("output: {", "outputs: {"))
     assert (diagnostic.code, diagnostic.message) == ("E102",
                                                      f"unknown property '{key}' in states.Off")
     hint = diagnostic.hint or ""

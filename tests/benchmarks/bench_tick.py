@@ -248,37 +248,32 @@ def run_snapshots(machine: Machine, ticks: int) -> Result:
 
 
 def run_pure(machine: Machine, ticks: int) -> Result:
-    raws, rng = scenario_list(ticks, machine.tick_ms), SeededRandom(SEED)
+    rng = SeededRandom(SEED)
     by_raw = {raw: TickInputs({"Obstacle_detector": raw}, rng.draw) for raw in (0, 1)}
-    snapshot: Snapshot = initial_snapshot(machine)
-    fired = 0
-
-    def advance() -> None:
-        nonlocal snapshot, fired
-        snapshot = step(machine, snapshot, by_raw[raws[snapshot.tick + 1]])
-        if snapshot.fired is not None:
-            fired += 1
-
-    cpu, wall = measure(advance, ticks)
-    return cpu, wall, snapshot.state, fired
+    return _pure_run(machine, [by_raw[raw] for raw in scenario_list(ticks, machine.tick_ms)],
+                     ticks)
 
 
 def run_pure_script(machine: Machine, script: ScriptedInputs, ticks: int) -> Result:
     """The pure ``step()`` handed each tick's row of ``script``, as :func:`run_pure` is handed
-    the robot's: a list of keys, one ``TickInputs`` per distinct row."""
+    the robot's: one ``TickInputs`` per distinct row."""
     rng, period = SeededRandom(SEED), machine.tick_ms
-    by_key: dict[int, TickInputs] = {}
-    keys: list[int] = []
+    by_row: dict[int, TickInputs] = {}
+    per_tick = []
     for k in range(ticks + 1):
         row = script.read(k * period)  # one object per distinct row, kept alive by the script
-        by_key.setdefault(id(row), TickInputs(row, rng.draw))
-        keys.append(id(row))
+        per_tick.append(by_row.setdefault(id(row), TickInputs(row, rng.draw)))
+    return _pure_run(machine, per_tick, ticks)
+
+
+def _pure_run(machine: Machine, per_tick: list[TickInputs], ticks: int) -> Result:
+    """``ticks`` pure ``step()`` calls, tick ``k`` handed ``per_tick[k]``."""
     snapshot: Snapshot = initial_snapshot(machine)
     fired = 0
 
     def advance() -> None:
         nonlocal snapshot, fired
-        snapshot = step(machine, snapshot, by_key[keys[snapshot.tick + 1]])
+        snapshot = step(machine, snapshot, per_tick[snapshot.tick + 1])
         if snapshot.fired is not None:
             fired += 1
 
